@@ -1,0 +1,41 @@
+#include "core/error.h"
+
+#include <cstdio>
+#include <cstdlib>
+
+namespace exo {
+
+std::string SourceMark::str() const {
+  std::string s = file;
+  if (line > 0) {
+    s.append(1, ':').append(std::to_string(line));
+    if (col > 0) s.append(1, ':').append(std::to_string(col));
+  }
+  return s;
+}
+
+static std::string format_input_error(const SourceMark& mark, std::string_view key, std::string_view what) {
+  std::string s = mark.str();
+  if (!s.empty()) s += ": ";
+  if (!key.empty()) {
+    s += key;
+    s += ": ";
+  }
+  s += what;
+  return s;
+}
+
+InputError::InputError(const SourceMark& mark, std::string_view key, std::string_view what)
+    : std::runtime_error(format_input_error(mark, key, what)), mark_(mark), key_(key) {}
+
+InputError::InputError(std::string_view where, std::string_view what)
+    : std::runtime_error(std::string(where) + ": " + std::string(what)) {}
+
+void demand_failed(const char* cond, const char* file, int line, const std::string& msg) {
+  std::fprintf(stderr, "%s:%d: EXO_DEMAND(%s) failed%s%s\n", file, line, cond, msg.empty() ? "" : ": ",
+               msg.c_str());
+  std::fflush(stderr);
+  std::abort();
+}
+
+}  // namespace exo

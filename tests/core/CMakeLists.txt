@@ -1,0 +1,2 @@
+exo_add_test(core/rng LIBS exo_core)
+exo_add_test(core/node LIBS exo_core)
