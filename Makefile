@@ -18,7 +18,7 @@ deps:
 	@scripts/install-deps
 
 $(BUILD_DIR)/CMakeCache.txt: | deps
-	cmake -S . -B $(BUILD_DIR) -DCMAKE_BUILD_TYPE=Release
+	cmake -S . -B $(BUILD_DIR) -DCMAKE_BUILD_TYPE=Release -DEXO_STRICT=ON
 
 configure: $(BUILD_DIR)/CMakeCache.txt
 

@@ -1,0 +1,136 @@
+#include "io/atomic_file.h"
+
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <atomic>
+#include <cerrno>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "core/error.h"
+
+namespace exo::io {
+
+namespace fs = std::filesystem;
+
+static std::string errno_text() { return std::strerror(errno); }
+
+std::string read_file(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path, "cannot open file for reading (" + errno_text() + ")");
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  if (in.bad()) throw InputError(path, "read error");
+  return ss.str();
+}
+
+bool file_exists(const std::string& path) {
+  std::error_code ec;
+  return fs::is_regular_file(path, ec);
+}
+
+void make_dirs(const std::string& path) {
+  std::error_code ec;
+  fs::create_directories(path, ec);
+  if (ec) throw InputError(path, "cannot create directory (" + ec.message() + ")");
+}
+
+std::string temp_path_for(const std::string& path) {
+  static std::atomic<unsigned> counter{0};
+  const fs::path p(path);
+  const fs::path dir = p.has_parent_path() ? p.parent_path() : fs::path(".");
+  return (dir / (".tmp-" + p.filename().string() + "." + std::to_string(::getpid()) + "." +
+                 std::to_string(counter++)))
+      .string();
+}
+
+static void fsync_path(const std::string& path, int flags) {
+  const int fd = ::open(path.c_str(), flags);
+  if (fd < 0) throw InputError(path, "cannot open for fsync (" + errno_text() + ")");
+  const int rc = ::fsync(fd);
+  const int saved = errno;
+  ::close(fd);
+  if (rc != 0) {
+    errno = saved;
+    throw InputError(path, "fsync failed (" + errno_text() + ")");
+  }
+}
+
+static void publish(const std::string& temp, const std::string& final_path) {
+  fsync_path(temp, O_RDONLY);
+  if (::rename(temp.c_str(), final_path.c_str()) != 0) {
+    throw InputError(final_path, "cannot rename " + temp + " into place (" + errno_text() + ")");
+  }
+  const fs::path p(final_path);
+  fsync_path(p.has_parent_path() ? p.parent_path().string() : std::string("."), O_RDONLY | O_DIRECTORY);
+}
+
+void write_file_atomic(const std::string& path, std::string_view bytes) {
+  TempFile tmp(path);
+  {
+    const int fd = ::open(tmp.temp().c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+    if (fd < 0) throw InputError(path, "cannot create " + tmp.temp() + " (" + errno_text() + ")");
+    std::size_t done = 0;
+    while (done < bytes.size()) {
+      const ssize_t n = ::write(fd, bytes.data() + done, bytes.size() - done);
+      if (n < 0) {
+        if (errno == EINTR) continue;
+        const std::string why = errno_text();
+        ::close(fd);
+        throw InputError(path, "write failed (" + why + ")");
+      }
+      done += static_cast<std::size_t>(n);
+    }
+    if (::close(fd) != 0) throw InputError(path, "close failed (" + errno_text() + ")");
+  }
+  tmp.commit();
+}
+
+TempFile::TempFile(std::string final_path) : final_(std::move(final_path)), temp_(temp_path_for(final_)) {}
+
+TempFile::~TempFile() { discard(); }
+
+void TempFile::commit() {
+  EXO_DEMAND(!done_, "TempFile committed twice");
+  publish(temp_, final_);
+  done_ = true;
+}
+
+void TempFile::discard() {
+  if (done_) return;
+  ::unlink(temp_.c_str());
+  done_ = true;
+}
+
+std::vector<std::string> remove_temp_files(const std::string& dir) {
+  std::vector<std::string> removed;
+  std::error_code ec;
+  if (!fs::is_directory(dir, ec)) return removed;
+  for (const auto& e : fs::directory_iterator(dir, ec)) {
+    const std::string name = e.path().filename().string();
+    if (name.rfind(".tmp-", 0) == 0) {
+      fs::remove_all(e.path(), ec);
+      removed.push_back(name);
+    }
+  }
+  std::sort(removed.begin(), removed.end());
+  return removed;
+}
+
+std::vector<std::string> list_files(const std::string& dir) {
+  std::vector<std::string> names;
+  std::error_code ec;
+  if (!fs::is_directory(dir, ec)) return names;
+  for (const auto& e : fs::directory_iterator(dir, ec)) {
+    if (e.is_regular_file()) names.push_back(e.path().filename().string());
+  }
+  std::sort(names.begin(), names.end());
+  return names;
+}
+
+}  // namespace exo::io

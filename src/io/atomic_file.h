@@ -1,0 +1,54 @@
+// Whole-file reads, atomic publication (temp + fsync + rename + directory fsync) and temp-file hygiene.
+#pragma once
+
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace exo::io {
+
+/// The whole content of a file; throws InputError naming the file when it cannot be read.
+std::string read_file(const std::string& path);
+
+/// Whether a regular file exists at `path`.
+bool file_exists(const std::string& path);
+
+/// Creates a directory and its parents (no error if it exists); throws InputError on failure.
+void make_dirs(const std::string& path);
+
+/// Writes `bytes` to `path` atomically: a temp file in the same folder, fsync, rename over `path`, fsync of the
+/// folder. Either the old content or the new one is visible, never a mix. Throws InputError naming the file.
+void write_file_atomic(const std::string& path, std::string_view bytes);
+
+/// The temporary name used while `path` is being written: "<dir>/.tmp-<name>.<pid>.<n>" (hidden, same folder).
+std::string temp_path_for(const std::string& path);
+
+/// A file under construction: open it at temp(), then commit() publishes it atomically at final(). Destroying an
+/// uncommitted TempFile removes the temp file, so an exception or an early return leaves nothing behind.
+class TempFile {
+ public:
+  explicit TempFile(std::string final_path);
+  ~TempFile();
+  TempFile(const TempFile&) = delete;
+  TempFile& operator=(const TempFile&) = delete;
+
+  const std::string& temp() const { return temp_; }
+  const std::string& final() const { return final_; }
+  /// fsyncs the temp file, renames it to the final path and fsyncs the folder. Throws InputError on failure.
+  void commit();
+  /// Removes the temp file now (idempotent).
+  void discard();
+
+ private:
+  std::string final_;
+  std::string temp_;
+  bool done_ = false;
+};
+
+/// Removes leftover temp files ("<dir>/.tmp-*") in a folder, e.g. after a stage was killed; returns their names.
+std::vector<std::string> remove_temp_files(const std::string& dir);
+
+/// The names of the regular files in a folder (not recursive, sorted); empty if the folder does not exist.
+std::vector<std::string> list_files(const std::string& dir);
+
+}  // namespace exo::io

@@ -1,0 +1,64 @@
+#include "io/provenance.h"
+
+#include <cstdio>
+#include <ctime>
+
+#include "core/node.h"
+
+#ifndef EXO_VERSION
+#define EXO_VERSION "unknown"
+#endif
+
+namespace exo::io {
+
+std::string utc_now_iso8601() {
+  const std::time_t t = std::time(nullptr);
+  std::tm tm{};
+  gmtime_r(&t, &tm);
+  char buf[32];
+  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
+  return buf;
+}
+
+static std::string run_capture(const std::string& cmd) {
+  std::string out;
+  FILE* f = ::popen(cmd.c_str(), "r");
+  if (f == nullptr) return out;
+  char buf[256];
+  while (std::fgets(buf, sizeof buf, f) != nullptr) out += buf;
+  if (::pclose(f) != 0) return {};
+  while (!out.empty() && (out.back() == '\n' || out.back() == '\r')) out.pop_back();
+  return out;
+}
+
+static std::string shell_quote(const std::string& s) {
+  std::string q = "'";
+  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return q + "'";
+}
+
+std::string git_revision(const std::string& source_dir) {
+  const std::string dir = shell_quote(source_dir);
+  const std::string rev = run_capture("git -C " + dir + " rev-parse HEAD 2>/dev/null");
+  if (rev.empty()) return "unknown";
+  const std::string dirty =
+      run_capture("git -C " + dir + " status --porcelain --untracked-files=no 2>/dev/null | head -c 1");
+  return dirty.empty() ? rev : rev + "+dirty";
+}
+
+std::string program_version() { return EXO_VERSION; }
+
+std::string provenance_json(const Provenance& p) {
+  std::string s = "{\"stage\":" + json_quote(p.stage) + ",\"config_hash\":" + json_quote(p.config_hash) +
+                  ",\"input_hashes\":{";
+  for (std::size_t i = 0; i < p.input_hashes.size(); ++i) {
+    if (i) s += ',';
+    s += json_quote(p.input_hashes[i].first) + ":" + json_quote(p.input_hashes[i].second);
+  }
+  s += "},\"seed\":" + std::to_string(p.seed) + ",\"git_revision\":" + json_quote(p.git_revision) +
+       ",\"program_version\":" + json_quote(p.program_version) + ",\"start_time\":" + json_quote(p.start_time) +
+       ",\"end_time\":" + json_quote(p.end_time) + "}";
+  return s;
+}
+
+}  // namespace exo::io

@@ -1,0 +1,119 @@
+#include "io/hdf5.h"
+
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <csignal>
+#include <cstdlib>
+#include <fstream>
+
+#include "core/error.h"
+#include "io/atomic_file.h"
+#include "testing/scratch_dir.h"
+
+namespace exo::io {
+namespace {
+
+Provenance sample_provenance() {
+  Provenance p;
+  p.stage = "expert";
+  p.config_hash = "abc123";
+  p.input_hashes = {{"data/models/h0914v3.yaml", "ff00"}};
+  p.seed = 42;
+  p.git_revision = "deadbeef";
+  p.program_version = program_version();
+  p.start_time = utc_now_iso8601();
+  p.config_yaml = "expert:\n  episodes: 3  # ünïcode ✓\n";
+  return p;
+}
+
+void write_sample(const std::string& path, double scale) {
+  H5Writer w(path);
+  w.set_provenance(sample_provenance());
+  std::vector<double> q(50 * 3);
+  for (std::size_t i = 0; i < q.size(); ++i) q[i] = scale * static_cast<double>(i);
+  w.write_matrix("/episode_000/q", 50, 3, q.data(), "rad", {"a", "b", "c"});
+  w.write_vector("/episode_000/time", std::vector<double>(50, 0.01), "s");
+  w.set_attribute("/episode_000", "seed", std::int64_t{7});
+  w.set_attribute("/episode_000", "duration", 0.5);
+  w.write_bytes("/figures/fig.png", std::string("\x89PNG\r\n", 6), "image/png");
+  w.commit();
+}
+
+TEST(H5, WriteReadRoundTrip) {
+  exo::testing::ScratchDir dir;
+  const std::string p = dir.file("t.h5");
+  write_sample(p, 1.0);
+  H5Reader r(p);
+  const Matrix q = r.read_matrix("/episode_000/q");
+  ASSERT_EQ(q.rows, 50u);
+  ASSERT_EQ(q.cols, 3u);
+  EXPECT_EQ(q.at(10, 2), 32.0);
+  EXPECT_EQ(r.read_columns("/episode_000/q"), (std::vector<std::string>{"a", "b", "c"}));
+  EXPECT_EQ(r.read_string_attribute("/episode_000/q", "units"), "rad");
+  EXPECT_EQ(r.read_int_attribute("/episode_000", "seed"), 7);
+  EXPECT_DOUBLE_EQ(r.read_double_attribute("/episode_000", "duration"), 0.5);
+  EXPECT_EQ(r.read_string_attribute("/", "config_hash"), "abc123");
+  EXPECT_EQ(r.read_string_attribute("/", "config_yaml"), sample_provenance().config_yaml);
+  EXPECT_FALSE(r.read_string_attribute("/", "end_time").empty());
+  EXPECT_EQ(r.read_bytes("/figures/fig.png").substr(1, 3), "PNG");
+  EXPECT_EQ(r.list("/"), (std::vector<std::string>{"episode_000", "figures"}));
+  EXPECT_THROW(r.read_matrix("/nope"), InputError);
+  EXPECT_THROW(r.read_string_attribute("/", "nope"), InputError);
+  EXPECT_EQ(list_files(dir.path().string()), std::vector<std::string>{"t.h5"});
+}
+
+TEST(H5, UncommittedWriterLeavesNothing) {
+  exo::testing::ScratchDir dir;
+  {
+    H5Writer w(dir.file("u.h5"));
+    w.write_vector("/x", {1, 2, 3}, "m");
+  }
+  EXPECT_TRUE(list_files(dir.path().string()).empty());
+}
+
+TEST(H5, KilledWriterLeavesPreviousFileOpenable) {
+  exo::testing::ScratchDir dir;
+  const std::string p = dir.file("k.h5");
+  write_sample(p, 1.0);
+  const pid_t child = fork();
+  ASSERT_GE(child, 0);
+  if (child == 0) {
+    for (;;) {
+      H5Writer w(p);
+      std::vector<double> big(4000000, 3.0);
+      w.write_matrix("/big", 1000000, 4, big.data(), "1");
+      w.commit();
+    }
+  }
+  usleep(300000);
+  kill(child, SIGKILL);
+  int status = 0;
+  waitpid(child, &status, 0);
+  H5Reader r(p);  // whichever version is there opens
+  EXPECT_TRUE(r.exists("/episode_000/q") || r.exists("/big"));
+}
+
+TEST(H5, OpensInH5py) {
+  if (std::system("/usr/bin/python3 -c 'import h5py' 2>/dev/null") != 0) GTEST_SKIP() << "python3-h5py missing";
+  exo::testing::ScratchDir dir;
+  const std::string p = dir.file("py.h5");
+  write_sample(p, 2.0);
+  const std::string script = dir.file("check.py");
+  std::ofstream(script) << "import sys, h5py\n"
+                           "f = h5py.File(sys.argv[1], 'r')\n"
+                           "q = f['episode_000/q']\n"
+                           "assert q.shape == (50, 3), q.shape\n"
+                           "assert q.compression == 'gzip' and q.shuffle and q.chunks is not None\n"
+                           "assert q.attrs['units'] == 'rad'\n"
+                           "assert list(q.attrs['columns']) == ['a', 'b', 'c']\n"
+                           "assert q[10, 2] == 64.0\n"
+                           "assert isinstance(f.attrs['config_yaml'], str) and '\\u2713' in f.attrs['config_yaml']\n"
+                           "for k in ['config_hash','input_hashes','seed','git_revision','program_version',"
+                           "'start_time','end_time']: assert k in f.attrs, k\n";
+  EXPECT_EQ(std::system(("/usr/bin/python3 " + script + " " + p).c_str()), 0);
+}
+
+}  // namespace
+}  // namespace exo::io
