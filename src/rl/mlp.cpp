@@ -1,0 +1,221 @@
+#include "rl/mlp.h"
+
+#include <cmath>
+
+#include "core/error.h"
+
+namespace exo::rl {
+
+std::optional<std::string> MlpOptions::validate() const {
+  if (sizes.size() < 2) return "mlp: expected at least an input and an output width, got " +
+                               std::to_string(sizes.size()) + " widths";
+  for (int s : sizes)
+    if (s < 1) return "mlp: expected widths ≥ 1, got " + std::to_string(s);
+  if (!(hidden_gain > 0) || !(output_gain > 0)) return "mlp: expected positive init gains";
+  return std::nullopt;
+}
+
+template <typename T>
+Mlp<T>::Mlp(const MlpOptions& options) : options_(options), sizes_(options.sizes) {
+  const auto err = options.validate();
+  EXO_DEMAND(!err, err.value_or(""));
+  for (int k = 0; k < num_layers(); ++k) {
+    offsets_.push_back(num_params_);
+    num_params_ += sizes_[k + 1] * sizes_[k] + sizes_[k + 1];
+  }
+}
+
+namespace {
+
+/* f'(z) written in terms of a = f(z) */
+template <typename T, typename M>
+auto activation_slope(Activation act, const M& a) {
+  using Array = Eigen::Array<T, Eigen::Dynamic, Eigen::Dynamic>;
+  if (act == Activation::kTanh) return Array(T(1) - a.array().square());
+  return Array((a.array() > T(0)).template cast<T>());
+}
+
+/* f''(z) in terms of a = f(z) (zero for ReLU almost everywhere) */
+template <typename T, typename M>
+auto activation_curvature(Activation act, const M& a) {
+  using Array = Eigen::Array<T, Eigen::Dynamic, Eigen::Dynamic>;
+  if (act == Activation::kTanh) return Array(T(-2) * a.array() * (T(1) - a.array().square()));
+  return Array(Array::Zero(a.rows(), a.cols()));
+}
+
+}  // namespace
+
+template <typename T>
+void Mlp<T>::init_orthogonal(T* params, Rng& rng) const {
+  for (int k = 0; k < num_layers(); ++k) {
+    const int out = sizes_[k + 1], in = sizes_[k];
+    const double gain = (k + 1 == num_layers()) ? options_.output_gain : options_.hidden_gain;
+    /* QR of a Gaussian (max × min) matrix; sign-corrected Q gives a uniformly random orthogonal basis */
+    const int rows = std::max(out, in), cols = std::min(out, in);
+    Eigen::MatrixXd a(rows, cols);
+    for (int j = 0; j < cols; ++j)
+      for (int i = 0; i < rows; ++i) a(i, j) = rng.normal();
+    Eigen::HouseholderQR<Eigen::MatrixXd> qr(a);
+    Eigen::MatrixXd q = qr.householderQ() * Eigen::MatrixXd::Identity(rows, cols);
+    const Eigen::MatrixXd r = qr.matrixQR().topRows(cols).template triangularView<Eigen::Upper>();
+    for (int j = 0; j < cols; ++j)
+      if (r(j, j) < 0) q.col(j) = -q.col(j);
+    Eigen::MatrixXd w = (out >= in) ? q : Eigen::MatrixXd(q.transpose());
+    Eigen::Map<Matrix>(params + offsets_[k], out, in) = (gain * w).template cast<T>();
+    Eigen::Map<Vector>(params + offsets_[k] + out * in, out).setZero();
+  }
+}
+
+template <typename T>
+const typename Mlp<T>::Matrix& Mlp<T>::forward(const T* params, const Eigen::Ref<const Matrix>& X,
+                                                Workspace& ws) const {
+  EXO_DEMAND(X.rows() == input_size(), "mlp forward: input rows differ from the input width");
+  const int L = num_layers();
+  ws.act.resize(L + 1);
+  ws.act[0] = X;
+  for (int k = 0; k < L; ++k) {
+    const int out = sizes_[k + 1], in = sizes_[k];
+    Eigen::Map<const Matrix> W(params + offsets_[k], out, in);
+    Eigen::Map<const Vector> b(params + offsets_[k] + out * in, out);
+    Matrix& A = ws.act[k + 1];
+    A.resize(out, X.cols());
+    A.noalias() = W * ws.act[k];
+    A.colwise() += b;
+    if (k + 1 < L) {
+      if (options_.activation == Activation::kTanh)
+        A = A.array().tanh().matrix();
+      else
+        A = A.cwiseMax(T(0));
+    }
+  }
+  return ws.act[L];
+}
+
+template <typename T>
+void Mlp<T>::backward(const T* params, Workspace& ws, const Matrix& dY, T* grad, Matrix* dX) const {
+  const int L = num_layers();
+  EXO_DEMAND(static_cast<int>(ws.act.size()) == L + 1, "mlp backward: no forward pass in the workspace");
+  EXO_DEMAND(dY.rows() == output_size() && dY.cols() == ws.act[0].cols(), "mlp backward: dY has the wrong size");
+  ws.delta.resize(L + 1);
+  ws.delta[L] = dY;
+  for (int k = L - 1; k >= 0; --k) {
+    const int out = sizes_[k + 1], in = sizes_[k];
+    Eigen::Map<const Matrix> W(params + offsets_[k], out, in);
+    Eigen::Map<Matrix> gW(grad + offsets_[k], out, in);
+    Eigen::Map<Vector> gb(grad + offsets_[k] + out * in, out);
+    const Matrix& D = ws.delta[k + 1];
+    gW.noalias() += D * ws.act[k].transpose();
+    gb += D.rowwise().sum();
+    if (k > 0) {
+      ws.delta[k].resize(in, D.cols());
+      ws.delta[k].noalias() = W.transpose() * D;
+      ws.delta[k].array() *= activation_slope<T>(options_.activation, ws.act[k]);
+    } else if (dX) {
+      dX->resize(in, D.cols());
+      dX->noalias() = W.transpose() * D;
+    }
+  }
+}
+
+template <typename T>
+void Mlp<T>::input_gradient(const T* params, Workspace& ws, Matrix& G) const {
+  const int L = num_layers();
+  EXO_DEMAND(output_size() == 1, "mlp input_gradient: needs a scalar-output network");
+  EXO_DEMAND(static_cast<int>(ws.act.size()) == L + 1, "mlp input_gradient: no forward pass in the workspace");
+  const int B = static_cast<int>(ws.act[0].cols());
+  ws.u.resize(L);
+  ws.d.resize(L);
+  /* u[k] = ∂y/∂act[k], d[k] = ∂y/∂z[k] for hidden layers k = 1 … L-1 */
+  {
+    Eigen::Map<const Matrix> W(params + offsets_[L - 1], 1, sizes_[L - 1]);
+    ws.u[L - 1] = W.transpose().replicate(1, B);
+  }
+  for (int k = L - 1; k >= 1; --k) {
+    ws.d[k] = (ws.u[k].array() * activation_slope<T>(options_.activation, ws.act[k])).matrix();
+    Eigen::Map<const Matrix> W(params + offsets_[k - 1], sizes_[k], sizes_[k - 1]);
+    ws.u[k - 1].resize(sizes_[k - 1], B);
+    ws.u[k - 1].noalias() = W.transpose() * ws.d[k];
+  }
+  G = ws.u[0];
+}
+
+template <typename T>
+void Mlp<T>::input_gradient_backward(const T* params, Workspace& ws, const Matrix& H, T* grad) const {
+  const int L = num_layers();
+  EXO_DEMAND(static_cast<int>(ws.u.size()) == L, "mlp input_gradient_backward: call input_gradient first");
+  EXO_DEMAND(H.rows() == input_size() && H.cols() == ws.act[0].cols(), "mlp: H has the wrong size");
+  const int B = static_cast<int>(H.cols());
+  /* reverse of the input-gradient pass: ubar[k] = ∂P/∂u[k], zbar[k] = direct ∂P/∂z[k] through f'(z) */
+  ws.zbar.resize(L);
+  Matrix ubar = H;
+  for (int k = 1; k <= L - 1; ++k) {
+    const int out = sizes_[k], in = sizes_[k - 1];
+    Eigen::Map<const Matrix> W(params + offsets_[k - 1], out, in);
+    Eigen::Map<Matrix> gW(grad + offsets_[k - 1], out, in);
+    /* u[k-1] = Wᵀ d[k] */
+    gW.noalias() += ws.d[k] * ubar.transpose();
+    Matrix dbar(out, B);
+    dbar.noalias() = W * ubar;
+    /* d[k] = u[k] ⊙ f'(z[k]) */
+    ubar = (dbar.array() * activation_slope<T>(options_.activation, ws.act[k])).matrix();
+    ws.zbar[k] = (dbar.array() * ws.u[k].array() * activation_curvature<T>(options_.activation, ws.act[k]))
+                     .matrix();
+  }
+  /* u[L-1] = W_Lᵀ · 1 */
+  {
+    Eigen::Map<Matrix> gW(grad + offsets_[L - 1], 1, sizes_[L - 1]);
+    gW += ubar.rowwise().sum().transpose();
+  }
+  /* z[k] also feeds the forward pass: ordinary backprop with zbar injected at each hidden layer */
+  Matrix abar;  // ∂P/∂act[k] through later layers
+  for (int k = L - 1; k >= 1; --k) {
+    const int out = sizes_[k], in = sizes_[k - 1];
+    Matrix dz = ws.zbar[k];
+    if (k < L - 1) dz.array() += abar.array() * activation_slope<T>(options_.activation, ws.act[k]);
+    Eigen::Map<Matrix> gW(grad + offsets_[k - 1], out, in);
+    Eigen::Map<Vector> gb(grad + offsets_[k - 1] + out * in, out);
+    gW.noalias() += dz * ws.act[k - 1].transpose();
+    gb += dz.rowwise().sum();
+    if (k > 1) {
+      Eigen::Map<const Matrix> W(params + offsets_[k - 1], out, in);
+      abar.resize(in, B);
+      abar.noalias() = W.transpose() * dz;
+    }
+  }
+}
+
+std::optional<std::string> AdamOptions::validate() const {
+  if (!(beta1 >= 0 && beta1 < 1)) return "adam: expected 0 ≤ beta1 < 1, got " + std::to_string(beta1);
+  if (!(beta2 >= 0 && beta2 < 1)) return "adam: expected 0 ≤ beta2 < 1, got " + std::to_string(beta2);
+  if (!(eps > 0)) return "adam: expected eps > 0, got " + std::to_string(eps);
+  if (std::isnan(max_grad_norm)) return "adam: max_grad_norm is NaN";
+  return std::nullopt;
+}
+
+template <typename T>
+double update_adam(const AdamOptions& options, double lr, AdamState<T>& state, T* params, T* grad, int n) {
+  if (state.m.size() != n) state.reset(n);
+  Eigen::Map<Eigen::Matrix<T, Eigen::Dynamic, 1>> p(params, n), g(grad, n);
+  const double norm = std::sqrt(static_cast<double>(g.squaredNorm()));
+  if (options.max_grad_norm > 0 && norm > options.max_grad_norm)
+    g *= static_cast<T>(options.max_grad_norm / (norm + 1e-6));
+  ++state.t;
+  const T b1 = static_cast<T>(options.beta1), b2 = static_cast<T>(options.beta2);
+  state.m = b1 * state.m + (T(1) - b1) * g;
+  state.v = b2 * state.v + (T(1) - b2) * g.cwiseProduct(g);
+  const double c1 = 1.0 - std::pow(options.beta1, static_cast<double>(state.t));
+  const double c2 = 1.0 - std::pow(options.beta2, static_cast<double>(state.t));
+  /* p -= lr · m̂ / (√v̂ + eps), with m̂ = m / c1, v̂ = v / c2 (PyTorch's formula) */
+  const T step = static_cast<T>(lr / c1);
+  const T inv_sqrt_c2 = static_cast<T>(1.0 / std::sqrt(c2));
+  const T eps = static_cast<T>(options.eps);
+  p.array() -= step * state.m.array() / (state.v.array().sqrt() * inv_sqrt_c2 + eps);
+  return norm;
+}
+
+template class Mlp<float>;
+template class Mlp<double>;
+template double update_adam<float>(const AdamOptions&, double, AdamState<float>&, float*, float*, int);
+template double update_adam<double>(const AdamOptions&, double, AdamState<double>&, double*, double*, int);
+
+}  // namespace exo::rl

@@ -1,0 +1,1 @@
+exo_add_test(rl/mlp LIBS exo_rl)

@@ -1,0 +1,202 @@
+#include "rl/mlp.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+namespace exo::rl {
+namespace {
+
+using Md = Mlp<double>::Matrix;
+using Vd = Mlp<double>::Vector;
+
+constexpr double kFdStep = 1e-6;
+constexpr double kFdRelTol = 1e-6;
+
+Md random_matrix(int r, int c, Rng& rng) {
+  Md m(r, c);
+  for (int j = 0; j < c; ++j)
+    for (int i = 0; i < r; ++i) m(i, j) = rng.normal();
+  return m;
+}
+
+/* relative error with an absolute floor so that tiny entries do not dominate */
+double rel_err(double a, double b) { return std::abs(a - b) / std::max(1e-3, std::abs(a) + std::abs(b)); }
+
+class MlpGrad : public ::testing::TestWithParam<Activation> {};
+
+TEST_P(MlpGrad, BackwardMatchesFiniteDifferences) {
+  Rng rng(7);
+  MlpOptions o{{5, 8, 7, 3}, GetParam()};
+  Mlp<double> net(o);
+  Vd p(net.num_params());
+  net.init_orthogonal(p.data(), rng);
+  p += 0.1 * random_matrix(net.num_params(), 1, rng);  // non-zero biases
+  const Md X = random_matrix(5, 4, rng), C = random_matrix(3, 4, rng);
+  Mlp<double>::Workspace ws;
+  auto loss = [&](const Vd& q) { return (net.forward(q.data(), X, ws).array() * C.array()).sum(); };
+  loss(p);
+  Vd g = Vd::Zero(net.num_params());
+  Md dX;
+  net.backward(p.data(), ws, C, g.data(), &dX);
+  for (int i = 0; i < net.num_params(); ++i) {
+    Vd a = p, b = p;
+    a[i] += kFdStep;
+    b[i] -= kFdStep;
+    const double fd = (loss(a) - loss(b)) / (2 * kFdStep);
+    EXPECT_LT(rel_err(fd, g[i]), kFdRelTol) << "param " << i << " fd " << fd << " analytic " << g[i];
+  }
+  for (int i = 0; i < X.size(); ++i) {
+    Md xa = X, xb = X;
+    xa.data()[i] += kFdStep;
+    xb.data()[i] -= kFdStep;
+    const double fd = ((net.forward(p.data(), xa, ws).array() * C.array()).sum() -
+                       (net.forward(p.data(), xb, ws).array() * C.array()).sum()) /
+                      (2 * kFdStep);
+    EXPECT_LT(rel_err(fd, dX.data()[i]), kFdRelTol) << "input " << i;
+  }
+}
+
+TEST_P(MlpGrad, InputGradientAndItsWeightGradientMatchFiniteDifferences) {
+  Rng rng(11);
+  MlpOptions o{{4, 6, 5, 1}, GetParam()};
+  Mlp<double> net(o);
+  Vd p(net.num_params());
+  net.init_orthogonal(p.data(), rng);
+  p += 0.2 * random_matrix(net.num_params(), 1, rng);
+  const Md X = random_matrix(4, 3, rng);
+  Mlp<double>::Workspace ws;
+  net.forward(p.data(), X, ws);
+  Md G;
+  net.input_gradient(p.data(), ws, G);
+  for (int i = 0; i < X.size(); ++i) {
+    Md xa = X, xb = X;
+    xa.data()[i] += kFdStep;
+    xb.data()[i] -= kFdStep;
+    const int col = i / 4;
+    const double fd = (net.forward(p.data(), xa, ws)(0, col) - net.forward(p.data(), xb, ws)(0, col)) / (2 * kFdStep);
+    EXPECT_LT(rel_err(fd, G.data()[i]), kFdRelTol) << "input " << i;
+  }
+  /* penalty P = Σ_b (‖G_b‖ − 1)², H = ∂P/∂G */
+  auto penalty = [&](const Vd& q) {
+    net.forward(q.data(), X, ws);
+    Md g;
+    net.input_gradient(q.data(), ws, g);
+    return (g.colwise().norm().array() - 1.0).square().sum();
+  };
+  penalty(p);
+  net.input_gradient(p.data(), ws, G);
+  Md H = G;
+  for (int b = 0; b < G.cols(); ++b) H.col(b) *= 2 * (G.col(b).norm() - 1) / G.col(b).norm();
+  Vd grad = Vd::Zero(net.num_params());
+  net.input_gradient_backward(p.data(), ws, H, grad.data());
+  if (GetParam() == Activation::kRelu) return;  // ReLU's f'' = 0 makes only the first-order path non-zero
+  for (int i = 0; i < net.num_params(); ++i) {
+    Vd a = p, b = p;
+    a[i] += kFdStep;
+    b[i] -= kFdStep;
+    const double fd = (penalty(a) - penalty(b)) / (2 * kFdStep);
+    EXPECT_LT(rel_err(fd, grad[i]), kFdRelTol) << "param " << i << " fd " << fd << " analytic " << grad[i];
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Activations, MlpGrad, ::testing::Values(Activation::kTanh, Activation::kRelu));
+
+TEST(Mlp, ReluPenaltyWeightGradientMatchesFiniteDifferencesAwayFromKinks) {
+  /* with ReLU the penalty depends on which units are active; small steps do not change that pattern */
+  Rng rng(3);
+  Mlp<double> net(MlpOptions{{3, 6, 1}, Activation::kRelu});
+  Vd p(net.num_params());
+  net.init_orthogonal(p.data(), rng);
+  p += 0.3 * random_matrix(net.num_params(), 1, rng);
+  const Md X = random_matrix(3, 5, rng);
+  Mlp<double>::Workspace ws;
+  auto penalty = [&](const Vd& q) {
+    net.forward(q.data(), X, ws);
+    Md g;
+    net.input_gradient(q.data(), ws, g);
+    return g.squaredNorm();
+  };
+  penalty(p);
+  Md G;
+  net.input_gradient(p.data(), ws, G);
+  Vd grad = Vd::Zero(net.num_params());
+  net.input_gradient_backward(p.data(), ws, 2 * G, grad.data());
+  for (int i = 0; i < net.num_params(); ++i) {
+    Vd a = p, b = p;
+    a[i] += kFdStep;
+    b[i] -= kFdStep;
+    EXPECT_LT(rel_err((penalty(a) - penalty(b)) / (2 * kFdStep), grad[i]), kFdRelTol) << i;
+  }
+}
+
+TEST(Mlp, OrthogonalInitHasOrthonormalRowsOrColumnsTimesGain) {
+  Rng rng(5);
+  MlpOptions o{{6, 10, 3}};
+  o.hidden_gain = 2.0;
+  o.output_gain = 0.5;
+  Mlp<double> net(o);
+  Vd p(net.num_params());
+  net.init_orthogonal(p.data(), rng);
+  Eigen::Map<const Md> W1(p.data(), 10, 6);
+  EXPECT_LT((W1.transpose() * W1 - 4.0 * Md::Identity(6, 6)).norm(), 1e-12);  // tall: orthogonal columns
+  Eigen::Map<const Md> W2(p.data() + 70, 3, 10);
+  EXPECT_LT((W2 * W2.transpose() - 0.25 * Md::Identity(3, 3)).norm(), 1e-12);  // wide: orthogonal rows
+  EXPECT_EQ(Eigen::Map<const Vd>(p.data() + 60, 10).norm(), 0.0);
+}
+
+TEST(Mlp, FloatAndDoubleAgree) {
+  Rng rng(9);
+  MlpOptions o{{18, 64, 64, 4}};
+  Mlp<double> nd(o);
+  Mlp<float> nf(o);
+  Vd p(nd.num_params());
+  nd.init_orthogonal(p.data(), rng);
+  const Md X = random_matrix(18, 16, rng);
+  Mlp<double>::Workspace wd;
+  Mlp<float>::Workspace wf;
+  const Eigen::VectorXf pf = p.cast<float>();
+  const Md yd = nd.forward(p.data(), X, wd);
+  const Eigen::MatrixXf yf = nf.forward(pf.data(), X.cast<float>(), wf);
+  EXPECT_LT((yd - yf.cast<double>()).cwiseAbs().maxCoeff(), 1e-5);
+}
+
+TEST(Adam, TwoStepsMatchHandComputedValues) {
+  /* one parameter, g = 0.5 then −1; lr 0.1, β = (0.9, 0.999), eps 1e-8, no clipping */
+  AdamOptions o;
+  o.eps = 1e-8;
+  o.max_grad_norm = 0;
+  AdamState<double> s;
+  double p = 1.0, g = 0.5;
+  update_adam(o, 0.1, s, &p, &g, 1);
+  /* m̂ = 0.5, v̂ = 0.25 → step 0.1·0.5/(0.5+1e-8) */
+  EXPECT_NEAR(p, 1.0 - 0.1 * 0.5 / (0.5 + 1e-8), 1e-15);
+  const double p1 = p;
+  g = -1.0;
+  update_adam(o, 0.1, s, &p, &g, 1);
+  const double m = 0.9 * 0.05 + 0.1 * -1.0, v = 0.999 * 0.00025 + 0.001 * 1.0;
+  const double mh = m / (1 - 0.81), vh = v / (1 - 0.999 * 0.999);
+  EXPECT_NEAR(p, p1 - 0.1 * mh / (std::sqrt(vh) + 1e-8), 1e-14);
+  EXPECT_EQ(s.t, 2);
+}
+
+TEST(Adam, ClipsTheGlobalGradientNorm) {
+  AdamOptions o;
+  o.max_grad_norm = 1.0;
+  AdamState<double> s;
+  Vd p = Vd::Zero(2), g(2);
+  g << 3.0, 4.0;
+  const double norm = update_adam(o, 1e-3, s, p.data(), g.data(), 2);
+  EXPECT_DOUBLE_EQ(norm, 5.0);
+  EXPECT_NEAR(g.norm(), 1.0, 1e-6);
+  EXPECT_NEAR(g[0] / g[1], 0.75, 1e-12);
+}
+
+TEST(MlpOptions, ValidateNamesTheProblem) {
+  EXPECT_TRUE(MlpOptions{{3}}.validate().has_value());
+  EXPECT_TRUE(MlpOptions({{3, 0, 1}}).validate().has_value());
+  EXPECT_FALSE(MlpOptions({{3, 4, 1}}).validate().has_value());
+}
+
+}  // namespace
+}  // namespace exo::rl
