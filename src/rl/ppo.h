@@ -1,0 +1,123 @@
+// Proximal Policy Optimisation (Schulman et al. 2017) with GAE (Schulman et al. 2016): the rollout buffer, the
+// advantage computation with truncation ≠ termination, the clipped losses with their analytic gradients, and the
+// minibatch-epoch update. Defaults follow SB3/CleanRL (rl-notes §1.5, §5.4, §7).
+#pragma once
+
+#include <Eigen/Dense>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/rng.h"
+#include "rl/mlp.h"
+#include "rl/policy.h"
+#include "rl/worker_pool.h"
+
+namespace exo::rl {
+
+/// PPO hyper-parameters (defaults: SB3 PPO / rl-notes §7).
+struct PpoOptions {
+  double learning_rate = 3e-4;     ///< Adam step size (initial value when annealed).
+  bool anneal_lr = false;          ///< linear decay of the learning rate to 0 over the run (CleanRL anneal_lr).
+  int n_steps = 2048;              ///< steps per environment per iteration.
+  int n_epochs = 10;               ///< passes over the rollout per iteration.
+  int minibatch_size = 64;         ///< samples per gradient step.
+  double gamma = 0.99;             ///< discount factor γ.
+  double gae_lambda = 0.95;        ///< GAE λ.
+  double clip_range = 0.2;         ///< surrogate clip ε.
+  double clip_range_vf = 0.0;      ///< value clip around the old values; ≤ 0 disables (SB3 default: off).
+  double ent_coef = 0.0;           ///< entropy bonus weight.
+  double vf_coef = 0.5;            ///< value-loss weight.
+  double target_kl = 0.0;          ///< early stop of the epochs when approx-KL > 1.5·target_kl; ≤ 0 disables.
+  bool normalize_advantage = true; ///< per-minibatch advantage standardisation.
+  AdamOptions adam{};              ///< Adam (eps 1e-5) with global-norm clipping (max_grad_norm 0.5).
+
+  std::optional<std::string> validate() const;
+};
+
+/// One iteration's transitions for n_envs environments × n_steps steps; sample i = t·n_envs + e.
+struct RolloutBuffer {
+  int n_steps = 0, n_envs = 0, observation_size = 0, action_size = 0;
+  Eigen::MatrixXf obs;              ///< normalised observations the policy saw (obs × T·N).
+  Eigen::MatrixXf actions;          ///< unclipped action samples (act × T·N).
+  Eigen::VectorXd log_probs;        ///< log π_old(a|s).
+  Eigen::VectorXd values;           ///< V_old(s).
+  Eigen::VectorXd rewards;          ///< the (mixed) reward of each step, set before compute_gae.
+  std::vector<std::uint8_t> terminated;  ///< the step ended the episode by a true termination (no bootstrap).
+  std::vector<std::uint8_t> truncated;   ///< the step ended the episode by a time limit (bootstrap V(s_final)).
+  Eigen::VectorXd bootstrap_values; ///< V(final observation) of truncated steps (0 elsewhere).
+  Eigen::VectorXd last_values;      ///< V(observation after the last step) per environment (N).
+  Eigen::VectorXd advantages;       ///< GAE advantages.
+  Eigen::VectorXd returns;          ///< advantages + values (value targets).
+
+  /// Allocates every array for the given sizes.
+  void resize(int n_steps, int n_envs, int observation_size, int action_size);
+  int size() const { return n_steps * n_envs; }
+};
+
+/// GAE(γ, λ) over buf.rewards/values into buf.advantages and buf.returns. A terminated step has no successor value;
+/// a truncated step bootstraps from bootstrap_values; both cut the λ-recursion (SB3 buffers.py, rl-notes §1.5).
+void compute_gae(double gamma, double lambda, RolloutBuffer& buf);
+
+/// Explained variance 1 − Var[y − ŷ]/Var[y] (NaN when Var[y] = 0), as SB3 logs it.
+double explained_variance(const Eigen::VectorXd& predicted, const Eigen::VectorXd& target);
+
+/// A minibatch as the loss sees it (advantages already normalised when that is enabled).
+template <typename T>
+struct PpoMinibatch {
+  Eigen::Matrix<T, Eigen::Dynamic, Eigen::Dynamic> obs, actions;
+  Eigen::Matrix<T, Eigen::Dynamic, 1> old_log_probs, old_values, advantages, returns;
+};
+
+/// Loss terms summed over a minibatch's samples, each times `inv_batch` (so chunks of a minibatch add up).
+struct PpoLossTerms {
+  double loss = 0;            ///< total = policy + vf_coef·value − ent_coef·entropy.
+  double policy_loss = 0;     ///< −mean min(A r, A clip(r, 1±ε)).
+  double value_loss = 0;      ///< ½ mean (V − R)² (or the clipped maximum).
+  double entropy = 0;         ///< mean policy entropy [nats].
+  double approx_kl = 0;       ///< mean (r − 1) − log r (Schulman's k3 estimator).
+  double clip_fraction = 0;   ///< fraction with |r − 1| > ε.
+};
+
+/// Scratch buffers of compute_ppo_loss.
+template <typename T>
+struct PpoLossWorkspace {
+  typename ActorCritic<T>::Workspace net;
+  Eigen::Matrix<T, Eigen::Dynamic, Eigen::Dynamic> d_mean, d_value;
+};
+
+/// PPO loss of a minibatch (or of a chunk of one, with inv_batch = 1/minibatch size); when grad is non-null,
+/// adds the analytic gradient w.r.t. params to grad.
+template <typename T>
+PpoLossTerms compute_ppo_loss(const ActorCritic<T>& policy, const T* params, const PpoMinibatch<T>& mb,
+                              const PpoOptions& options, double inv_batch, PpoLossWorkspace<T>& ws, T* grad);
+
+/// Statistics of one update_ppo call (means over the minibatch steps taken).
+struct PpoStats {
+  double loss = 0, policy_loss = 0, value_loss = 0, entropy = 0, approx_kl = 0, clip_fraction = 0;
+  double grad_norm = 0;           ///< mean global gradient norm before clipping.
+  double explained_variance = 0;  ///< of the rollout's old values w.r.t. the returns.
+  double learning_rate = 0;       ///< learning rate used.
+  double std_mean = 0;            ///< mean σ of the policy after the update.
+  int gradient_steps = 0;         ///< minibatch steps taken.
+  int epochs = 0;                 ///< epochs started.
+  bool stopped_early = false;     ///< the KL early stop fired.
+};
+
+/// Reusable buffers of update_ppo (one loss workspace and gradient per worker).
+struct PpoUpdateWorkspace {
+  std::vector<PpoMinibatch<float>> chunks;
+  std::vector<PpoLossWorkspace<float>> loss;
+  std::vector<Eigen::VectorXf> grads;
+  std::vector<PpoLossTerms> terms;
+};
+
+/// n_epochs passes of shuffled minibatches over buf (after compute_gae), each an Adam step of the joint
+/// actor-critic parameters with learning rate lr. Shuffling draws from rng; the minibatch gradient is split over
+/// the pool's workers in fixed chunks (bit-identical for a given thread count).
+PpoStats update_ppo(const ActorCritic<float>& policy, Eigen::VectorXf& params, AdamState<float>& adam,
+                    const RolloutBuffer& buf, const PpoOptions& options, double lr, Rng& rng, WorkerPool& pool,
+                    PpoUpdateWorkspace& ws);
+
+}  // namespace exo::rl

@@ -1,0 +1,71 @@
+#include "rl/worker_pool.h"
+
+#include "core/error.h"
+
+namespace exo::rl {
+
+WorkerPool::WorkerPool(int threads) {
+  EXO_DEMAND(threads >= 1, "worker pool: expected at least one thread");
+  errors_.resize(threads);
+  for (int w = 1; w < threads; ++w) threads_.emplace_back([this, w] { work(w); });
+}
+
+WorkerPool::~WorkerPool() {
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    stop_ = true;
+  }
+  start_cv_.notify_all();
+  for (auto& t : threads_) t.join();
+}
+
+void WorkerPool::run_share(int worker) {
+  try {
+    for (int k = worker; k < n_; k += size()) (*fn_)(k);
+  } catch (...) {
+    errors_[worker] = std::current_exception();
+  }
+}
+
+void WorkerPool::work(int worker) {
+  long seen = 0;
+  for (;;) {
+    {
+      std::unique_lock<std::mutex> lock(mutex_);
+      start_cv_.wait(lock, [&] { return stop_ || generation_ != seen; });
+      if (stop_) return;
+      seen = generation_;
+    }
+    run_share(worker);
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      if (--pending_ == 0) done_cv_.notify_one();
+    }
+  }
+}
+
+void WorkerPool::run(int n, const std::function<void(int)>& fn) {
+  if (threads_.empty() || n <= 1) {
+    for (int k = 0; k < n; ++k) fn(k);
+    return;
+  }
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    fn_ = &fn;
+    n_ = n;
+    pending_ = static_cast<int>(threads_.size());
+    for (auto& e : errors_) e = nullptr;
+    ++generation_;
+  }
+  start_cv_.notify_all();
+  run_share(0);
+  {
+    std::unique_lock<std::mutex> lock(mutex_);
+    done_cv_.wait(lock, [&] { return pending_ == 0; });
+    fn_ = nullptr;
+  }
+  for (auto& e : errors_)
+    if (e) std::rethrow_exception(e);
+}
+
+}  // namespace exo::rl
