@@ -30,6 +30,7 @@ struct Body {
   double mass = 0;     ///< [kg] (H0914v3.osim <mass>).
   Vec3 com{};          ///< centre of mass in the body frame [m] (H0914v3.osim <mass_center>).
   Vec3 inertia{};      ///< principal moments Ixx, Iyy, Izz about the COM, body axes [kg m^2] (products are 0).
+  bool operator==(const Body&) const = default;
 };
 
 /// Joint kinds of H0914: the ground-pelvis planar joint, pins about z, and the pelvis-torso weld.
@@ -48,6 +49,7 @@ struct Joint {
   Vec3 location_in_parent{};             ///< joint centre in the parent body frame [m] (.osim location_in_parent).
   Vec3 location_in_child{};              ///< joint centre in the child body frame [m] (.osim <location>).
   std::vector<std::string> coordinates;  ///< coordinate names (planar: tilt, tx, ty; pin: one; weld: none).
+  bool operator==(const Joint&) const = default;
 };
 
 /// Rotational (angle about z, rad) or translational (m) generalized coordinate.
@@ -61,6 +63,7 @@ struct Coordinate {
   double default_value = 0;                        ///< [rad | m] (.osim <default_value>).
   double range_min = 0;                            ///< [rad | m]; informative only (OpenSim clamped = false).
   double range_max = 0;                            ///< [rad | m].
+  bool operator==(const Coordinate&) const = default;
 };
 
 /// How a coordinate limit produces torque.
@@ -85,12 +88,14 @@ struct CoordinateLimit {
                                   ///< dimensionless-per-(rad/s) factor d for kHyfydy.
   double transition = 0;          ///< smooth-step width [rad] (0.01° = 1.745e-4), kOpenSimCoordinateLimit only.
   bool enabled_by_default = true; ///< false for the optional hfd hip/ankle limits (enabled by config in sim).
+  bool operator==(const CoordinateLimit&) const = default;
 };
 
 /// A fixed path point of a muscle.
 struct PathPoint {
   std::string body;  ///< body name.
   Vec3 location{};   ///< in that body's (osim) frame [m].
+  bool operator==(const PathPoint&) const = default;
 };
 
 /// One muscle-tendon unit (Millard2012 / Hyfydy m2012fast parameters, model-spec §1.4, §2.1-2.2).
@@ -107,6 +112,7 @@ struct Muscle {
   double minimum_activation = 0.01;          ///< a_min [-].
   double fiber_damping = 0.1;                ///< β (Hyfydy xi / Millard fiber_damping) [-].
   std::vector<PathPoint> path;               ///< ≥ 2 straight-line path points, origin to insertion.
+  bool operator==(const Muscle&) const = default;
 };
 
 /// One contact sphere fixed on a foot body.
@@ -116,6 +122,7 @@ struct ContactSphere {
   Side side = Side::kNone;
   Vec3 location{};    ///< centre in the body frame [m].
   double radius = 0;  ///< [m].
+  bool operator==(const ContactSphere&) const = default;
 };
 
 /// Hunt-Crossley material shared by the ground plane and all spheres (OpenSim HuntCrossleyForce
@@ -127,18 +134,21 @@ struct ContactMaterial {
   double dynamic_friction = 0;     ///< μ_d [-]: 0.6.
   double viscous_friction = 0;     ///< μ_v [s/m]: 0.6.
   double transition_velocity = 0;  ///< v_t [m/s]: 0.15.
+  bool operator==(const ContactMaterial&) const = default;
 };
 
 /// Foot-ground contact: spheres against the ground half-space y ≤ 0 (normal +y).
 struct ContactSpec {
   std::vector<ContactSphere> spheres;
   ContactMaterial material;
+  bool operator==(const ContactSpec&) const = default;
 };
 
 /// A named value (coordinate value [rad|m] or speed [rad/s|m/s], or an activation [-]).
 struct NamedValue {
   std::string name;
   double value = 0;
+  bool operator==(const NamedValue&) const = default;
 };
 
 /// An initial-state file (SCONE .zml): coordinate values/speeds and optional activations.
@@ -148,6 +158,7 @@ struct InitialState {
   std::vector<NamedValue> values;        ///< coordinate values [rad | m].
   std::vector<NamedValue> velocities;    ///< coordinate speeds [rad/s | m/s].
   std::vector<NamedValue> activations;   ///< muscle activations [-] (may be empty).
+  bool operator==(const InitialState&) const = default;
 };
 
 /// The whole model description. Immutable after make_model_spec(); pass as `const&`.
@@ -162,11 +173,16 @@ struct ModelSpec {
   std::vector<Muscle> muscles;               ///< 14, right leg first (SCONE order).
   ContactSpec contact;
   std::vector<InitialState> initial_states;
+  bool operator==(const ModelSpec&) const = default;
 };
 
 /// Builds a ModelSpec from a config tree (the root of data/models/h0914v3.yaml) and validates it.
 /// Throws InputError naming file:line:col and the key for missing keys, wrong types or invalid values.
 ModelSpec make_model_spec(const Node& root);
+
+/// The inverse of make_model_spec: a config tree that make_model_spec turns back into an equal ModelSpec
+/// (numbers written with 17 significant digits; used to round-trip and to save resolved models).
+Node to_node(const ModelSpec& spec);
 
 /// Checks internal consistency (names resolve, masses > 0, ≥ 2 path points, positive muscle parameters,
 /// ranges ordered, unique names...); the first problem found, or nullopt when valid.
@@ -211,6 +227,7 @@ struct MuscleScaling {
   MuscleProperty property = MuscleProperty::kMaxIsometricForce;
   double factor = 1;         ///< multiplicative factor [-], > 0.
   SourceMark mark;           ///< where it was written (for errors in apply_subject).
+  std::string path;          ///< dotted config path of the target key ("subject.muscles.hamstrings").
 };
 
 /// A subject/pathology: scalings applied in order (the paper's patient: hamstrings optimal_fiber_length × 0.8).

@@ -1,0 +1,682 @@
+#include "model/model_spec.h"
+
+#include <cmath>
+#include <cstdio>
+#include <initializer_list>
+#include <numbers>
+#include <set>
+#include <sstream>
+
+namespace exo::model {
+namespace {
+
+/* Rejects keys not in `allowed` so that a typo in a model file is an error, not a silent default. */
+void check_keys(const Node& map, std::initializer_list<std::string_view> allowed) {
+  if (!map.is_map()) map.fail("expected a map, got " + map.describe());
+  for (const Node::Entry& e : map.entries()) {
+    bool ok = false;
+    for (std::string_view a : allowed) ok = ok || e.key == a;
+    if (!ok) {
+      std::string list;
+      for (std::string_view a : allowed) list += (list.empty() ? "" : ", ") + std::string(a);
+      throw InputError(e.key_mark, join_path(map.path(), e.key), "unknown key (expected one of: " + list + ")");
+    }
+  }
+}
+
+const Node& require_map(const Node& n) {
+  if (!n.is_map()) n.fail("expected a map, got " + n.describe());
+  return n;
+}
+
+const Node& require_sequence(const Node& n) {
+  if (!n.is_sequence()) n.fail("expected a sequence, got " + n.describe());
+  return n;
+}
+
+Vec3 read_vec3(const Node& n) {
+  if (!n.is_sequence() || n.size() != 3) n.fail("expected a sequence of 3 numbers, got " + n.describe());
+  std::vector<double> v = n.as_double_vector();
+  for (double x : v) {
+    if (!std::isfinite(x)) n.fail("expected finite numbers");
+  }
+  return {v[0], v[1], v[2]};
+}
+
+double read_finite(const Node& n) {
+  double v = n.as_double();
+  if (!std::isfinite(v)) n.fail("expected a finite number, got " + n.describe());
+  return v;
+}
+
+double read_positive(const Node& n) {
+  double v = n.as_double();
+  if (!(v > 0) || !std::isfinite(v)) n.fail("expected a positive number, got " + n.describe());
+  return v;
+}
+
+double read_nonnegative(const Node& n) {
+  double v = n.as_double();
+  if (!(v >= 0) || !std::isfinite(v)) n.fail("expected a number ≥ 0, got " + n.describe());
+  return v;
+}
+
+std::string read_name(const Node& n) {
+  if (!n.is_scalar()) n.fail("expected a name, got " + n.describe());
+  const std::string& s = n.as_string();
+  if (s.empty()) n.fail("expected a non-empty name");
+  return s;
+}
+
+Side side_of(std::string_view name) {
+  if (name.size() > 2 && name.substr(name.size() - 2) == "_r") return Side::kRight;
+  if (name.size() > 2 && name.substr(name.size() - 2) == "_l") return Side::kLeft;
+  return Side::kNone;
+}
+
+std::vector<NamedValue> read_named_values(const Node& n) {
+  require_map(n);
+  std::vector<NamedValue> out;
+  for (const Node::Entry& e : n.entries()) out.push_back({e.key, read_finite(e.value)});
+  return out;
+}
+
+Body read_body(const Node& n) {
+  check_keys(n, {"name", "mass", "com", "inertia"});
+  Body b;
+  b.name = read_name(n.at("name"));
+  b.mass = read_positive(n.at("mass"));
+  b.com = read_vec3(n.at("com"));
+  b.inertia = read_vec3(n.at("inertia"));
+  for (double i : b.inertia) {
+    if (!(i > 0)) n.at("inertia").fail("expected positive principal moments");
+  }
+  return b;
+}
+
+Joint read_joint(const Node& n) {
+  check_keys(n, {"name", "type", "parent", "child", "location_in_parent", "location_in_child", "coordinates"});
+  Joint j;
+  j.name = read_name(n.at("name"));
+  const Node& type = n.at("type");
+  const std::string& t = type.as_string();
+  if (t == "planar") {
+    j.type = JointType::kPlanar;
+  } else if (t == "pin") {
+    j.type = JointType::kPin;
+  } else if (t == "weld") {
+    j.type = JointType::kWeld;
+  } else {
+    type.fail("expected planar, pin or weld, got " + type.describe());
+  }
+  j.parent = read_name(n.at("parent"));
+  j.child = read_name(n.at("child"));
+  j.location_in_parent = read_vec3(n.at("location_in_parent"));
+  j.location_in_child = read_vec3(n.at("location_in_child"));
+  const Node& coords = require_sequence(n.at("coordinates"));
+  j.coordinates = coords.as_string_vector();
+  std::size_t expected = j.type == JointType::kPlanar ? 3 : j.type == JointType::kPin ? 1 : 0;
+  if (j.coordinates.size() != expected) {
+    coords.fail("expected " + std::to_string(expected) + " coordinate(s) for a " + t + " joint, got " +
+                std::to_string(j.coordinates.size()));
+  }
+  return j;
+}
+
+Coordinate read_coordinate(const Node& n) {
+  check_keys(n, {"name", "joint", "kind", "default", "range"});
+  Coordinate c;
+  c.name = read_name(n.at("name"));
+  c.joint = read_name(n.at("joint"));
+  const Node& kind = n.at("kind");
+  if (kind.as_string() == "rotational") {
+    c.kind = CoordinateKind::kRotational;
+  } else if (kind.as_string() == "translational") {
+    c.kind = CoordinateKind::kTranslational;
+  } else {
+    kind.fail("expected rotational or translational, got " + kind.describe());
+  }
+  c.default_value = read_finite(n.at("default"));
+  const Node& range = n.at("range");
+  std::vector<double> r = range.as_double_vector();
+  if (r.size() != 2 || !(r[0] < r[1])) range.fail("expected [min, max] with min < max, got " + range.describe());
+  c.range_min = r[0];
+  c.range_max = r[1];
+  return c;
+}
+
+CoordinateLimit read_limit(const Node& n) {
+  check_keys(n, {"name", "coordinate", "model", "lower", "upper", "lower_stiffness", "upper_stiffness", "damping",
+                 "transition", "enabled"});
+  CoordinateLimit l;
+  l.name = read_name(n.at("name"));
+  l.coordinate = read_name(n.at("coordinate"));
+  const Node& model = n.at("model");
+  if (model.as_string() == "opensim") {
+    l.model = LimitModel::kOpenSimCoordinateLimit;
+  } else if (model.as_string() == "hyfydy") {
+    l.model = LimitModel::kHyfydy;
+  } else {
+    model.fail("expected opensim or hyfydy, got " + model.describe());
+  }
+  l.lower = read_finite(n.at("lower"));
+  l.upper = read_finite(n.at("upper"));
+  if (!(l.lower < l.upper)) n.at("upper").fail("expected upper > lower");
+  l.lower_stiffness = read_nonnegative(n.at("lower_stiffness"));
+  l.upper_stiffness = read_nonnegative(n.at("upper_stiffness"));
+  l.damping = read_nonnegative(n.at("damping"));
+  if (l.model == LimitModel::kOpenSimCoordinateLimit) {
+    l.transition = read_positive(n.at("transition"));
+  } else if (const Node* t = n.find("transition")) {
+    l.transition = read_nonnegative(*t);
+  }
+  if (const Node* e = n.find("enabled")) l.enabled_by_default = e->as_bool();
+  return l;
+}
+
+const std::initializer_list<std::string_view> kMuscleDefaultKeys = {
+    "max_contraction_velocity", "activation_time_constant", "deactivation_time_constant", "minimum_activation",
+    "fiber_damping"};
+
+void apply_muscle_defaults(const Node& n, Muscle* m) {
+  if (const Node* v = n.find("max_contraction_velocity")) m->max_contraction_velocity = read_positive(*v);
+  if (const Node* v = n.find("activation_time_constant")) m->activation_time_constant = read_positive(*v);
+  if (const Node* v = n.find("deactivation_time_constant")) m->deactivation_time_constant = read_positive(*v);
+  if (const Node* v = n.find("minimum_activation")) m->minimum_activation = read_nonnegative(*v);
+  if (const Node* v = n.find("fiber_damping")) m->fiber_damping = read_positive(*v);
+}
+
+Muscle read_muscle(const Node& n, const Node* defaults) {
+  check_keys(n, {"name", "max_isometric_force", "optimal_fiber_length", "tendon_slack_length", "pennation_angle",
+                 "path", "max_contraction_velocity", "activation_time_constant", "deactivation_time_constant",
+                 "minimum_activation", "fiber_damping"});
+  Muscle m;
+  m.name = read_name(n.at("name"));
+  m.side = side_of(m.name);
+  m.max_isometric_force = read_positive(n.at("max_isometric_force"));
+  m.optimal_fiber_length = read_positive(n.at("optimal_fiber_length"));
+  m.tendon_slack_length = read_positive(n.at("tendon_slack_length"));
+  m.pennation_angle = read_nonnegative(n.at("pennation_angle"));
+  if (m.pennation_angle >= std::numbers::pi / 2) n.at("pennation_angle").fail("expected an angle below π/2 rad");
+  if (defaults != nullptr) apply_muscle_defaults(*defaults, &m);
+  apply_muscle_defaults(n, &m);
+  const Node& path = require_sequence(n.at("path"));
+  if (path.size() < 2) path.fail("expected at least 2 path points, got " + std::to_string(path.size()));
+  for (const Node& p : path.items()) {
+    check_keys(p, {"body", "location"});
+    m.path.push_back({read_name(p.at("body")), read_vec3(p.at("location"))});
+  }
+  return m;
+}
+
+ContactSpec read_contact(const Node& n) {
+  check_keys(n, {"spheres", "material"});
+  ContactSpec c;
+  for (const Node& s : require_sequence(n.at("spheres")).items()) {
+    check_keys(s, {"name", "body", "location", "radius"});
+    ContactSphere sp;
+    sp.name = read_name(s.at("name"));
+    sp.body = read_name(s.at("body"));
+    sp.side = side_of(sp.body);
+    sp.location = read_vec3(s.at("location"));
+    sp.radius = read_positive(s.at("radius"));
+    c.spheres.push_back(sp);
+  }
+  const Node& m = n.at("material");
+  check_keys(m, {"stiffness", "dissipation", "static_friction", "dynamic_friction", "viscous_friction",
+                 "transition_velocity"});
+  c.material.stiffness = read_positive(m.at("stiffness"));
+  c.material.dissipation = read_nonnegative(m.at("dissipation"));
+  c.material.static_friction = read_nonnegative(m.at("static_friction"));
+  c.material.dynamic_friction = read_nonnegative(m.at("dynamic_friction"));
+  c.material.viscous_friction = read_nonnegative(m.at("viscous_friction"));
+  c.material.transition_velocity = read_positive(m.at("transition_velocity"));
+  return c;
+}
+
+InitialState read_initial_state(const Node& n) {
+  check_keys(n, {"name", "source", "values", "velocities", "activations"});
+  InitialState s;
+  s.name = read_name(n.at("name"));
+  s.source = n.get_string("source", "");
+  s.values = read_named_values(n.at("values"));
+  s.velocities = read_named_values(n.at("velocities"));
+  if (const Node* a = n.find("activations")) s.activations = read_named_values(*a);
+  return s;
+}
+
+/* Checks that every name in `items` resolves in the model; reports the first that does not. */
+template <typename F>
+std::optional<std::string> check_names(const std::vector<NamedValue>& items, const std::string& what, F exists) {
+  for (const NamedValue& v : items) {
+    if (!exists(v.name)) return what + ": unknown name \"" + v.name + "\"";
+  }
+  return std::nullopt;
+}
+
+
+/* Builders for to_node (marks are empty: the tree is generated, not read). */
+Node num(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.17g", v);
+  return Node::make_scalar(buf, false, {}, "");
+}
+Node str(const std::string& v) { return Node::make_scalar(v, true, {}, ""); }
+Node word(const std::string& v) { return Node::make_scalar(v, false, {}, ""); }
+Node boolean(bool v) { return Node::make_scalar(v ? "true" : "false", false, {}, ""); }
+Node vec(const Vec3& v) {
+  Node n = Node::make_sequence({}, "");
+  for (double x : v) n.push_back(num(x));
+  return n;
+}
+Node names(const std::vector<std::string>& v) {
+  Node n = Node::make_sequence({}, "");
+  for (const std::string& x : v) n.push_back(str(x));
+  return n;
+}
+Node named_values(const std::vector<NamedValue>& v) {
+  Node n = Node::make_map({}, "");
+  for (const NamedValue& x : v) n.set(x.name, num(x.value));
+  return n;
+}
+const char* joint_type_name(JointType t) {
+  switch (t) {
+    case JointType::kPlanar: return "planar";
+    case JointType::kPin: return "pin";
+    case JointType::kWeld: return "weld";
+  }
+  return "";
+}
+
+}  // namespace
+
+Node to_node(const ModelSpec& spec) {
+  Node root = Node::make_map({}, "");
+  root.set("name", str(spec.name));
+  root.set("sources", names(spec.sources));
+  root.set("gravity", vec(spec.gravity));
+  Node bodies = Node::make_sequence({}, "");
+  for (const Body& b : spec.bodies) {
+    Node n = Node::make_map({}, "");
+    n.set("name", str(b.name));
+    n.set("mass", num(b.mass));
+    n.set("com", vec(b.com));
+    n.set("inertia", vec(b.inertia));
+    bodies.push_back(n);
+  }
+  root.set("bodies", bodies);
+  Node joints = Node::make_sequence({}, "");
+  for (const Joint& j : spec.joints) {
+    Node n = Node::make_map({}, "");
+    n.set("name", str(j.name));
+    n.set("type", word(joint_type_name(j.type)));
+    n.set("parent", str(j.parent));
+    n.set("child", str(j.child));
+    n.set("location_in_parent", vec(j.location_in_parent));
+    n.set("location_in_child", vec(j.location_in_child));
+    n.set("coordinates", names(j.coordinates));
+    joints.push_back(n);
+  }
+  root.set("joints", joints);
+  Node coordinates = Node::make_sequence({}, "");
+  for (const Coordinate& c : spec.coordinates) {
+    Node n = Node::make_map({}, "");
+    n.set("name", str(c.name));
+    n.set("joint", str(c.joint));
+    n.set("kind", word(c.kind == CoordinateKind::kRotational ? "rotational" : "translational"));
+    n.set("default", num(c.default_value));
+    Node range = Node::make_sequence({}, "");
+    range.push_back(num(c.range_min));
+    range.push_back(num(c.range_max));
+    n.set("range", range);
+    coordinates.push_back(n);
+  }
+  root.set("coordinates", coordinates);
+  Node limits = Node::make_sequence({}, "");
+  for (const CoordinateLimit& l : spec.limits) {
+    Node n = Node::make_map({}, "");
+    n.set("name", str(l.name));
+    n.set("coordinate", str(l.coordinate));
+    n.set("model", word(l.model == LimitModel::kOpenSimCoordinateLimit ? "opensim" : "hyfydy"));
+    n.set("lower", num(l.lower));
+    n.set("upper", num(l.upper));
+    n.set("lower_stiffness", num(l.lower_stiffness));
+    n.set("upper_stiffness", num(l.upper_stiffness));
+    n.set("damping", num(l.damping));
+    n.set("transition", num(l.transition));
+    n.set("enabled", boolean(l.enabled_by_default));
+    limits.push_back(n);
+  }
+  root.set("limits", limits);
+  Node muscles = Node::make_sequence({}, "");
+  for (const Muscle& m : spec.muscles) {
+    Node n = Node::make_map({}, "");
+    n.set("name", str(m.name));
+    n.set("max_isometric_force", num(m.max_isometric_force));
+    n.set("optimal_fiber_length", num(m.optimal_fiber_length));
+    n.set("tendon_slack_length", num(m.tendon_slack_length));
+    n.set("pennation_angle", num(m.pennation_angle));
+    n.set("max_contraction_velocity", num(m.max_contraction_velocity));
+    n.set("activation_time_constant", num(m.activation_time_constant));
+    n.set("deactivation_time_constant", num(m.deactivation_time_constant));
+    n.set("minimum_activation", num(m.minimum_activation));
+    n.set("fiber_damping", num(m.fiber_damping));
+    Node path = Node::make_sequence({}, "");
+    for (const PathPoint& p : m.path) {
+      Node pt = Node::make_map({}, "");
+      pt.set("body", str(p.body));
+      pt.set("location", vec(p.location));
+      path.push_back(pt);
+    }
+    n.set("path", path);
+    muscles.push_back(n);
+  }
+  root.set("muscles", muscles);
+  Node contact = Node::make_map({}, "");
+  Node spheres = Node::make_sequence({}, "");
+  for (const ContactSphere& s : spec.contact.spheres) {
+    Node n = Node::make_map({}, "");
+    n.set("name", str(s.name));
+    n.set("body", str(s.body));
+    n.set("location", vec(s.location));
+    n.set("radius", num(s.radius));
+    spheres.push_back(n);
+  }
+  contact.set("spheres", spheres);
+  const ContactMaterial& cm = spec.contact.material;
+  Node material = Node::make_map({}, "");
+  material.set("stiffness", num(cm.stiffness));
+  material.set("dissipation", num(cm.dissipation));
+  material.set("static_friction", num(cm.static_friction));
+  material.set("dynamic_friction", num(cm.dynamic_friction));
+  material.set("viscous_friction", num(cm.viscous_friction));
+  material.set("transition_velocity", num(cm.transition_velocity));
+  contact.set("material", material);
+  root.set("contact", contact);
+  Node states = Node::make_sequence({}, "");
+  for (const InitialState& s : spec.initial_states) {
+    Node n = Node::make_map({}, "");
+    n.set("name", str(s.name));
+    n.set("source", str(s.source));
+    n.set("values", named_values(s.values));
+    n.set("velocities", named_values(s.velocities));
+    if (!s.activations.empty()) n.set("activations", named_values(s.activations));
+    states.push_back(n);
+  }
+  root.set("initial_states", states);
+  root.reroot("");
+  return root;
+}
+
+ModelSpec make_model_spec(const Node& root) {
+  check_keys(root, {"name", "sources", "gravity", "bodies", "joints", "coordinates", "limits", "muscle_defaults",
+                    "muscles", "contact", "initial_states"});
+  ModelSpec spec;
+  spec.name = read_name(root.at("name"));
+  if (const Node* s = root.find("sources")) spec.sources = require_sequence(*s).as_string_vector();
+  spec.gravity = read_vec3(root.at("gravity"));
+  for (const Node& b : require_sequence(root.at("bodies")).items()) spec.bodies.push_back(read_body(b));
+  for (const Node& j : require_sequence(root.at("joints")).items()) spec.joints.push_back(read_joint(j));
+  for (const Node& c : require_sequence(root.at("coordinates")).items()) {
+    spec.coordinates.push_back(read_coordinate(c));
+  }
+  if (const Node* l = root.find("limits")) {
+    for (const Node& x : require_sequence(*l).items()) spec.limits.push_back(read_limit(x));
+  }
+  const Node* defaults = root.find("muscle_defaults");
+  if (defaults != nullptr) check_keys(*defaults, kMuscleDefaultKeys);
+  for (const Node& m : require_sequence(root.at("muscles")).items()) {
+    spec.muscles.push_back(read_muscle(m, defaults));
+  }
+  spec.contact = read_contact(root.at("contact"));
+  if (const Node* s = root.find("initial_states")) {
+    for (const Node& x : require_sequence(*s).items()) spec.initial_states.push_back(read_initial_state(x));
+  }
+  if (std::optional<std::string> problem = validate(spec)) root.fail("invalid model: " + *problem);
+  return spec;
+}
+
+std::optional<std::string> validate(const ModelSpec& spec) {
+  if (spec.name.empty()) return "empty model name";
+  if (spec.bodies.empty()) return "no bodies";
+  std::set<std::string> names;
+  for (const Body& b : spec.bodies) {
+    if (b.name == "ground") return "body \"ground\" is implicit and must not be listed";
+    if (!names.insert(b.name).second) return "duplicate body \"" + b.name + "\"";
+    if (!(b.mass > 0)) return "body \"" + b.name + "\": mass must be positive";
+    for (double i : b.inertia) {
+      if (!(i > 0)) return "body \"" + b.name + "\": inertia must be positive";
+    }
+  }
+  /* Every body has exactly one joint whose parent comes earlier (a tree listed parents first). */
+  std::set<std::string> placed{"ground"};
+  std::set<std::string> joint_names;
+  std::vector<std::string> joint_coordinates;
+  for (const Body& b : spec.bodies) {
+    const Joint* j = find_joint_of_child(spec, b.name);
+    if (j == nullptr) return "body \"" + b.name + "\" has no joint";
+    if (placed.count(j->parent) == 0) {
+      return "joint \"" + j->name + "\": parent \"" + j->parent + "\" is not listed before its child";
+    }
+    placed.insert(b.name);
+  }
+  for (const Joint& j : spec.joints) {
+    if (!joint_names.insert(j.name).second) return "duplicate joint \"" + j.name + "\"";
+    if (find_body(spec, j.child) == nullptr) return "joint \"" + j.name + "\": unknown child \"" + j.child + "\"";
+    if (j.parent != "ground" && find_body(spec, j.parent) == nullptr) {
+      return "joint \"" + j.name + "\": unknown parent \"" + j.parent + "\"";
+    }
+    int count = 0;
+    for (const Joint& k : spec.joints) count += k.child == j.child ? 1 : 0;
+    if (count != 1) return "body \"" + j.child + "\" is the child of " + std::to_string(count) + " joints";
+    std::size_t expected = j.type == JointType::kPlanar ? 3 : j.type == JointType::kPin ? 1 : 0;
+    if (j.coordinates.size() != expected) return "joint \"" + j.name + "\": wrong number of coordinates";
+    for (const std::string& c : j.coordinates) joint_coordinates.push_back(c);
+  }
+  std::set<std::string> coordinate_names;
+  for (const Coordinate& c : spec.coordinates) {
+    if (!coordinate_names.insert(c.name).second) return "duplicate coordinate \"" + c.name + "\"";
+    const Joint* j = nullptr;
+    for (const Joint& k : spec.joints) j = k.name == c.joint ? &k : j;
+    if (j == nullptr) return "coordinate \"" + c.name + "\": unknown joint \"" + c.joint + "\"";
+    bool listed = false;
+    for (std::size_t i = 0; i < j->coordinates.size(); ++i) {
+      if (j->coordinates[i] != c.name) continue;
+      listed = true;
+      /* Planar: (tilt, tx, ty) = (rotational, translational, translational). */
+      CoordinateKind want = (j->type == JointType::kPlanar && i > 0) ? CoordinateKind::kTranslational
+                                                                      : CoordinateKind::kRotational;
+      if (c.kind != want) return "coordinate \"" + c.name + "\": wrong kind for its place in joint " + j->name;
+    }
+    if (!listed) return "coordinate \"" + c.name + "\" is not listed by joint \"" + c.joint + "\"";
+    if (!(c.range_min < c.range_max)) return "coordinate \"" + c.name + "\": empty range";
+  }
+  if (coordinate_names.size() != joint_coordinates.size()) {
+    return "the joints list " + std::to_string(joint_coordinates.size()) + " coordinates but " +
+           std::to_string(coordinate_names.size()) + " are defined";
+  }
+  for (const std::string& c : joint_coordinates) {
+    if (coordinate_names.count(c) == 0) return "joint coordinate \"" + c + "\" is not defined";
+  }
+  for (const CoordinateLimit& l : spec.limits) {
+    if (find_coordinate_index(spec, l.coordinate) < 0) {
+      return "limit \"" + l.name + "\": unknown coordinate \"" + l.coordinate + "\"";
+    }
+    if (!(l.lower < l.upper)) return "limit \"" + l.name + "\": lower must be below upper";
+    if (l.model == LimitModel::kOpenSimCoordinateLimit && !(l.transition > 0)) {
+      return "limit \"" + l.name + "\": transition must be positive";
+    }
+  }
+  std::set<std::string> muscle_names;
+  for (const Muscle& m : spec.muscles) {
+    if (!muscle_names.insert(m.name).second) return "duplicate muscle \"" + m.name + "\"";
+    std::string p = "muscle \"" + m.name + "\": ";
+    if (!(m.max_isometric_force > 0)) return p + "max_isometric_force must be positive";
+    if (!(m.optimal_fiber_length > 0)) return p + "optimal_fiber_length must be positive";
+    if (!(m.tendon_slack_length > 0)) return p + "tendon_slack_length must be positive";
+    if (!(m.pennation_angle >= 0 && m.pennation_angle < std::numbers::pi / 2)) return p + "pennation_angle outside [0, π/2)";
+    if (!(m.max_contraction_velocity > 0)) return p + "max_contraction_velocity must be positive";
+    if (!(m.activation_time_constant > 0) || !(m.deactivation_time_constant > 0)) {
+      return p + "activation time constants must be positive";
+    }
+    if (!(m.minimum_activation >= 0 && m.minimum_activation < 1)) return p + "minimum_activation outside [0, 1)";
+    if (!(m.fiber_damping > 0)) return p + "fiber_damping must be positive (the fibre-velocity solve needs it)";
+    if (m.path.size() < 2) return p + "fewer than 2 path points";
+    for (const PathPoint& pt : m.path) {
+      if (find_body(spec, pt.body) == nullptr) return p + "path point on unknown body \"" + pt.body + "\"";
+    }
+  }
+  for (const ContactSphere& s : spec.contact.spheres) {
+    if (find_body(spec, s.body) == nullptr) return "contact sphere \"" + s.name + "\": unknown body";
+    if (!(s.radius > 0)) return "contact sphere \"" + s.name + "\": radius must be positive";
+  }
+  const ContactMaterial& cm = spec.contact.material;
+  if (!(cm.stiffness > 0) || !(cm.transition_velocity > 0) || cm.dissipation < 0 || cm.static_friction < 0 ||
+      cm.dynamic_friction < 0 || cm.viscous_friction < 0) {
+    return "contact material: stiffness and transition_velocity must be positive, the rest ≥ 0";
+  }
+  for (const InitialState& s : spec.initial_states) {
+    auto coord = [&](const std::string& n) { return find_coordinate_index(spec, n) >= 0; };
+    auto muscle = [&](const std::string& n) { return find_muscle(spec, n) != nullptr; };
+    if (auto e = check_names(s.values, "initial state " + s.name + " values", coord)) return e;
+    if (auto e = check_names(s.velocities, "initial state " + s.name + " velocities", coord)) return e;
+    if (auto e = check_names(s.activations, "initial state " + s.name + " activations", muscle)) return e;
+  }
+  for (double g : spec.gravity) {
+    if (!std::isfinite(g)) return "gravity must be finite";
+  }
+  return std::nullopt;
+}
+
+const Body* find_body(const ModelSpec& spec, std::string_view name) {
+  for (const Body& b : spec.bodies) {
+    if (b.name == name) return &b;
+  }
+  return nullptr;
+}
+
+const Joint* find_joint_of_child(const ModelSpec& spec, std::string_view child) {
+  for (const Joint& j : spec.joints) {
+    if (j.child == child) return &j;
+  }
+  return nullptr;
+}
+
+const Muscle* find_muscle(const ModelSpec& spec, std::string_view name) {
+  for (const Muscle& m : spec.muscles) {
+    if (m.name == name) return &m;
+  }
+  return nullptr;
+}
+
+int find_coordinate_index(const ModelSpec& spec, std::string_view name) {
+  for (std::size_t i = 0; i < spec.coordinates.size(); ++i) {
+    if (spec.coordinates[i].name == name) return static_cast<int>(i);
+  }
+  return -1;
+}
+
+const InitialState* find_initial_state(const ModelSpec& spec, std::string_view name) {
+  for (const InitialState& s : spec.initial_states) {
+    if (s.name == name) return &s;
+  }
+  return nullptr;
+}
+
+double total_mass(const ModelSpec& spec) {
+  double m = 0;
+  for (const Body& b : spec.bodies) m += b.mass;
+  return m;
+}
+
+bool muscle_matches(std::string_view key, const Muscle& muscle) {
+  if (key == "all" || key == muscle.name) return true;
+  std::string_view n = muscle.name;
+  if (muscle.side != Side::kNone && n.size() > 2) return key == n.substr(0, n.size() - 2);
+  return false;
+}
+
+std::string_view to_string(MuscleProperty p) {
+  switch (p) {
+    case MuscleProperty::kMaxIsometricForce: return "max_isometric_force";
+    case MuscleProperty::kOptimalFiberLength: return "optimal_fiber_length";
+    case MuscleProperty::kTendonSlackLength: return "tendon_slack_length";
+    case MuscleProperty::kPennationAngle: return "pennation_angle";
+    case MuscleProperty::kMaxContractionVelocity: return "max_contraction_velocity";
+    case MuscleProperty::kActivationTimeConstant: return "activation_time_constant";
+    case MuscleProperty::kDeactivationTimeConstant: return "deactivation_time_constant";
+  }
+  return "";
+}
+
+std::optional<MuscleProperty> find_muscle_property(std::string_view key) {
+  for (MuscleProperty p : {MuscleProperty::kMaxIsometricForce, MuscleProperty::kOptimalFiberLength,
+                           MuscleProperty::kTendonSlackLength, MuscleProperty::kPennationAngle,
+                           MuscleProperty::kMaxContractionVelocity, MuscleProperty::kActivationTimeConstant,
+                           MuscleProperty::kDeactivationTimeConstant}) {
+    if (to_string(p) == key) return p;
+  }
+  return std::nullopt;
+}
+
+SubjectSpec make_subject_spec(const Node& node) {
+  SubjectSpec s;
+  s.name = "healthy";
+  if (node.is_null()) return s;
+  check_keys(node, {"name", "muscles"});
+  s.name = node.get_string("name", s.name);
+  const Node* muscles = node.find("muscles");
+  if (muscles == nullptr || muscles->is_null()) return s;
+  require_map(*muscles);
+  for (const Node::Entry& target : muscles->entries()) {
+    require_map(target.value);
+    for (const Node::Entry& prop : target.value.entries()) {
+      std::optional<MuscleProperty> p = find_muscle_property(prop.key);
+      if (!p) {
+        throw InputError(prop.key_mark, join_path(target.value.path(), prop.key),
+                         "unknown muscle property (expected max_isometric_force, optimal_fiber_length, "
+                         "tendon_slack_length, pennation_angle, max_contraction_velocity, "
+                         "activation_time_constant or deactivation_time_constant)");
+      }
+      const Node* factor = &prop.value;
+      if (prop.value.is_map()) {
+        check_keys(prop.value, {"factor"});
+        factor = &prop.value.at("factor");
+      }
+      double f = factor->as_double();
+      if (!(f > 0) || !std::isfinite(f)) factor->fail("expected a positive factor, got " + factor->describe());
+      s.scalings.push_back({target.key, *p, f, target.key_mark, join_path(muscles->path(), target.key)});
+    }
+  }
+  return s;
+}
+
+ModelSpec apply_subject(const ModelSpec& spec, const SubjectSpec& subject) {
+  ModelSpec out = spec;
+  for (const MuscleScaling& sc : subject.scalings) {
+    int matched = 0;
+    for (Muscle& m : out.muscles) {
+      if (!muscle_matches(sc.target, m)) continue;
+      ++matched;
+      switch (sc.property) {
+        case MuscleProperty::kMaxIsometricForce: m.max_isometric_force *= sc.factor; break;
+        case MuscleProperty::kOptimalFiberLength: m.optimal_fiber_length *= sc.factor; break;
+        case MuscleProperty::kTendonSlackLength: m.tendon_slack_length *= sc.factor; break;
+        case MuscleProperty::kPennationAngle: m.pennation_angle *= sc.factor; break;
+        case MuscleProperty::kMaxContractionVelocity: m.max_contraction_velocity *= sc.factor; break;
+        case MuscleProperty::kActivationTimeConstant: m.activation_time_constant *= sc.factor; break;
+        case MuscleProperty::kDeactivationTimeConstant: m.deactivation_time_constant *= sc.factor; break;
+      }
+    }
+    if (matched == 0) {
+      throw InputError(sc.mark, sc.path.empty() ? sc.target : sc.path,
+                       "matches no muscle of model " + spec.name + " (use a muscle name, a name without _r/_l, or all)");
+    }
+  }
+  if (std::optional<std::string> problem = validate(out)) {
+    throw InputError("subject " + subject.name, "makes the model invalid: " + *problem);
+  }
+  return out;
+}
+
+}  // namespace exo::model
