@@ -1,0 +1,5 @@
+exo_add_test(muscle/curves LIBS exo_muscle)
+exo_add_test(muscle/hill LIBS exo_muscle)
+exo_add_test(muscle/activation LIBS exo_muscle)
+exo_add_test(muscle/metabolics LIBS exo_muscle)
+exo_add_test(muscle/path LIBS exo_muscle)
