@@ -1,0 +1,1 @@
+exo_add_test(contact/hunt_crossley LIBS exo_contact)
