@@ -1,0 +1,106 @@
+// Internal to src/sim: the Simbody objects behind sim::Model and sim::SimData. Only src/sim includes this.
+#pragma once
+
+#include "sim/simbody.h"
+
+#include <array>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "contact/hunt_crossley.h"
+#include "muscle/activation.h"
+#include "muscle/hill.h"
+#include "muscle/metabolics.h"
+#include "sim/sim.h"
+
+namespace exo::sim {
+
+/// A point fixed on a Simbody body: the mobilized body and the station in its frame [m].
+struct Station {
+  SimTK::MobilizedBodyIndex body;
+  SimTK::Vec3 p;
+};
+
+/// One muscle, resolved to Simbody bodies.
+struct MuscleData {
+  std::string name;
+  muscle::MuscleParams params;
+  muscle::ActivationParams activation;
+  std::vector<Station> points;              ///< path points origin → insertion.
+  std::vector<std::string> crossed;         ///< crossed coordinate names (tree order).
+  std::vector<int> crossed_index;           ///< their index in kCoordinateNames.
+};
+
+/// One contact sphere.
+struct SphereData {
+  Station center;
+  double radius = 0;
+  int leg = 0;  ///< 0 = right, 1 = left.
+};
+
+/// One coordinate-limit torque.
+struct LimitData {
+  model::CoordinateLimit spec;
+  int coord = 0;      ///< index in kCoordinateNames.
+  int out_slot = -1;  ///< index in kLimitCoordinateNames.
+};
+
+/// Instantaneous values of one muscle (shared by the force, the outputs and the geometry code).
+struct MuscleEval {
+  double mtu_length = 0;
+  double excitation = 0;
+  double activation = 0;
+  muscle::MuscleOutput out;
+};
+
+/// Indices that Simbody assigns at realizeTopology (written once, while the Model is built).
+struct TopologyIndices {
+  SimTK::ZIndex z0;                      ///< first muscle z: a[0..n), then l_f/l_opt [0..n).
+  SimTK::DiscreteVariableIndex controls; ///< Vector: n excitations then kNumExo exo commands.
+  SimTK::SubsystemIndex forces_subsystem;
+};
+
+struct Model::Impl {
+  model::ModelSpec spec;
+  SimOptions options;
+  SimTK::MultibodySystem system;
+  SimTK::SimbodyMatterSubsystem matter{system};
+  SimTK::GeneralForceSubsystem forces{system};
+  std::vector<MuscleData> muscles;
+  std::vector<SphereData> spheres;
+  std::vector<LimitData> limits;
+  muscle::MetabolicParams metabolic;
+  contact::HuntCrossleyParams contact;
+  std::array<SimTK::QIndex, kNumCoords> q_index{};
+  std::array<SimTK::UIndex, kNumCoords> u_index{};
+  std::array<int, kNumExo> exo_coord{};  ///< index in kCoordinateNames of each exo motor.
+  Station torso_com;                      ///< the torso's COM (trunk velocity output).
+  std::vector<SimTK::MobilizedBodyIndex> bodies;  ///< every non-ground Simbody body (for transforms).
+  std::map<std::string, SimTK::MobilizedBodyIndex> body_index;  ///< spec body name → its Simbody body.
+  double mass = 0;
+  double weight = 0;
+  TopologyIndices idx;
+  SimTK::State default_state;
+
+  /// Muscle i at state s (realized to Position); the fibre state is read from z.
+  MuscleEval eval_muscle(const SimTK::State& s, int i) const;
+  /// Contact force of sphere k (s realized to Velocity).
+  contact::ContactForce eval_sphere(const SimTK::State& s, int k) const;
+  /// Limit torque of limit j (s realized to Position; uses speeds).
+  double eval_limit(const SimTK::State& s, int j) const;
+  /// Clamped exo torque m from the held controls.
+  double eval_exo(const SimTK::State& s, int m) const;
+  /// Ground positions of a muscle's path points.
+  void path_points(const SimTK::State& s, int i, SimTK::Vec3* out) const;
+};
+
+struct SimData::Impl {
+  const Model* model = nullptr;
+  std::unique_ptr<SimTK::Integrator> integ;
+  long step_index = 0;
+  double initial_com_height = 0;
+};
+
+}  // namespace exo::sim

@@ -1,0 +1,389 @@
+// sim: the Simbody model of H0914v3 against closed forms and independent computations (model-spec §1.4, §1.5).
+#include "sim/sim.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+#include <limits>
+
+#include "contact/hunt_crossley.h"
+#include "io/yaml.h"
+#include "model/kinematics.h"
+#include "model/model_spec.h"
+
+namespace {
+
+using exo::sim::kNumCoords;
+using exo::sim::kNumExo;
+
+constexpr double kDeg = M_PI / 180.0;
+
+exo::model::ModelSpec load_spec() {
+  return exo::model::make_model_spec(exo::io::load_yaml_file(EXO_SOURCE_DIR "/data/models/h0914v3.yaml"));
+}
+
+int coord(const char* name) {
+  for (int i = 0; i < kNumCoords; ++i)
+    if (std::strcmp(exo::sim::kCoordinateNames[i], name) == 0) return i;
+  return -1;
+}
+
+std::array<double, kNumCoords> leg_pose(double hip, double knee, double ankle) {
+  std::array<double, kNumCoords> q{};
+  q[coord("pelvis_ty")] = 1.0;
+  q[coord("hip_flexion_r")] = hip;
+  q[coord("knee_angle_r")] = knee;
+  q[coord("ankle_angle_r")] = ankle;
+  return q;
+}
+
+const exo::sim::MuscleGeometry::Entry& find(const exo::sim::MuscleGeometry& g, const std::string& name) {
+  for (const auto& e : g.muscles)
+    if (e.muscle == name) return e;
+  ADD_FAILURE() << "no muscle " << name;
+  return g.muscles.front();
+}
+
+double arm(const exo::sim::MuscleGeometry::Entry& e, const std::string& c) {
+  for (std::size_t k = 0; k < e.coordinates.size(); ++k)
+    if (e.coordinates[k] == c) return e.moment_arms[k];
+  return 0;  // not crossed
+}
+
+TEST(SimModel, TotalMassIsTheSpecs) {
+  const auto spec = load_spec();
+  exo::sim::Model m(spec);
+  EXPECT_NEAR(m.total_mass(), 74.5314, 1e-9);
+  EXPECT_NEAR(m.body_weight(), 74.5314 * 9.80665, 1e-6);
+  EXPECT_EQ(m.num_muscles(), 14);
+}
+
+/* model-spec §1.4 table (computed from the .osim geometry): L [m], r_hip, r_knee, r_ankle [cm]. */
+struct GeomRow {
+  const char* muscle;
+  double hip_deg, knee_deg, ankle_deg, L, r_hip, r_knee, r_ankle;
+};
+constexpr GeomRow kTable[] = {
+    {"hamstrings_r", 0, 0, 0, 0.4047, -5.74, -2.92, 0},   {"hamstrings_r", 30, -30, 0, 0.4208, -6.58, -3.42, 0},
+    {"hamstrings_r", 20, -60, -20, 0.3922, -6.51, -2.97, 0}, {"glut_max_r", 0, 0, 0, 0.2095, -5.57, 0, 0},
+    {"glut_max_r", 30, -30, 0, 0.2363, -4.58, 0, 0},      {"iliopsoas_r", 0, 0, 0, 0.2646, 3.56, 0, 0},
+    {"iliopsoas_r", 30, -30, 0, 0.2435, 4.43, 0, 0},      {"vasti_r", 0, 0, 0, 0.1812, 0, 3.75, 0},
+    {"vasti_r", 20, -60, -20, 0.2264, 0, 3.98, 0},        {"gastroc_r", 0, 0, 0, 0.4504, 0, -2.04, -4.31},
+    {"gastroc_r", 20, -60, -20, 0.4138, 0, -1.60, -4.50}, {"soleus_r", 0, 0, 0, 0.2906, 0, 0, -4.18},
+    {"soleus_r", -10, -5, 10, 0.2977, 0, 0, -3.85},       {"tib_ant_r", 0, 0, 0, 0.3038, 0, 0, 4.60},
+    {"tib_ant_r", 20, -60, -20, 0.3190, 0, 0, 4.10},
+};
+
+TEST(SimGeometry, MtuLengthsAndMomentArmsMatchTheTableWithin1mm) {
+  exo::sim::Model m(load_spec());
+  for (const auto& row : kTable) {
+    const auto g = exo::sim::muscle_geometry(m, leg_pose(row.hip_deg * kDeg, row.knee_deg * kDeg, row.ankle_deg * kDeg));
+    const auto& e = find(g, row.muscle);
+    SCOPED_TRACE(std::string(row.muscle) + " at " + std::to_string(row.hip_deg) + "," + std::to_string(row.knee_deg) +
+                 "," + std::to_string(row.ankle_deg));
+    EXPECT_NEAR(e.mtu_length, row.L, 1e-3);
+    EXPECT_NEAR(arm(e, "hip_flexion_r"), row.r_hip / 100, 1e-3);
+    EXPECT_NEAR(arm(e, "knee_angle_r"), row.r_knee / 100, 1e-3);
+    EXPECT_NEAR(arm(e, "ankle_angle_r"), row.r_ankle / 100, 1e-3);
+  }
+}
+
+TEST(SimGeometry, CrossedCoordinatesFollowTheTree) {
+  exo::sim::Model m(load_spec());
+  const auto g = exo::sim::muscle_geometry(m, leg_pose(0, 0, 0));
+  EXPECT_EQ(find(g, "hamstrings_r").coordinates, (std::vector<std::string>{"hip_flexion_r", "knee_angle_r"}));
+  EXPECT_EQ(find(g, "gastroc_l").coordinates, (std::vector<std::string>{"knee_angle_l", "ankle_angle_l"}));
+  EXPECT_EQ(find(g, "soleus_r").coordinates, (std::vector<std::string>{"ankle_angle_r"}));
+  EXPECT_EQ(find(g, "glut_max_l").coordinates, (std::vector<std::string>{"hip_flexion_l"}));
+}
+
+TEST(SimGeometry, MomentArmIsMinusDLdqByFiniteDifferences) {
+  const auto spec = load_spec();
+  exo::sim::Model m(spec);
+  std::array<double, kNumCoords> q = leg_pose(0.3, -0.7, 0.15);
+  q[coord("pelvis_tilt")] = 0.1;
+  q[coord("hip_flexion_l")] = -0.2;
+  q[coord("knee_angle_l")] = -0.3;
+  q[coord("ankle_angle_l")] = -0.25;
+  const auto g = exo::sim::muscle_geometry(m, q);
+  const double h = 1e-6;
+  for (const auto& e : g.muscles) {
+    /* The MTU length agrees with the Simbody-free kinematics of src/model. */
+    const std::vector<double> qv(q.begin(), q.end());
+    EXPECT_NEAR(e.mtu_length, exo::model::compute_mtu_length(spec, *exo::model::find_muscle(spec, e.muscle), qv), 1e-12)
+        << e.muscle;
+    for (std::size_t k = 0; k < e.coordinates.size(); ++k) {
+      const int c = coord(e.coordinates[k].c_str());
+      auto qp = q, qm = q;
+      qp[c] += h;
+      qm[c] -= h;
+      const double lp = find(exo::sim::muscle_geometry(m, qp), e.muscle).mtu_length;
+      const double lm = find(exo::sim::muscle_geometry(m, qm), e.muscle).mtu_length;
+      EXPECT_NEAR(e.moment_arms[k], -(lp - lm) / (2 * h), 1e-8) << e.muscle << " about " << e.coordinates[k];
+      EXPECT_GT(std::abs(e.moment_arms[k]), 1e-3) << e.muscle << " about " << e.coordinates[k];
+    }
+  }
+}
+
+TEST(SimOptions, ValidateNamesTheBadKey) {
+  exo::sim::SimOptions o;
+  EXPECT_FALSE(o.validate());
+  o.control_step = -1;
+  ASSERT_TRUE(o.validate());
+  EXPECT_NE(o.validate()->find("control_step"), std::string::npos);
+  o = {};
+  o.integrator = exo::sim::IntegratorKind::kSemiExplicitEuler;
+  o.fixed_step = 3e-4;  // not a whole fraction of 5 ms
+  ASSERT_TRUE(o.validate());
+  EXPECT_NE(o.validate()->find("fixed_step"), std::string::npos);
+  EXPECT_THROW(exo::sim::Model(load_spec(), o), exo::InputError);
+}
+
+TEST(SimDynamics, EnergyIsConservedWithoutMusclesContactAndDamping) {
+  exo::sim::SimOptions o;
+  o.muscles = false;
+  o.contact = false;
+  o.knee_limits = false;
+  o.integrator = exo::sim::IntegratorKind::kRungeKuttaMerson;
+  o.accuracy = 1e-9;
+  o.fall_com_fraction = 0;  // it falls freely: that is not a failure here
+  exo::sim::Model m(load_spec(), o);
+  exo::sim::SimData d(m);
+  exo::sim::Pose p;
+  p.q = leg_pose(0.4, -0.6, 0.2);
+  p.u[coord("pelvis_tilt")] = 0.5;
+  p.u[coord("pelvis_tx")] = 1.0;
+  p.u[coord("hip_flexion_r")] = 2.0;
+  p.u[coord("knee_angle_l")] = -3.0;
+  p.u[coord("ankle_angle_r")] = 4.0;
+  exo::sim::ResetOptions ro;
+  ro.place_height = false;
+  ASSERT_EQ(exo::sim::reset(d, p, ro), exo::sim::SimStatus::kOk);
+  const double e0 = exo::sim::mechanical_energy(d);
+  std::vector<double> u(14, 0.01), exo(kNumExo, 0.0);
+  double max_dev = 0, max_ke_scale = std::abs(e0);
+  for (int k = 0; k < 200; ++k) {
+    ASSERT_EQ(exo::sim::step(d, u, exo), exo::sim::SimStatus::kOk) << k;
+    max_dev = std::max(max_dev, std::abs(exo::sim::mechanical_energy(d) - e0));
+  }
+  EXPECT_NEAR(d.time(), 1.0, 1e-12);
+  EXPECT_GT(d.outputs().observation[coord("pelvis_ty")], -5.0);  // fell freely: gravity did act
+  EXPECT_LT(d.outputs().observation[coord("pelvis_ty")], 0.0);
+  EXPECT_LT(max_dev / max_ke_scale, 1e-4) << "E0 = " << e0;
+}
+
+/* Places the model in the air except the right heel sphere, which penetrates the ground by x with zero speed. */
+TEST(SimContact, NormalForceAtKnownPenetrationIsKx15ThroughSimbody) {
+  const auto spec = load_spec();
+  exo::sim::SimOptions o;
+  o.muscles = false;
+  o.knee_limits = false;
+  exo::sim::Model m(spec, o);
+  EXPECT_NEAR(exo::contact::hertz_coefficient(5e6, 0.03), 408248.29, 0.5);
+  const double x = 0.002;
+  exo::sim::Pose p;
+  p.q = leg_pose(0, 0, 0.4);  // dorsiflexed right foot: the toe is off the ground
+  p.q[coord("knee_angle_l")] = -1.2;
+  /* Heel-sphere centre height from the Simbody-free kinematics, then shift the pelvis so it sinks by x. */
+  const exo::model::ContactSphere* heel = nullptr;
+  for (const auto& s : spec.contact.spheres)
+    if (s.name == "heel_r") heel = &s;
+  ASSERT_NE(heel, nullptr);
+  const std::vector<double> qv(p.q.begin(), p.q.end());
+  const auto poses = exo::model::compute_body_poses(spec, qv);
+  int foot = -1;
+  for (std::size_t b = 0; b < spec.bodies.size(); ++b)
+    if (spec.bodies[b].name == heel->body) foot = static_cast<int>(b);
+  const double yc = exo::model::to_ground(poses[foot], heel->location)[1];
+  p.q[coord("pelvis_ty")] += heel->radius - x - yc;
+  exo::sim::SimData d(m);
+  exo::sim::ResetOptions ro;
+  ro.place_height = false;
+  ASSERT_EQ(exo::sim::reset(d, p, ro), exo::sim::SimStatus::kOk);
+  const double k = 408248.29;
+  EXPECT_NEAR(d.outputs().grf_r[1], k * std::pow(x, 1.5), 1e-6 * k * std::pow(x, 1.5));
+  EXPECT_EQ(d.outputs().grf_l[1], 0.0);
+  /* Through the Simbody force: the force element's contribution to the foot's spatial force. */
+  const auto f = exo::sim::applied_force(d, heel->body);
+  const double m_foot = spec.bodies[foot].mass;
+  EXPECT_NEAR(f[4] - m_foot * spec.gravity[1], k * std::pow(x, 1.5), 1e-6 * k * std::pow(x, 1.5));
+  EXPECT_NEAR(d.outputs().cop_r[0], exo::model::to_ground(poses[foot], heel->location)[0], 1e-12);
+}
+
+TEST(SimReset, PlacesHeightForInitialLoadAndEquilibratesFibres) {
+  const auto spec = load_spec();
+  exo::sim::Model m(spec);
+  exo::sim::SimData d(m);
+  const exo::sim::Pose p = exo::sim::make_pose(spec, *exo::model::find_initial_state(spec, "InitStateGait10"));
+  ASSERT_EQ(exo::sim::reset(d, p), exo::sim::SimStatus::kOk);
+  const auto& o = d.outputs();
+  EXPECT_NEAR((o.grf_r[1] + o.grf_l[1]) / m.body_weight(), 0.2, 1e-6);
+  EXPECT_NE(o.observation[coord("pelvis_ty")], p.q[coord("pelvis_ty")]);
+  EXPECT_EQ(o.observation[coord("hip_flexion_l")], p.q[coord("hip_flexion_l")]);
+  EXPECT_EQ(o.observation[kNumCoords + coord("pelvis_tx")], 1.0);
+  for (int i = 0; i < 14; ++i) {
+    EXPECT_NEAR(o.activation[i], 0.05, 1e-15);
+    EXPECT_NEAR(o.norm_velocity[i], 0.0, 1e-5) << i;  // static equilibrium: the force balance gives v_f = 0
+  }
+  /* Offsets move the coordinate values, not pelvis_tx. */
+  exo::sim::ResetOptions ro;
+  ro.offsets[coord("knee_angle_r")] = -0.1;
+  ro.offsets[coord("pelvis_tx")] = 5;
+  ASSERT_EQ(exo::sim::reset(d, p, ro), exo::sim::SimStatus::kOk);
+  EXPECT_DOUBLE_EQ(d.outputs().observation[coord("knee_angle_r")], p.q[coord("knee_angle_r")] - 0.1);
+  EXPECT_EQ(d.outputs().observation[coord("pelvis_tx")], 0.0);
+}
+
+TEST(SimExo, TorqueSaturatesAtTheLimitAndAcceleratesTheJointTheRightWay) {
+  exo::sim::SimOptions o;
+  o.muscles = false;
+  o.contact = false;
+  o.knee_limits = false;
+  o.gravity_scale = 0;
+  exo::sim::Model m(load_spec(), o);
+  exo::sim::Pose p;
+  p.q = leg_pose(0, -0.5, 0);
+  exo::sim::ResetOptions ro;
+  ro.place_height = false;
+  std::vector<double> u(14, 0.01);
+  auto run = [&](std::array<double, kNumExo> cmd) {
+    exo::sim::SimData d(m);
+    EXPECT_EQ(exo::sim::reset(d, p, ro), exo::sim::SimStatus::kOk);
+    for (int k = 0; k < 4; ++k) EXPECT_EQ(exo::sim::step(d, u, cmd), exo::sim::SimStatus::kOk);
+    return d.outputs();
+  };
+  const auto big = run({0, 1000, 0, 0});
+  const auto at_limit = run({0, 50, 0, 0});
+  EXPECT_EQ(big.exo_torque[1], 50.0);
+  EXPECT_EQ(std::memcmp(big.observation.data(), at_limit.observation.data(), sizeof big.observation), 0);
+  EXPECT_GT(big.observation[kNumCoords + coord("knee_angle_r")], 0.1);   // extends the knee
+  const auto neg = run({0, -1000, 0, 0});
+  EXPECT_EQ(neg.exo_torque[1], -50.0);
+  EXPECT_LT(neg.observation[kNumCoords + coord("knee_angle_r")], -0.1);  // flexes it
+  /* Hip flexion torque: the thigh flexes and, equal and opposite, the pelvis tilts the other way. */
+  const auto hip = run({20, 0, 0, 0});
+  EXPECT_EQ(hip.exo_torque[0], 20.0);
+  EXPECT_GT(hip.observation[kNumCoords + coord("hip_flexion_r")], 0.1);
+  EXPECT_LT(hip.observation[kNumCoords + coord("pelvis_tilt")], 0.0);
+  const auto left = run({0, 0, 0, -30});
+  EXPECT_LT(left.observation[kNumCoords + coord("knee_angle_l")], -0.05);
+}
+
+TEST(SimSubject, PathologyFactorsReachTheBuiltModel) {
+  const auto spec = load_spec();
+  exo::model::SubjectSpec patient;
+  patient.name = "short_hamstrings";
+  exo::model::MuscleScaling sc;
+  sc.target = "hamstrings";
+  sc.property = exo::model::MuscleProperty::kOptimalFiberLength;
+  sc.factor = 0.8;
+  patient.scalings.push_back(sc);
+  const auto pspec = exo::model::apply_subject(spec, patient);
+  exo::sim::Model healthy(spec), sick(pspec);
+  exo::sim::SimData dh(healthy), ds(sick);
+  const exo::sim::Pose p = exo::sim::make_pose(spec, *exo::model::find_initial_state(spec, "InitStateGait10"));
+  ASSERT_EQ(exo::sim::reset(dh, p), exo::sim::SimStatus::kOk);
+  ASSERT_EQ(exo::sim::reset(ds, p), exo::sim::SimStatus::kOk);
+  for (int i = 0; i < 14; ++i) {
+    const std::string name = spec.muscles[i].name;
+    if (name.rfind("hamstrings", 0) == 0) {
+      /* Same MTU length, shorter optimal fibre: a larger normalised fibre length and more passive force. */
+      EXPECT_EQ(dh.outputs().mtu_length[i], ds.outputs().mtu_length[i]);
+      EXPECT_GT(ds.outputs().norm_length[i], dh.outputs().norm_length[i] * 1.1) << name;
+      EXPECT_NE(ds.outputs().force[i], dh.outputs().force[i]) << name;
+    } else {
+      EXPECT_EQ(ds.outputs().fiber_length[i], dh.outputs().fiber_length[i]) << name;
+    }
+  }
+}
+
+TEST(SimStep, SameInputsGiveBitIdenticalTrajectories) {
+  const auto spec = load_spec();
+  exo::sim::Model m(spec);
+  const exo::sim::Pose p = exo::sim::make_pose(spec, *exo::model::find_initial_state(spec, "InitStateGait10"));
+  auto run = [&] {
+    exo::sim::SimData d(m);
+    EXPECT_EQ(exo::sim::reset(d, p), exo::sim::SimStatus::kOk);
+    std::vector<double> traj;
+    std::vector<double> u(14);
+    for (int k = 0; k < 60; ++k) {
+      for (int i = 0; i < 14; ++i) u[i] = 0.05 + 0.3 * ((k + i) % 5) / 4.0;
+      const std::array<double, kNumExo> cmd = {10.0 * std::sin(0.1 * k), -5, 3, 70};
+      if (exo::sim::step(d, u, cmd) != exo::sim::SimStatus::kOk) break;
+      traj.insert(traj.end(), d.outputs().observation.begin(), d.outputs().observation.end());
+      traj.insert(traj.end(), d.outputs().fiber_length.begin(), d.outputs().fiber_length.end());
+      traj.push_back(d.outputs().grf_r[1]);
+    }
+    return traj;
+  };
+  const auto a = run(), b = run();
+  ASSERT_EQ(a.size(), b.size());
+  ASSERT_GT(a.size(), 100u);
+  EXPECT_EQ(std::memcmp(a.data(), b.data(), a.size() * sizeof(double)), 0);
+}
+
+TEST(SimStep, ControlStepsAdvanceExactly) {
+  const auto spec = load_spec();
+  exo::sim::Model m(spec);
+  exo::sim::SimData d(m);
+  ASSERT_EQ(exo::sim::reset(d, exo::sim::make_pose(spec, spec.initial_states.front())), exo::sim::SimStatus::kOk);
+  std::vector<double> u(14, 0.05), cmd(kNumExo, 0.0);
+  for (int k = 1; k <= 10; ++k) {
+    ASSERT_EQ(exo::sim::step(d, u, cmd), exo::sim::SimStatus::kOk);
+    EXPECT_DOUBLE_EQ(d.time(), 0.005 * k);
+    EXPECT_DOUBLE_EQ(d.outputs().time, 0.005 * k);
+  }
+  EXPECT_GT(d.num_steps(), 0);
+  EXPECT_GT(d.num_evaluations(), d.num_steps());
+}
+
+TEST(SimStep, NanInputIsDetectedAtItsStepAndNeverReset) {
+  const auto spec = load_spec();
+  exo::sim::Model m(spec);
+  exo::sim::SimData d(m);
+  ASSERT_EQ(exo::sim::reset(d, exo::sim::make_pose(spec, spec.initial_states.front())), exo::sim::SimStatus::kOk);
+  std::vector<double> u(14, 0.05), cmd(kNumExo, 0.0);
+  for (int k = 0; k < 5; ++k) ASSERT_EQ(exo::sim::step(d, u, cmd), exo::sim::SimStatus::kOk);
+  u[3] = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_EQ(exo::sim::step(d, u, cmd), exo::sim::SimStatus::kNumericalFailure);
+  u[3] = 0.05;
+  const double t = d.time();
+  EXPECT_EQ(exo::sim::step(d, u, cmd), exo::sim::SimStatus::kNumericalFailure);  // sticky: no silent reset
+  EXPECT_EQ(d.time(), t);
+  EXPECT_EQ(d.status(), exo::sim::SimStatus::kNumericalFailure);
+}
+
+TEST(SimStep, NanAndBlowUpInTheStateAreDetectedAtTheirStep) {
+  const auto spec = load_spec();
+  exo::sim::Model m(spec);
+  std::vector<double> u(14, 0.05), cmd(kNumExo, 0.0);
+  for (double bad : {std::numeric_limits<double>::quiet_NaN(), 1e6}) {
+    exo::sim::SimData d(m);
+    ASSERT_EQ(exo::sim::reset(d, exo::sim::make_pose(spec, spec.initial_states.front())), exo::sim::SimStatus::kOk);
+    for (int k = 0; k < 3; ++k) ASSERT_EQ(exo::sim::step(d, u, cmd), exo::sim::SimStatus::kOk);
+    std::array<double, kNumCoords> speeds{};
+    for (int i = 0; i < kNumCoords; ++i) speeds[i] = d.outputs().observation[kNumCoords + i];
+    speeds[coord("knee_angle_l")] = bad;
+    exo::sim::set_speeds(d, speeds);
+    EXPECT_EQ(exo::sim::step(d, u, cmd), exo::sim::SimStatus::kNumericalFailure) << bad;
+    EXPECT_LE(d.time(), 0.02 + 1e-12);
+  }
+}
+
+TEST(SimOutputs, MetabolicPowerHasTheBasalTermAndPositiveMuscleTerms) {
+  const auto spec = load_spec();
+  exo::sim::Model m(spec);
+  exo::sim::SimData d(m);
+  ASSERT_EQ(exo::sim::reset(d, exo::sim::make_pose(spec, spec.initial_states.front())), exo::sim::SimStatus::kOk);
+  const auto& o = d.outputs();
+  double sum = 0;
+  for (double w : o.metabolic_power) {
+    EXPECT_GT(w, 0);
+    sum += w;
+  }
+  EXPECT_NEAR(o.metabolic_total, 1.51 * 74.5314 + sum, 1e-9);
+  EXPECT_NEAR(o.com_position[1], o.observation[coord("pelvis_ty")], 0.3);
+}
+
+}  // namespace
