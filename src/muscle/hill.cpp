@@ -14,6 +14,20 @@ constexpr double kFvC = 0.227;
 constexpr double kFvE = 0.110;
 constexpr double kFvMax = 1.6;
 
+/* sin(kMaxPennationAngle) = sqrt(1 − 0.1²). */
+constexpr double kSinMaxPennation = 0.99498743710662;
+
+/* Fibre thickness and the shortest fibre, computed once per call (one sin). */
+struct Shape {
+  double h;
+  double l_min;
+};
+
+Shape shape(const MuscleParams& p) {
+  const double h = p.optimal_fiber_length * std::sin(p.pennation_angle);
+  return {h, std::max(h / kSinMaxPennation, 0.01 * p.optimal_fiber_length)};
+}
+
 /* Tendon length and cos α for a fibre length (constant-thickness pennation). */
 struct Geometry {
   double fiber_length;
@@ -21,9 +35,10 @@ struct Geometry {
   double tendon_length;
 };
 
-Geometry geometry(const MuscleParams& p, double mtu_length, double fiber_length) {
-  const double lf = std::max(fiber_length, min_fiber_length(p));
-  const double c = cos_pennation(p, lf);
+Geometry geometry(const Shape& sh, double mtu_length, double fiber_length) {
+  const double lf = std::max(fiber_length, sh.l_min);
+  const double s = sh.h / lf;
+  const double c = std::sqrt(1 - s * s);
   return {lf, c, mtu_length - lf * c};
 }
 
@@ -34,15 +49,16 @@ struct Residual {
   double tendon_force;  // [F_max]
 };
 
-Residual static_residual(const MuscleParams& p, double mtu_length, double activation, double fiber_length) {
-  const Geometry g = geometry(p, mtu_length, fiber_length);
+Residual static_residual(const MuscleParams& p, const Shape& sh, double mtu_length, double activation,
+                         double fiber_length) {
+  const Geometry g = geometry(sh, mtu_length, fiber_length);
   const double strain = (g.tendon_length - p.tendon_slack_length) / p.tendon_slack_length;
   const double ft = tendon_force_strain(strain);
   const double l = g.fiber_length / p.optimal_fiber_length;
   const double fm = activation * active_force_length(l) + passive_force_length(l);
   const double dfm = (activation * active_force_length_derivative(l) + passive_force_length_derivative(l)) /
                      p.optimal_fiber_length;
-  const double h = fiber_thickness(p);
+  const double h = sh.h;
   const double dcos = h * h / (g.fiber_length * g.fiber_length * g.fiber_length) / g.cos_alpha;
   /* d l_t / d l_f = −1 / cos α. */
   const double dft = -tendon_force_strain_derivative(strain) / (g.cos_alpha * p.tendon_slack_length);
@@ -51,16 +67,12 @@ Residual static_residual(const MuscleParams& p, double mtu_length, double activa
 
 }  // namespace
 
-double fiber_thickness(const MuscleParams& p) { return p.optimal_fiber_length * std::sin(p.pennation_angle); }
+double fiber_thickness(const MuscleParams& p) { return shape(p).h; }
 
-double min_fiber_length(const MuscleParams& p) {
-  return std::max(fiber_thickness(p) / std::sin(kMaxPennationAngle), 0.01 * p.optimal_fiber_length);
-}
+double min_fiber_length(const MuscleParams& p) { return shape(p).l_min; }
 
 double cos_pennation(const MuscleParams& p, double fiber_length) {
-  const double lf = std::max(fiber_length, min_fiber_length(p));
-  const double s = fiber_thickness(p) / lf;
-  return std::sqrt(1 - s * s);
+  return geometry(shape(p), 0, fiber_length).cos_alpha;
 }
 
 double solve_normalized_fiber_velocity(double a_fl, double beta, double y) {
@@ -86,7 +98,8 @@ double solve_normalized_fiber_velocity(double a_fl, double beta, double y) {
 MuscleOutput compute_muscle_output(const MuscleParams& p, double mtu_length, double mtu_velocity,
                                    double fiber_length, double activation) {
   MuscleOutput o;
-  const Geometry g = geometry(p, mtu_length, fiber_length);
+  const Shape sh = shape(p);
+  const Geometry g = geometry(sh, mtu_length, fiber_length);
   o.fiber_length = g.fiber_length;
   o.cos_pennation = g.cos_alpha;
   o.tendon_length = g.tendon_length;
@@ -100,7 +113,7 @@ MuscleOutput compute_muscle_output(const MuscleParams& p, double mtu_length, dou
   const double y = ft / g.cos_alpha - fp;
   double v = solve_normalized_fiber_velocity(activation * o.active_force_length, p.fiber_damping, y);
   const double vmax = p.optimal_fiber_length * p.max_contraction_velocity;
-  if (g.fiber_length <= min_fiber_length(p) && v < 0) v = 0;
+  if (g.fiber_length <= sh.l_min && v < 0) v = 0;
   o.normalized_fiber_velocity = v;
   o.fiber_velocity = v * vmax;
   o.force_velocity = force_velocity(v);
@@ -115,13 +128,14 @@ MuscleOutput compute_muscle_output(const MuscleParams& p, double mtu_length, dou
 EquilibriumResult compute_fiber_equilibrium(const MuscleParams& p, double mtu_length, double activation,
                                             const EquilibriumOptions& options) {
   EquilibriumResult r;
-  const double h = fiber_thickness(p);
-  double lo = min_fiber_length(p);
+  const Shape sh = shape(p);
+  const double h = sh.h;
+  double lo = sh.l_min;
   const double slack_along = mtu_length - p.tendon_slack_length;
   /* Fibre length at which the tendon just reaches slack length: l_f cos α = l_mtu − l_ts. */
   double hi = slack_along > 0 ? std::sqrt(slack_along * slack_along + h * h) : lo;
-  Residual rlo = static_residual(p, mtu_length, activation, lo);
-  Residual rhi = static_residual(p, mtu_length, activation, hi);
+  Residual rlo = static_residual(p, sh, mtu_length, activation, lo);
+  Residual rhi = static_residual(p, sh, mtu_length, activation, hi);
   auto finish = [&](double lf, const Residual& res, int it) {
     r.fiber_length = lf;
     r.residual = res.value;
@@ -135,7 +149,7 @@ EquilibriumResult compute_fiber_equilibrium(const MuscleParams& p, double mtu_le
   /* Safeguarded Newton on [lo, hi] with r(lo) > 0 > r(hi). */
   double x = 0.5 * (lo + hi);
   for (int it = 1; it <= options.max_iterations; ++it) {
-    Residual rx = static_residual(p, mtu_length, activation, x);
+    Residual rx = static_residual(p, sh, mtu_length, activation, x);
     if (std::abs(rx.value) <= options.tolerance) return finish(x, rx, it);
     if (rx.value > 0) {
       lo = x;
@@ -146,7 +160,7 @@ EquilibriumResult compute_fiber_equilibrium(const MuscleParams& p, double mtu_le
     if (!(next > lo && next < hi)) next = 0.5 * (lo + hi);
     x = next;
   }
-  return finish(x, static_residual(p, mtu_length, activation, x), options.max_iterations);
+  return finish(x, static_residual(p, sh, mtu_length, activation, x), options.max_iterations);
 }
 
 MuscleSensors compute_sensors(const MuscleParams& p, const MuscleOutput& out) {
