@@ -1,0 +1,266 @@
+#include "pipeline/config.h"
+
+#include <algorithm>
+#include <filesystem>
+#include <map>
+#include <set>
+
+#include "core/rng.h"
+#include "io/yaml.h"
+#include "pipeline/schema.h"
+
+namespace exo::pipeline {
+
+namespace fs = std::filesystem;
+
+const StageSpec* PipelineConfig::find_stage(const std::string& name) const {
+  for (const StageSpec& s : stages) {
+    if (s.name == name) return &s;
+  }
+  return nullptr;
+}
+
+namespace {
+
+/* "a.b.c=value" → a tree {a: {b: {c: value}}} with marks naming the override */
+Node parse_set(const std::string& arg) {
+  const std::size_t eq = arg.find('=');
+  const SourceMark where{"--set " + arg, 0, 0};
+  if (eq == std::string::npos || eq == 0) {
+    throw InputError(where, "", "expected KEY=VALUE (for example training.lr=1e-4)");
+  }
+  const std::string key = arg.substr(0, eq);
+  Node value = io::parse_yaml(arg.substr(eq + 1), "--set " + arg);
+  if (value.is_null() && eq + 1 == arg.size()) value = Node::make_scalar("", true, where, key);
+  std::vector<std::string> parts;
+  std::size_t start = 0;
+  while (true) {
+    const std::size_t dot = key.find('.', start);
+    parts.push_back(key.substr(start, dot - start));
+    if (parts.back().empty()) throw InputError(where, key, "empty key component");
+    if (dot == std::string::npos) break;
+    start = dot + 1;
+  }
+  if (parts.front() == "stages" || parts.front() == "profiles") {
+    throw InputError(where, key, "--set overrides config sections and seed, not the stage graph or profiles");
+  }
+  Node tree = Node::make_map(where, "");
+  Node* cur = &tree;
+  for (std::size_t i = 0; i + 1 < parts.size(); ++i) cur = &cur->set(parts[i], Node::make_map(where, ""), where);
+  cur->set(parts.back(), std::move(value), where);
+  return tree;
+}
+
+StageSpec make_stage(const Node::Entry& e) {
+  StageSpec s;
+  s.name = e.key;
+  s.mark = e.key_mark;
+  const Node& n = e.value;
+  s.cmd = n.at("cmd").as_string();
+  s.desc = n.get_string("desc", "");
+  if (const Node* c = n.find("config")) s.config = c->as_string_vector();
+  if (const Node* c = n.find("inputs")) s.inputs = c->as_string_vector();
+  s.outputs = n.at("outputs").as_string_vector();
+  return s;
+}
+
+std::string first_component(const std::string& p) { return p.substr(0, p.find('/')); }
+
+}  // namespace
+
+PipelineConfig load_pipeline_config(const LoadOptions& options) {
+  PipelineConfig cfg;
+  cfg.file = options.config_file;
+  cfg.base_dir = fs::absolute(fs::path(options.config_file)).parent_path().lexically_normal().string();
+  Node doc = io::load_yaml_file(options.config_file);
+  if (!doc.is_map()) throw InputError(SourceMark{options.config_file, 1, 1}, "", "expected a map at the top level");
+  const Rule& schema = pipeline_schema();
+
+  /* the base config (without profiles) must be complete; profiles are partial overrides */
+  Node profiles = doc.find("profiles") ? *doc.find("profiles") : Node::make_map(doc.mark(), "profiles");
+  Node base = doc;
+  base.erase("profiles");
+  validate(base, schema, cfg.base_dir);
+  const Rule* profile_rule = schema.child("profiles");
+  validate_partial(profiles, *profile_rule, cfg.base_dir);
+
+  cfg.profile = options.profile;
+  if (cfg.profile.empty()) cfg.profile = base.get_string("default_profile", "paper");
+  const Node* chosen = profiles.find(cfg.profile);
+  const Node no_overrides = Node::make_map(profiles.mark(), "profiles." + cfg.profile);
+  /* without a profiles section, the default profile is the config as written */
+  if (chosen == nullptr && profiles.size() == 0 && cfg.profile == base.get_string("default_profile", "paper")) {
+    chosen = &no_overrides;
+  }
+  if (chosen == nullptr) {
+    std::string known;
+    for (const auto& e : profiles.entries()) known += (known.empty() ? "" : ", ") + e.key;
+    throw InputError(profiles.mark(), "profiles",
+                     "profile \"" + cfg.profile + "\" is not defined (defined: " + (known.empty() ? "none" : known) +
+                         ")");
+  }
+  Node resolved = base;
+  resolved.merge(*chosen);
+  for (const std::string& s : options.sets) {
+    Node over = parse_set(s);
+    validate_partial(over, schema, cfg.base_dir);
+    resolved.merge(over);
+  }
+  validate(resolved, schema, cfg.base_dir);
+  cfg.seed = static_cast<std::uint64_t>(resolved.at("seed").as_int());
+
+  /* the stage graph */
+  std::map<std::string, std::set<std::string>> outputs_of;
+  std::vector<StageSpec> declared;
+  const Node& stages = resolved.at("stages");
+  for (const auto& e : stages.entries()) {
+    StageSpec s = make_stage(e);
+    const Node& n = e.value;
+    if (s.cmd.empty() || s.cmd.find('/') != std::string::npos) {
+      n.at("cmd").fail("expected an executable name in build/bin (no path), got " + n.at("cmd").describe());
+    }
+    std::set<std::string> outs;
+    for (std::size_t i = 0; i < s.outputs.size(); ++i) {
+      const Node& o = n.at("outputs").items()[i];
+      if (s.outputs[i].empty() || s.outputs[i].find('/') != std::string::npos || s.outputs[i][0] == '.') {
+        o.fail("expected a plain file name, got " + o.describe());
+      }
+      if (!outs.insert(s.outputs[i]).second) o.fail("duplicate output");
+    }
+    if (const Node* c = n.find("config")) {
+      for (const Node& item : c->items()) {
+        if (find_rule(item.text()) == nullptr || item.text() == "stages" || item.text() == "profiles" ||
+            item.text() == "seed") {
+          item.fail("not a config section or key: " + item.describe());
+        }
+      }
+    }
+    outputs_of[s.name] = outs;
+    declared.push_back(std::move(s));
+  }
+
+  /* inputs must name an output some stage writes, or an existing file */
+  std::map<std::string, std::set<std::string>> deps;
+  for (std::size_t si = 0; si < declared.size(); ++si) {
+    const StageSpec& s = declared[si];
+    const Node& n = stages.entries()[si].value;
+    for (std::size_t i = 0; i < s.inputs.size(); ++i) {
+      const Node& in = n.at("inputs").items()[i];
+      const std::string producer = first_component(s.inputs[i]);
+      auto it = outputs_of.find(producer);
+      if (it != outputs_of.end() && s.inputs[i].size() > producer.size()) {
+        const std::string file = s.inputs[i].substr(producer.size() + 1);
+        if (!it->second.count(file)) {
+          std::string writes;
+          for (const auto& f : it->second) writes += (writes.empty() ? "" : ", ") + f;
+          in.fail("stage \"" + producer + "\" does not write \"" + file + "\" (it writes: " + writes + ")");
+        }
+        if (producer == s.name) in.fail("a stage cannot read its own output");
+        deps[s.name].insert(producer);
+      } else {
+        std::error_code ec;
+        if (!fs::is_regular_file(fs::path(cfg.base_dir) / s.inputs[i], ec)) {
+          in.fail("no stage writes " + in.describe() + " and there is no such file");
+        }
+      }
+    }
+  }
+
+  /* run order: repeatedly take the first declared stage whose producers are all placed (stable); else a cycle */
+  std::set<std::string> placed;
+  std::vector<bool> done(declared.size(), false);
+  while (cfg.stages.size() < declared.size()) {
+    bool progressed = false;
+    for (std::size_t i = 0; i < declared.size(); ++i) {
+      if (done[i]) continue;
+      const auto& d = deps[declared[i].name];
+      if (std::all_of(d.begin(), d.end(), [&](const std::string& p) { return placed.count(p) > 0; })) {
+        done[i] = true;
+        placed.insert(declared[i].name);
+        cfg.stages.push_back(declared[i]);
+        progressed = true;
+        break;
+      }
+    }
+    if (!progressed) {
+      std::string cycle;
+      const StageSpec* first = nullptr;
+      for (std::size_t i = 0; i < declared.size(); ++i) {
+        if (done[i]) continue;
+        if (first == nullptr) first = &declared[i];
+        cycle += (cycle.empty() ? "" : " -> ") + declared[i].name;
+      }
+      throw InputError(first->mark, "stages." + first->name, "the stage graph has a cycle among: " + cycle);
+    }
+  }
+
+  resolved.erase("profiles");
+  cfg.root = std::move(resolved);
+  const fs::path runs_root =
+      options.runs_root.empty() ? fs::path(cfg.base_dir) / "data" / "runs" : fs::absolute(options.runs_root);
+  const fs::path reports_root =
+      options.reports_root.empty() ? fs::path(cfg.base_dir) / "reports" : fs::absolute(options.reports_root);
+  cfg.runs_dir = (runs_root / cfg.profile).lexically_normal().string();
+  cfg.reports_dir = (reports_root / cfg.profile).lexically_normal().string();
+  return cfg;
+}
+
+std::string stage_dir(const PipelineConfig& config, const std::string& stage) {
+  return (fs::path(config.runs_dir) / stage).string();
+}
+
+std::vector<InputRef> resolve_inputs(const PipelineConfig& config, const StageSpec& stage) {
+  std::vector<InputRef> refs;
+  for (const std::string& in : stage.inputs) {
+    const std::string producer = first_component(in);
+    if (config.find_stage(producer) != nullptr && in.size() > producer.size()) {
+      refs.push_back({in, producer, (fs::path(stage_dir(config, producer)) / in.substr(producer.size() + 1)).string()});
+    } else {
+      refs.push_back({in, "", (fs::path(config.base_dir) / in).lexically_normal().string()});
+    }
+  }
+  for (const std::string& section : stage.config) {
+    const Node* n = config.root.find_path(section);
+    const Rule* r = find_rule(section);
+    if (n == nullptr || r == nullptr) continue;
+    std::vector<std::string> files;
+    collect_input_files(*n, *r, files);
+    for (const std::string& f : files) {
+      const std::string path = (fs::path(config.base_dir) / f).lexically_normal().string();
+      const bool dup = std::any_of(refs.begin(), refs.end(), [&](const InputRef& x) { return x.path == path; });
+      if (!dup) refs.push_back({f, "", path});
+    }
+  }
+  return refs;
+}
+
+Node stage_config(const PipelineConfig& config, const StageSpec& stage) {
+  Node out = Node::make_map({}, "");
+  for (const std::string& section : stage.config) {
+    const Node* n = config.root.find_path(section);
+    Node copy = n ? *n : Node::make_null({}, section);
+    out.set(section, copy);
+    out.find(section)->reroot(section);
+  }
+  return out;
+}
+
+std::uint64_t stage_seed(const PipelineConfig& config, const StageSpec& stage) {
+  return derive_seed(config.seed, stage.name);
+}
+
+std::vector<std::string> downstream_of(const PipelineConfig& config, const std::string& stage) {
+  std::set<std::string> reached{stage};
+  std::vector<std::string> out;
+  for (const StageSpec& s : config.stages) {
+    for (const std::string& in : s.inputs) {
+      if (reached.count(first_component(in)) && !reached.count(s.name)) {
+        reached.insert(s.name);
+        out.push_back(s.name);
+      }
+    }
+  }
+  return out;
+}
+
+}  // namespace exo::pipeline

@@ -1,0 +1,74 @@
+// pipeline.yaml → a validated, resolved configuration (profile and --set overrides applied) and its stage graph.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "core/node.h"
+
+namespace exo::pipeline {
+
+/// One stage as declared in pipeline.yaml.
+struct StageSpec {
+  std::string name;                  ///< unique stage name ("tune_healthy").
+  std::string cmd;                   ///< executable name in build/bin ("exo-tune").
+  std::string desc;                  ///< one line.
+  std::vector<std::string> config;   ///< config sections or sub-paths it reads ("training", "subjects.patient").
+  std::vector<std::string> inputs;   ///< as written: "<stage>/<file>" or a path relative to pipeline.yaml.
+  std::vector<std::string> outputs;  ///< file names written into its run folder.
+  SourceMark mark;                   ///< where the stage is declared.
+};
+
+/// One input of a stage, resolved.
+struct InputRef {
+  std::string written;   ///< as written in pipeline.yaml (or the config key for model files).
+  std::string producer;  ///< the stage that writes it, or empty for a committed file.
+  std::string path;      ///< the file's path (absolute).
+};
+
+/// Where and how to load.
+struct LoadOptions {
+  std::string config_file = "pipeline.yaml";  ///< the pipeline file.
+  std::string profile;                        ///< empty: default_profile, else "paper".
+  std::vector<std::string> sets;              ///< "a.b.c=value" overrides, applied after the profile.
+  std::string runs_root;                      ///< empty: <config dir>/data/runs.
+  std::string reports_root;                   ///< empty: <config dir>/reports.
+};
+
+/// A validated pipeline: the resolved config tree and the stages in run order.
+struct PipelineConfig {
+  std::string file;          ///< the config file as given.
+  std::string base_dir;      ///< its folder (absolute): relative paths in the config are relative to it.
+  std::string profile;       ///< the selected profile.
+  std::uint64_t seed = 0;    ///< the top-level seed (after overrides).
+  Node root;                 ///< the resolved config (without `profiles`).
+  std::vector<StageSpec> stages;  ///< in run order (a topological order that keeps file order where it can).
+  std::string runs_dir;      ///< <runs_root>/<profile> (absolute).
+  std::string reports_dir;   ///< <reports_root>/<profile> (absolute).
+
+  /// The stage with this name, or nullptr.
+  const StageSpec* find_stage(const std::string& name) const;
+};
+
+/// Loads, validates and resolves pipeline.yaml. Throws InputError (`file:line:col: key: ...`) on any problem:
+/// YAML syntax, unknown keys, wrong types, out-of-range values, an unknown profile, a stage reading an output
+/// nobody writes or a missing file, a cycle. Nothing is run.
+PipelineConfig load_pipeline_config(const LoadOptions& options);
+
+/// The run folder of a stage: <runs_dir>/<stage>.
+std::string stage_dir(const PipelineConfig& config, const std::string& stage);
+
+/// Every file a stage reads: its declared inputs and the kInputFile values in its config sections.
+std::vector<InputRef> resolve_inputs(const PipelineConfig& config, const StageSpec& stage);
+
+/// The stage's config: a map from each declared section path to its resolved subtree (null if absent).
+Node stage_config(const PipelineConfig& config, const StageSpec& stage);
+
+/// The stage's seed, derived from the top-level seed and the stage name.
+std::uint64_t stage_seed(const PipelineConfig& config, const StageSpec& stage);
+
+/// The names of the stages that (transitively) read outputs of `stage`, in run order.
+std::vector<std::string> downstream_of(const PipelineConfig& config, const std::string& stage);
+
+}  // namespace exo::pipeline

@@ -1,0 +1,295 @@
+#include "pipeline/runner.h"
+
+#include <fcntl.h>
+#include <sys/file.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <csignal>
+#include <cstring>
+#include <filesystem>
+#include <set>
+
+#include "io/atomic_file.h"
+#include "io/hash.h"
+#include "io/provenance.h"
+#include "io/yaml.h"
+#include "pipeline/stage.h"
+#include "pipeline/state.h"
+
+namespace exo::pipeline {
+
+namespace fs = std::filesystem;
+
+std::string executable_dir() {
+  std::error_code ec;
+  const fs::path p = fs::read_symlink("/proc/self/exe", ec);
+  return ec ? std::string(".") : p.parent_path().string();
+}
+
+namespace {
+
+/* One run per run folder: an flock on <runs_dir>/.run.lock holding the owner's pid. The kernel releases it when
+   the process dies, so a crash never leaves a stale lock. */
+class RunLock {
+ public:
+  explicit RunLock(const std::string& dir) : path_((fs::path(dir) / ".run.lock").string()) {
+    io::make_dirs(dir);
+    fd_ = ::open(path_.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+    if (fd_ < 0) throw InputError(path_, std::string("cannot open lock file (") + std::strerror(errno) + ")");
+    if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
+      char buf[64] = {0};
+      const ssize_t n = ::pread(fd_, buf, sizeof buf - 1, 0);
+      holder_ = n > 0 ? std::string(buf, static_cast<std::size_t>(n)) : "unknown";
+      while (!holder_.empty() && (holder_.back() == '\n' || holder_.back() == ' ')) holder_.pop_back();
+      ::close(fd_);
+      fd_ = -1;
+      return;
+    }
+    const std::string pid = std::to_string(::getpid()) + "\n";
+    if (::ftruncate(fd_, 0) != 0 || ::pwrite(fd_, pid.data(), pid.size(), 0) < 0) {
+      /* the lock itself is held; the pid text is only for messages */
+    }
+  }
+  ~RunLock() {
+    if (fd_ >= 0) {
+      if (::ftruncate(fd_, 0) != 0) {
+      }
+      ::close(fd_);
+    }
+  }
+  bool held() const { return fd_ >= 0; }
+  const std::string& holder() const { return holder_; }
+  const std::string& path() const { return path_; }
+
+ private:
+  std::string path_;
+  int fd_ = -1;
+  std::string holder_;
+};
+
+struct Selection {
+  std::set<std::string> selected;
+  std::set<std::string> forced;
+};
+
+std::set<std::string> upstream_closure(const PipelineConfig& cfg, const std::string& stage) {
+  std::set<std::string> need{stage};
+  for (auto it = cfg.stages.rbegin(); it != cfg.stages.rend(); ++it) {
+    if (!need.count(it->name)) continue;
+    for (const InputRef& in : resolve_inputs(cfg, *it)) {
+      if (!in.producer.empty()) need.insert(in.producer);
+    }
+  }
+  return need;
+}
+
+Selection select(const PipelineConfig& cfg, const RunOptions& o) {
+  const auto check = [&](const std::string& name, const char* flag) {
+    if (cfg.find_stage(name) == nullptr) {
+      std::string known;
+      for (const auto& s : cfg.stages) known += (known.empty() ? "" : ", ") + s.name;
+      throw InputError("command line", std::string(flag) + " " + name + ": no such stage (stages: " +
+                                           (known.empty() ? "none" : known) + ")");
+    }
+  };
+  Selection sel;
+  for (const auto& s : cfg.stages) sel.selected.insert(s.name);
+  if (!o.only.empty()) {
+    sel.selected.clear();
+    for (const auto& n : o.only) check(n, "--only"), sel.selected.insert(n);
+  }
+  if (!o.from.empty()) {
+    check(o.from, "--from");
+    bool on = false;
+    for (const auto& s : cfg.stages) {
+      on |= s.name == o.from;
+      if (!on) sel.selected.erase(s.name);
+    }
+  }
+  if (!o.until.empty()) {
+    check(o.until, "--until");
+    const auto need = upstream_closure(cfg, o.until);
+    for (auto it = sel.selected.begin(); it != sel.selected.end();) {
+      it = need.count(*it) ? std::next(it) : sel.selected.erase(it);
+    }
+  }
+  for (const auto& n : o.force) check(n, "--force"), sel.forced.insert(n);
+  return sel;
+}
+
+std::string bin_dir_of(const RunOptions& o) { return o.bin_dir.empty() ? executable_dir() : o.bin_dir; }
+
+std::vector<std::string> stage_args(const PipelineConfig& cfg, const StageSpec& s, const RunOptions& o,
+                                    const std::string& exe) {
+  std::vector<std::string> a{exe, "--config", fs::absolute(cfg.file).string(), "--profile", cfg.profile,
+                             "--stage", s.name};
+  a.push_back("--runs-dir");
+  a.push_back(fs::path(cfg.runs_dir).parent_path().string());
+  a.push_back("--reports-dir");
+  a.push_back(fs::path(cfg.reports_dir).parent_path().string());
+  for (const auto& set : o.load.sets) a.push_back("--set"), a.push_back(set);
+  return a;
+}
+
+/* runs one stage as a child in its own process group; forwards SIGINT/SIGTERM, escalates to SIGKILL after 5 s */
+int run_child(const std::vector<std::string>& args, const std::string& cwd, int* stopped_by) {
+  std::vector<char*> argv;
+  for (const auto& s : args) argv.push_back(const_cast<char*>(s.c_str()));
+  argv.push_back(nullptr);
+  std::fflush(nullptr);
+  const pid_t pid = ::fork();
+  if (pid < 0) throw std::runtime_error(std::string("fork failed: ") + std::strerror(errno));
+  if (pid == 0) {
+    ::setpgid(0, 0);
+    signal(SIGINT, SIG_DFL);
+    signal(SIGTERM, SIG_DFL);
+    if (::chdir(cwd.c_str()) != 0) _exit(127);
+    ::execv(argv[0], argv.data());
+    std::fprintf(stderr, "exo-pipeline: cannot run %s: %s\n", argv[0], std::strerror(errno));
+    _exit(127);
+  }
+  ::setpgid(pid, pid);
+  int status = 0;
+  bool forwarded = false;
+  auto deadline = std::chrono::steady_clock::now();
+  for (;;) {
+    const pid_t r = ::waitpid(pid, &status, WNOHANG);
+    if (r == pid) break;
+    if (r < 0 && errno != EINTR) break;
+    const int sig = stop_signal();
+    if (sig != 0 && !forwarded) {
+      ::kill(-pid, sig);
+      forwarded = true;
+      *stopped_by = sig;
+      deadline = std::chrono::steady_clock::now() + std::chrono::seconds(5);
+    }
+    if (forwarded && std::chrono::steady_clock::now() > deadline) ::kill(-pid, SIGKILL);
+    ::usleep(10000);
+  }
+  if (WIFEXITED(status)) return WEXITSTATUS(status);
+  if (WIFSIGNALED(status)) return 128 + WTERMSIG(status);
+  return kExitFailed;
+}
+
+std::string read_summary_line(const std::string& dir) {
+  const std::string p = (fs::path(dir) / "summary.json").string();
+  if (!io::file_exists(p)) return {};
+  try {
+    return io::load_yaml_file(p).get_string("summary", "");
+  } catch (const InputError&) {
+    return {};
+  }
+}
+
+}  // namespace
+
+int print_status(const PipelineConfig& cfg, const RunOptions& o) {
+  const Selection sel = select(cfg, o);
+  const LockFile lock = load_lock(lock_path(cfg));
+  std::set<std::string> pending;
+  const std::string bin = bin_dir_of(o);
+  std::fprintf(o.out, "profile %s, run folder %s\n", cfg.profile.c_str(), cfg.runs_dir.c_str());
+  if (cfg.stages.empty()) std::fprintf(o.out, "  (pipeline.yaml declares no stages)\n");
+  for (const StageSpec& s : cfg.stages) {
+    Freshness f = check_stage(cfg, s, lock, bin, pending);
+    const bool forced = sel.forced.count(s.name) > 0;
+    const bool chosen = sel.selected.count(s.name) > 0;
+    const bool runs = chosen && (forced || !f.up_to_date);
+    if (runs) pending.insert(s.name);
+    const char* verb = !chosen ? "skip" : runs ? "run" : "ok";
+    std::string reason = forced && f.up_to_date ? "forced" : f.reason;
+    if (!chosen) reason = "not selected; " + reason;
+    std::fprintf(o.out, "  %-4s %-16s %s\n", verb, s.name.c_str(), reason.c_str());
+  }
+  std::fprintf(o.out, "%zu of %zu stages would run\n", pending.size(), cfg.stages.size());
+  return kExitOk;
+}
+
+int run_pipeline(const PipelineConfig& cfg, const RunOptions& o) {
+  if (o.dry_run) return print_status(cfg, o);
+  const Selection sel = select(cfg, o);
+  install_stop_handlers();
+  RunLock run_lock(cfg.runs_dir);
+  if (!run_lock.held()) {
+    std::fprintf(stderr, "exo-pipeline: another run holds %s (pid %s); wait for it or stop it\n",
+                 run_lock.path().c_str(), run_lock.holder().c_str());
+    return kExitFailed;
+  }
+  const std::string bin = bin_dir_of(o);
+  LockFile lock = load_lock(lock_path(cfg));
+  std::set<std::string> failed;
+  int ran = 0, skipped = 0, failures = 0;
+  const std::size_t n = cfg.stages.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    const StageSpec& s = cfg.stages[i];
+    if (!sel.selected.count(s.name)) continue;
+    char tag_buf[64];
+    std::snprintf(tag_buf, sizeof tag_buf, "[%zu/%zu] ", i + 1, n);
+    const std::string tag = tag_buf + s.name;
+    std::string blocked;
+    for (const InputRef& in : resolve_inputs(cfg, s)) {
+      if (!in.producer.empty() && failed.count(in.producer)) blocked = in.producer;
+    }
+    if (!blocked.empty()) {
+      std::fprintf(o.out, "%s: not run (%s failed)\n", tag.c_str(), blocked.c_str());
+      failed.insert(s.name);
+      continue;
+    }
+    Freshness f = check_stage(cfg, s, lock, bin, {});
+    const bool forced = sel.forced.count(s.name) > 0;
+    if (f.up_to_date && !forced) {
+      std::fprintf(o.out, "%s: up to date\n", tag.c_str());
+      ++skipped;
+      continue;
+    }
+    std::fprintf(o.out, "%s: running (%s)\n", tag.c_str(), forced && f.up_to_date ? "forced" : f.reason.c_str());
+    std::fflush(o.out);
+    const std::string dir = stage_dir(cfg, s.name);
+    io::make_dirs(dir);
+    io::remove_temp_files(dir);
+    int stopped_by = 0;
+    const auto t0 = std::chrono::steady_clock::now();
+    const int rc = run_child(stage_args(cfg, s, o, (fs::path(bin) / s.cmd).string()), cfg.base_dir, &stopped_by);
+    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    io::remove_temp_files(dir);
+    if (stopped_by != 0 || stop_signal() != 0) {
+      const int sig = stopped_by ? stopped_by : stop_signal();
+      std::fprintf(o.out, "%s: interrupted by signal %d after %.1f s; the next run resumes here\n", tag.c_str(), sig,
+                   wall);
+      return sig == SIGINT ? kExitSigint : kExitSigterm;
+    }
+    if (rc != 0) {
+      std::fprintf(o.out, "%s: FAILED (exit %d) after %.1f s\n", tag.c_str(), rc, wall);
+      failed.insert(s.name);
+      ++failures;
+      if (rc == kExitInputError && !o.keep_going) return kExitInputError;
+      if (!o.keep_going) return kExitFailed;
+      continue;
+    }
+    StageState st = f.current;
+    for (const std::string& out : s.outputs) {
+      const std::string p = (fs::path(dir) / out).string();
+      if (!io::file_exists(p)) {
+        std::fprintf(o.out, "%s: FAILED: declared output %s missing\n", tag.c_str(), out.c_str());
+        return kExitFailed;
+      }
+      st.output_hashes[out] = io::sha256_file(p);
+    }
+    st.finished = io::utc_now_iso8601();
+    st.wall_s = wall;
+    lock.stages[s.name] = st;
+    save_lock(lock_path(cfg), lock);
+    ++ran;
+    const std::string line = read_summary_line(dir);
+    std::fprintf(o.out, "%s: done in %.1f s%s%s\n", tag.c_str(), wall, line.empty() ? "" : " | ", line.c_str());
+  }
+  std::fprintf(o.out, "ran %d stage%s, %d up to date", ran, ran == 1 ? "" : "s", skipped);
+  if (failures) std::fprintf(o.out, ", %d failed", failures);
+  std::fprintf(o.out, "\n");
+  return failures ? kExitFailed : kExitOk;
+}
+
+}  // namespace exo::pipeline

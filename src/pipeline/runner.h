@@ -1,0 +1,36 @@
+// The runner behind `exo-pipeline`: decides which stages are stale, runs them as child processes in order,
+// records successful runs in the lock file, and handles one-run-at-a-time locking and interruption.
+#pragma once
+
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include "pipeline/config.h"
+
+namespace exo::pipeline {
+
+/// Which stages to consider and how to run them.
+struct RunOptions {
+  std::vector<std::string> only;   ///< run exactly these stages (if stale or forced).
+  std::vector<std::string> force;  ///< rerun these even if up to date.
+  std::string from;                ///< start at this stage (in run order).
+  std::string until;               ///< stop after this stage, running only it and the stages it needs.
+  bool dry_run = false;            ///< print what would run and why; run nothing.
+  bool keep_going = false;         ///< after a failure, still run stages that do not depend on it.
+  std::string bin_dir;             ///< where the stage executables are (default: the runner's own folder).
+  LoadOptions load;                ///< passed on to every stage (config file, profile, --set, runs dir).
+  std::FILE* out = stdout;         ///< where the runner reports.
+};
+
+/// Runs the pipeline; returns the exit code (0 ok, 1 a stage failed or the run folder is locked, 2 config or
+/// input error, 130/143 interrupted).
+int run_pipeline(const PipelineConfig& config, const RunOptions& options);
+
+/// Prints every stage with its state and reason (as run --dry-run does); returns 0.
+int print_status(const PipelineConfig& config, const RunOptions& options);
+
+/// The folder of the running executable (for finding the stage executables beside exo-pipeline).
+std::string executable_dir();
+
+}  // namespace exo::pipeline

@@ -1,0 +1,361 @@
+#include "pipeline/schema.h"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <sstream>
+
+namespace exo::pipeline {
+
+namespace {
+
+std::string fmt(double v) {
+  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
+  std::ostringstream os;
+  os << v;
+  return os.str();
+}
+
+std::size_t edit_distance(const std::string& a, const std::string& b) {
+  std::vector<std::size_t> prev(b.size() + 1), cur(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) prev[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    cur[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      cur[j] = std::min({prev[j] + 1, cur[j - 1] + 1, prev[j - 1] + (a[i - 1] == b[j - 1] ? 0 : 1)});
+    }
+    std::swap(prev, cur);
+  }
+  return prev[b.size()];
+}
+
+void check_range(const Node& node, const Rule& rule, double v) {
+  const bool low_ok = rule.min_exclusive ? v > rule.min : v >= rule.min;
+  if (!low_ok || !(v <= rule.max) || std::isnan(v)) {
+    node.fail("expected " + rule.expectation() + ", got " + node.describe());
+  }
+}
+
+void validate_scalar(const Node& node, const Rule& rule, const std::string& base_dir) {
+  using T = Rule::Type;
+  const auto wrong = [&] {
+    node.fail("expected " + rule.expectation() + ", got " + (node.quoted() ? "the string " : std::string()) +
+              node.describe());
+  };
+  switch (rule.type) {
+    case T::kInt:
+      if (!node.is_integer()) wrong();
+      check_range(node, rule, static_cast<double>(node.as_int()));
+      break;
+    case T::kNumber:
+      if (!node.is_number()) wrong();
+      check_range(node, rule, node.as_double());
+      break;
+    case T::kBool:
+      if (!node.is_bool()) wrong();
+      break;
+    case T::kString:
+      if (!node.is_scalar()) wrong();
+      break;
+    case T::kEnum:
+      if (!node.is_scalar() ||
+          std::find(rule.allowed.begin(), rule.allowed.end(), node.text()) == rule.allowed.end()) {
+        wrong();
+      }
+      break;
+    case T::kInputFile: {
+      if (!node.is_scalar() || node.text().empty()) wrong();
+      const std::filesystem::path p = std::filesystem::path(base_dir) / node.text();
+      std::error_code ec;
+      if (!std::filesystem::is_regular_file(p, ec)) node.fail("no such file: " + p.lexically_normal().string());
+      break;
+    }
+    default: break;
+  }
+}
+
+void validate_rec(const Node& node, const Rule& rule, const std::string& base_dir, bool partial) {
+  using T = Rule::Type;
+  switch (rule.type) {
+    case T::kNumberList:
+    case T::kStringList: {
+      if (!node.is_sequence()) node.fail("expected " + rule.expectation() + ", got " + node.describe());
+      Rule leaf = rule;
+      leaf.type = rule.type == T::kNumberList ? T::kNumber : T::kString;
+      for (const Node& item : node.items()) validate_scalar(item, leaf, base_dir);
+      return;
+    }
+    case T::kMap: {
+      if (node.is_null()) {
+        if (!partial && !rule.required.empty()) {
+          node.fail("missing key \"" + rule.required.front() + "\"");
+        }
+        return;
+      }
+      if (!node.is_map()) node.fail("expected a map (" + rule.doc + "), got " + node.describe());
+      for (const auto& e : node.entries()) {
+        const Rule* c = rule.child(e.key);
+        if (c == nullptr) {
+          std::string msg = "unknown key";
+          std::string best;
+          std::size_t best_d = 3;
+          for (const auto& [k, r] : rule.children) {
+            const std::size_t d = edit_distance(k, e.key);
+            if (d < best_d) best_d = d, best = k;
+          }
+          if (!best.empty()) {
+            msg += "; did you mean \"" + best + "\"?";
+          } else {
+            msg += " (known keys:";
+            for (const auto& [k, r] : rule.children) msg += " " + k;
+            msg += ")";
+          }
+          throw InputError(e.key_mark, e.value.path(), msg);
+        }
+        validate_rec(e.value, *c, base_dir, partial);
+      }
+      if (!partial) {
+        for (const std::string& k : rule.required) {
+          if (node.find(k) == nullptr) throw InputError(node.mark(), join_path(node.path(), k), "missing key");
+        }
+      }
+      return;
+    }
+    case T::kMapOf: {
+      if (node.is_null()) return;
+      if (!node.is_map()) node.fail("expected a map (" + rule.doc + "), got " + node.describe());
+      for (const auto& e : node.entries()) validate_rec(e.value, *rule.element, base_dir, partial);
+      return;
+    }
+    default:
+      validate_scalar(node, rule, base_dir);
+  }
+}
+
+}  // namespace
+
+Rule Rule::integer(std::string doc, double min, double max, std::string unit) {
+  Rule r;
+  r.type = Type::kInt;
+  r.doc = std::move(doc);
+  r.min = min;
+  r.max = max;
+  r.unit = std::move(unit);
+  return r;
+}
+
+Rule Rule::number(std::string doc, std::string unit, double min, double max, bool min_exclusive) {
+  Rule r;
+  r.type = Type::kNumber;
+  r.doc = std::move(doc);
+  r.unit = std::move(unit);
+  r.min = min;
+  r.max = max;
+  r.min_exclusive = min_exclusive;
+  return r;
+}
+
+Rule Rule::boolean(std::string doc) {
+  Rule r;
+  r.type = Type::kBool;
+  r.doc = std::move(doc);
+  return r;
+}
+
+Rule Rule::string(std::string doc) {
+  Rule r;
+  r.type = Type::kString;
+  r.doc = std::move(doc);
+  return r;
+}
+
+Rule Rule::one_of(std::string doc, std::vector<std::string> allowed) {
+  Rule r;
+  r.type = Type::kEnum;
+  r.doc = std::move(doc);
+  r.allowed = std::move(allowed);
+  return r;
+}
+
+Rule Rule::input_file(std::string doc) {
+  Rule r;
+  r.type = Type::kInputFile;
+  r.doc = std::move(doc);
+  return r;
+}
+
+Rule Rule::number_list(std::string doc, std::string unit) {
+  Rule r;
+  r.type = Type::kNumberList;
+  r.doc = std::move(doc);
+  r.unit = std::move(unit);
+  return r;
+}
+
+Rule Rule::string_list(std::string doc) {
+  Rule r;
+  r.type = Type::kStringList;
+  r.doc = std::move(doc);
+  return r;
+}
+
+Rule Rule::map(std::string doc) {
+  Rule r;
+  r.type = Type::kMap;
+  r.doc = std::move(doc);
+  return r;
+}
+
+Rule Rule::map_of(std::string doc, Rule element) {
+  Rule r;
+  r.type = Type::kMapOf;
+  r.doc = std::move(doc);
+  r.element = std::make_shared<Rule>(std::move(element));
+  return r;
+}
+
+Rule& Rule::add(const std::string& key, Rule child_rule, bool is_required) {
+  children.emplace_back(key, std::move(child_rule));
+  if (is_required) required.push_back(key);
+  return *this;
+}
+
+const Rule* Rule::child(const std::string& key) const {
+  if (type == Type::kMapOf) return element.get();
+  for (const auto& [k, r] : children) {
+    if (k == key) return &r;
+  }
+  return nullptr;
+}
+
+std::string Rule::expectation() const {
+  const auto bounds = [&](const char* what) {
+    const bool lo = std::isfinite(min), hi = std::isfinite(max);
+    std::string s = what;
+    if (lo && hi) {
+      s += std::string(" in ") + (min_exclusive ? "(" : "[") + fmt(min) + ", " + fmt(max) + "]";
+    } else if (lo) {
+      s += std::string(min_exclusive ? " > " : " ≥ ") + fmt(min);
+    } else if (hi) {
+      s += " ≤ " + fmt(max);
+    }
+    return s;
+  };
+  switch (type) {
+    case Type::kInt: return bounds("an integer");
+    case Type::kNumber: return bounds("a number");
+    case Type::kBool: return "true or false";
+    case Type::kString: return "a string";
+    case Type::kEnum: {
+      std::string s = "one of";
+      for (std::size_t i = 0; i < allowed.size(); ++i) s += (i ? ", " : " ") + allowed[i];
+      return s;
+    }
+    case Type::kInputFile: return "a path to an existing file";
+    case Type::kNumberList: return "a list of numbers";
+    case Type::kStringList: return "a list of strings";
+    case Type::kMap: return "a map";
+    case Type::kMapOf: return "a map";
+  }
+  return "?";
+}
+
+void validate(const Node& node, const Rule& rule, const std::string& base_dir) {
+  validate_rec(node, rule, base_dir, false);
+}
+
+void validate_partial(const Node& node, const Rule& rule, const std::string& base_dir) {
+  validate_rec(node, rule, base_dir, true);
+}
+
+void collect_input_files(const Node& node, const Rule& rule, std::vector<std::string>& out) {
+  using T = Rule::Type;
+  if (rule.type == T::kInputFile && node.is_scalar()) {
+    out.push_back(node.text());
+  } else if (rule.type == T::kMap && node.is_map()) {
+    for (const auto& e : node.entries()) {
+      if (const Rule* c = rule.child(e.key)) collect_input_files(e.value, *c, out);
+    }
+  } else if (rule.type == T::kMapOf && node.is_map()) {
+    for (const auto& e : node.entries()) collect_input_files(e.value, *rule.element, out);
+  }
+}
+
+static Rule stage_rule() {
+  Rule r = Rule::map("one stage of the pipeline");
+  r.add("cmd", Rule::string("the stage executable in build/bin (exo-<stage>)"), true);
+  r.add("desc", Rule::string("one line on what the stage does"));
+  r.add("config", Rule::string_list("config sections or sub-paths the stage reads (hashed into its state)"));
+  r.add("inputs",
+        Rule::string_list("files it reads: \"<stage>/<file>\" for another stage's output, else a path relative "
+                          "to pipeline.yaml"));
+  r.add("outputs", Rule::string_list("files it writes into data/runs/<profile>/<stage>/"), true);
+  return r;
+}
+
+static Rule sections_rule() {
+  Rule r = Rule::map("config sections");
+  r.add("model", model_section());
+  r.add("subjects", subjects_section());
+  r.add("selftest", selftest_section());
+  return r;
+}
+
+static Rule make_pipeline_schema() {
+  Rule root = Rule::map("pipeline.yaml");
+  root.add("seed", Rule::integer("the top-level seed; each stage derives its own from it and its name", 0,
+                                 9.007199254740992e15),
+           true);
+  root.add("default_profile", Rule::string("the profile used when none is given (default: paper)"));
+  root.add("stages", Rule::map_of("the stage graph, in run order", stage_rule()), true);
+  Rule sections = sections_rule();
+  /* a profile overrides any section key; it is checked against the same rules, without required keys */
+  Rule overrides = Rule::map("keys a profile overrides");
+  for (const auto& [k, r] : sections.children) overrides.add(k, r);
+  overrides.add("seed", Rule::integer("the top-level seed", 0, 9.007199254740992e15));
+  root.add("profiles", Rule::map_of("named sets of overrides (paper, quick, ...)", overrides));
+  for (const auto& [k, r] : sections.children) root.add(k, r);
+  return root;
+}
+
+const Rule& pipeline_schema() {
+  static const Rule schema = make_pipeline_schema();
+  return schema;
+}
+
+const Rule* find_rule(const std::string& dotted) {
+  const Rule* r = &pipeline_schema();
+  std::string_view rest = dotted;
+  while (!rest.empty() && r != nullptr) {
+    const std::size_t dot = rest.find('.');
+    r = r->child(std::string(rest.substr(0, dot)));
+    rest = dot == std::string_view::npos ? std::string_view{} : rest.substr(dot + 1);
+  }
+  return r;
+}
+
+static void markdown_rec(const std::string& prefix, const Rule& rule, std::string& out) {
+  for (const auto& [k, r] : rule.children) {
+    const std::string key = prefix.empty() ? k : prefix + "." + k;
+    if (key == "profiles") continue;
+    if (r.type == Rule::Type::kMap) {
+      out += "| `" + key + "` | map |  | " + r.doc + " |\n";
+      markdown_rec(key, r, out);
+    } else if (r.type == Rule::Type::kMapOf) {
+      out += "| `" + key + ".<name>` | map |  | " + r.doc + " |\n";
+      if (r.element->type == Rule::Type::kMap) {
+        markdown_rec(key + ".<name>", *r.element, out);
+      }
+    } else {
+      out += "| `" + key + "` | " + r.expectation() + " | " + r.unit + " | " + r.doc + " |\n";
+    }
+  }
+}
+
+std::string schema_markdown() {
+  std::string out = "| key | type | unit | doc |\n|---|---|---|---|\n";
+  markdown_rec("", pipeline_schema(), out);
+  return out;
+}
+
+}  // namespace exo::pipeline

@@ -1,0 +1,12 @@
+// Schema of the `model` section: which model file, and the simulation options every stage shares.
+#include "pipeline/schema.h"
+
+namespace exo::pipeline {
+
+Rule model_section() {
+  Rule r = Rule::map("the musculoskeletal model and how it is simulated");
+  r.add("file", Rule::input_file("the model description (data/models/h0914v3.yaml), SI units"), true);
+  return r;
+}
+
+}  // namespace exo::pipeline

@@ -1,0 +1,199 @@
+#include "pipeline/stage.h"
+
+#include <chrono>
+#include <cmath>
+#include <csignal>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+
+#include "io/atomic_file.h"
+#include "io/hash.h"
+#include "io/yaml.h"
+#include "pipeline/state.h"
+
+namespace exo::pipeline {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+volatile std::sig_atomic_t g_stop_signal = 0;
+
+extern "C" void on_stop_signal(int sig) { g_stop_signal = sig; }
+
+}  // namespace
+
+void install_stop_handlers() {
+  struct sigaction sa;
+  std::memset(&sa, 0, sizeof sa);
+  sa.sa_handler = on_stop_signal;
+  sigemptyset(&sa.sa_mask);
+  sigaction(SIGINT, &sa, nullptr);
+  sigaction(SIGTERM, &sa, nullptr);
+}
+
+int stop_signal() { return g_stop_signal; }
+
+StageContext::StageContext(PipelineConfig config, const StageSpec& spec)
+    : config_(std::move(config)), spec_(spec), seed_(stage_seed(config_, spec_)) {
+  const Node sc = stage_config(config_, spec_);
+  provenance_.stage = spec_.name;
+  provenance_.config_hash = io::sha256_hex(canonical_json(sc));
+  for (const InputRef& in : resolve_inputs(config_, spec_)) {
+    if (!io::file_exists(in.path)) {
+      throw InputError(in.path, "input of stage " + spec_.name + " (" + in.written +
+                                    (in.producer.empty() ? ") does not exist"
+                                                         : ") does not exist; run stage " + in.producer + " first"));
+    }
+    provenance_.input_hashes.emplace_back(in.written, io::sha256_file(in.path));
+  }
+  provenance_.seed = seed_;
+  provenance_.git_revision = io::git_revision(config_.base_dir);
+  provenance_.program_version = io::program_version();
+  provenance_.start_time = io::utc_now_iso8601();
+  provenance_.config_yaml = io::to_yaml(sc);
+}
+
+const Node& StageContext::section(const std::string& path) const {
+  bool declared = false;
+  for (const std::string& c : spec_.config) declared |= c == path || path.rfind(c + ".", 0) == 0;
+  if (!declared) {
+    throw InputError(SourceMark{config_.file, spec_.mark.line, spec_.mark.col}, "stages." + spec_.name + ".config",
+                     "the stage reads \"" + path + "\" but does not declare it");
+  }
+  const Node* n = config_.root.find_path(path);
+  if (n == nullptr) {
+    throw InputError(SourceMark{config_.file, 0, 0}, path, "missing config section (stage " + spec_.name + ")");
+  }
+  return *n;
+}
+
+std::string StageContext::input(const std::string& written) const {
+  for (const InputRef& in : resolve_inputs(config_, spec_)) {
+    if (in.written == written) return in.path;
+  }
+  throw InputError(SourceMark{config_.file, spec_.mark.line, spec_.mark.col}, "stages." + spec_.name + ".inputs",
+                   "the stage reads \"" + written + "\" but does not declare it");
+}
+
+std::string StageContext::dir() const { return stage_dir(config_, spec_.name); }
+
+std::string StageContext::output(const std::string& name) const {
+  bool declared = false;
+  for (const std::string& o : spec_.outputs) declared |= o == name;
+  EXO_DEMAND(declared, "stage " + spec_.name + " writes undeclared output " + name);
+  io::make_dirs(dir());
+  return (fs::path(dir()) / name).string();
+}
+
+bool StageContext::stop_requested() const { return g_stop_signal != 0; }
+
+void StageContext::throw_if_stopped() const {
+  if (stop_requested()) throw StopRequested();
+}
+
+void StageContext::add_figure(const std::string& key, const std::string& json_value) {
+  figures_.emplace_back(key, json_value);
+}
+
+void StageContext::add_figure(const std::string& key, double value) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.10g", value);
+  figures_.emplace_back(key, std::isfinite(value) ? std::string(buf) : std::string("null"));
+}
+
+void StageContext::write_summary(double wall_s) const {
+  std::string s = "{\n  \"stage\": " + json_quote(spec_.name) + ",\n  \"summary\": " + json_quote(summary_line_) +
+                  ",\n  \"wall_s\": " + std::to_string(wall_s) + ",\n  \"figures\": {";
+  for (std::size_t i = 0; i < figures_.size(); ++i) {
+    s += (i ? ",\n    " : "\n    ") + json_quote(figures_[i].first) + ": " + figures_[i].second;
+  }
+  s += figures_.empty() ? "},\n" : "\n  },\n";
+  s += "  \"provenance\": " + io::provenance_json(provenance_) + "\n}\n";
+  io::make_dirs(dir());
+  io::write_file_atomic((fs::path(dir()) / "summary.json").string(), s);
+}
+
+int run_stage_main(int argc, char** argv, const std::function<void(StageContext&)>& body) {
+  install_stop_handlers();
+  const std::string exe = fs::path(argv[0]).filename().string();
+  LoadOptions opts;
+  std::string stage_name;
+  try {
+    for (int i = 1; i < argc; ++i) {
+      const std::string a = argv[i];
+      const auto value = [&]() -> std::string {
+        if (i + 1 >= argc) throw InputError("command line", a + " needs a value");
+        return argv[++i];
+      };
+      if (a == "--config") {
+        opts.config_file = value();
+      } else if (a == "--profile") {
+        opts.profile = value();
+      } else if (a == "--stage") {
+        stage_name = value();
+      } else if (a == "--set") {
+        opts.sets.push_back(value());
+      } else if (a == "--runs-dir") {
+        opts.runs_root = value();
+      } else if (a == "--reports-dir") {
+        opts.reports_root = value();
+      } else if (a == "--help" || a == "-h") {
+        std::printf("usage: %s [--config pipeline.yaml] [--profile P] [--stage NAME] [--set key=value]... "
+                    "[--runs-dir DIR]\n",
+                    exe.c_str());
+        return kExitOk;
+      } else {
+        throw InputError("command line", "unknown argument \"" + a + "\"");
+      }
+    }
+    PipelineConfig cfg = load_pipeline_config(opts);
+    const StageSpec* spec = nullptr;
+    if (!stage_name.empty()) {
+      spec = cfg.find_stage(stage_name);
+      if (spec == nullptr) throw InputError(cfg.file, "no stage named \"" + stage_name + "\"");
+    } else {
+      std::string candidates;
+      for (const StageSpec& s : cfg.stages) {
+        if (s.cmd != exe) continue;
+        candidates += (candidates.empty() ? "" : ", ") + s.name;
+        if (spec == nullptr) {
+          spec = &s;
+        } else {
+          throw InputError(cfg.file, exe + " runs several stages (" + candidates + "...): pass --stage NAME");
+        }
+      }
+      if (spec == nullptr) throw InputError(cfg.file, "no stage runs " + exe);
+    }
+    const StageSpec chosen = *spec;
+    StageContext ctx(std::move(cfg), chosen);
+    io::remove_temp_files(ctx.dir());
+    const auto t0 = std::chrono::steady_clock::now();
+    body(ctx);
+    ctx.throw_if_stopped();
+    for (const std::string& o : chosen.outputs) {
+      if (!io::file_exists((fs::path(ctx.dir()) / o).string())) {
+        std::fprintf(stderr, "%s: stage %s finished without writing its declared output %s\n", exe.c_str(),
+                     chosen.name.c_str(), o.c_str());
+        return kExitFailed;
+      }
+    }
+    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    ctx.write_summary(wall);
+    std::printf("%s: %s\n", chosen.name.c_str(), ctx.summary_line().empty() ? "done" : ctx.summary_line().c_str());
+    std::fflush(stdout);
+    return kExitOk;
+  } catch (const StopRequested&) {
+    std::fprintf(stderr, "%s: stopped by signal %d; nothing was published\n", exe.c_str(), stop_signal());
+    return stop_signal() == SIGINT ? kExitSigint : kExitSigterm;
+  } catch (const InputError& e) {
+    std::fprintf(stderr, "%s: %s\n", exe.c_str(), e.what());
+    return kExitInputError;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "%s: failed: %s\n", exe.c_str(), e.what());
+    return kExitFailed;
+  }
+}
+
+}  // namespace exo::pipeline

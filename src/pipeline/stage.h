@@ -1,0 +1,86 @@
+// The skeleton every stage executable shares: argument parsing, config loading and validation, inputs, outputs,
+// provenance, cooperative stop on SIGINT/SIGTERM, summary.json and exit codes. A stage main is one call:
+//
+//   int main(int argc, char** argv) {
+//     return exo::pipeline::run_stage_main(argc, argv, [](exo::pipeline::StageContext& ctx) { ...; });
+//   }
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <stdexcept>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "io/provenance.h"
+#include "pipeline/config.h"
+
+namespace exo::pipeline {
+
+/// Thrown by StageContext::throw_if_stopped() after SIGINT/SIGTERM; run_stage_main turns it into exit 130/143.
+class StopRequested : public std::runtime_error {
+ public:
+  StopRequested() : std::runtime_error("stop requested") {}
+};
+
+/// Exit codes shared by the runner and every stage.
+enum ExitCode : int { kExitOk = 0, kExitFailed = 1, kExitInputError = 2, kExitSigint = 130, kExitSigterm = 143 };
+
+/// What a running stage sees: its resolved config, its files, its seed and a stop flag.
+class StageContext {
+ public:
+  StageContext(PipelineConfig config, const StageSpec& spec);
+
+  const PipelineConfig& config() const { return config_; }
+  const StageSpec& spec() const { return spec_; }
+  /// A declared config section or sub-path ("training"); throws InputError when the stage does not declare it.
+  const Node& section(const std::string& path) const;
+  /// The path of a declared input (as written in pipeline.yaml); throws InputError when it does not exist.
+  std::string input(const std::string& written) const;
+  /// The path of a declared output in the stage's run folder (created); EXO_DEMAND that it is declared.
+  std::string output(const std::string& name) const;
+  /// The stage's run folder.
+  std::string dir() const;
+  /// The stage's seed (derived from the top-level seed and the stage name).
+  std::uint64_t seed() const { return seed_; }
+  /// Provenance for every output file (config hash, input hashes, seed, git revision, version, start time,
+  /// resolved config).
+  const io::Provenance& provenance() const { return provenance_; }
+
+  /// Whether SIGINT or SIGTERM arrived; long loops check it at least every second.
+  bool stop_requested() const;
+  /// Throws StopRequested if a stop was requested.
+  void throw_if_stopped() const;
+
+  /// Adds a key figure to summary.json (value as JSON text, e.g. "1.2" or "\"ok\"").
+  void add_figure(const std::string& key, const std::string& json_value);
+  void add_figure(const std::string& key, double value);
+  /// The one-line summary printed at the end and stored in summary.json.
+  void set_summary_line(std::string line) { summary_line_ = std::move(line); }
+  const std::string& summary_line() const { return summary_line_; }
+
+  /// Writes summary.json atomically (called by run_stage_main after a successful body).
+  void write_summary(double wall_s) const;
+
+ private:
+  PipelineConfig config_;
+  StageSpec spec_;
+  std::uint64_t seed_;
+  io::Provenance provenance_;
+  std::vector<std::pair<std::string, std::string>> figures_;
+  std::string summary_line_;
+};
+
+/// Parses `--config FILE --profile P --stage NAME --runs-dir DIR --set k=v ...`, loads the config, runs `body`
+/// and maps the outcome to an exit code: 0 ok (summary.json written), 2 InputError, 1 other failures (including a
+/// declared output the body did not write), 130/143 when stopped by SIGINT/SIGTERM. Without --stage, the stage
+/// is the one whose cmd is this executable's name.
+int run_stage_main(int argc, char** argv, const std::function<void(StageContext&)>& body);
+
+/// Installs SIGINT/SIGTERM handlers that set the stop flag read by stop_signal(); idempotent.
+void install_stop_handlers();
+/// 0 if no stop signal arrived, else the signal number.
+int stop_signal();
+
+}  // namespace exo::pipeline

@@ -1,0 +1,57 @@
+// Up-to-date logic: a stage's state hash over (its resolved config, the content hashes of its inputs, its
+// executable's content hash, its declared inputs/outputs and seed), the lock file that records it, and reasons.
+#pragma once
+
+#include <map>
+#include <set>
+#include <string>
+
+#include "pipeline/config.h"
+
+namespace exo::pipeline {
+
+/// What a stage was (or would be) run with, and what it produced.
+struct StageState {
+  std::string hash;                                  ///< SHA-256 over everything below except outputs.
+  std::map<std::string, std::string> config_values;  ///< flattened resolved config: "training.lr" → canonical value.
+  std::map<std::string, std::string> input_hashes;   ///< input as written → SHA-256 of its content.
+  std::string exe_hash;                              ///< SHA-256 of the stage executable.
+  std::string definition;                            ///< cmd, inputs, outputs and seed as canonical text.
+  std::map<std::string, std::string> output_hashes;  ///< output name → SHA-256 (after a successful run).
+  std::string finished;                              ///< UTC time the run finished.
+  double wall_s = 0;                                 ///< wall time of the run [s].
+};
+
+/// The run folder's record of successful stage runs (data/runs/<profile>/pipeline.lock, JSON).
+struct LockFile {
+  std::map<std::string, StageState> stages;
+};
+
+/// Reads a lock file; a missing or unreadable one is empty (every stage is then "never run").
+LockFile load_lock(const std::string& path);
+/// Writes a lock file atomically.
+void save_lock(const std::string& path, const LockFile& lock);
+/// <runs_dir>/pipeline.lock.
+std::string lock_path(const PipelineConfig& config);
+
+/// Canonical JSON of a config tree for hashing: numbers in shortest round-trip form (3e-4 == 0.0003), map order
+/// as written, strings quoted. Comments and formatting never reach it.
+std::string canonical_json(const Node& node);
+
+/// The state a stage would run with now. Inputs that do not exist yet are recorded with an empty hash.
+/// `bin_dir` holds the stage executables. Throws InputError when the executable is missing.
+StageState compute_state(const PipelineConfig& config, const StageSpec& stage, const std::string& bin_dir);
+
+/// Whether a stage is up to date, and why not.
+struct Freshness {
+  bool up_to_date = false;
+  std::string reason;   ///< "up to date", "never run", "config training.lr changed", "input ... changed", ...
+  StageState current;   ///< the state it would run with.
+};
+
+/// Compares the current state with the lock. `pending` names stages that will rerun before this one (dry-run):
+/// a stage reading their outputs is reported as "after <stage> reruns" unless it is stale for its own reasons.
+Freshness check_stage(const PipelineConfig& config, const StageSpec& stage, const LockFile& lock,
+                      const std::string& bin_dir, const std::set<std::string>& pending);
+
+}  // namespace exo::pipeline

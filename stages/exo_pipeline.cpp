@@ -1,0 +1,84 @@
+// exo-pipeline: validate pipeline.yaml, show what is stale and why, and run the stages in order.
+//   exo-pipeline run [--profile P] [--only S] [--from S] [--until S] [--force S] [--dry-run] [--keep-going]
+//   exo-pipeline status | validate | config | schema      (each takes --config FILE, --profile P, --set k=v)
+#include <cstdio>
+#include <string>
+
+#include "core/error.h"
+#include "io/yaml.h"
+#include "pipeline/runner.h"
+#include "pipeline/schema.h"
+#include "pipeline/stage.h"
+
+namespace {
+
+void usage(std::FILE* f) {
+  std::fprintf(f,
+               "usage: exo-pipeline <run|status|validate|config|schema> [options]\n"
+               "  --config FILE     pipeline file (default pipeline.yaml)\n"
+               "  --profile P       profile (default: default_profile, else paper)\n"
+               "  --set KEY=VALUE   override a config key (repeatable)\n"
+               "  --runs-dir DIR    run folders root (default <config dir>/data/runs)\n"
+               "  --reports-dir DIR reports root (default <config dir>/reports)\n"
+               "run options:\n"
+               "  --only S  --from S  --until S  --force S (repeatable)  --dry-run  --keep-going\n"
+               "exit codes: 0 ok, 1 stage failed or run folder locked, 2 config or input error, 130/143 interrupted\n");
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  using namespace exo::pipeline;
+  if (argc < 2 || std::string(argv[1]) == "--help" || std::string(argv[1]) == "-h") {
+    usage(argc < 2 ? stderr : stdout);
+    return argc < 2 ? kExitInputError : kExitOk;
+  }
+  const std::string cmd = argv[1];
+  RunOptions opts;
+  try {
+    if (cmd != "run" && cmd != "status" && cmd != "validate" && cmd != "config" && cmd != "schema") {
+      throw exo::InputError("command line", "unknown command \"" + cmd + "\" (run, status, validate, config, schema)");
+    }
+    for (int i = 2; i < argc; ++i) {
+      const std::string a = argv[i];
+      const auto value = [&]() -> std::string {
+        if (i + 1 >= argc) throw exo::InputError("command line", a + " needs a value");
+        return argv[++i];
+      };
+      if (a == "--config") opts.load.config_file = value();
+      else if (a == "--profile") opts.load.profile = value();
+      else if (a == "--set") opts.load.sets.push_back(value());
+      else if (a == "--runs-dir") opts.load.runs_root = value();
+      else if (a == "--reports-dir") opts.load.reports_root = value();
+      else if (a == "--bin-dir") opts.bin_dir = value();
+      else if (a == "--only" && cmd == "run") opts.only.push_back(value());
+      else if (a == "--force" && cmd == "run") opts.force.push_back(value());
+      else if (a == "--from" && (cmd == "run" || cmd == "status")) opts.from = value();
+      else if (a == "--until" && (cmd == "run" || cmd == "status")) opts.until = value();
+      else if (a == "--dry-run" && cmd == "run") opts.dry_run = true;
+      else if (a == "--keep-going" && cmd == "run") opts.keep_going = true;
+      else throw exo::InputError("command line", "unknown option \"" + a + "\" for " + cmd);
+    }
+    if (cmd == "schema") {
+      std::fputs(schema_markdown().c_str(), stdout);
+      return kExitOk;
+    }
+    const PipelineConfig cfg = load_pipeline_config(opts.load);
+    if (cmd == "validate") {
+      std::printf("%s: valid (profile %s, %zu stages)\n", cfg.file.c_str(), cfg.profile.c_str(), cfg.stages.size());
+      return kExitOk;
+    }
+    if (cmd == "config") {
+      std::fputs(exo::io::to_yaml(cfg.root).c_str(), stdout);
+      return kExitOk;
+    }
+    if (cmd == "status") return print_status(cfg, opts);
+    return run_pipeline(cfg, opts);
+  } catch (const exo::InputError& e) {
+    std::fprintf(stderr, "exo-pipeline: %s\n", e.what());
+    return kExitInputError;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "exo-pipeline: failed: %s\n", e.what());
+    return kExitFailed;
+  }
+}

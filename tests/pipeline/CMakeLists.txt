@@ -1,0 +1,23 @@
+# The runner's tests drive the real exo-pipeline with a test-only stage executable (bin/exo-selftest).
+if(TARGET exo_pipeline)
+  add_executable(exo-selftest ${CMAKE_CURRENT_SOURCE_DIR}/selftest_stage.cpp)
+  target_compile_options(exo-selftest PRIVATE ${EXO_WARNINGS})
+  target_link_libraries(exo-selftest PRIVATE exo_pipeline)
+endif()
+exo_add_test(pipeline/config LIBS exo_pipeline)
+exo_add_test(pipeline/runner LIBS exo_pipeline LABELS stage TIMEOUT 300)
+exo_add_test(pipeline/progress LIBS exo_pipeline)
+if(TARGET test_pipeline_runner)
+  add_dependencies(test_pipeline_runner exo-selftest exo-pipeline)
+endif()
+if(TARGET test_pipeline_config)
+  add_dependencies(test_pipeline_config exo-pipeline)
+endif()
+
+# The project's own pipeline, quick profile, end to end (into the build tree, not data/runs/).
+if(TARGET exo-pipeline)
+  add_test(NAME pipeline_quick_end_to_end
+           COMMAND exo-pipeline run --profile quick --config ${PROJECT_SOURCE_DIR}/pipeline.yaml
+                   --runs-dir ${PROJECT_BINARY_DIR}/pipeline-runs --reports-dir ${PROJECT_BINARY_DIR}/pipeline-reports)
+  set_tests_properties(pipeline_quick_end_to_end PROPERTIES LABELS stage TIMEOUT 1800)
+endif()

@@ -1,0 +1,198 @@
+// Validation before anything runs: malformed pipeline files and overrides give exit 2 and name
+// `pipeline.yaml:LINE:COL` and the key. Checked through the real exo-pipeline executable.
+#include "pipeline/config.h"
+
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <regex>
+
+#include "pipeline/schema.h"
+#include "testing/run_command.h"
+#include "testing/scratch_dir.h"
+
+namespace exo::pipeline {
+namespace {
+
+const char* kValid =
+    "seed: 1\n"                                // 1
+    "stages:\n"                                // 2
+    "  a:\n"                                   // 3
+    "    cmd: exo-selftest\n"                  // 4
+    "    config: [selftest.a]\n"               // 5
+    "    outputs: [a.txt]\n"                   // 6
+    "  b:\n"                                   // 7
+    "    cmd: exo-selftest\n"                  // 8
+    "    config: [selftest.b]\n"               // 9
+    "    inputs: [a/a.txt]\n"                  // 10
+    "    outputs: [b.txt, b.h5]\n"             // 11
+    "selftest:\n"                              // 12
+    "  a: {value: x}\n"                        // 13
+    "  b: {value: y, sleep_s: 0}\n"            // 14
+    "profiles:\n"                              // 15
+    "  paper: {}\n"                            // 16
+    "  quick: {selftest: {a: {value: q}}}\n";  // 17
+
+/* kValid with line `line` (1-based) replaced by `text` ("" deletes it; a text ending in \n inserts before) */
+std::string with_line(int line, const std::string& text) {
+  std::string out;
+  std::istringstream in(kValid);
+  std::string l;
+  int n = 0;
+  while (std::getline(in, l)) {
+    ++n;
+    if (n == line) {
+      if (!text.empty() && text.back() == '\n') {
+        out += text + l + "\n";
+      } else if (!text.empty()) {
+        out += text + "\n";
+      }
+    } else {
+      out += l + "\n";
+    }
+  }
+  return out;
+}
+
+struct Case {
+  const char* name;
+  std::string yaml;
+  std::string args;      // extra command-line arguments
+  std::string expected;  // a regex the message must contain
+};
+
+class MalformedConfig : public ::testing::TestWithParam<Case> {};
+
+TEST_P(MalformedConfig, ExitsTwoNamingLineAndKey) {
+  const Case& c = GetParam();
+  exo::testing::ScratchDir dir;
+  std::ofstream(dir.file("pipeline.yaml")) << c.yaml;
+  const auto r = exo::testing::run_command("cd " + dir.path().string() + " && " +
+                                           exo::testing::bin("exo-pipeline") + " validate --config pipeline.yaml " +
+                                           c.args);
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_TRUE(std::regex_search(r.output, std::regex(c.expected))) << "output: " << r.output
+                                                                   << "\nexpected: " << c.expected;
+  /* nothing ran: no run folder was created */
+  EXPECT_FALSE(std::filesystem::exists(dir.path() / "data"));
+}
+
+std::vector<Case> cases() {
+  return {
+      {"misspelt_top_key", with_line(1, "seeed: 1"), "", "pipeline.yaml:1:1: seeed: unknown key; did you mean \"seed\""},
+      {"seed_not_integer", with_line(1, "seed: 3e7x"), "",
+       "pipeline.yaml:1:7: seed: expected an integer in \\[0, .*\\], got \"3e7x\""},
+      {"seed_negative", with_line(1, "seed: -1"), "", "pipeline.yaml:1:7: seed: expected an integer"},
+      {"seed_fraction", with_line(1, "seed: 1.5"), "", "pipeline.yaml:1:7: seed: expected an integer"},
+      {"seed_quoted", with_line(1, "seed: \"12\""), "", "pipeline.yaml:1:7: seed: .*got the string \"12\""},
+      {"stage_without_cmd", with_line(4, ""), "", "pipeline.yaml:4:5: stages.a.cmd: missing key"},
+      {"cmd_with_path", with_line(4, "    cmd: /bin/sh"), "", "pipeline.yaml:4:10: stages.a.cmd: expected an executable"},
+      {"outputs_not_list", with_line(6, "    outputs: a.txt"), "",
+       "pipeline.yaml:6:14: stages.a.outputs: expected a list of strings"},
+      {"duplicate_output", with_line(6, "    outputs: [a.txt, a.txt]"), "",
+       "pipeline.yaml:6:22: stages.a.outputs\\[1\\]: duplicate output"},
+      {"output_with_folder", with_line(6, "    outputs: [x/a.txt]"), "",
+       "pipeline.yaml:6:15: stages.a.outputs\\[0\\]: expected a plain file name"},
+      {"input_nobody_writes", with_line(10, "    inputs: [a/zzz.txt]"), "",
+       "pipeline.yaml:10:14: stages.b.inputs\\[0\\]: stage \"a\" does not write \"zzz.txt\""},
+      {"input_missing_file", with_line(10, "    inputs: [nosuch/file.txt]"), "",
+       "pipeline.yaml:10:14: stages.b.inputs\\[0\\]: no stage writes \"nosuch/file.txt\""},
+      {"cycle", with_line(6, "    inputs: [b/b.txt]\n"), "", "pipeline.yaml:3:3: stages.a: the stage graph has a cycle"},
+      {"misspelt_stage_key", with_line(6, "    outptus: [a.txt]"), "",
+       "pipeline.yaml:6:5: stages.a.outptus: unknown key; did you mean \"outputs\""},
+      {"unknown_config_section", with_line(5, "    config: [training]"), "",
+       "pipeline.yaml:5:14: stages.a.config\\[0\\]: not a config section"},
+      {"number_wrong_type", with_line(14, "  b: {value: y, sleep_s: fast}"), "",
+       "pipeline.yaml:14:26: selftest.b.sleep_s: expected a number in \\[0, 3600\\], got \"fast\""},
+      {"number_out_of_range", with_line(14, "  b: {value: y, sleep_s: -5}"), "",
+       "pipeline.yaml:14:26: selftest.b.sleep_s: expected a number in \\[0, 3600\\], got \"-5\""},
+      {"bool_wrong", with_line(14, "  b: {value: y, fail: maybe}"), "",
+       "pipeline.yaml:14:23: selftest.b.fail: expected true or false, got \"maybe\""},
+      {"misspelt_section_key", with_line(13, "  a: {valeu: x}"), "",
+       "pipeline.yaml:13:7: selftest.a.valeu: unknown key; did you mean \"value\""},
+      {"profile_unknown_key", with_line(17, "  quick: {selftest: {a: {vale: q}}}"), "",
+       "pipeline.yaml:17:26: profiles.quick.selftest.a.vale: unknown key"},
+      {"profile_wrong_type", with_line(17, "  quick: {seed: x}"), "", "pipeline.yaml:17:17: profiles.quick.seed: expected an integer"},
+      {"yaml_syntax", with_line(2, "stages: [\n"), "", "pipeline.yaml:[0-9]+:[0-9]+: malformed YAML"},
+      {"duplicate_key", with_line(2, "seed: 2\n"), "", "pipeline.yaml:2:1: seed: duplicate key"},
+      {"unknown_profile", kValid, "--profile nope", "profiles: profile \"nope\" is not defined \\(defined: paper, quick\\)"},
+      {"set_wrong_type", kValid, "--set selftest.a.sleep_s=3e7x", "selftest.a.sleep_s: expected a number"},
+      {"set_unknown_key", kValid, "--set selftest.a.nope=1", "selftest.a.nope: unknown key"},
+      {"set_stage_graph", kValid, "--set stages.a.cmd=x", "--set overrides config sections"},
+      {"top_level_not_map", "- a\n- b\n", "", "pipeline.yaml:1:1: expected a map at the top level"},
+      {"missing_model_file", std::string(kValid) + "model: {file: nope.yaml}\n", "",
+       "pipeline.yaml:18:15: model.file: no such file"},
+      {"misspelt_stages", with_line(2, "stagez:"), "", "pipeline.yaml:2:1: stagez: unknown key; did you mean \"stages\""},
+      {"anchor", with_line(13, "  a: &x {value: x}"), "", "pipeline.yaml:13:6: YAML anchors and aliases are not supported"},
+  };
+}
+
+INSTANTIATE_TEST_SUITE_P(Validation, MalformedConfig, ::testing::ValuesIn(cases()),
+                         [](const ::testing::TestParamInfo<Case>& i) { return std::string(i.param.name); });
+
+TEST(Config, ValidLoadsWithProfileAndSet) {
+  exo::testing::ScratchDir dir;
+  std::ofstream(dir.file("pipeline.yaml")) << kValid;
+  LoadOptions o;
+  o.config_file = dir.file("pipeline.yaml");
+  o.profile = "quick";
+  o.sets = {"selftest.b.sleep_s=0.5"};
+  const PipelineConfig c = load_pipeline_config(o);
+  EXPECT_EQ(c.profile, "quick");
+  ASSERT_EQ(c.stages.size(), 2u);
+  EXPECT_EQ(c.root.find_path("selftest.a.value")->as_string(), "q");
+  EXPECT_DOUBLE_EQ(c.root.find_path("selftest.b.sleep_s")->as_double(), 0.5);
+  EXPECT_EQ(c.runs_dir, (dir.path() / "data" / "runs" / "quick").string());
+  const auto inputs = resolve_inputs(c, c.stages[1]);
+  ASSERT_EQ(inputs.size(), 1u);
+  EXPECT_EQ(inputs[0].producer, "a");
+  EXPECT_EQ(downstream_of(c, "a"), std::vector<std::string>{"b"});
+  EXPECT_NE(stage_seed(c, c.stages[0]), stage_seed(c, c.stages[1]));
+}
+
+TEST(Config, RunOrderFollowsDependenciesNotFileOrder) {
+  exo::testing::ScratchDir dir;
+  std::ofstream(dir.file("pipeline.yaml")) << "seed: 1\nstages:\n"
+                                              "  late: {cmd: exo-selftest, inputs: [early/e.txt], outputs: [l.txt]}\n"
+                                              "  early: {cmd: exo-selftest, outputs: [e.txt]}\n";
+  LoadOptions o;
+  o.config_file = dir.file("pipeline.yaml");
+  const PipelineConfig c = load_pipeline_config(o);
+  ASSERT_EQ(c.stages.size(), 2u);
+  EXPECT_EQ(c.stages[0].name, "early");
+  EXPECT_EQ(c.stages[1].name, "late");
+}
+
+TEST(Config, TheProjectPipelineIsValid) {
+  LoadOptions o;
+  o.config_file = std::string(EXO_SOURCE_DIR) + "/pipeline.yaml";
+  for (const char* profile : {"paper", "quick"}) {
+    o.profile = profile;
+    EXPECT_NO_THROW(load_pipeline_config(o)) << profile;
+  }
+}
+
+TEST(Schema, EveryLeafHasDocAndNumbersHaveUnits) {
+  const std::string md = schema_markdown();
+  std::istringstream in(md);
+  std::string line;
+  int rows = 0;
+  while (std::getline(in, line)) {
+    if (line.rfind("| `", 0) != 0) continue;
+    ++rows;
+    /* cells: "", key, type, unit, doc, "" */
+    std::vector<std::string> cells;
+    std::size_t start = 0, bar;
+    while ((bar = line.find(" | ", start)) != std::string::npos) cells.push_back(line.substr(start, bar - start)), start = bar + 3;
+    cells.push_back(line.substr(start));
+    ASSERT_EQ(cells.size(), 4u) << line;
+    EXPECT_GT(cells[3].size(), 3u) << "no doc: " << line;
+    if (cells[1].find("a number") != std::string::npos || cells[1].find("an integer") != std::string::npos) {
+      EXPECT_FALSE(cells[2].empty()) << "no unit: " << line;
+    }
+  }
+  EXPECT_GT(rows, 10);
+}
+
+}  // namespace
+}  // namespace exo::pipeline

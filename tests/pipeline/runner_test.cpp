@@ -1,0 +1,251 @@
+// The runner end to end: real exo-pipeline, real stage processes (exo-selftest), real files.
+#include "pipeline/runner.h"
+
+#include <fcntl.h>
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/file.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <fstream>
+#include <regex>
+#include <set>
+#include <thread>
+
+#include "io/atomic_file.h"
+#include "io/hdf5.h"
+#include "testing/run_command.h"
+#include "testing/scratch_dir.h"
+
+namespace exo::pipeline {
+namespace {
+
+const char* kPipeline =
+    "# test pipeline\n"
+    "seed: 1\n"
+    "stages:\n"
+    "  a: {cmd: exo-selftest, config: [selftest.a], outputs: [a.txt]}\n"
+    "  b: {cmd: exo-selftest, config: [selftest.b], inputs: [a/a.txt], outputs: [b.txt, b.h5]}\n"
+    "  c: {cmd: exo-selftest, config: [selftest.c], inputs: [b/b.txt], outputs: [c.txt]}\n"
+    "  d: {cmd: exo-selftest, config: [selftest.d], outputs: [d.txt]}\n"
+    "selftest:\n"
+    "  a: {value: x}\n"
+    "  b: {value: y}\n"
+    "  c: {value: z}\n"
+    "  d: {value: w}\n"
+    "profiles: {paper: {}, quick: {}}\n";
+
+class Runner : public ::testing::Test {
+ protected:
+  void SetUp() override { write(kPipeline); }
+  void write(const std::string& yaml) { std::ofstream(dir_.file("pipeline.yaml")) << yaml; }
+  std::string edit(const std::string& from, const std::string& to) {
+    std::string y = io::read_file(dir_.file("pipeline.yaml"));
+    const auto pos = y.find(from);
+    EXPECT_NE(pos, std::string::npos) << from;
+    y.replace(pos, from.size(), to);
+    write(y);
+    return y;
+  }
+  std::string cmd(const std::string& args) const {
+    return "cd " + dir_.path().string() + " && exec " + exo::testing::bin("exo-pipeline") + " " + args +
+           " --config pipeline.yaml";
+  }
+  exo::testing::CommandResult run(const std::string& args = "") {
+    return exo::testing::run_command(cmd("run " + args));
+  }
+  /* the stages a run started, from its ": running (" lines */
+  static std::set<std::string> started(const std::string& out) {
+    std::set<std::string> s;
+    std::regex re("\\] ([a-z]+): running");
+    for (auto it = std::sregex_iterator(out.begin(), out.end(), re); it != std::sregex_iterator(); ++it) {
+      s.insert((*it)[1]);
+    }
+    return s;
+  }
+  std::string out_file(const std::string& stage, const std::string& f) const {
+    return dir_.file("data/runs/paper/" + stage + "/" + f);
+  }
+  exo::testing::ScratchDir dir_;
+};
+
+using Set = std::set<std::string>;
+
+TEST_F(Runner, FirstRunRunsAllSecondRunsNone) {
+  auto r = run();
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_EQ(started(r.output), (Set{"a", "b", "c", "d"}));
+  EXPECT_NE(r.output.find("done in"), std::string::npos);
+  EXPECT_NE(r.output.find("wrote 2 outputs"), std::string::npos) << "summary line of b";
+  EXPECT_TRUE(io::file_exists(out_file("b", "summary.json")));
+  r = run();
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_TRUE(started(r.output).empty()) << r.output;
+  EXPECT_NE(r.output.find("ran 0 stages, 4 up to date"), std::string::npos) << r.output;
+  /* outputs carry provenance */
+  io::H5Reader h5(out_file("b", "b.h5"));
+  EXPECT_EQ(h5.read_string_attribute("/", "stage"), "b");
+  EXPECT_FALSE(h5.read_string_attribute("/", "config_hash").empty());
+  EXPECT_NE(h5.read_string_attribute("/", "input_hashes").find("a/a.txt"), std::string::npos);
+}
+
+TEST_F(Runner, DryRunAndStatusGiveReasons) {
+  auto r = run("--dry-run");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("run  a                never run"), std::string::npos) << r.output;
+  EXPECT_FALSE(std::filesystem::exists(dir_.path() / "data" / "runs" / "paper" / "a")) << "dry run ran nothing";
+  ASSERT_EQ(run().exit_code, 0);
+  edit("b: {value: y}", "b: {value: y2}");
+  r = run("--dry-run");
+  EXPECT_NE(r.output.find("ok   a                up to date"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("run  b                config selftest.b.value changed"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("run  c                after b reruns"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("ok   d                up to date"), std::string::npos) << r.output;
+  r = exo::testing::run_command(cmd("status"));
+  EXPECT_EQ(r.exit_code, 0);
+  EXPECT_NE(r.output.find("2 of 4 stages would run"), std::string::npos) << r.output;
+}
+
+TEST_F(Runner, ConfigChangeRerunsThatStageAndDownstreamOnly) {
+  ASSERT_EQ(run().exit_code, 0);
+  edit("b: {value: y}", "b: {value: y2}");
+  auto r = run();
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_EQ(started(r.output), (Set{"b", "c"}));
+  /* an input edited by hand reruns its reader */
+  std::ofstream(out_file("a", "a.txt")) << "tampered";
+  r = run("--dry-run");
+  EXPECT_NE(r.output.find("run  a                output a.txt changed since it was written"), std::string::npos)
+      << r.output;
+}
+
+TEST_F(Runner, CommentsFormattingAndEquivalentNumbersRerunNothing) {
+  ASSERT_EQ(run().exit_code, 0);
+  std::string y = kPipeline;
+  y = "# a new comment\n" + y;
+  y.replace(y.find("a: {value: x}"), 13, "a:   {value: x}   # same value");
+  write(y);
+  auto r = run();
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_TRUE(started(r.output).empty()) << r.output;
+  /* 1e-4 and 0.0001 are the same number */
+  edit("d: {value: w}", "d: {value: w, sleep_s: 1e-4}");
+  ASSERT_EQ(run().exit_code, 0);
+  edit("sleep_s: 1e-4", "sleep_s: 0.0001");
+  r = run();
+  EXPECT_TRUE(started(r.output).empty()) << r.output;
+}
+
+TEST_F(Runner, ByteIdenticalOutputsDoNotMakeLaterStagesStale) {
+  edit("b: {value: y}", "b: {value: y, constant: true}");
+  ASSERT_EQ(run().exit_code, 0);
+  edit("a: {value: x}", "a: {value: x2}");
+  auto r = run();
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_EQ(started(r.output), (Set{"a", "b"})) << "b's output is unchanged, so c stays up to date";
+}
+
+TEST_F(Runner, SelectionFlags) {
+  ASSERT_EQ(run("--until b").exit_code, 0);
+  EXPECT_TRUE(io::file_exists(out_file("b", "b.txt")));
+  EXPECT_FALSE(io::file_exists(out_file("c", "c.txt")));
+  auto r = run("--only d");
+  EXPECT_EQ(started(r.output), (Set{"d"}));
+  r = run("--force a --only a");
+  EXPECT_EQ(started(r.output), (Set{"a"}));
+  EXPECT_NE(r.output.find("running (forced)"), std::string::npos);
+  r = run("--from c");
+  EXPECT_EQ(started(r.output), (Set{"c"}));
+  r = run("--only nope");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.output.find("--only nope: no such stage (stages: a, b, c, d)"), std::string::npos) << r.output;
+}
+
+TEST_F(Runner, FailureStopsUnlessKeepGoing) {
+  edit("b: {value: y}", "b: {value: y, fail: true}");
+  auto r = run();
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_NE(r.output.find("b: FAILED (exit 1)"), std::string::npos) << r.output;
+  EXPECT_FALSE(io::file_exists(out_file("d", "d.txt")));
+  r = run("--keep-going");
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.output.find("c: not run (b failed)"), std::string::npos) << r.output;
+  EXPECT_TRUE(io::file_exists(out_file("d", "d.txt")));
+  /* a declared output that is not written is a failure, never a success */
+  edit("b: {value: y, fail: true}", "b: {value: y, skip_output: b.h5}");
+  r = run();
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.output.find("without writing its declared output b.h5"), std::string::npos) << r.output;
+}
+
+TEST_F(Runner, SecondRunIsRefusedWhileTheLockIsHeld) {
+  std::filesystem::create_directories(dir_.path() / "data/runs/paper");
+  const std::string lock = dir_.file("data/runs/paper/.run.lock");
+  const int fd = ::open(lock.c_str(), O_RDWR | O_CREAT, 0644);
+  ASSERT_GE(fd, 0);
+  ASSERT_EQ(::flock(fd, LOCK_EX | LOCK_NB), 0);
+  const std::string pid = "4242\n";
+  ASSERT_EQ(::write(fd, pid.data(), pid.size()), static_cast<ssize_t>(pid.size()));
+  auto r = run();
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.output.find("another run holds"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("(pid 4242)"), std::string::npos) << r.output;
+  ::close(fd);
+  r = run();
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+}
+
+TEST_F(Runner, SigtermMidStageStopsCleanlyAndTheNextRunResumes) {
+  ASSERT_EQ(run().exit_code, 0);
+  edit("b: {value: y}", "b: {value: y2, sleep_s: 60}");
+  const pid_t child = ::fork();
+  ASSERT_GE(child, 0);
+  if (child == 0) {
+    const int devnull = ::open("/dev/null", O_WRONLY);
+    ::dup2(devnull, 1);
+    ::dup2(devnull, 2);
+    ::execl("/bin/sh", "sh", "-c", cmd("run").c_str(), nullptr);
+    _exit(127);
+  }
+  /* wait until stage b has staged its temp output, then stop the runner */
+  const auto b_dir = dir_.path() / "data/runs/paper/b";
+  bool staged = false;
+  for (int i = 0; i < 500 && !staged; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    for (const auto& e : std::filesystem::directory_iterator(b_dir)) {
+      staged |= e.path().filename().string().rfind(".tmp-", 0) == 0;
+    }
+  }
+  ASSERT_TRUE(staged);
+  const auto t0 = std::chrono::steady_clock::now();
+  ::kill(child, SIGTERM);
+  int status = 0;
+  ::waitpid(child, &status, 0);
+  const double stop_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 143);
+  EXPECT_LT(stop_s, 5.0);
+  for (const auto& e : std::filesystem::recursive_directory_iterator(dir_.path() / "data")) {
+    EXPECT_NE(e.path().filename().string().rfind(".tmp-", 0), 0u) << "temp file left: " << e.path();
+  }
+  /* b's previous outputs are intact and the next run resumes at b */
+  EXPECT_TRUE(io::file_exists(out_file("b", "b.txt")));
+  edit("sleep_s: 60", "sleep_s: 0");
+  auto r = run();
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_EQ(started(r.output), (Set{"b", "c"})) << r.output;
+}
+
+TEST_F(Runner, ProfilesHaveSeparateRunFolders) {
+  edit("quick: {}", "quick: {selftest: {a: {value: q}}}");
+  ASSERT_EQ(run("--profile quick").exit_code, 0);
+  EXPECT_EQ(io::read_file(dir_.file("data/runs/quick/a/a.txt")).substr(0, 2), "q\n");
+  EXPECT_FALSE(io::file_exists(out_file("a", "a.txt")));
+  auto r = run("--profile quick");
+  EXPECT_TRUE(started(r.output).empty());
+}
+
+}  // namespace
+}  // namespace exo::pipeline
