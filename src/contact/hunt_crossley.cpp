@@ -6,18 +6,21 @@
 namespace exo::contact {
 
 double hertz_coefficient(double stiffness, double radius) {
-  /* Simbody stores E^(2/3) per surface; equal surfaces: s = 1/2, k_s = E^(2/3)/2, f = (4/3) k_s^(3/2) √R x^(3/2). */
+  /* Simbody stores E^(2/3) per surface; equal surfaces: s = 1/2, k_s = E^(2/3)/2, f = (4/3)
+   * k_s^(3/2) √R x^(3/2). */
   const double ks = 0.5 * std::cbrt(stiffness * stiffness);
   return 4.0 / 3.0 * ks * std::sqrt(ks) * std::sqrt(radius);
 }
 
 double friction_coefficient(const HuntCrossleyParams& p, double slip_speed) {
   const double vrel = slip_speed / p.transition_velocity;
-  return std::min(vrel, 1.0) * (p.dynamic_friction + 2 * (p.static_friction - p.dynamic_friction) / (1 + vrel * vrel)) +
+  return std::min(vrel, 1.0) * (p.dynamic_friction +
+                                2 * (p.static_friction - p.dynamic_friction) / (1 + vrel * vrel)) +
          p.viscous_friction * slip_speed;
 }
 
-ContactForce compute_sphere_plane_force(const HuntCrossleyParams& p, double radius, const SphereState& s) {
+ContactForce compute_sphere_plane_force(const HuntCrossleyParams& p, double radius,
+                                        const SphereState& s) {
   ContactForce f;
   const double depth = radius - s.center[1];
   if (depth <= 0) return f;
@@ -25,7 +28,8 @@ ContactForce compute_sphere_plane_force(const HuntCrossleyParams& p, double radi
   /* Contact point halfway between the sphere's deepest point (y = −x) and the plane (y = 0). */
   f.point = {s.center[0], -0.5 * depth, s.center[2]};
   /* Velocity of the sphere body's material point at the contact point: v + ω × (point − centre). */
-  const double rx = f.point[0] - s.center[0], ry = f.point[1] - s.center[1], rz = f.point[2] - s.center[2];
+  const double rx = f.point[0] - s.center[0], ry = f.point[1] - s.center[1],
+               rz = f.point[2] - s.center[2];
   const Vec3& w = s.angular_velocity;
   f.point_velocity = {s.velocity[0] + w[1] * rz - w[2] * ry, s.velocity[1] + w[2] * rx - w[0] * rz,
                       s.velocity[2] + w[0] * ry - w[1] * rx};

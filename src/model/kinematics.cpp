@@ -46,8 +46,11 @@ std::vector<BodyPose> compute_body_poses(const ModelSpec& spec, const std::vecto
         angle += value(j->coordinates[0]);
         break;
       }
-      case JointType::kPin: angle += value(j->coordinates[0]); break;
-      case JointType::kWeld: break;
+      case JointType::kPin:
+        angle += value(j->coordinates[0]);
+        break;
+      case JointType::kWeld:
+        break;
     }
     Vec3 off = rotate_z(angle, j->location_in_child);
     poses[b].angle = angle;
@@ -70,11 +73,13 @@ std::vector<Vec3> compute_path_in_ground(const ModelSpec& spec, const Muscle& mu
   return out;
 }
 
-double compute_mtu_length(const ModelSpec& spec, const Muscle& muscle, const std::vector<double>& q) {
+double compute_mtu_length(const ModelSpec& spec, const Muscle& muscle,
+                          const std::vector<double>& q) {
   std::vector<Vec3> pts = compute_path_in_ground(spec, muscle, compute_body_poses(spec, q));
   double length = 0;
   for (std::size_t i = 1; i < pts.size(); ++i) {
-    double dx = pts[i][0] - pts[i - 1][0], dy = pts[i][1] - pts[i - 1][1], dz = pts[i][2] - pts[i - 1][2];
+    double dx = pts[i][0] - pts[i - 1][0], dy = pts[i][1] - pts[i - 1][1],
+           dz = pts[i][2] - pts[i - 1][2];
     length += std::sqrt(dx * dx + dy * dy + dz * dz);
   }
   return length;

@@ -10,7 +10,8 @@
 namespace exo::model {
 namespace {
 
-/* Rejects keys not in `allowed` so that a typo in a model file is an error, not a silent default. */
+/* Rejects keys not in `allowed` so that a typo in a model file is an error, not a silent default.
+ */
 void check_keys(const Node& map, std::initializer_list<std::string_view> allowed) {
   if (!map.is_map()) map.fail("expected a map, got " + map.describe());
   for (const Node::Entry& e : map.entries()) {
@@ -19,7 +20,8 @@ void check_keys(const Node& map, std::initializer_list<std::string_view> allowed
     if (!ok) {
       std::string list;
       for (std::string_view a : allowed) list += (list.empty() ? "" : ", ") + std::string(a);
-      throw InputError(e.key_mark, join_path(map.path(), e.key), "unknown key (expected one of: " + list + ")");
+      throw InputError(e.key_mark, join_path(map.path(), e.key),
+                       "unknown key (expected one of: " + list + ")");
     }
   }
 }
@@ -35,7 +37,8 @@ const Node& require_sequence(const Node& n) {
 }
 
 Vec3 read_vec3(const Node& n) {
-  if (!n.is_sequence() || n.size() != 3) n.fail("expected a sequence of 3 numbers, got " + n.describe());
+  if (!n.is_sequence() || n.size() != 3)
+    n.fail("expected a sequence of 3 numbers, got " + n.describe());
   std::vector<double> v = n.as_double_vector();
   for (double x : v) {
     if (!std::isfinite(x)) n.fail("expected finite numbers");
@@ -95,7 +98,8 @@ Body read_body(const Node& n) {
 }
 
 Joint read_joint(const Node& n) {
-  check_keys(n, {"name", "type", "parent", "child", "location_in_parent", "location_in_child", "coordinates"});
+  check_keys(n, {"name", "type", "parent", "child", "location_in_parent", "location_in_child",
+                 "coordinates"});
   Joint j;
   j.name = read_name(n.at("name"));
   const Node& type = n.at("type");
@@ -117,8 +121,8 @@ Joint read_joint(const Node& n) {
   j.coordinates = coords.as_string_vector();
   std::size_t expected = j.type == JointType::kPlanar ? 3 : j.type == JointType::kPin ? 1 : 0;
   if (j.coordinates.size() != expected) {
-    coords.fail("expected " + std::to_string(expected) + " coordinate(s) for a " + t + " joint, got " +
-                std::to_string(j.coordinates.size()));
+    coords.fail("expected " + std::to_string(expected) + " coordinate(s) for a " + t +
+                " joint, got " + std::to_string(j.coordinates.size()));
   }
   return j;
 }
@@ -139,15 +143,16 @@ Coordinate read_coordinate(const Node& n) {
   c.default_value = read_finite(n.at("default"));
   const Node& range = n.at("range");
   std::vector<double> r = range.as_double_vector();
-  if (r.size() != 2 || !(r[0] < r[1])) range.fail("expected [min, max] with min < max, got " + range.describe());
+  if (r.size() != 2 || !(r[0] < r[1]))
+    range.fail("expected [min, max] with min < max, got " + range.describe());
   c.range_min = r[0];
   c.range_max = r[1];
   return c;
 }
 
 CoordinateLimit read_limit(const Node& n) {
-  check_keys(n, {"name", "coordinate", "model", "lower", "upper", "lower_stiffness", "upper_stiffness", "damping",
-                 "transition", "enabled"});
+  check_keys(n, {"name", "coordinate", "model", "lower", "upper", "lower_stiffness",
+                 "upper_stiffness", "damping", "transition", "enabled"});
   CoordinateLimit l;
   l.name = read_name(n.at("name"));
   l.coordinate = read_name(n.at("coordinate"));
@@ -175,21 +180,24 @@ CoordinateLimit read_limit(const Node& n) {
 }
 
 const std::initializer_list<std::string_view> kMuscleDefaultKeys = {
-    "max_contraction_velocity", "activation_time_constant", "deactivation_time_constant", "minimum_activation",
-    "fiber_damping"};
+    "max_contraction_velocity", "activation_time_constant", "deactivation_time_constant",
+    "minimum_activation", "fiber_damping"};
 
 void apply_muscle_defaults(const Node& n, Muscle* m) {
-  if (const Node* v = n.find("max_contraction_velocity")) m->max_contraction_velocity = read_positive(*v);
-  if (const Node* v = n.find("activation_time_constant")) m->activation_time_constant = read_positive(*v);
-  if (const Node* v = n.find("deactivation_time_constant")) m->deactivation_time_constant = read_positive(*v);
+  if (const Node* v = n.find("max_contraction_velocity"))
+    m->max_contraction_velocity = read_positive(*v);
+  if (const Node* v = n.find("activation_time_constant"))
+    m->activation_time_constant = read_positive(*v);
+  if (const Node* v = n.find("deactivation_time_constant"))
+    m->deactivation_time_constant = read_positive(*v);
   if (const Node* v = n.find("minimum_activation")) m->minimum_activation = read_nonnegative(*v);
   if (const Node* v = n.find("fiber_damping")) m->fiber_damping = read_positive(*v);
 }
 
 Muscle read_muscle(const Node& n, const Node* defaults) {
-  check_keys(n, {"name", "max_isometric_force", "optimal_fiber_length", "tendon_slack_length", "pennation_angle",
-                 "path", "max_contraction_velocity", "activation_time_constant", "deactivation_time_constant",
-                 "minimum_activation", "fiber_damping"});
+  check_keys(n, {"name", "max_isometric_force", "optimal_fiber_length", "tendon_slack_length",
+                 "pennation_angle", "path", "max_contraction_velocity", "activation_time_constant",
+                 "deactivation_time_constant", "minimum_activation", "fiber_damping"});
   Muscle m;
   m.name = read_name(n.at("name"));
   m.side = side_of(m.name);
@@ -197,11 +205,13 @@ Muscle read_muscle(const Node& n, const Node* defaults) {
   m.optimal_fiber_length = read_positive(n.at("optimal_fiber_length"));
   m.tendon_slack_length = read_positive(n.at("tendon_slack_length"));
   m.pennation_angle = read_nonnegative(n.at("pennation_angle"));
-  if (m.pennation_angle >= std::numbers::pi / 2) n.at("pennation_angle").fail("expected an angle below π/2 rad");
+  if (m.pennation_angle >= std::numbers::pi / 2)
+    n.at("pennation_angle").fail("expected an angle below π/2 rad");
   if (defaults != nullptr) apply_muscle_defaults(*defaults, &m);
   apply_muscle_defaults(n, &m);
   const Node& path = require_sequence(n.at("path"));
-  if (path.size() < 2) path.fail("expected at least 2 path points, got " + std::to_string(path.size()));
+  if (path.size() < 2)
+    path.fail("expected at least 2 path points, got " + std::to_string(path.size()));
   for (const Node& p : path.items()) {
     check_keys(p, {"body", "location"});
     m.path.push_back({read_name(p.at("body")), read_vec3(p.at("location"))});
@@ -223,8 +233,8 @@ ContactSpec read_contact(const Node& n) {
     c.spheres.push_back(sp);
   }
   const Node& m = n.at("material");
-  check_keys(m, {"stiffness", "dissipation", "static_friction", "dynamic_friction", "viscous_friction",
-                 "transition_velocity"});
+  check_keys(m, {"stiffness", "dissipation", "static_friction", "dynamic_friction",
+                 "viscous_friction", "transition_velocity"});
   c.material.stiffness = read_positive(m.at("stiffness"));
   c.material.dissipation = read_nonnegative(m.at("dissipation"));
   c.material.static_friction = read_nonnegative(m.at("static_friction"));
@@ -247,13 +257,13 @@ InitialState read_initial_state(const Node& n) {
 
 /* Checks that every name in `items` resolves in the model; reports the first that does not. */
 template <typename F>
-std::optional<std::string> check_names(const std::vector<NamedValue>& items, const std::string& what, F exists) {
+std::optional<std::string> check_names(const std::vector<NamedValue>& items,
+                                       const std::string& what, F exists) {
   for (const NamedValue& v : items) {
     if (!exists(v.name)) return what + ": unknown name \"" + v.name + "\"";
   }
   return std::nullopt;
 }
-
 
 /* Builders for to_node (marks are empty: the tree is generated, not read). */
 Node num(double v) {
@@ -281,9 +291,12 @@ Node named_values(const std::vector<NamedValue>& v) {
 }
 const char* joint_type_name(JointType t) {
   switch (t) {
-    case JointType::kPlanar: return "planar";
-    case JointType::kPin: return "pin";
-    case JointType::kWeld: return "weld";
+    case JointType::kPlanar:
+      return "planar";
+    case JointType::kPin:
+      return "pin";
+    case JointType::kWeld:
+      return "weld";
   }
   return "";
 }
@@ -409,14 +422,16 @@ Node to_node(const ModelSpec& spec) {
 }
 
 ModelSpec make_model_spec(const Node& root) {
-  check_keys(root, {"name", "sources", "gravity", "bodies", "joints", "coordinates", "limits", "muscle_defaults",
-                    "muscles", "contact", "initial_states"});
+  check_keys(root, {"name", "sources", "gravity", "bodies", "joints", "coordinates", "limits",
+                    "muscle_defaults", "muscles", "contact", "initial_states"});
   ModelSpec spec;
   spec.name = read_name(root.at("name"));
   if (const Node* s = root.find("sources")) spec.sources = require_sequence(*s).as_string_vector();
   spec.gravity = read_vec3(root.at("gravity"));
-  for (const Node& b : require_sequence(root.at("bodies")).items()) spec.bodies.push_back(read_body(b));
-  for (const Node& j : require_sequence(root.at("joints")).items()) spec.joints.push_back(read_joint(j));
+  for (const Node& b : require_sequence(root.at("bodies")).items())
+    spec.bodies.push_back(read_body(b));
+  for (const Node& j : require_sequence(root.at("joints")).items())
+    spec.joints.push_back(read_joint(j));
   for (const Node& c : require_sequence(root.at("coordinates")).items()) {
     spec.coordinates.push_back(read_coordinate(c));
   }
@@ -430,7 +445,8 @@ ModelSpec make_model_spec(const Node& root) {
   }
   spec.contact = read_contact(root.at("contact"));
   if (const Node* s = root.find("initial_states")) {
-    for (const Node& x : require_sequence(*s).items()) spec.initial_states.push_back(read_initial_state(x));
+    for (const Node& x : require_sequence(*s).items())
+      spec.initial_states.push_back(read_initial_state(x));
   }
   if (std::optional<std::string> problem = validate(spec)) root.fail("invalid model: " + *problem);
   return spec;
@@ -456,21 +472,25 @@ std::optional<std::string> validate(const ModelSpec& spec) {
     const Joint* j = find_joint_of_child(spec, b.name);
     if (j == nullptr) return "body \"" + b.name + "\" has no joint";
     if (placed.count(j->parent) == 0) {
-      return "joint \"" + j->name + "\": parent \"" + j->parent + "\" is not listed before its child";
+      return "joint \"" + j->name + "\": parent \"" + j->parent +
+             "\" is not listed before its child";
     }
     placed.insert(b.name);
   }
   for (const Joint& j : spec.joints) {
     if (!joint_names.insert(j.name).second) return "duplicate joint \"" + j.name + "\"";
-    if (find_body(spec, j.child) == nullptr) return "joint \"" + j.name + "\": unknown child \"" + j.child + "\"";
+    if (find_body(spec, j.child) == nullptr)
+      return "joint \"" + j.name + "\": unknown child \"" + j.child + "\"";
     if (j.parent != "ground" && find_body(spec, j.parent) == nullptr) {
       return "joint \"" + j.name + "\": unknown parent \"" + j.parent + "\"";
     }
     int count = 0;
     for (const Joint& k : spec.joints) count += k.child == j.child ? 1 : 0;
-    if (count != 1) return "body \"" + j.child + "\" is the child of " + std::to_string(count) + " joints";
+    if (count != 1)
+      return "body \"" + j.child + "\" is the child of " + std::to_string(count) + " joints";
     std::size_t expected = j.type == JointType::kPlanar ? 3 : j.type == JointType::kPin ? 1 : 0;
-    if (j.coordinates.size() != expected) return "joint \"" + j.name + "\": wrong number of coordinates";
+    if (j.coordinates.size() != expected)
+      return "joint \"" + j.name + "\": wrong number of coordinates";
     for (const std::string& c : j.coordinates) joint_coordinates.push_back(c);
   }
   std::set<std::string> coordinate_names;
@@ -484,9 +504,11 @@ std::optional<std::string> validate(const ModelSpec& spec) {
       if (j->coordinates[i] != c.name) continue;
       listed = true;
       /* Planar: (tilt, tx, ty) = (rotational, translational, translational). */
-      CoordinateKind want = (j->type == JointType::kPlanar && i > 0) ? CoordinateKind::kTranslational
-                                                                      : CoordinateKind::kRotational;
-      if (c.kind != want) return "coordinate \"" + c.name + "\": wrong kind for its place in joint " + j->name;
+      CoordinateKind want = (j->type == JointType::kPlanar && i > 0)
+                                ? CoordinateKind::kTranslational
+                                : CoordinateKind::kRotational;
+      if (c.kind != want)
+        return "coordinate \"" + c.name + "\": wrong kind for its place in joint " + j->name;
     }
     if (!listed) return "coordinate \"" + c.name + "\" is not listed by joint \"" + c.joint + "\"";
     if (!(c.range_min < c.range_max)) return "coordinate \"" + c.name + "\": empty range";
@@ -514,33 +536,40 @@ std::optional<std::string> validate(const ModelSpec& spec) {
     if (!(m.max_isometric_force > 0)) return p + "max_isometric_force must be positive";
     if (!(m.optimal_fiber_length > 0)) return p + "optimal_fiber_length must be positive";
     if (!(m.tendon_slack_length > 0)) return p + "tendon_slack_length must be positive";
-    if (!(m.pennation_angle >= 0 && m.pennation_angle < std::numbers::pi / 2)) return p + "pennation_angle outside [0, π/2)";
+    if (!(m.pennation_angle >= 0 && m.pennation_angle < std::numbers::pi / 2))
+      return p + "pennation_angle outside [0, π/2)";
     if (!(m.max_contraction_velocity > 0)) return p + "max_contraction_velocity must be positive";
     if (!(m.activation_time_constant > 0) || !(m.deactivation_time_constant > 0)) {
       return p + "activation time constants must be positive";
     }
-    if (!(m.minimum_activation >= 0 && m.minimum_activation < 1)) return p + "minimum_activation outside [0, 1)";
-    if (!(m.fiber_damping > 0)) return p + "fiber_damping must be positive (the fibre-velocity solve needs it)";
+    if (!(m.minimum_activation >= 0 && m.minimum_activation < 1))
+      return p + "minimum_activation outside [0, 1)";
+    if (!(m.fiber_damping > 0))
+      return p + "fiber_damping must be positive (the fibre-velocity solve needs it)";
     if (m.path.size() < 2) return p + "fewer than 2 path points";
     for (const PathPoint& pt : m.path) {
-      if (find_body(spec, pt.body) == nullptr) return p + "path point on unknown body \"" + pt.body + "\"";
+      if (find_body(spec, pt.body) == nullptr)
+        return p + "path point on unknown body \"" + pt.body + "\"";
     }
   }
   for (const ContactSphere& s : spec.contact.spheres) {
-    if (find_body(spec, s.body) == nullptr) return "contact sphere \"" + s.name + "\": unknown body";
+    if (find_body(spec, s.body) == nullptr)
+      return "contact sphere \"" + s.name + "\": unknown body";
     if (!(s.radius > 0)) return "contact sphere \"" + s.name + "\": radius must be positive";
   }
   const ContactMaterial& cm = spec.contact.material;
-  if (!(cm.stiffness > 0) || !(cm.transition_velocity > 0) || cm.dissipation < 0 || cm.static_friction < 0 ||
-      cm.dynamic_friction < 0 || cm.viscous_friction < 0) {
+  if (!(cm.stiffness > 0) || !(cm.transition_velocity > 0) || cm.dissipation < 0 ||
+      cm.static_friction < 0 || cm.dynamic_friction < 0 || cm.viscous_friction < 0) {
     return "contact material: stiffness and transition_velocity must be positive, the rest ≥ 0";
   }
   for (const InitialState& s : spec.initial_states) {
     auto coord = [&](const std::string& n) { return find_coordinate_index(spec, n) >= 0; };
     auto muscle = [&](const std::string& n) { return find_muscle(spec, n) != nullptr; };
     if (auto e = check_names(s.values, "initial state " + s.name + " values", coord)) return e;
-    if (auto e = check_names(s.velocities, "initial state " + s.name + " velocities", coord)) return e;
-    if (auto e = check_names(s.activations, "initial state " + s.name + " activations", muscle)) return e;
+    if (auto e = check_names(s.velocities, "initial state " + s.name + " velocities", coord))
+      return e;
+    if (auto e = check_names(s.activations, "initial state " + s.name + " activations", muscle))
+      return e;
   }
   for (double g : spec.gravity) {
     if (!std::isfinite(g)) return "gravity must be finite";
@@ -598,22 +627,30 @@ bool muscle_matches(std::string_view key, const Muscle& muscle) {
 
 std::string_view to_string(MuscleProperty p) {
   switch (p) {
-    case MuscleProperty::kMaxIsometricForce: return "max_isometric_force";
-    case MuscleProperty::kOptimalFiberLength: return "optimal_fiber_length";
-    case MuscleProperty::kTendonSlackLength: return "tendon_slack_length";
-    case MuscleProperty::kPennationAngle: return "pennation_angle";
-    case MuscleProperty::kMaxContractionVelocity: return "max_contraction_velocity";
-    case MuscleProperty::kActivationTimeConstant: return "activation_time_constant";
-    case MuscleProperty::kDeactivationTimeConstant: return "deactivation_time_constant";
+    case MuscleProperty::kMaxIsometricForce:
+      return "max_isometric_force";
+    case MuscleProperty::kOptimalFiberLength:
+      return "optimal_fiber_length";
+    case MuscleProperty::kTendonSlackLength:
+      return "tendon_slack_length";
+    case MuscleProperty::kPennationAngle:
+      return "pennation_angle";
+    case MuscleProperty::kMaxContractionVelocity:
+      return "max_contraction_velocity";
+    case MuscleProperty::kActivationTimeConstant:
+      return "activation_time_constant";
+    case MuscleProperty::kDeactivationTimeConstant:
+      return "deactivation_time_constant";
   }
   return "";
 }
 
 std::optional<MuscleProperty> find_muscle_property(std::string_view key) {
-  for (MuscleProperty p : {MuscleProperty::kMaxIsometricForce, MuscleProperty::kOptimalFiberLength,
-                           MuscleProperty::kTendonSlackLength, MuscleProperty::kPennationAngle,
-                           MuscleProperty::kMaxContractionVelocity, MuscleProperty::kActivationTimeConstant,
-                           MuscleProperty::kDeactivationTimeConstant}) {
+  for (MuscleProperty p :
+       {MuscleProperty::kMaxIsometricForce, MuscleProperty::kOptimalFiberLength,
+        MuscleProperty::kTendonSlackLength, MuscleProperty::kPennationAngle,
+        MuscleProperty::kMaxContractionVelocity, MuscleProperty::kActivationTimeConstant,
+        MuscleProperty::kDeactivationTimeConstant}) {
     if (to_string(p) == key) return p;
   }
   return std::nullopt;
@@ -633,10 +670,11 @@ SubjectSpec make_subject_spec(const Node& node) {
     for (const Node::Entry& prop : target.value.entries()) {
       std::optional<MuscleProperty> p = find_muscle_property(prop.key);
       if (!p) {
-        throw InputError(prop.key_mark, join_path(target.value.path(), prop.key),
-                         "unknown muscle property (expected max_isometric_force, optimal_fiber_length, "
-                         "tendon_slack_length, pennation_angle, max_contraction_velocity, "
-                         "activation_time_constant or deactivation_time_constant)");
+        throw InputError(
+            prop.key_mark, join_path(target.value.path(), prop.key),
+            "unknown muscle property (expected max_isometric_force, optimal_fiber_length, "
+            "tendon_slack_length, pennation_angle, max_contraction_velocity, "
+            "activation_time_constant or deactivation_time_constant)");
       }
       const Node* factor = &prop.value;
       if (prop.value.is_map()) {
@@ -644,8 +682,10 @@ SubjectSpec make_subject_spec(const Node& node) {
         factor = &prop.value.at("factor");
       }
       double f = factor->as_double();
-      if (!(f > 0) || !std::isfinite(f)) factor->fail("expected a positive factor, got " + factor->describe());
-      s.scalings.push_back({target.key, *p, f, target.key_mark, join_path(muscles->path(), target.key)});
+      if (!(f > 0) || !std::isfinite(f))
+        factor->fail("expected a positive factor, got " + factor->describe());
+      s.scalings.push_back(
+          {target.key, *p, f, target.key_mark, join_path(muscles->path(), target.key)});
     }
   }
   return s;
@@ -659,18 +699,33 @@ ModelSpec apply_subject(const ModelSpec& spec, const SubjectSpec& subject) {
       if (!muscle_matches(sc.target, m)) continue;
       ++matched;
       switch (sc.property) {
-        case MuscleProperty::kMaxIsometricForce: m.max_isometric_force *= sc.factor; break;
-        case MuscleProperty::kOptimalFiberLength: m.optimal_fiber_length *= sc.factor; break;
-        case MuscleProperty::kTendonSlackLength: m.tendon_slack_length *= sc.factor; break;
-        case MuscleProperty::kPennationAngle: m.pennation_angle *= sc.factor; break;
-        case MuscleProperty::kMaxContractionVelocity: m.max_contraction_velocity *= sc.factor; break;
-        case MuscleProperty::kActivationTimeConstant: m.activation_time_constant *= sc.factor; break;
-        case MuscleProperty::kDeactivationTimeConstant: m.deactivation_time_constant *= sc.factor; break;
+        case MuscleProperty::kMaxIsometricForce:
+          m.max_isometric_force *= sc.factor;
+          break;
+        case MuscleProperty::kOptimalFiberLength:
+          m.optimal_fiber_length *= sc.factor;
+          break;
+        case MuscleProperty::kTendonSlackLength:
+          m.tendon_slack_length *= sc.factor;
+          break;
+        case MuscleProperty::kPennationAngle:
+          m.pennation_angle *= sc.factor;
+          break;
+        case MuscleProperty::kMaxContractionVelocity:
+          m.max_contraction_velocity *= sc.factor;
+          break;
+        case MuscleProperty::kActivationTimeConstant:
+          m.activation_time_constant *= sc.factor;
+          break;
+        case MuscleProperty::kDeactivationTimeConstant:
+          m.deactivation_time_constant *= sc.factor;
+          break;
       }
     }
     if (matched == 0) {
       throw InputError(sc.mark, sc.path.empty() ? sc.target : sc.path,
-                       "matches no muscle of model " + spec.name + " (use a muscle name, a name without _r/_l, or all)");
+                       "matches no muscle of model " + spec.name +
+                           " (use a muscle name, a name without _r/_l, or all)");
     }
   }
   if (std::optional<std::string> problem = validate(out)) {

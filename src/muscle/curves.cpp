@@ -8,15 +8,15 @@ namespace exo::muscle {
 namespace {
 
 /* Hyfydy m2012fast constants (Hyfydy user manual, muscle_force_m2012fast). */
-constexpr double kLMin = 0.46899;   // fL support, lower end [l_opt]
-constexpr double kLMax = 1.80528;   // fL support, upper end [l_opt]
-constexpr double kFvC = 0.227;      // concentric curvature
-constexpr double kFvE = 0.110;      // eccentric curvature
-constexpr double kFvMax = 1.6;      // eccentric asymptote
-constexpr double kP1 = 1.08027;     // passive cubic coefficient
-constexpr double kP2 = 1.27368;     // passive square coefficient
-constexpr double kT2 = 260.972;     // tendon square coefficient
-constexpr double kT1 = 7.9706;      // tendon linear coefficient
+constexpr double kLMin = 0.46899;  // fL support, lower end [l_opt]
+constexpr double kLMax = 1.80528;  // fL support, upper end [l_opt]
+constexpr double kFvC = 0.227;     // concentric curvature
+constexpr double kFvE = 0.110;     // eccentric curvature
+constexpr double kFvMax = 1.6;     // eccentric asymptote
+constexpr double kP1 = 1.08027;    // passive cubic coefficient
+constexpr double kP2 = 1.27368;    // passive square coefficient
+constexpr double kT2 = 260.972;    // tendon square coefficient
+constexpr double kT1 = 7.9706;     // tendon linear coefficient
 
 }  // namespace
 

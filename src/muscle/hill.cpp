@@ -42,26 +42,29 @@ Geometry geometry(const Shape& sh, double mtu_length, double fiber_length) {
   return {lf, c, mtu_length - lf * c};
 }
 
-/* Residual of the static equilibrium (v = 0) [F_max] and its derivative with respect to l_f [F_max/m]. */
+/* Residual of the static equilibrium (v = 0) [F_max] and its derivative with respect to l_f
+ * [F_max/m]. */
 struct Residual {
   double value;
   double derivative;
   double tendon_force;  // [F_max]
 };
 
-Residual static_residual(const MuscleParams& p, const Shape& sh, double mtu_length, double activation,
-                         double fiber_length) {
+Residual static_residual(const MuscleParams& p, const Shape& sh, double mtu_length,
+                         double activation, double fiber_length) {
   const Geometry g = geometry(sh, mtu_length, fiber_length);
   const double strain = (g.tendon_length - p.tendon_slack_length) / p.tendon_slack_length;
   const double ft = tendon_force_strain(strain);
   const double l = g.fiber_length / p.optimal_fiber_length;
   const double fm = activation * active_force_length(l) + passive_force_length(l);
-  const double dfm = (activation * active_force_length_derivative(l) + passive_force_length_derivative(l)) /
-                     p.optimal_fiber_length;
+  const double dfm =
+      (activation * active_force_length_derivative(l) + passive_force_length_derivative(l)) /
+      p.optimal_fiber_length;
   const double h = sh.h;
   const double dcos = h * h / (g.fiber_length * g.fiber_length * g.fiber_length) / g.cos_alpha;
   /* d l_t / d l_f = −1 / cos α. */
-  const double dft = -tendon_force_strain_derivative(strain) / (g.cos_alpha * p.tendon_slack_length);
+  const double dft =
+      -tendon_force_strain_derivative(strain) / (g.cos_alpha * p.tendon_slack_length);
   return {ft - fm * g.cos_alpha, dft - (dfm * g.cos_alpha + fm * dcos), ft};
 }
 
@@ -111,13 +114,15 @@ MuscleOutput compute_muscle_output(const MuscleParams& p, double mtu_length, dou
   const double fp = passive_force_length(l);
   /* Force balance along the tendon: fT = (a fL fV(v) + fP + β v) cos α. */
   const double y = ft / g.cos_alpha - fp;
-  double v = solve_normalized_fiber_velocity(activation * o.active_force_length, p.fiber_damping, y);
+  double v =
+      solve_normalized_fiber_velocity(activation * o.active_force_length, p.fiber_damping, y);
   const double vmax = p.optimal_fiber_length * p.max_contraction_velocity;
   if (g.fiber_length <= sh.l_min && v < 0) v = 0;
   o.normalized_fiber_velocity = v;
   o.fiber_velocity = v * vmax;
   o.force_velocity = force_velocity(v);
-  o.active_fiber_force = p.max_isometric_force * activation * o.active_force_length * o.force_velocity;
+  o.active_fiber_force =
+      p.max_isometric_force * activation * o.active_force_length * o.force_velocity;
   o.passive_fiber_force = p.max_isometric_force * fp;
   o.damping_force = p.max_isometric_force * p.fiber_damping * v;
   /* d(l_f cos α)/dt = v_f / cos α for constant thickness. */
@@ -125,8 +130,8 @@ MuscleOutput compute_muscle_output(const MuscleParams& p, double mtu_length, dou
   return o;
 }
 
-EquilibriumResult compute_fiber_equilibrium(const MuscleParams& p, double mtu_length, double activation,
-                                            const EquilibriumOptions& options) {
+EquilibriumResult compute_fiber_equilibrium(const MuscleParams& p, double mtu_length,
+                                            double activation, const EquilibriumOptions& options) {
   EquilibriumResult r;
   const Shape sh = shape(p);
   const double h = sh.h;
@@ -144,8 +149,9 @@ EquilibriumResult compute_fiber_equilibrium(const MuscleParams& p, double mtu_le
     r.converged = std::abs(res.value) <= options.tolerance;
     return r;
   };
-  if (hi <= lo || rlo.value <= 0) return finish(lo, rlo, 0);  // tendon slack even at the shortest fibre
-  if (rhi.value >= 0) return finish(hi, rhi, 0);               // no fibre force at the slack length
+  if (hi <= lo || rlo.value <= 0)
+    return finish(lo, rlo, 0);                    // tendon slack even at the shortest fibre
+  if (rhi.value >= 0) return finish(hi, rhi, 0);  // no fibre force at the slack length
   /* Safeguarded Newton on [lo, hi] with r(lo) > 0 > r(hi). */
   double x = 0.5 * (lo + hi);
   for (int it = 1; it <= options.max_iterations; ++it) {

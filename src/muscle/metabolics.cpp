@@ -8,7 +8,8 @@ namespace {
 constexpr double kHalfPi = 1.5707963267948966;
 }
 
-double muscle_mass(const MetabolicParams& p, double max_isometric_force, double optimal_fiber_length) {
+double muscle_mass(const MetabolicParams& p, double max_isometric_force,
+                   double optimal_fiber_length) {
   return max_isometric_force / p.specific_tension * p.muscle_density * optimal_fiber_length;
 }
 
@@ -19,8 +20,10 @@ double compute_wang2012_power(const MetabolicParams& p, const MetabolicInput& in
   /* SCONE EffortMeasure::GetWang2012, one muscle (the basal term is added once per model). */
   const double mass = muscle_mass(p, in.max_isometric_force, in.optimal_fiber_length);
   const double r = p.slow_twitch_ratio;
-  const double fa = 40 * r * std::sin(kHalfPi * in.excitation) + 133 * (1 - r) * (1 - std::cos(kHalfPi * in.excitation));
-  const double fm = 74 * r * std::sin(kHalfPi * in.activation) + 111 * (1 - r) * (1 - std::cos(kHalfPi * in.activation));
+  const double fa = 40 * r * std::sin(kHalfPi * in.excitation) +
+                    133 * (1 - r) * (1 - std::cos(kHalfPi * in.excitation));
+  const double fm = 74 * r * std::sin(kHalfPi * in.activation) +
+                    111 * (1 - r) * (1 - std::cos(kHalfPi * in.activation));
   const double l = in.fiber_length / in.optimal_fiber_length;
   double g = 0;
   if (l < 0.5) {
@@ -31,7 +34,8 @@ double compute_wang2012_power(const MetabolicParams& p, const MetabolicInput& in
     g = -2 * l + 3;
   }
   const double v = in.fiber_velocity;
-  return mass * fa + mass * g * fm + std::max(0.0, 0.25 * in.force * -v) + std::max(0.0, in.active_fiber_force * -v);
+  return mass * fa + mass * g * fm + std::max(0.0, 0.25 * in.force * -v) +
+         std::max(0.0, in.active_fiber_force * -v);
 }
 
 double compute_uchida2016_power(const MetabolicParams& p, const MetabolicInput& in) {
@@ -46,7 +50,8 @@ double compute_uchida2016_power(const MetabolicParams& p, const MetabolicInput& 
   const double f_iso = in.active_force_length;
   const double am_unscaled = 128 * (1 - r) + 25;
   const double am = l <= 1.0 ? p.aerobic_factor * std::pow(A, 0.6) * am_unscaled
-                             : p.aerobic_factor * std::pow(A, 0.6) * (0.4 * am_unscaled + 0.6 * am_unscaled * f_iso);
+                             : p.aerobic_factor * std::pow(A, 0.6) *
+                                   (0.4 * am_unscaled + 0.6 * am_unscaled * f_iso);
   const double vmax_fast = in.max_contraction_velocity;
   const double vmax_slow = in.max_contraction_velocity / 2.5;
   const double alpha_fast = 153 / vmax_fast;

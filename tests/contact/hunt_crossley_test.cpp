@@ -48,17 +48,21 @@ TEST(HuntCrossley, DampingOpposesNormalMotion) {
   const double x = 2e-3, k = hertz_coefficient(p.stiffness, kRadius);
   const double elastic = k * std::pow(x, 1.5);
   /* Moving down (penetrating faster) at 0.2 m/s: f = k x^1.5 (1 + 1.5 c 0.2) > elastic. */
-  const ContactForce down = compute_sphere_plane_force(p, kRadius, at_height(kRadius - x, {0, -0.2, 0}));
+  const ContactForce down =
+      compute_sphere_plane_force(p, kRadius, at_height(kRadius - x, {0, -0.2, 0}));
   EXPECT_NEAR(down.penetration_rate, 0.2, 1e-15);
   EXPECT_NEAR(down.normal_force, elastic * 1.3, 1e-9 * elastic);
   /* Moving up at 0.2 m/s: less than elastic. */
-  const ContactForce up = compute_sphere_plane_force(p, kRadius, at_height(kRadius - x, {0, 0.2, 0}));
+  const ContactForce up =
+      compute_sphere_plane_force(p, kRadius, at_height(kRadius - x, {0, 0.2, 0}));
   EXPECT_NEAR(up.normal_force, elastic * 0.7, 1e-9 * elastic);
   /* Leaving faster than 1/(1.5 c): no pulling force. */
-  const ContactForce fast = compute_sphere_plane_force(p, kRadius, at_height(kRadius - x, {0, 1.0, 0}));
+  const ContactForce fast =
+      compute_sphere_plane_force(p, kRadius, at_height(kRadius - x, {0, 1.0, 0}));
   EXPECT_FALSE(fast.in_contact);
   EXPECT_EQ(fast.force[1], 0);
-  /* The damping work over a symmetric in-out pass is dissipative: f(down) > f(up) at equal depth. */
+  /* The damping work over a symmetric in-out pass is dissipative: f(down) > f(up) at equal depth.
+   */
   EXPECT_GT(down.normal_force, up.normal_force);
 }
 
@@ -74,7 +78,8 @@ TEST(HuntCrossley, FrictionLaw) {
 
   const double x = 1e-3;
   /* Sliding forward and right: friction points back and left, magnitude f_n μ(|v|). */
-  const ContactForce f = compute_sphere_plane_force(p, kRadius, at_height(kRadius - x, {0.3, 0, 0.4}));
+  const ContactForce f =
+      compute_sphere_plane_force(p, kRadius, at_height(kRadius - x, {0.3, 0, 0.4}));
   const double mu = friction_coefficient(p, 0.5);
   EXPECT_NEAR(f.friction_force, f.normal_force * mu, 1e-9);
   EXPECT_NEAR(f.force[0], -f.friction_force * 0.6, 1e-9);
@@ -87,11 +92,13 @@ TEST(HuntCrossley, RollingWithoutSlipHasNoFriction) {
   const double x = 1e-3, vx = 0.5;
   /* Contact point sits r − x/2 below the centre; ω_z = −v_x / (r − x/2) makes its velocity zero. */
   const double wz = -vx / (kRadius - x / 2);
-  const ContactForce f = compute_sphere_plane_force(p, kRadius, at_height(kRadius - x, {vx, 0, 0}, {0, 0, wz}));
+  const ContactForce f =
+      compute_sphere_plane_force(p, kRadius, at_height(kRadius - x, {vx, 0, 0}, {0, 0, wz}));
   EXPECT_NEAR(f.point_velocity[0], 0, 1e-15);
   EXPECT_NEAR(f.friction_force, 0, 1e-9);
   /* Spinning the other way doubles the slip. */
-  const ContactForce g = compute_sphere_plane_force(p, kRadius, at_height(kRadius - x, {vx, 0, 0}, {0, 0, -wz}));
+  const ContactForce g =
+      compute_sphere_plane_force(p, kRadius, at_height(kRadius - x, {vx, 0, 0}, {0, 0, -wz}));
   EXPECT_NEAR(g.point_velocity[0], 2 * vx, 1e-12);
   EXPECT_LT(g.force[0], 0);
 }

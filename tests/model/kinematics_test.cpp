@@ -16,7 +16,8 @@ constexpr double kLengthTol = 1e-3;     // [m], the issue's 1 mm
 constexpr double kMomentArmTol = 1e-3;  // [m]
 
 ModelSpec load() {
-  return make_model_spec(io::load_yaml_file(std::string(EXO_SOURCE_DIR) + "/data/models/h0914v3.yaml"));
+  return make_model_spec(
+      io::load_yaml_file(std::string(EXO_SOURCE_DIR) + "/data/models/h0914v3.yaml"));
 }
 
 std::vector<double> pose(const ModelSpec& spec, double hip, double knee, double ankle) {
@@ -29,7 +30,8 @@ std::vector<double> pose(const ModelSpec& spec, double hip, double knee, double 
 }
 
 /* Moment arm r = −dL/dq by central differences. */
-double moment_arm(const ModelSpec& spec, const Muscle& m, std::vector<double> q, const std::string& coord) {
+double moment_arm(const ModelSpec& spec, const Muscle& m, std::vector<double> q,
+                  const std::string& coord) {
   const std::size_t i = static_cast<std::size_t>(find_coordinate_index(spec, coord));
   const double h = 1e-6;
   q[i] += h;
@@ -41,20 +43,28 @@ double moment_arm(const ModelSpec& spec, const Muscle& m, std::vector<double> q,
 
 struct Row {
   const char* muscle;
-  double hip, knee, ankle;            // pose [deg]
-  double length;                      // L_MTU [m]
-  double r_hip, r_knee, r_ankle;      // [cm]
+  double hip, knee, ankle;        // pose [deg]
+  double length;                  // L_MTU [m]
+  double r_hip, r_knee, r_ankle;  // [cm]
 };
 
-/* model-spec.md §1.4, "Muscle-tendon lengths and moment arms computed from the H0914v3 geometry". */
+/* model-spec.md §1.4, "Muscle-tendon lengths and moment arms computed from the H0914v3 geometry".
+ */
 const Row kTable[] = {
-    {"hamstrings", 0, 0, 0, 0.4047, -5.74, -2.92, 0},    {"hamstrings", 30, -30, 0, 0.4208, -6.58, -3.42, 0},
-    {"hamstrings", 20, -60, -20, 0.3922, -6.51, -2.97, 0}, {"glut_max", 0, 0, 0, 0.2095, -5.57, 0, 0},
-    {"glut_max", 30, -30, 0, 0.2363, -4.58, 0, 0},        {"iliopsoas", 0, 0, 0, 0.2646, 3.56, 0, 0},
-    {"iliopsoas", 30, -30, 0, 0.2435, 4.43, 0, 0},        {"vasti", 0, 0, 0, 0.1812, 0, 3.75, 0},
-    {"vasti", 20, -60, -20, 0.2264, 0, 3.98, 0},          {"gastroc", 0, 0, 0, 0.4504, 0, -2.04, -4.31},
-    {"gastroc", 20, -60, -20, 0.4138, 0, -1.60, -4.50},   {"soleus", 0, 0, 0, 0.2906, 0, 0, -4.18},
-    {"soleus", -10, -5, 10, 0.2977, 0, 0, -3.85},         {"tib_ant", 0, 0, 0, 0.3038, 0, 0, 4.60},
+    {"hamstrings", 0, 0, 0, 0.4047, -5.74, -2.92, 0},
+    {"hamstrings", 30, -30, 0, 0.4208, -6.58, -3.42, 0},
+    {"hamstrings", 20, -60, -20, 0.3922, -6.51, -2.97, 0},
+    {"glut_max", 0, 0, 0, 0.2095, -5.57, 0, 0},
+    {"glut_max", 30, -30, 0, 0.2363, -4.58, 0, 0},
+    {"iliopsoas", 0, 0, 0, 0.2646, 3.56, 0, 0},
+    {"iliopsoas", 30, -30, 0, 0.2435, 4.43, 0, 0},
+    {"vasti", 0, 0, 0, 0.1812, 0, 3.75, 0},
+    {"vasti", 20, -60, -20, 0.2264, 0, 3.98, 0},
+    {"gastroc", 0, 0, 0, 0.4504, 0, -2.04, -4.31},
+    {"gastroc", 20, -60, -20, 0.4138, 0, -1.60, -4.50},
+    {"soleus", 0, 0, 0, 0.2906, 0, 0, -4.18},
+    {"soleus", -10, -5, 10, 0.2977, 0, 0, -3.85},
+    {"tib_ant", 0, 0, 0, 0.3038, 0, 0, 4.60},
     {"tib_ant", 20, -60, -20, 0.3190, 0, 0, 4.10},
 };
 
@@ -67,8 +77,8 @@ TEST(Kinematics, LengthsAndMomentArmsMatchTheSpecTable) {
       ASSERT_NE(m, nullptr) << name;
       const std::vector<double> q = pose(spec, row.hip, row.knee, row.ankle);
       const std::string s = side;
-      SCOPED_TRACE(name + " at (" + std::to_string(row.hip) + ", " + std::to_string(row.knee) + ", " +
-                   std::to_string(row.ankle) + ")");
+      SCOPED_TRACE(name + " at (" + std::to_string(row.hip) + ", " + std::to_string(row.knee) +
+                   ", " + std::to_string(row.ankle) + ")");
       EXPECT_NEAR(compute_mtu_length(spec, *m, q), row.length, kLengthTol);
       EXPECT_NEAR(moment_arm(spec, *m, q, "hip_flexion" + s), row.r_hip / 100, kMomentArmTol);
       EXPECT_NEAR(moment_arm(spec, *m, q, "knee_angle" + s), row.r_knee / 100, kMomentArmTol);
@@ -90,7 +100,8 @@ TEST(Kinematics, ChainGeometry) {
     }
     return spec.bodies.size();
   };
-  /* Upright: calcn origin straight below the hip by the thigh and shank lengths and the ankle offset. */
+  /* Upright: calcn origin straight below the hip by the thigh and shank lengths and the ankle
+   * offset. */
   const BodyPose& calcn = p[index("calcn_r")];
   EXPECT_NEAR(calcn.origin[0], -0.0707 - 0.04877, 1e-12);
   EXPECT_NEAR(calcn.origin[1], 0.9 - 0.0661 - 0.396 - 0.43 - 0.04195, 1e-12);

@@ -56,9 +56,9 @@ TEST(ModelSpec, H0914v3Contents) {
   EXPECT_NEAR(total_mass(spec), 74.5314, 1e-12);
   EXPECT_EQ(spec.bodies.size(), 8u);
   EXPECT_EQ(spec.joints.size(), 8u);
-  const std::vector<std::string> coords = {"pelvis_tilt",   "pelvis_tx",     "pelvis_ty",
-                                           "hip_flexion_r", "knee_angle_r",  "ankle_angle_r",
-                                           "hip_flexion_l", "knee_angle_l",  "ankle_angle_l"};
+  const std::vector<std::string> coords = {"pelvis_tilt",   "pelvis_tx",    "pelvis_ty",
+                                           "hip_flexion_r", "knee_angle_r", "ankle_angle_r",
+                                           "hip_flexion_l", "knee_angle_l", "ankle_angle_l"};
   ASSERT_EQ(spec.coordinates.size(), coords.size());
   for (std::size_t i = 0; i < coords.size(); ++i) EXPECT_EQ(spec.coordinates[i].name, coords[i]);
   EXPECT_EQ(spec.muscles.size(), 14u);
@@ -134,11 +134,13 @@ TEST(ModelSpec, RoundTripThroughYaml) {
 
 TEST(ModelSpec, MissingKeyNamesKeyAndLine) {
   const std::string text = model_text();
-  const std::string bad = replaced(text, "{name: femur_r, mass: 9.3014,  com", "{name: femur_r, com");
+  const std::string bad =
+      replaced(text, "{name: femur_r, mass: 9.3014,  com", "{name: femur_r, com");
   const std::string e = error_of(bad);
   EXPECT_NE(e.find("bodies[1].mass"), std::string::npos) << e;
   EXPECT_NE(e.find("missing key"), std::string::npos) << e;
-  EXPECT_NE(e.find("bad.yaml:" + std::to_string(line_of(bad, "{name: femur_r, com")) + ":"), std::string::npos)
+  EXPECT_NE(e.find("bad.yaml:" + std::to_string(line_of(bad, "{name: femur_r, com")) + ":"),
+            std::string::npos)
       << e;
 }
 
@@ -160,16 +162,20 @@ TEST(ModelSpec, OtherBadInputs) {
                 .find("unknown key"),
             std::string::npos);
   /* Wrong vector size. */
-  EXPECT_NE(error_of(replaced(text, "gravity: [0, -9.80665, 0]", "gravity: [0, -9.80665]")).find("gravity"),
+  EXPECT_NE(error_of(replaced(text, "gravity: [0, -9.80665, 0]", "gravity: [0, -9.80665]"))
+                .find("gravity"),
             std::string::npos);
   /* Non-positive values. */
-  EXPECT_NE(error_of(replaced(text, "radius: 0.03}", "radius: -0.03}")).find("contact.spheres[0].radius"),
-            std::string::npos);
+  EXPECT_NE(
+      error_of(replaced(text, "radius: 0.03}", "radius: -0.03}")).find("contact.spheres[0].radius"),
+      std::string::npos);
   /* A path point on a body that does not exist is caught by validate(). */
-  std::string e = error_of(replaced(text, "{body: tibia_r, location: [-0.028", "{body: tibia_x, location: [-0.028"));
+  std::string e = error_of(
+      replaced(text, "{body: tibia_r, location: [-0.028", "{body: tibia_x, location: [-0.028"));
   EXPECT_NE(e.find("tibia_x"), std::string::npos) << e;
   /* An initial state naming an unknown coordinate. */
-  e = error_of(replaced(text, "values:     {pelvis_tilt: -0.0336387", "values:     {pelvis_tlt: -0.0336387"));
+  e = error_of(replaced(text, "values:     {pelvis_tilt: -0.0336387",
+                        "values:     {pelvis_tlt: -0.0336387"));
   EXPECT_NE(e.find("pelvis_tlt"), std::string::npos) << e;
   /* A joint with the wrong number of coordinates. */
   e = error_of(replaced(text, "coordinates: [hip_flexion_r]}", "coordinates: []}"));
@@ -208,11 +214,14 @@ TEST(ModelSpec, MuscleMatching) {
   EXPECT_TRUE(muscle_matches("all", ham_l));
 }
 
-SubjectSpec subject(const std::string& yaml) { return make_subject_spec(io::parse_yaml(yaml, "subject.yaml")); }
+SubjectSpec subject(const std::string& yaml) {
+  return make_subject_spec(io::parse_yaml(yaml, "subject.yaml"));
+}
 
 TEST(Subject, ShortHamstringsChangeOnlyThatProperty) {
   const ModelSpec spec = load();
-  const ModelSpec patient = apply_subject(spec, subject("muscles: {hamstrings: {optimal_fiber_length: 0.8}}"));
+  const ModelSpec patient =
+      apply_subject(spec, subject("muscles: {hamstrings: {optimal_fiber_length: 0.8}}"));
   ASSERT_EQ(patient.muscles.size(), spec.muscles.size());
   for (std::size_t i = 0; i < spec.muscles.size(); ++i) {
     Muscle expected = spec.muscles[i];

@@ -24,7 +24,8 @@ double integrate(const ActivationParams& p, double u, double a, double t, int st
  * rising (u > a):  t = τ_a [(0.5 + 1.5u) ln((u − a0)/(u − a)) − 1.5 (a − a0)];
  * falling (u < a): t = τ_d/(0.5 + 1.5u) [ln((a0 − u)/(a − u)) + ln((0.5 + 1.5a)/(0.5 + 1.5a0))]. */
 double rise_time(const ActivationParams& p, double u, double a0, double a) {
-  return p.activation_time_constant * ((0.5 + 1.5 * u) * std::log((u - a0) / (u - a)) - 1.5 * (a - a0));
+  return p.activation_time_constant *
+         ((0.5 + 1.5 * u) * std::log((u - a0) / (u - a)) - 1.5 * (a - a0));
 }
 double fall_time(const ActivationParams& p, double u, double a0, double a) {
   return p.deactivation_time_constant / (0.5 + 1.5 * u) *
@@ -39,8 +40,10 @@ TEST(Activation, Derivative) {
   EXPECT_EQ(compute_activation_derivative(p, 0.3, 0.3), 0.0);
   /* Excitations below a_min are clamped: no decay below 0.01. */
   EXPECT_EQ(compute_activation_derivative(p, 0.0, 0.01), 0.0);
-  EXPECT_NEAR(compute_activation_derivative(p, -5.0, 0.5), compute_activation_derivative(p, 0.01, 0.5), 1e-15);
-  EXPECT_NEAR(compute_activation_derivative(p, 2.0, 0.5), compute_activation_derivative(p, 1.0, 0.5), 1e-15);
+  EXPECT_NEAR(compute_activation_derivative(p, -5.0, 0.5),
+              compute_activation_derivative(p, 0.01, 0.5), 1e-15);
+  EXPECT_NEAR(compute_activation_derivative(p, 2.0, 0.5),
+              compute_activation_derivative(p, 1.0, 0.5), 1e-15);
 }
 
 TEST(Activation, StepResponseMatchesClosedForm) {

@@ -65,16 +65,22 @@ TEST(Curves, InverseForceVelocity) {
 TEST(Curves, DerivativesMatchFiniteDifferences) {
   for (double l = 0.3; l < 2.0; l += 0.0123) {
     if (std::abs(l - 0.46899) < 1e-4 || std::abs(l - 1.80528) < 1e-4) continue;  // support ends
-    EXPECT_NEAR(active_force_length_derivative(l), central_difference(active_force_length, l), kFdTol) << l;
-    EXPECT_NEAR(passive_force_length_derivative(l), central_difference(passive_force_length, l), kFdTol) << l;
+    EXPECT_NEAR(active_force_length_derivative(l), central_difference(active_force_length, l),
+                kFdTol)
+        << l;
+    EXPECT_NEAR(passive_force_length_derivative(l), central_difference(passive_force_length, l),
+                kFdTol)
+        << l;
   }
   for (double v = -1.5; v < 3; v += 0.0123) {
     if (std::abs(v) < 1e-4 || std::abs(v + 1) < 1e-4) continue;  // kinks at 0 and −1
-    EXPECT_NEAR(force_velocity_derivative(v), central_difference(force_velocity, v), kFdTol * 10) << v;
+    EXPECT_NEAR(force_velocity_derivative(v), central_difference(force_velocity, v), kFdTol * 10)
+        << v;
   }
   for (double e = -0.02; e < 0.1; e += 0.00123) {
     if (std::abs(e) < 1e-4) continue;
-    EXPECT_NEAR(tendon_force_strain_derivative(e), central_difference(tendon_force_strain, e), 1e-5) << e;
+    EXPECT_NEAR(tendon_force_strain_derivative(e), central_difference(tendon_force_strain, e), 1e-5)
+        << e;
   }
 }
 

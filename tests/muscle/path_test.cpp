@@ -18,8 +18,10 @@ TEST(Path, LengthAndDirections) {
 
 TEST(Path, LengtheningSpeedMatchesFiniteDifference) {
   /* Points moving with constant velocities: d/dt length(p + v t) at t = 0. */
-  const std::vector<Vec3> p = {{0.1, 0.9, 0.05}, {0.12, 0.5, 0.06}, {0.2, 0.45, 0.03}, {0.15, 0.1, 0.0}};
-  const std::vector<Vec3> v = {{0.3, -0.2, 0.0}, {-1.0, 0.4, 0.1}, {0.5, 0.5, -0.2}, {2.0, -1.0, 0.3}};
+  const std::vector<Vec3> p = {
+      {0.1, 0.9, 0.05}, {0.12, 0.5, 0.06}, {0.2, 0.45, 0.03}, {0.15, 0.1, 0.0}};
+  const std::vector<Vec3> v = {
+      {0.3, -0.2, 0.0}, {-1.0, 0.4, 0.1}, {0.5, 0.5, -0.2}, {2.0, -1.0, 0.3}};
   auto at = [&](double t) {
     std::vector<Vec3> q = p;
     for (std::size_t i = 0; i < q.size(); ++i) {
