@@ -1,0 +1,156 @@
+// The GAIL-PPO training loop: rollouts on a VecEnv, reward mixing r = Σ w_i r_i (task terms from the environment,
+// "disc" from the discriminator), discriminator updates before or after relabelling, PPO updates, an SB3-style log
+// row per iteration, progress through a callback, and a complete snapshot for checkpoint/resume. File-free: io/
+// writes the snapshot and the log.
+#pragma once
+
+#include <chrono>
+#include <cstdint>
+#include <deque>
+#include <functional>
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/rng.h"
+#include "rl/discriminator.h"
+#include "rl/env.h"
+#include "rl/normalizer.h"
+#include "rl/policy.h"
+#include "rl/ppo.h"
+
+namespace exo::rl {
+
+/// When the discriminator is fitted relative to the reward relabelling of the current rollout.
+enum class LoopOrder {
+  kDiscriminatorFirst,  ///< rollout → update D → relabel with the new D → GAE → PPO (ikostrikov, rl-notes §7 A).
+  kPolicyFirst,         ///< rollout → reward from the current D → GAE → PPO → update D (LocoMuJoCo v1, §7 B).
+};
+
+/// GAIL settings (disabled: plain PPO on the task reward).
+struct GailOptions {
+  bool enabled = false;
+  DiscriminatorOptions discriminator{};
+  LoopOrder loop_order = LoopOrder::kDiscriminatorFirst;
+  int warmup_iterations = 0;  ///< first iterations that use warmup_updates discriminator steps instead.
+  int warmup_updates = 0;     ///< discriminator steps per warm-up iteration.
+};
+
+/// Everything the training loop needs besides the environment and the expert data.
+struct TrainerOptions {
+  std::uint64_t seed = 1;                   ///< master seed; every component's seed is derived from it.
+  std::int64_t total_steps = 1'000'000;     ///< environment steps (all environments together) to train for.
+  int threads = 1;                          ///< workers of the PPO gradient (fixed chunks: results per count).
+  PolicyOptions policy{};                   ///< observation/action sizes 0 = take them from the environment.
+  PpoOptions ppo{};
+  GailOptions gail{};
+  /// Reward mixing weights by term name ("disc" = discriminator reward). Empty: the environment's own reward.
+  std::map<std::string, double> reward_weights;
+  bool normalize_observations = true;       ///< running Welford normaliser of the policy input (clip ±10).
+  int episode_window = 100;                 ///< episodes averaged in rollout/ep_rew_mean (SB3: 100).
+
+  std::optional<std::string> validate() const;
+};
+
+/// One CSV row: fixed column names per configuration, one value each.
+struct LogRow {
+  std::vector<std::string> names;
+  std::vector<double> values;
+  /// The value of a column (EXO_DEMAND that it exists).
+  double at(const std::string& name) const;
+};
+
+/// Progress after an iteration, for a progress line and ETA.
+struct Progress {
+  std::int64_t iteration = 0;
+  std::int64_t steps = 0;
+  std::int64_t total_steps = 0;
+  double elapsed_s = 0;     ///< wall time spent training, summed over resumed segments [s].
+  double steps_per_s = 0;   ///< throughput of the last iteration [1/s].
+  double eta_s = 0;         ///< remaining steps / steps_per_s [s].
+};
+
+/// "it 12 | 24576/1000000 steps (2.5 %) | 3120 steps/s | elapsed 0:00:08 | ETA 0:05:13 | ep_rew_mean -12.3"
+std::string format_progress(const Progress& progress, const LogRow& row);
+
+/// The complete training state as named arrays and texts (floats are stored exactly as doubles).
+struct Snapshot {
+  std::map<std::string, std::vector<double>> arrays;
+  std::map<std::string, std::string> texts;
+};
+
+/// Runs PPO or GAIL-PPO on a vectorised environment (not owned; must outlive the trainer).
+class Trainer {
+ public:
+  /// Throws InputError when options are invalid or the reward weights name terms the environment lacks;
+  /// with GAIL enabled, `expert` must hold observations (and next observations for D(s, s′)).
+  Trainer(const TrainerOptions& options, VecEnv& env, const ExpertData* expert = nullptr);
+
+  /// One iteration (rollout + updates); returns its log row.
+  const LogRow& iterate();
+  /// Iterates until total_steps; after each iteration calls on_iteration, which may return false to stop early.
+  void train(const std::function<bool(const Progress&, const LogRow&)>& on_iteration);
+  bool finished() const { return steps_ >= options_.total_steps; }
+
+  Progress progress() const;
+  const std::vector<std::string>& log_columns() const { return row_.names; }
+  const TrainerOptions& options() const { return options_; }
+
+  /// Everything needed to continue bit for bit (given an environment that supports snapshots).
+  Snapshot snapshot() const;
+  /// Restores a snapshot taken with the same configuration; throws InputError on a mismatch.
+  void restore(const Snapshot& snapshot);
+
+  const ActorCritic<float>& policy() const { return policy_; }
+  const Eigen::VectorXf& policy_params() const { return params_; }
+  const RunningNormalizer& observation_normalizer() const { return obs_norm_; }
+  const Eigen::VectorXf& discriminator_params() const { return disc_params_; }
+  const RunningNormalizer& discriminator_normalizer() const { return disc_norm_; }
+  const std::optional<Discriminator<float>>& discriminator() const { return disc_; }
+  std::int64_t iteration() const { return iteration_; }
+  std::int64_t steps() const { return steps_; }
+
+  /// Deterministic (mean) actions for raw observations (obs × B), using the frozen observation normaliser.
+  Eigen::MatrixXd act_deterministic(const Eigen::MatrixXd& raw_obs) const;
+
+ private:
+  void collect_rollout();
+  DiscriminatorStats fit_discriminator();
+  void relabel_rewards();
+  void fill_row(const PpoStats& ppo, const DiscriminatorStats* disc, double iteration_s);
+
+  TrainerOptions options_;
+  VecEnv& env_;
+  const ExpertData* expert_;
+  ActorCritic<float> policy_;
+  Eigen::VectorXf params_;
+  AdamState<float> adam_;
+  RunningNormalizer obs_norm_;
+  std::optional<Discriminator<float>> disc_;
+  Eigen::VectorXf disc_params_;
+  AdamState<float> disc_adam_;
+  RunningNormalizer disc_norm_;
+  Rng action_rng_, shuffle_rng_, disc_rng_;
+  WorkerPool pool_;
+  PpoUpdateWorkspace ppo_ws_;
+  Discriminator<float>::Workspace disc_ws_;
+  mutable ActorCritic<float>::Workspace net_ws_;
+
+  std::vector<int> term_index_;        // env term index per weighted term (−1 = disc)
+  std::vector<double> term_weight_;
+  bool use_env_reward_ = false;
+
+  RolloutBuffer buf_;
+  Eigen::MatrixXd raw_obs_, raw_next_obs_, terms_;
+  Eigen::VectorXd env_rewards_, disc_rewards_;
+
+  std::int64_t iteration_ = 0, steps_ = 0, gradient_steps_ = 0, episodes_done_ = 0;
+  double elapsed_s_ = 0, last_steps_per_s_ = 0;
+  std::vector<double> ep_return_;
+  std::vector<std::int64_t> ep_length_;
+  std::deque<double> window_returns_, window_lengths_;
+  LogRow row_;
+};
+
+}  // namespace exo::rl

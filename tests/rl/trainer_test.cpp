@@ -1,0 +1,281 @@
+// Toy-task proofs of the training loop: PPO solves a point-mass reach, GAIL with a pure discriminator reward
+// imitates a scripted expert, a resumed run equals an uninterrupted one bit for bit.
+#include "rl/trainer.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "core/error.h"
+#include "rl/toy_envs.h"
+
+namespace exo::rl {
+namespace {
+
+std::vector<std::unique_ptr<Env>> point_masses(int n, const PointMassOptions& o = {}) {
+  std::vector<std::unique_ptr<Env>> v;
+  for (int i = 0; i < n; ++i) v.push_back(std::make_unique<PointMassEnv>(o));
+  return v;
+}
+
+/* runs a controller on fresh episodes (seeds seed0 …); returns visited states, next states and the mean return */
+template <class Controller>
+double run_episodes(Controller act, int n_episodes, std::uint64_t seed0, Eigen::MatrixXd* states,
+                    Eigen::MatrixXd* next_states) {
+  std::vector<Eigen::Vector4d> s, sn;
+  double total = 0;
+  for (int ep = 0; ep < n_episodes; ++ep) {
+    PointMassEnv env;
+    std::vector<double> o = env.reset(seed0 + ep);
+    for (;;) {
+      const std::array<double, 2> a = act(o);
+      const StepResult r = env.step(std::vector<double>{a[0], a[1]});
+      s.emplace_back(o[0], o[1], o[2], o[3]);
+      sn.emplace_back(r.observation[0], r.observation[1], r.observation[2], r.observation[3]);
+      total += r.reward;
+      o = r.observation;
+      if (r.terminated || r.truncated) break;
+    }
+  }
+  for (auto [m, v] : {std::pair{states, &s}, std::pair{next_states, &sn}}) {
+    if (!m) continue;
+    m->resize(4, static_cast<int>(v->size()));
+    for (size_t i = 0; i < v->size(); ++i) m->col(static_cast<int>(i)) = (*v)[i];
+  }
+  return total / n_episodes;
+}
+
+std::array<double, 2> policy_action(const Trainer& tr, const std::vector<double>& o) {
+  const Eigen::MatrixXd a = tr.act_deterministic(Eigen::Map<const Eigen::MatrixXd>(o.data(), 4, 1));
+  return {a(0, 0), a(1, 0)};
+}
+
+/* 1-D Wasserstein-1 distance between the empirical distributions of row `dim` (quantile integral, 1000 points) */
+double wasserstein1(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b, int dim) {
+  std::vector<double> x(a.cols()), y(b.cols());
+  for (int i = 0; i < a.cols(); ++i) x[i] = a(dim, i);
+  for (int i = 0; i < b.cols(); ++i) y[i] = b(dim, i);
+  std::sort(x.begin(), x.end());
+  std::sort(y.begin(), y.end());
+  double s = 0;
+  for (int k = 0; k < 1000; ++k) {
+    const double q = (k + 0.5) / 1000;
+    s += std::abs(x[static_cast<size_t>(q * x.size())] - y[static_cast<size_t>(q * y.size())]);
+  }
+  return s / 1000;
+}
+
+TrainerOptions small_options() {
+  TrainerOptions o;
+  o.seed = 3;
+  o.policy.actor_hidden = {64, 64};
+  o.policy.critic_hidden = {64, 64};
+  o.policy.initial_std = 0.5;
+  o.ppo.n_steps = 256;
+  o.ppo.minibatch_size = 256;
+  o.ppo.n_epochs = 10;
+  o.ppo.learning_rate = 1e-3;
+  o.ppo.gamma = 0.98;
+  return o;
+}
+
+TEST(Trainer, PpoSolvesPointMassReach) {
+  /* reference returns over 100 evaluation episodes: holding still −38.8, the scripted PD controller −8.5 */
+  constexpr double kTargetReturn = -9.5;
+  constexpr std::int64_t kBudget = 80'000;
+  VecEnv venv(point_masses(4), 11, 1);
+  TrainerOptions o = small_options();
+  o.total_steps = kBudget;
+  Trainer tr(o, venv);
+  const double before = run_episodes([&](const auto& ob) { return policy_action(tr, ob); }, 100, 9000, nullptr, nullptr);
+  tr.train(nullptr);
+  EXPECT_GE(tr.steps(), kBudget);
+  EXPECT_LT(tr.steps(), kBudget + 1024);
+  const double after = run_episodes([&](const auto& ob) { return policy_action(tr, ob); }, 100, 9000, nullptr, nullptr);
+  const double pd = run_episodes([](const auto& ob) { return PointMassEnv::pd_action(ob, {0.0, 0.0}); }, 100, 9000,
+                                 nullptr, nullptr);
+  EXPECT_LT(before, -30.0);
+  EXPECT_GT(after, kTargetReturn) << "PD reference " << pd;
+}
+
+struct GailCase {
+  GradientPenalty penalty;
+  double lambda;
+};
+
+class GailToy : public ::testing::TestWithParam<GailCase> {};
+
+TEST_P(GailToy, PureDiscriminatorRewardImitatesScriptedExpert) {
+  /* the expert steers to (0.6, −0.4); the learner sees only r = −log(1 − D + ε), never the target */
+  const std::array<double, 2> target{0.6, -0.4};
+  auto expert = [&](const std::vector<double>& ob) { return PointMassEnv::pd_action(ob, target); };
+  ExpertData ex;
+  run_episodes(expert, 100, 5000, &ex.observations, &ex.next_observations);
+  VecEnv venv(point_masses(4), 11, 1);
+  TrainerOptions o = small_options();
+  o.total_steps = 300'000;
+  o.gail.enabled = true;
+  o.gail.discriminator.learning_rate = 1e-3;
+  o.gail.discriminator.updates_per_iteration = 20;
+  o.gail.discriminator.batch_size = 256;
+  o.gail.discriminator.penalty = GetParam().penalty;
+  o.gail.discriminator.penalty_weight = GetParam().lambda;
+  o.reward_weights = {{"disc", 1.0}};
+  Trainer tr(o, venv, &ex);
+  Eigen::MatrixXd e_states, l_states;
+  run_episodes(expert, 50, 9000, &e_states, nullptr);
+  auto distance = [&] {
+    run_episodes([&](const auto& ob) { return policy_action(tr, ob); }, 50, 9000, &l_states, nullptr);
+    return 0.5 * (wasserstein1(l_states, e_states, 0) + wasserstein1(l_states, e_states, 1));
+  };
+  const double d0 = distance();
+  std::vector<double> acc;
+  tr.train([&](const Progress&, const LogRow& row) {
+    acc.push_back(0.5 * (row.at("disc/accuracy_expert") + row.at("disc/accuracy_policy")));
+    return true;
+  });
+  const double d1 = distance();
+  /* position W1 (mean over x, y) from ≈ 0.49 m to below 0.1 m */
+  EXPECT_GT(d0, 0.4);
+  EXPECT_LT(d1, 0.1);
+  /* the discriminator first tells them apart, then its accuracy falls towards ½ */
+  const double early = *std::max_element(acc.begin(), acc.begin() + 30);
+  double late = 0;
+  for (size_t i = acc.size() - 30; i < acc.size(); ++i) late += acc[i] / 30;
+  EXPECT_GT(early, 0.75);
+  EXPECT_GT(late, 0.35);
+  EXPECT_LT(late, 0.68);
+}
+
+INSTANTIATE_TEST_SUITE_P(Penalties, GailToy,
+                         ::testing::Values(GailCase{GradientPenalty::kWganGp, 10.0}, GailCase{GradientPenalty::kR1, 1.0}));
+
+TrainerOptions resume_options(LoopOrder order) {
+  TrainerOptions o = small_options();
+  o.policy.actor_hidden = {16, 16};
+  o.policy.critic_hidden = {16};
+  o.ppo.n_steps = 40;  // 3 envs × 40 = 120 samples, minibatch 32: a ragged tail too
+  o.ppo.minibatch_size = 32;
+  o.ppo.n_epochs = 3;
+  o.ppo.anneal_lr = true;
+  o.ppo.clip_range_vf = 0.2;
+  o.threads = 2;
+  o.total_steps = 6 * 120;
+  o.gail.enabled = true;
+  o.gail.loop_order = order;
+  o.gail.discriminator.hidden = {8, 8};
+  o.gail.discriminator.use_next_observation = true;
+  o.gail.discriminator.batch_size = 16;
+  o.gail.warmup_iterations = 2;
+  o.gail.warmup_updates = 4;
+  o.reward_weights = {{"disc", 0.5}, {"distance", 1.0}, {"crash", 1.0}};
+  return o;
+}
+
+std::vector<double> without_time(const LogRow& r) {
+  std::vector<double> v;
+  for (size_t i = 0; i < r.names.size(); ++i)
+    if (r.names[i].rfind("time/fps", 0) != 0 && r.names[i] != "time/elapsed_s") v.push_back(r.values[i]);
+  return v;
+}
+
+class Resume : public ::testing::TestWithParam<LoopOrder> {};
+
+TEST_P(Resume, ResumedRunEqualsUninterruptedBitForBit) {
+  PointMassOptions pm;
+  pm.horizon = 17;  // episodes end mid-rollout, so the snapshot holds half-finished episodes
+  ExpertData ex;
+  run_episodes([](const auto& ob) { return PointMassEnv::pd_action(ob, {0.6, -0.4}); }, 10, 5000, &ex.observations,
+               &ex.next_observations);
+  const TrainerOptions o = resume_options(GetParam());
+
+  VecEnv full_env(point_masses(3, pm), 21, 2);
+  Trainer full(o, full_env, &ex);
+  std::vector<std::vector<double>> full_rows;
+  full.train([&](const Progress&, const LogRow& row) {
+    full_rows.push_back(without_time(row));
+    return true;
+  });
+  ASSERT_EQ(full_rows.size(), 6u);
+
+  std::vector<std::vector<double>> rows;
+  Snapshot snap;
+  {
+    VecEnv env(point_masses(3, pm), 21, 1);  // another env thread count: results must not change
+    Trainer first(o, env, &ex);
+    first.train([&](const Progress& p, const LogRow& row) {
+      rows.push_back(without_time(row));
+      return p.iteration < 3;
+    });
+    snap = first.snapshot();
+  }
+  VecEnv env(point_masses(3, pm), 21, 2);
+  Trainer second(o, env, &ex);
+  second.restore(snap);
+  EXPECT_EQ(second.iteration(), 3);
+  second.train([&](const Progress&, const LogRow& row) {
+    rows.push_back(without_time(row));
+    return true;
+  });
+  ASSERT_EQ(rows.size(), 6u);
+  for (size_t i = 0; i < rows.size(); ++i) EXPECT_EQ(rows[i], full_rows[i]) << "log row " << i;
+  EXPECT_EQ(second.policy_params(), full.policy_params());
+  EXPECT_EQ(second.discriminator_params(), full.discriminator_params());
+  EXPECT_EQ(second.observation_normalizer().mean, full.observation_normalizer().mean);
+  EXPECT_EQ(second.discriminator_normalizer().var, full.discriminator_normalizer().var);
+  auto a = second.snapshot().arrays, b = full.snapshot().arrays;
+  a["counters"].pop_back();  // wall-clock seconds spent training
+  b["counters"].pop_back();
+  EXPECT_EQ(a, b);
+}
+
+INSTANTIATE_TEST_SUITE_P(LoopOrders, Resume, ::testing::Values(LoopOrder::kDiscriminatorFirst, LoopOrder::kPolicyFirst));
+
+TEST(Trainer, RestoreRejectsAnotherConfiguration) {
+  VecEnv env(point_masses(2), 1, 1);
+  TrainerOptions o = small_options();
+  Trainer a(o, env);
+  o.policy.actor_hidden = {32};
+  Trainer b(o, env);
+  EXPECT_THROW(b.restore(a.snapshot()), InputError);
+}
+
+TEST(Trainer, RewardMixingUsesNamedTermsAndRejectsUnknownOnes) {
+  VecEnv env(point_masses(2), 1, 1);
+  TrainerOptions o = small_options();
+  o.ppo.n_steps = 8;
+  o.total_steps = 16;
+  o.reward_weights = {{"distance", 2.0}, {"effort", -1.0}};
+  Trainer tr(o, env);
+  const LogRow& row = tr.iterate();
+  EXPECT_NEAR(row.at("rollout/reward_mean"), 2.0 * row.at("rollout/r_distance") - row.at("rollout/r_effort"), 1e-12);
+  o.reward_weights = {{"speed", 1.0}};
+  EXPECT_THROW((void)Trainer(o, env), InputError);
+  o.reward_weights = {{"disc", 1.0}};  // GAIL not enabled
+  EXPECT_THROW((void)Trainer(o, env), InputError);
+}
+
+TEST(Trainer, LogHasSb3StyleColumnsAndProgressLineHasEta) {
+  VecEnv env(point_masses(2), 1, 1);
+  ExpertData ex;
+  run_episodes([](const auto& ob) { return PointMassEnv::pd_action(ob, {0.0, 0.0}); }, 2, 1, &ex.observations,
+               &ex.next_observations);
+  TrainerOptions o = small_options();
+  o.ppo.n_steps = 16;
+  o.total_steps = 64;
+  o.gail.enabled = true;
+  o.reward_weights = {{"disc", 1.0}};
+  Trainer tr(o, env, &ex);
+  for (const char* c : {"rollout/ep_rew_mean", "rollout/r_distance", "rollout/r_disc", "train/approx_kl",
+                        "train/clip_fraction", "train/explained_variance", "time/fps", "disc/accuracy_expert",
+                        "disc/accuracy_policy", "disc/d_expert", "disc/d_policy", "disc/grad_norm", "disc/penalty"})
+    EXPECT_NE(std::find(tr.log_columns().begin(), tr.log_columns().end(), c), tr.log_columns().end()) << c;
+  const LogRow& row = tr.iterate();
+  const std::string line = format_progress(tr.progress(), row);
+  EXPECT_NE(line.find("32/64 steps (50.0 %)"), std::string::npos) << line;
+  EXPECT_NE(line.find("ETA 0:00:0"), std::string::npos) << line;
+}
+
+}  // namespace
+}  // namespace exo::rl
