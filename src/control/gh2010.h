@@ -1,8 +1,7 @@
-// SCONE's ControllerGH2010v12 (Geyer & Herr 2010 reflexes in SCONE's
-// GaitStateController + ReflexController form): an immutable ControllerSpec
-// (reflex set, muscle order, parameter layout), a mutable ReflexState (delayed
-// sensor history, per-leg gait state) and compute_excitations() between them.
-// Equations: model-spec §3.1–3.3.
+// SCONE's ControllerGH2010v12 (Geyer & Herr 2010 reflexes in SCONE's GaitStateController +
+// ReflexController form): an immutable ControllerSpec (reflex set, muscle order, parameter layout),
+// a mutable ReflexState (delayed sensor history, per-leg gait state) and compute_excitations()
+// between them. Equations: model-spec §3.1–3.3.
 #pragma once
 
 #include <array>
@@ -17,12 +16,10 @@
 
 namespace exo::control {
 
-/// The three reflex types GH2010v12 uses (SCONE MuscleReflex,
-/// ConditionalMuscleReflex, DofReflex).
+/// The three reflex types GH2010v12 uses (SCONE MuscleReflex, ConditionalMuscleReflex, DofReflex).
 enum class ReflexKind : std::uint8_t { kMuscle, kConditionalMuscle, kDof };
 
-/// A reflex coefficient: a parameter of the layout (param ≥ 0) or a fixed
-/// number.
+/// A reflex coefficient: a parameter of the layout (param ≥ 0) or a fixed number.
 struct Coef {
   int param = -1;      ///< index into ControllerSpec::layout, or −1 for a fixed value.
   double fixed = 0.0;  ///< value when param < 0.
@@ -32,49 +29,44 @@ struct Coef {
   }
 };
 
-/// The DoF sensor channels the controller reads (pelvis_tilt is unsided;
-/// knee_angle per leg).
+/// The DoF sensor channels the controller reads (pelvis_tilt is unsided; knee_angle per leg).
 enum class DofSource : std::uint8_t { kNone, kPelvisTilt, kKneeAngle };
 
-/// One reflex of the controller file, instantiated for both legs with shared
-/// coefficients (symmetric = 1).
+/// One reflex of the controller file, instantiated for both legs with shared coefficients
+/// (symmetric = 1).
 struct ReflexSpec {
   ReflexKind kind = ReflexKind::kMuscle;
   StateMask states;    ///< active while the leg's state is in this mask.
   std::string target;  ///< target muscle without side ("vasti").
   std::string source;  ///< source muscle without side, or the DoF name ("pelvis_tilt").
-  double delay = 0.0;  ///< one-way neural delay [s] applied to every sensor this
-                       ///< reflex reads.
+  double delay = 0.0;  ///< one-way neural delay [s] applied to every sensor this reflex reads.
   Coef C0;             ///< constant excitation [1].
 
-  /* MuscleReflex terms: u += K·g(X(t − delay) − X0), g(x) = x if allow_neg else
-     max(0, x); a term exists only when its gain appears in the controller file
-     (SCONE creates the sensor only then). */
+  /* MuscleReflex: u = C0 + Σ K·g(X(t − delay) − X0), g(x) = x if allow_neg else max(0, x) */
+  /// Which terms exist: SCONE creates a term (and its sensor) only when its gain is in the file.
   bool has_L = false, has_V = false, has_F = false;
   Coef KL, L0{-1, 1.0};  ///< length gain [1] and offset [l_opt] (SCONE default L0 = 1).
-  Coef KV, V0;           ///< velocity gain [s / l_opt] and offset [l_opt/s]; DofReflex:
-                         ///< gain [s/rad], offset [rad/s].
-  Coef KF, F0;           ///< force gain [1] and offset [F_max].
-  bool allow_neg_L = true, allow_neg_V = false,
-       allow_neg_F = true;                   ///< SCONE MuscleReflex defaults.
+  Coef KV, V0;  ///< velocity gain [s/l_opt], offset [l_opt/s] (DofReflex: [s/rad], [rad/s]).
+  Coef KF, F0;  ///< force gain [1] and offset [F_max].
+  /// Whether a term may go negative; SCONE MuscleReflex defaults (DofReflex: allow_neg_V = true).
+  bool allow_neg_L = true, allow_neg_V = false, allow_neg_F = true;
   std::array<int, 2> source_muscle{-1, -1};  ///< index of the source muscle per leg (right, left).
 
   /* DofReflex: u = C0 + KP·(P0 − P(t − d)) + KV·(V0 − Ṗ(t − d)) (SCONE sign), allow_neg_P/V = 1 */
   DofSource dof = DofSource::kNone;
-  Coef KP, P0;  ///< position gain [1/rad] and target [rad].
-  bool allow_neg_P = true;
+  Coef KP, P0;              ///< position gain [1/rad] and target [rad].
+  bool allow_neg_P = true;  ///< SCONE DofReflex default.
 
-  /* ConditionalMuscleReflex: only C0 when the condition DoF, delayed by
-     `delay`, lies outside [pos_min, pos_max] and moves further out
-     (signbit(violation) == signbit(velocity)) */
+  /* ConditionalMuscleReflex: only C0 when the condition DoF, delayed by `delay`, lies outside
+     [pos_min, pos_max] and moves further out (signbit(violation) == signbit(velocity)) */
   DofSource condition_dof = DofSource::kNone;
   Coef pos_min{-1, -1e12}, pos_max{-1, 1e12};  ///< [rad], SCONE defaults ±1e12.
 
   std::array<int, 2> target_muscle{-1, -1};  ///< index of the target muscle per leg (right, left).
 };
 
-/// Everything fixed about a controller: the muscle order of the model, the
-/// parameter layout and the reflex set.
+/// Everything fixed about a controller: the muscle order of the model, the parameter layout and the
+/// reflex set.
 struct ControllerSpec {
   std::vector<std::string> muscles;  ///< the model's muscles in actuator order (sided SCONE names).
   std::vector<int> mirror;           ///< per muscle, the index of the same muscle on the
@@ -90,24 +82,21 @@ struct ControllerSpec {
   double max_delay = 0.0;        ///< longest reflex delay [s] (sensor history horizon).
 };
 
-/// The controller for the model's muscles `muscle_names` (any order; each of
-/// hamstrings, glut_max, iliopsoas, vasti, gastroc, soleus, tib_ant with _r and
-/// _l must be there, others only get min_excitation). Parameters: 7
-/// initial-state offsets, stance_load_threshold and the 27 reflex coefficients
-/// of ControllerGH2010v12.scone, with its initial means and bounds. Throws
-/// InputError naming a missing muscle.
+/// The controller for the model's muscles `muscle_names` (any order; each of hamstrings, glut_max,
+/// iliopsoas, vasti, gastroc, soleus, tib_ant with _r and _l must be there, others only get
+/// min_excitation). Parameters: 7 initial-state offsets, stance_load_threshold and the 27 reflex
+/// coefficients of ControllerGH2010v12.scone, with its initial means and bounds. Throws InputError
+/// naming a missing muscle.
 ControllerSpec make_gh2010v12_spec(std::span<const std::string> muscle_names);
 
 /// Index of a muscle by its sided name, or −1.
 int find_muscle(const ControllerSpec& spec, std::string_view name);
 
-/// One muscle's sensors at the current time (SCONE
-/// MuscleForce/Length/VelocitySensor).
+/// One muscle's sensors at the current time (SCONE MuscleForce/Length/VelocitySensor).
 struct MuscleSensors {
   double F = 0.0;  ///< tendon force / F_max [1].
   double L = 1.0;  ///< fibre length / l_opt [1].
-  double V = 0.0;  ///< fibre velocity / l_opt [1/s] (not divided by v_max;
-                   ///< negative = shortening).
+  double V = 0.0;  ///< fibre velocity / l_opt [1/s] (not divided by v_max; negative = shortening).
 };
 
 /// A DoF's position and speed.
@@ -116,8 +105,8 @@ struct DofSensors {
   double speed = 0.0;  ///< [rad/s]
 };
 
-/// Sensor values at one time, as the simulation measures them (not delayed: the
-/// controller delays them).
+/// Sensor values at one time, as the simulation measures them (not delayed: the controller delays
+/// them).
 struct ControllerInput {
   double time = 0.0;  ///< simulation time [s]; must not decrease between calls.
   std::span<const MuscleSensors> muscles;  ///< one per ControllerSpec::muscles entry, same order.
@@ -127,8 +116,7 @@ struct ControllerInput {
                                          ///< straight, < 0 flexion.
 };
 
-/// Everything that changes while a controller runs: the sensor history and each
-/// leg's gait state.
+/// Everything that changes while a controller runs: the sensor history and each leg's gait state.
 struct ReflexState {
   SensorHistory history;
   std::array<GaitState, 2> legs{GaitState::kUnknown, GaitState::kUnknown};  ///< right, left.
@@ -139,13 +127,14 @@ struct ReflexState {
 /// A fresh state (empty history, both legs Unknown) sized for `spec`.
 ReflexState make_reflex_state(const ControllerSpec& spec);
 
-/// One control step (SCONE GaitStateController::ComputeControls): records the
-/// sensors in the history, advances the gait state machine (not when
-/// `input.time` equals the previous call's time, which only replaces that
-/// sample — SCONE updates states once per successful step — unless a leg is
-/// still Unknown), sums every active reflex of each leg with its delayed
-/// sensors and writes clamp(Σ, min_excitation, max_excitation) per muscle into
-/// `excitations` (ControllerSpec::muscles order).
+/// One control step (SCONE GaitStateController::ComputeControls): records the sensors in the
+/// history, advances the gait state machine (not when `input.time` equals the previous call's time,
+/// which only replaces that sample — SCONE updates states once per successful step — unless a leg
+/// is still Unknown), sums every active reflex of each leg with its delayed sensors and writes
+/// clamp(Σ, min_excitation, max_excitation) per muscle into `excitations` (ControllerSpec::muscles
+/// order). Call it once per control step, before advancing the simulation with its excitations.
+/// SCONE's start: one call at t = 0 with the fibres equilibrated at activation 0.05, whose
+/// excitations re-equilibrate the fibres; the next call is at t = control_step.
 void compute_excitations(const ControllerSpec& spec, const ReflexGains& gains,
                          const ControllerInput& input, ReflexState& state,
                          std::span<double> excitations);

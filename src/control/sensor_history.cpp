@@ -8,9 +8,9 @@
 namespace exo::control {
 
 namespace {
-/* Frames older than needed are dropped only once a newer frame is itself older
-   than the horizon, with this slack [s] so that reads at exactly t − horizon
-   never fall off the end through rounding. */
+/* Frames older than needed are dropped only once a newer frame is itself older than the horizon,
+   with this slack [s] so that reads at exactly t − horizon never fall off the end through rounding.
+ */
 constexpr double kPruneSlack = 1e-3;
 constexpr std::size_t kInitialCapacity = 16;
 }  // namespace

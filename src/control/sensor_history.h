@@ -1,6 +1,6 @@
-// A short time-stamped history of sensor channels, read back at t − delay with
-// linear interpolation: the neural-delay mechanism of SCONE
-// (SensorDelayAdapter::GetValue over Storage::GetInterpolatedValue).
+// A short time-stamped history of sensor channels, read back at t − delay with linear
+// interpolation: the neural-delay mechanism of SCONE (SensorDelayAdapter::GetValue over
+// Storage::GetInterpolatedValue).
 #pragma once
 
 #include <cstddef>
@@ -9,29 +9,32 @@
 
 namespace exo::control {
 
-/// Frames of `channel_count` values at increasing times; keeps only what a read
-/// back to `horizon` seconds needs.
+/// Frames of `channel_count` values at increasing times; keeps only what a read back to `horizon`
+/// seconds needs.
 class SensorHistory {
  public:
   SensorHistory() = default;
   /// `horizon` [s]: the longest delay that will be read (≥ 0).
   SensorHistory(std::size_t channel_count, double horizon);
 
-  /// Appends a frame at `time` [s]; a time equal to the newest frame's replaces
-  /// that frame. Times must not decrease.
+  /// Appends a frame at `time` [s]; a time equal to the newest frame's replaces that frame. Times
+  /// must not decrease.
   void record(double time, std::span<const double> values);
   /// Removes every frame.
   void clear();
 
-  /// The value of `channel` at `time` [s] as SCONE interpolates it: the newest
-  /// value after the last frame, the oldest before the first, else w·v1 + (1 −
-  /// w)·v0 between the frames around it (a frame at exactly `time` is returned
-  /// as it is). Requires at least one frame.
+  /// The value of `channel` at `time` [s] as SCONE interpolates it: the newest value after the last
+  /// frame, the oldest before the first, else w·v1 + (1 − w)·v0 between the frames around it (a
+  /// frame at exactly `time` is returned as it is). Requires at least one frame.
   double value_at(std::size_t channel, double time) const;
 
+  /// Values per frame.
   std::size_t channel_count() const { return channels_; }
+  /// Frames kept now (a few more than horizon / step).
   std::size_t frame_count() const { return count_; }
+  /// Whether no frame has been recorded since construction or clear().
   bool empty() const { return count_ == 0; }
+  /// The longest delay that reads stay exact for [s].
   double horizon() const { return horizon_; }
   /// Time of the newest frame [s]; requires a frame.
   double newest_time() const;

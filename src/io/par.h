@@ -1,7 +1,7 @@
-// SCONE parameter files (.par): one parameter per line, "name best mean std",
-// whitespace-separated (SCONE writes the name padded to 32 columns, then
-// tab-separated numbers). Read and written exactly; no comments in the format
-// (SCONE's reader has none), so provenance goes next to the file.
+// SCONE parameter files (.par): one parameter per line, "name best mean std", whitespace-separated
+// (SCONE writes the name padded to 32 columns, then tab-separated numbers). Read and written
+// exactly; no comments in the format (SCONE's reader has none), so provenance goes next to the
+// file.
 #pragma once
 
 #include <span>
@@ -23,16 +23,16 @@ struct ParEntry {
                       ///< entries made in code.
 };
 
-/// Parses .par text; `name` is used in error positions. Blank lines are
-/// skipped; every other line must be a name and three finite numbers (std ≥ 0)
-/// and names must be unique, else InputError "<name>:<line>:<col>: …".
+/// Parses .par text; `name` is used in error positions. Blank lines are skipped; every other line
+/// must be a name and three finite numbers (std ≥ 0) and names must be unique, else InputError
+/// "<name>:<line>:<col>: …".
 std::vector<ParEntry> parse_par(std::string_view text, const std::string& name);
 
 /// Reads and parses a .par file (InputError names the file on any problem).
 std::vector<ParEntry> load_par_file(const std::string& path);
 
-/// The .par text of `entries` in SCONE's layout; numbers in the shortest form
-/// that reads back to the same double.
+/// The .par text of `entries` in SCONE's layout; numbers in the shortest form that reads back to
+/// the same double.
 std::string format_par(std::span<const ParEntry> entries);
 
 /// Writes `entries` to `path` atomically (io/atomic_file.h).

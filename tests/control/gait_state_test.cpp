@@ -10,8 +10,7 @@ namespace {
 using S = GaitState;
 constexpr double kThr = 0.2; /* stance_load_threshold [BW] */
 
-/* one update with scripted loads and sagittal positions; returns the new states
- */
+/* one update with scripted loads and sagittal positions; returns the new states */
 std::array<S, 2> step(std::array<S, 2> states, double load_r, double pos_r, double load_l,
                       double pos_l, const GaitStateOptions& opt = {}) {
   update_gait_states(opt, kThr, {LegGaitInput{load_r, pos_r}, LegGaitInput{load_l, pos_l}}, states);
@@ -34,8 +33,7 @@ TEST(GaitState, InitialisesFromUnknown) {
 }
 
 TEST(GaitState, EarlyStanceTransitions) {
-  /* stays while the foot is ahead of the pelvis and the other leg is unloaded
-   */
+  /* stays while the foot is ahead of the pelvis and the other leg is unloaded */
   EXPECT_EQ(step({S::kEarlyStance, S::kSwing}, 1.0, 0.05, 0.0, -0.3)[0], S::kEarlyStance);
   /* foot passes behind the pelvis -> LateStance */
   EXPECT_EQ(step({S::kEarlyStance, S::kSwing}, 1.0, -0.01, 0.0, -0.3)[0], S::kLateStance);
@@ -48,8 +46,7 @@ TEST(GaitState, EarlyStanceTransitions) {
 TEST(GaitState, LateStanceTransitions) {
   EXPECT_EQ(step({S::kLateStance, S::kSwing}, 1.0, -0.2, 0.1, 0.3)[0], S::kLateStance);
   EXPECT_EQ(step({S::kLateStance, S::kSwing}, 1.0, -0.2, 0.25, 0.3)[0], S::kLiftoff);
-  /* liftoff_threshold: position far enough behind the pelvis also ends stance
-   */
+  /* liftoff_threshold: position far enough behind the pelvis also ends stance */
   GaitStateOptions opt;
   opt.liftoff_threshold = -0.3;
   opt.leg_length = 0.9; /* -0.27 m */

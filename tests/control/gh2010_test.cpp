@@ -201,8 +201,7 @@ TEST(Gh2010, TibAntLengthAndSoleusForceReflexes) {
   EXPECT_NEAR(r.u("tib_ant_l"), 2.0 * 0.3, 1e-12);
   r.run(0.025);
   EXPECT_NEAR(r.u("tib_ant_l"), 2.0 * 0.1, 1e-12);
-  /* allow_neg_L = 1: a short TA lowers the output (1·0.5 + 2·(0.6 − 0.7) = 0.3)
-   */
+  /* allow_neg_L = 1: a short TA lowers the output (1·0.5 + 2·(0.6 − 0.7) = 0.3) */
   Rig n;
   n.set("S11111.tib_ant.KL", 2.0);
   n.set("S11111.tib_ant.L0", 0.7);

@@ -26,8 +26,7 @@ std::string error_of(F f) {
 bool same_bits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
 
 TEST(Par, ParsesSconeLayout) {
-  /* SCONE's own layout: name padded to 32, tab-separated numbers, trailing tab
-   */
+  /* SCONE's own layout: name padded to 32, tab-separated numbers, trailing tab */
   std::string text =
       "pelvis_tilt.offset              "
       "\t0.017135592\t0.017199809\t0.00021091277\t\n"
