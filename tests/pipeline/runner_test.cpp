@@ -197,7 +197,10 @@ TEST_F(Runner, SecondRunIsRefusedWhileTheLockIsHeld) {
   EXPECT_EQ(r.exit_code, 0) << r.output;
 }
 
-TEST_F(Runner, SigtermMidStageStopsCleanlyAndTheNextRunResumes) {
+class RunnerSignal : public Runner, public ::testing::WithParamInterface<int> {};
+
+TEST_P(RunnerSignal, MidStageStopsCleanlyAndTheNextRunResumes) {
+  const int sig = GetParam();
   ASSERT_EQ(run().exit_code, 0);
   edit("b: {value: y}", "b: {value: y2, sleep_s: 60}");
   const pid_t child = ::fork();
@@ -220,12 +223,12 @@ TEST_F(Runner, SigtermMidStageStopsCleanlyAndTheNextRunResumes) {
   }
   ASSERT_TRUE(staged);
   const auto t0 = std::chrono::steady_clock::now();
-  ::kill(child, SIGTERM);
+  ::kill(child, sig);
   int status = 0;
   ::waitpid(child, &status, 0);
   const double stop_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   ASSERT_TRUE(WIFEXITED(status));
-  EXPECT_EQ(WEXITSTATUS(status), 143);
+  EXPECT_EQ(WEXITSTATUS(status), 128 + sig);
   EXPECT_LT(stop_s, 5.0);
   for (const auto& e : std::filesystem::recursive_directory_iterator(dir_.path() / "data")) {
     EXPECT_NE(e.path().filename().string().rfind(".tmp-", 0), 0u) << "temp file left: " << e.path();
@@ -236,6 +239,34 @@ TEST_F(Runner, SigtermMidStageStopsCleanlyAndTheNextRunResumes) {
   auto r = run();
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_EQ(started(r.output), (Set{"b", "c"})) << r.output;
+}
+
+INSTANTIATE_TEST_SUITE_P(Signals, RunnerSignal, ::testing::Values(SIGTERM, SIGINT),
+                         [](const ::testing::TestParamInfo<int>& i) {
+                           return std::string(i.param == SIGTERM ? "sigterm" : "sigint");
+                         });
+
+TEST_F(Runner, StageExecutableRunsOnItsOwn) {
+  const std::string base = "cd " + dir_.path().string() + " && " + exo::testing::bin("exo-selftest") +
+                           " --config pipeline.yaml";
+  auto r = exo::testing::run_command(base + " --stage a");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("a: wrote 1 outputs"), std::string::npos) << r.output;
+  EXPECT_TRUE(io::file_exists(out_file("a", "a.txt")));
+  const std::string summary = io::read_file(out_file("a", "summary.json"));
+  EXPECT_NE(summary.find("\"bytes\": "), std::string::npos) << summary;
+  EXPECT_NE(summary.find("\"git_revision\""), std::string::npos) << summary;
+  /* b needs a's output: present now */
+  EXPECT_EQ(exo::testing::run_command(base + " --stage b --profile paper").exit_code, 0);
+  /* several stages share the executable: --stage is required; bad names and inputs are input errors (2) */
+  r = exo::testing::run_command(base);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.output.find("pass --stage NAME"), std::string::npos) << r.output;
+  EXPECT_EQ(exo::testing::run_command(base + " --stage nope").exit_code, 2);
+  std::filesystem::remove(out_file("b", "b.txt"));
+  r = exo::testing::run_command(base + " --stage c");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.output.find("run stage b first"), std::string::npos) << r.output;
 }
 
 TEST_F(Runner, ProfilesHaveSeparateRunFolders) {
