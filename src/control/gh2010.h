@@ -134,7 +134,8 @@ ReflexState make_reflex_state(const ControllerSpec& spec);
 /// clamp(Σ, min_excitation, max_excitation) per muscle into `excitations` (ControllerSpec::muscles
 /// order). Call it once per control step, before advancing the simulation with its excitations.
 /// SCONE's start: one call at t = 0 with the fibres equilibrated at activation 0.05, whose
-/// excitations re-equilibrate the fibres; the next call is at t = control_step.
+/// excitations re-equilibrate the fibres; the next call is at t = control_step. Non-finite sensor
+/// values give non-finite excitations, which the simulator reports as a numerical failure.
 void compute_excitations(const ControllerSpec& spec, const ReflexGains& gains,
                          const ControllerInput& input, ReflexState& state,
                          std::span<double> excitations);

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <set>
 
 #include "core/error.h"
@@ -471,6 +472,45 @@ TEST(Gh2010, MirroredInputsGiveMirroredExcitations) {
   }
   /* the script really put the legs in different phases (else symmetry would be trivial) */
   EXPECT_GT(differing_legs, 200);
+}
+
+TEST(Gh2010, RepeatedRunsAreBitIdentical) {
+  ControllerSpec spec = make_gh2010v12_spec(kMuscles);
+  ReflexGains g = make_gains(spec.layout, best_values(io::load_par_file(kInitPar)), kInitPar);
+  auto run = [&] {
+    ReflexState s = make_reflex_state(spec);
+    Rng rng(7);
+    std::vector<MuscleSensors> ms(spec.muscles.size());
+    std::vector<double> all;
+    for (int k = 0; k < 300; ++k) {
+      double t = 0.005 * k;
+      for (auto& m : ms) m = {rng.uniform(), 0.5 + rng.uniform(), rng.normal()};
+      ControllerInput in;
+      in.time = t;
+      in.muscles = ms;
+      in.legs = {LegGaitInput{1.2 * rng.uniform(), 0.3 * rng.normal()},
+                 LegGaitInput{1.2 * rng.uniform(), 0.3 * rng.normal()}};
+      in.pelvis_tilt = {0.1 * rng.normal(), rng.normal()};
+      in.knee_angle = {DofSensors{-0.5 * rng.uniform(), rng.normal()},
+                       DofSensors{-0.5 * rng.uniform(), rng.normal()}};
+      auto u = compute_excitations(spec, g, in, s);
+      all.insert(all.end(), u.begin(), u.end());
+    }
+    return all;
+  };
+  auto a = run();
+  auto b = run();
+  ASSERT_EQ(a.size(), b.size());
+  EXPECT_EQ(std::memcmp(a.data(), b.data(), a.size() * sizeof(double)), 0);
+  /* and the output is not trivially constant */
+  EXPECT_GT(*std::max_element(a.begin(), a.end()), 0.2);
+}
+
+TEST(Gh2010, DuplicateMuscleIsAnInputError) {
+  std::vector<std::string> m = kMuscles;
+  m.push_back("vasti_r");
+  EXPECT_EQ(error_of([&] { make_gh2010v12_spec(m); }),
+            "controller muscle list: muscle \"vasti_r\" listed twice");
 }
 
 TEST(Gh2010, ScriptedGaitVisitsEveryState) {
