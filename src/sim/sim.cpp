@@ -786,6 +786,18 @@ std::array<double, 6> applied_force(const SimData& data, const std::string& body
   return {f[0][0], f[0][1], f[0][2], f[1][0], f[1][1], f[1][2]};
 }
 
+double evaluate_derivatives(SimData& data) {
+  const Model::Impl& m = data.model().impl();
+  State& s = data.impl().scratch;
+  if (s.getNumSubsystems() == 0) s = data.impl().integ->getState();
+  s.updQ();  // invalidates Stage::Position, as an integrator stage does
+  m.system.realize(s, Stage::Acceleration);
+  double sum = 0;
+  const Vector& ud = s.getUDot();
+  for (int i = 0; i < ud.size(); ++i) sum += ud[i];
+  return sum;
+}
+
 void set_speeds(SimData& data, const std::array<double, kNumCoords>& u) {
   const Model::Impl& m = data.model().impl();
   SimTK::Integrator& in = *data.impl().integ;

@@ -219,6 +219,11 @@ double mechanical_energy(const SimData& data);
 /// for an unknown body.
 std::array<double, 6> applied_force(const SimData& data, const std::string& body);
 
+/// One full derivative evaluation (realize Position → Acceleration) at the current state, as the integrator
+/// does per RHS evaluation; returns the sum of the generalized accelerations (so the work cannot be optimised
+/// away). For profiling (bench/sim_speed.cpp); does not change the trajectory.
+double evaluate_derivatives(SimData& data);
+
 /// Overwrites the generalized speeds of the current state (tests: perturb, blow up); re-initialises the
 /// integrator.
 void set_speeds(SimData& data, const std::array<double, kNumCoords>& u);

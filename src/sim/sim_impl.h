@@ -101,6 +101,7 @@ struct SimData::Impl {
   std::unique_ptr<SimTK::Integrator> integ;
   long step_index = 0;
   double initial_com_height = 0;
+  SimTK::State scratch;  ///< evaluate_derivatives() only.
 };
 
 }  // namespace exo::sim

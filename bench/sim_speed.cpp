@@ -1,0 +1,220 @@
+// bench_sim_speed: real-time factor of the H0914v3 Simbody model on one core, per integrator and step, with the
+// accuracy against a tight-tolerance reference run (RungeKuttaMerson, accuracy 1e-8), and the cost of one
+// derivative evaluation with parts of the model switched off (what limits the step and the per-step cost).
+//
+//   bench_sim_speed [--model data/models/h0914v3.yaml] [--scenarios fall,stand] [--repeat 3] [--quick]
+//
+// Scenarios: "fall" = InitStateGait10 (0.2 BW initial load), all excitations 0.05, until the COM drops below
+// 0.85 × its initial height (or 3 s); "stand" = upright pose (knees at −6°), 1 BW initial load, excitations 0.1,
+// 3 s or until it falls. Accuracy = RMS over control steps and the 9 coordinates [rad | m] of q − q_ref over the
+// part both runs have, plus the difference in the time at which the run fell.
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <string>
+#include <vector>
+
+#include "core/error.h"
+#include "io/yaml.h"
+#include "model/model_spec.h"
+#include "sim/sim.h"
+
+namespace {
+
+using exo::sim::IntegratorKind;
+using exo::sim::kNumCoords;
+
+struct Scenario {
+  std::string name;
+  exo::sim::Pose pose;
+  double excitation = 0.05;
+  double seconds = 3;
+  double initial_load = 0.2;
+};
+
+struct Run {
+  double wall = 0;
+  double sim_time = 0;
+  long steps = 0;
+  long evals = 0;
+  exo::sim::SimStatus status = exo::sim::SimStatus::kOk;
+  std::vector<double> q;  // per control step, 9 values
+  double mean_grf_last = 0;
+};
+
+double now() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
+Run run_once(const exo::sim::Model& model, const Scenario& sc) {
+  exo::sim::SimData d(model);
+  exo::sim::ResetOptions ro;
+  ro.initial_load = sc.initial_load;
+  ro.equilibration_activation = sc.excitation;
+  Run r;
+  const double t0 = now();
+  exo::sim::reset(d, sc.pose, ro);
+  const int n = model.num_muscles();
+  std::vector<double> u(n, sc.excitation);
+  std::vector<double> exo(exo::sim::kNumExo, 0.0);
+  const long n_steps = std::lround(sc.seconds / model.options().control_step);
+  double grf_sum = 0;
+  int grf_n = 0;
+  for (long k = 0; k < n_steps; ++k) {
+    r.status = exo::sim::step(d, u, exo);
+    if (r.status != exo::sim::SimStatus::kOk && r.status != exo::sim::SimStatus::kFell) break;
+    const auto& o = d.outputs();
+    r.q.insert(r.q.end(), o.observation.begin(), o.observation.begin() + kNumCoords);
+    if (k >= n_steps - 40) grf_sum += o.grf_r[1] + o.grf_l[1], ++grf_n;
+    if (r.status == exo::sim::SimStatus::kFell) break;
+  }
+  r.wall = now() - t0;
+  r.sim_time = d.time();
+  r.steps = d.num_steps();
+  r.evals = d.num_evaluations();
+  r.mean_grf_last = grf_n ? grf_sum / grf_n / model.body_weight() : 0;
+  return r;
+}
+
+Run run_best(const exo::sim::Model& model, const Scenario& sc, int repeat) {
+  Run best;
+  for (int i = 0; i < repeat; ++i) {
+    Run r = run_once(model, sc);
+    if (i == 0 || r.wall < best.wall) best = std::move(r);
+  }
+  return best;
+}
+
+double rms_error(const Run& a, const Run& ref) {
+  const std::size_t n = std::min(a.q.size(), ref.q.size());
+  if (n == 0) return NAN;
+  double s = 0;
+  for (std::size_t i = 0; i < n; ++i) s += (a.q[i] - ref.q[i]) * (a.q[i] - ref.q[i]);
+  return std::sqrt(s / static_cast<double>(n));
+}
+
+struct Config {
+  const char* label;
+  IntegratorKind kind;
+  double accuracy;
+  double fixed_step;
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::string model_path = EXO_SOURCE_DIR "/data/models/h0914v3.yaml";
+  std::string scenarios = "fall,stand";
+  int repeat = 3;
+  bool quick = false;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "--model" && i + 1 < argc) model_path = argv[++i];
+    else if (a == "--scenarios" && i + 1 < argc) scenarios = argv[++i];
+    else if (a == "--repeat" && i + 1 < argc) repeat = std::max(1, std::atoi(argv[++i]));
+    else if (a == "--quick") quick = true;
+    else {
+      std::fprintf(stderr, "usage: bench_sim_speed [--model f.yaml] [--scenarios fall,stand] [--repeat n] [--quick]\n");
+      return 2;
+    }
+  }
+  exo::model::ModelSpec spec;
+  try {
+    spec = exo::model::make_model_spec(exo::io::load_yaml_file(model_path));
+  } catch (const exo::InputError& e) {
+    std::fprintf(stderr, "%s\n", e.what());
+    return 2;
+  }
+  std::vector<Scenario> scs;
+  if (scenarios.find("fall") != std::string::npos) {
+    Scenario s;
+    s.name = "fall";
+    s.pose = exo::sim::make_pose(spec, *exo::model::find_initial_state(spec, "InitStateGait10"));
+    scs.push_back(s);
+  }
+  if (scenarios.find("stand") != std::string::npos) {
+    Scenario s;
+    s.name = "stand";
+    s.pose.q[2] = 1.0;
+    s.pose.q[4] = s.pose.q[7] = -0.1;
+    s.excitation = 0.1;
+    s.initial_load = 1.0;
+    scs.push_back(s);
+  }
+  std::vector<Config> configs = {
+      {"SemiExplicitEuler2 acc 1e-2", IntegratorKind::kSemiExplicitEuler2, 1e-2, 0},
+      {"SemiExplicitEuler2 acc 1e-3", IntegratorKind::kSemiExplicitEuler2, 1e-3, 0},
+      {"SemiExplicitEuler2 acc 1e-4", IntegratorKind::kSemiExplicitEuler2, 1e-4, 0},
+      {"SemiExplicitEuler h 1e-4", IntegratorKind::kSemiExplicitEuler, 0, 1e-4},
+      {"SemiExplicitEuler h 2.5e-4", IntegratorKind::kSemiExplicitEuler, 0, 2.5e-4},
+      {"SemiExplicitEuler h 5e-4", IntegratorKind::kSemiExplicitEuler, 0, 5e-4},
+      {"SemiExplicitEuler h 1e-3", IntegratorKind::kSemiExplicitEuler, 0, 1e-3},
+      {"RungeKutta3 acc 1e-3", IntegratorKind::kRungeKutta3, 1e-3, 0},
+      {"RungeKuttaMerson acc 1e-3", IntegratorKind::kRungeKuttaMerson, 1e-3, 0},
+      {"RungeKuttaMerson acc 1e-5", IntegratorKind::kRungeKuttaMerson, 1e-5, 0},
+  };
+  if (quick) configs = {configs[1], configs[4]};
+
+  std::printf("bench_sim_speed: H0914v3, 14 muscles, 4 contact spheres, control step 5 ms, one thread\n");
+  std::printf("reference: RungeKuttaMerson accuracy 1e-8; error = RMS(q - q_ref) over common control steps [rad|m]\n\n");
+  for (const Scenario& sc : scs) {
+    exo::sim::SimOptions ref_opt;
+    ref_opt.integrator = IntegratorKind::kRungeKuttaMerson;
+    ref_opt.accuracy = 1e-8;
+    exo::sim::Model ref_model(spec, ref_opt);
+    const Run ref = run_once(ref_model, sc);
+    std::printf("scenario %s: reference ran %.3f s (%s), %ld steps, %ld evals, wall %.2f s; mean vertical GRF over "
+                "the last 0.2 s %.4f BW\n",
+                sc.name.c_str(), ref.sim_time, exo::sim::to_string(ref.status), ref.steps, ref.evals, ref.wall,
+                ref.mean_grf_last);
+    std::printf("  %-30s %9s %9s %8s %8s %8s %9s %10s %8s  %s\n", "integrator", "sim[s]", "wall[s]", "RTF", "steps/s",
+                "evals/s", "us/eval", "rms err", "dt_fall", "status");
+    for (const Config& c : configs) {
+      exo::sim::SimOptions o;
+      o.integrator = c.kind;
+      if (c.accuracy > 0) o.accuracy = c.accuracy;
+      if (c.fixed_step > 0) o.fixed_step = c.fixed_step;
+      exo::sim::Model m(spec, o);
+      const Run r = run_best(m, sc, repeat);
+      const double dt_fall =
+          (r.status == exo::sim::SimStatus::kFell && ref.status == exo::sim::SimStatus::kFell) ? r.sim_time - ref.sim_time
+                                                                                               : NAN;
+      std::printf("  %-30s %9.3f %9.4f %8.1f %8.0f %8.0f %9.2f %10.2e %8.3f  %s\n", c.label, r.sim_time, r.wall,
+                  r.sim_time / r.wall, r.steps / r.sim_time, r.evals / r.sim_time, 1e6 * r.wall / r.evals,
+                  rms_error(r, ref), dt_fall, exo::sim::to_string(r.status));
+    }
+    std::printf("\n");
+  }
+
+  /* Cost of one derivative evaluation with parts switched off. */
+  std::printf("cost of one derivative evaluation (realize Position..Acceleration), InitStateGait10, best of 5 x 20000:\n");
+  struct Part {
+    const char* label;
+    bool muscles, contact, limits;
+  };
+  const Part parts[] = {{"full model", true, true, true},
+                        {"no muscles", false, true, true},
+                        {"no contact", true, false, true},
+                        {"no limits", true, true, false},
+                        {"bare multibody + gravity", false, false, false}};
+  const exo::sim::Pose pose = exo::sim::make_pose(spec, *exo::model::find_initial_state(spec, "InitStateGait10"));
+  for (const Part& p : parts) {
+    exo::sim::SimOptions o;
+    o.muscles = p.muscles;
+    o.contact = p.contact;
+    o.knee_limits = p.limits;
+    exo::sim::Model m(spec, o);
+    exo::sim::SimData d(m);
+    exo::sim::reset(d, pose);
+    double best = 1e9, sink = 0;
+    for (int rep = 0; rep < 5; ++rep) {
+      const double t0 = now();
+      for (int i = 0; i < 20000; ++i) sink += exo::sim::evaluate_derivatives(d);
+      best = std::min(best, (now() - t0) / 20000);
+    }
+    std::printf("  %-28s %7.2f us   (checksum %.3g)\n", p.label, 1e6 * best, sink);
+  }
+  return 0;
+}
