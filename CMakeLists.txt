@@ -141,7 +141,7 @@ function(exo_add_test path)
 endfunction()
 
 # Every module folder with a CMakeLists.txt takes part; modules are ordered so that users come after providers.
-set(EXO_MODULE_ORDER core io model muscle contact sim control tune rl env metrics render pipeline)
+set(EXO_MODULE_ORDER core io model muscle contact sim control gait tune rl env metrics render pipeline)
 foreach(m ${EXO_MODULE_ORDER})
   if(EXISTS ${PROJECT_SOURCE_DIR}/src/${m}/CMakeLists.txt)
     add_subdirectory(src/${m})
