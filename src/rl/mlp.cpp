@@ -43,6 +43,15 @@ auto activation_curvature(Activation act, const M& a) {
   return Array(Array::Zero(a.rows(), a.cols()));
 }
 
+/* D ⊙= f'(z) in place, without a temporary (the hot path of backprop) */
+template <typename T, typename M, typename A>
+void scale_by_slope(Activation act, M& D, const A& a) {
+  if (act == Activation::kTanh)
+    D.array() *= T(1) - a.array().square();
+  else
+    D.array() *= (a.array() > T(0)).template cast<T>();
+}
+
 }  // namespace
 
 template <typename T>
@@ -109,7 +118,7 @@ void Mlp<T>::backward(const T* params, Workspace& ws, const Matrix& dY, T* grad,
     if (k > 0) {
       ws.delta[k].resize(in, D.cols());
       ws.delta[k].noalias() = W.transpose() * D;
-      ws.delta[k].array() *= activation_slope<T>(options_.activation, ws.act[k]);
+      scale_by_slope<T>(options_.activation, ws.delta[k], ws.act[k]);
     } else if (dX) {
       dX->resize(in, D.cols());
       dX->noalias() = W.transpose() * D;

@@ -1,0 +1,5 @@
+if(TARGET exo_rl)
+  add_executable(bench_rl_throughput ${CMAKE_CURRENT_LIST_DIR}/rl_throughput.cpp)
+  target_compile_options(bench_rl_throughput PRIVATE ${EXO_WARNINGS})
+  target_link_libraries(bench_rl_throughput PRIVATE exo_rl)
+endif()
