@@ -134,82 +134,46 @@ void validate_rec(const Node& node, const Rule& rule, const std::string& base_di
 
 }  // namespace
 
-Rule Rule::integer(std::string doc, double min, double max, std::string unit) {
+static Rule leaf(Rule::Type type, std::string doc, std::string unit = {}) {
   Rule r;
-  r.type = Type::kInt;
+  r.type = type;
   r.doc = std::move(doc);
-  r.min = min;
-  r.max = max;
   r.unit = std::move(unit);
   return r;
 }
 
+Rule Rule::integer(std::string doc, double min, double max, std::string unit) {
+  Rule r = leaf(Type::kInt, std::move(doc), std::move(unit));
+  r.min = min;
+  r.max = max;
+  return r;
+}
+
 Rule Rule::number(std::string doc, std::string unit, double min, double max, bool min_exclusive) {
-  Rule r;
-  r.type = Type::kNumber;
-  r.doc = std::move(doc);
-  r.unit = std::move(unit);
+  Rule r = leaf(Type::kNumber, std::move(doc), std::move(unit));
   r.min = min;
   r.max = max;
   r.min_exclusive = min_exclusive;
   return r;
 }
 
-Rule Rule::boolean(std::string doc) {
-  Rule r;
-  r.type = Type::kBool;
-  r.doc = std::move(doc);
-  return r;
+Rule Rule::boolean(std::string doc) { return leaf(Type::kBool, std::move(doc)); }
+Rule Rule::string(std::string doc) { return leaf(Type::kString, std::move(doc)); }
+Rule Rule::input_file(std::string doc) { return leaf(Type::kInputFile, std::move(doc)); }
+Rule Rule::number_list(std::string doc, std::string unit) {
+  return leaf(Type::kNumberList, std::move(doc), std::move(unit));
 }
-
-Rule Rule::string(std::string doc) {
-  Rule r;
-  r.type = Type::kString;
-  r.doc = std::move(doc);
-  return r;
-}
+Rule Rule::string_list(std::string doc) { return leaf(Type::kStringList, std::move(doc)); }
+Rule Rule::map(std::string doc) { return leaf(Type::kMap, std::move(doc)); }
 
 Rule Rule::one_of(std::string doc, std::vector<std::string> allowed) {
-  Rule r;
-  r.type = Type::kEnum;
-  r.doc = std::move(doc);
+  Rule r = leaf(Type::kEnum, std::move(doc));
   r.allowed = std::move(allowed);
   return r;
 }
 
-Rule Rule::input_file(std::string doc) {
-  Rule r;
-  r.type = Type::kInputFile;
-  r.doc = std::move(doc);
-  return r;
-}
-
-Rule Rule::number_list(std::string doc, std::string unit) {
-  Rule r;
-  r.type = Type::kNumberList;
-  r.doc = std::move(doc);
-  r.unit = std::move(unit);
-  return r;
-}
-
-Rule Rule::string_list(std::string doc) {
-  Rule r;
-  r.type = Type::kStringList;
-  r.doc = std::move(doc);
-  return r;
-}
-
-Rule Rule::map(std::string doc) {
-  Rule r;
-  r.type = Type::kMap;
-  r.doc = std::move(doc);
-  return r;
-}
-
 Rule Rule::map_of(std::string doc, Rule element) {
-  Rule r;
-  r.type = Type::kMapOf;
-  r.doc = std::move(doc);
+  Rule r = leaf(Type::kMapOf, std::move(doc));
   r.element = std::make_shared<Rule>(std::move(element));
   return r;
 }
