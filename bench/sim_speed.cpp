@@ -5,11 +5,11 @@
 //   bench_sim_speed [--model data/models/h0914v3.yaml] [--scenarios fall,stand] [--repeat 3] [--quick]
 //
 // Scenarios: "fall" = InitStateGait10 (0.2 BW initial load), all excitations 0.05, until the COM drops below
-// 0.85 × its initial height (or 3 s); "stand" = upright pose (knees at −6°), 1 BW initial load, excitations 0.1,
-// 3 s or until it falls. Accuracy = RMS over control steps and the 9 coordinates [rad | m] of q − q_ref over the
+// 0.85 × its initial height (or 3 s); "stand" = the standing posture and constant per-muscle activations of
+// tests/sim SimStanding, 1 BW initial load, 2.5 s (it sways but stays up). Accuracy = RMS over control steps and the 9 coordinates [rad | m] of q − q_ref over the
 // part both runs have, plus the difference in the time at which the run fell.
 #include <algorithm>
-#include <chrono>
+#include <ctime>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -32,6 +32,7 @@ struct Scenario {
   double excitation = 0.05;
   double seconds = 3;
   double initial_load = 0.2;
+  std::vector<double> activations;  ///< per muscle (constant excitations = activations); empty: `excitation`.
 };
 
 struct Run {
@@ -44,8 +45,12 @@ struct Run {
   double mean_grf_last = 0;
 };
 
+/* Thread CPU time [s]: the build machines are shared (load 3-6 on 2 cores), so wall time over-states the cost;
+   on an idle core wall = CPU. */
 double now() {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+  timespec ts;
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
 }
 
 Run run_once(const exo::sim::Model& model, const Scenario& sc) {
@@ -53,11 +58,12 @@ Run run_once(const exo::sim::Model& model, const Scenario& sc) {
   exo::sim::ResetOptions ro;
   ro.initial_load = sc.initial_load;
   ro.equilibration_activation = sc.excitation;
+  ro.activations = sc.activations;
   Run r;
   const double t0 = now();
   exo::sim::reset(d, sc.pose, ro);
   const int n = model.num_muscles();
-  std::vector<double> u(n, sc.excitation);
+  std::vector<double> u = sc.activations.empty() ? std::vector<double>(n, sc.excitation) : sc.activations;
   std::vector<double> exo(exo::sim::kNumExo, 0.0);
   const long n_steps = std::lround(sc.seconds / model.options().control_step);
   double grf_sum = 0;
@@ -135,16 +141,23 @@ int main(int argc, char** argv) {
     scs.push_back(s);
   }
   if (scenarios.find("stand") != std::string::npos) {
+    /* The standing posture and per-muscle activations of tests/sim (SimStanding): stays up for ~3 s. */
     Scenario s;
     s.name = "stand";
+    s.pose.q[0] = -0.134;
     s.pose.q[2] = 1.0;
-    s.pose.q[4] = s.pose.q[7] = -0.1;
-    s.excitation = 0.1;
+    s.pose.q[3] = s.pose.q[6] = 0.1545;
+    s.pose.q[4] = s.pose.q[7] = -0.0962;
+    s.pose.q[5] = s.pose.q[8] = -0.0049;
+    const double per_leg[7] = {0.0573, 0.1522, 0.2359, 0.1730, 0.0669, 0.0251, 0.1570};
+    for (int i = 0; i < 14; ++i) s.activations.push_back(per_leg[i % 7]);
     s.initial_load = 1.0;
+    s.seconds = 2.5;
     scs.push_back(s);
   }
   std::vector<Config> configs = {
       {"SemiExplicitEuler2 acc 1e-2", IntegratorKind::kSemiExplicitEuler2, 1e-2, 0},
+      {"SemiExplicitEuler2 acc 3e-3", IntegratorKind::kSemiExplicitEuler2, 3e-3, 0},
       {"SemiExplicitEuler2 acc 1e-3", IntegratorKind::kSemiExplicitEuler2, 1e-3, 0},
       {"SemiExplicitEuler2 acc 1e-4", IntegratorKind::kSemiExplicitEuler2, 1e-4, 0},
       {"SemiExplicitEuler h 1e-4", IntegratorKind::kSemiExplicitEuler, 0, 1e-4},
@@ -157,7 +170,8 @@ int main(int argc, char** argv) {
   };
   if (quick) configs = {configs[1], configs[4]};
 
-  std::printf("bench_sim_speed: H0914v3, 14 muscles, 4 contact spheres, control step 5 ms, one thread\n");
+  std::printf("bench_sim_speed: H0914v3, 14 muscles, 4 contact spheres, control step 5 ms, one thread;\n"
+              "RTF = simulated time / thread CPU time (best of --repeat runs)\n");
   std::printf("reference: RungeKuttaMerson accuracy 1e-8; error = RMS(q - q_ref) over common control steps [rad|m]\n\n");
   for (const Scenario& sc : scs) {
     exo::sim::SimOptions ref_opt;
@@ -169,7 +183,7 @@ int main(int argc, char** argv) {
                 "the last 0.2 s %.4f BW\n",
                 sc.name.c_str(), ref.sim_time, exo::sim::to_string(ref.status), ref.steps, ref.evals, ref.wall,
                 ref.mean_grf_last);
-    std::printf("  %-30s %9s %9s %8s %8s %8s %9s %10s %8s  %s\n", "integrator", "sim[s]", "wall[s]", "RTF", "steps/s",
+    std::printf("  %-30s %9s %9s %8s %8s %8s %9s %10s %8s  %s\n", "integrator", "sim[s]", "cpu[s]", "RTF", "steps/s",
                 "evals/s", "us/eval", "rms err", "dt_fall", "status");
     for (const Config& c : configs) {
       exo::sim::SimOptions o;

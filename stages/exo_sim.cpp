@@ -7,6 +7,7 @@
 //   exo-sim --pose hip_flexion_r=0.5,knee_angle_r=-0.5 --muscles
 #include <charconv>
 #include <chrono>
+#include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -47,19 +48,20 @@ double parse_number(const std::string& key, const std::string& text) {
   return v;
 }
 
-/* "a=1,b=2" → pairs; a bare number "0.05" → {("all", 0.05)}. */
+/* "a=1,b=2" → pairs, applied in order; a bare number item "0.05" means ("all", 0.05). */
 std::vector<std::pair<std::string, double>> parse_assignments(const std::string& key, const std::string& text) {
   std::vector<std::pair<std::string, double>> out;
-  if (text.find('=') == std::string::npos) {
-    out.emplace_back("all", parse_number(key, text));
-    return out;
-  }
   std::size_t start = 0;
   while (start <= text.size()) {
     std::size_t end = text.find(',', start);
     if (end == std::string::npos) end = text.size();
     const std::string item = text.substr(start, end - start);
     const std::size_t eq = item.find('=');
+    if (eq == std::string::npos && !item.empty() && (std::isdigit(item[0]) || item[0] == '.')) {
+      out.emplace_back("all", parse_number(key, item));
+      start = end + 1;
+      continue;
+    }
     if (eq == std::string::npos || eq == 0)
       throw InputError(key, "expected NAME=VALUE, got \"" + item + "\"");
     out.emplace_back(item.substr(0, eq), parse_number(key + " " + item.substr(0, eq), item.substr(eq + 1)));

@@ -76,24 +76,26 @@ class MuscleForce : public SimTK::Force::Custom::Implementation {
       for (int i = 0; i < 2 * n; ++i) zdot[i] = 0;
       return;
     }
-    Vec3 pts[8];
+    /* One pass: body transforms, z and controls are fetched once per evaluation. */
+    Transform X[kMaxBodies];
+    m_.body_transforms(s, X);
+    const double* z = raw(s.getZ(sx)) + m_.idx.z0;
+    const double* c = m_.controls(s);
+    Vec3 pts[kMaxPathPoints];
     for (int i = 0; i < n; ++i) {
       const MuscleData& md = m_.muscles[i];
-      const MuscleEval e = m_.eval_muscle(s, i);
+      const MuscleEval e = m_.eval_muscle(X, z, c, i, pts);
       zdot[i] = muscle::compute_activation_derivative(md.activation, e.excitation, e.activation);
       zdot[n + i] = e.out.fiber_velocity / md.params.optimal_fiber_length;
       const double f = e.out.tendon_force;
       if (f == 0) continue;
-      m_.path_points(s, i, pts);
       for (std::size_t k = 0; k + 1 < md.points.size(); ++k) {
         const MobilizedBodyIndex b0 = md.points[k].body, b1 = md.points[k + 1].body;
         if (int(b0) == int(b1)) continue;  // a segment within one body exerts no net force or moment on it
         const Vec3 d = pts[k + 1] - pts[k];
         const Vec3 fv = (f / d.norm()) * d;
-        const Transform& X0 = m_.matter.getMobilizedBody(b0).getBodyTransform(s);
-        const Transform& X1 = m_.matter.getMobilizedBody(b1).getBodyTransform(s);
-        add_point_force(body_forces, b0, X0.p(), pts[k], fv);
-        add_point_force(body_forces, b1, X1.p(), pts[k + 1], -fv);
+        add_point_force(body_forces, b0, X[b0].p(), pts[k], fv);
+        add_point_force(body_forces, b1, X[b1].p(), pts[k + 1], -fv);
       }
     }
   }
@@ -154,28 +156,37 @@ int coordinate_slot(const std::string& name) {
 
 /* ---------------------------------------------------------------- Model::Impl evaluation */
 
-void Model::Impl::path_points(const State& s, int i, Vec3* out) const {
-  const MuscleData& md = muscles[i];
-  for (std::size_t k = 0; k < md.points.size(); ++k) {
-    const Transform& X = matter.getMobilizedBody(md.points[k].body).getBodyTransform(s);
-    out[k] = X * md.points[k].p;
-  }
+void Model::Impl::body_transforms(const State& s, Transform* X) const {
+  for (MobilizedBodyIndex b : bodies) X[b] = matter.getMobilizedBody(b).getBodyTransform(s);
 }
 
-MuscleEval Model::Impl::eval_muscle(const State& s, int i) const {
+const double* Model::Impl::controls(const State& s) const {
+  return raw(SimTK::Value<Vector>::downcast(s.getDiscreteVariable(idx.forces_subsystem, idx.controls)).get());
+}
+
+void Model::Impl::path_points(const Transform* X, int i, Vec3* out) const {
+  const MuscleData& md = muscles[i];
+  for (std::size_t k = 0; k < md.points.size(); ++k) out[k] = X[md.points[k].body] * md.points[k].p;
+}
+
+MuscleEval Model::Impl::eval_muscle(const Transform* X, const double* z, const double* c, int i, Vec3* pts) const {
   const int n = static_cast<int>(muscles.size());
   const MuscleData& md = muscles[i];
-  Vec3 pts[8];
-  path_points(s, i, pts);
+  path_points(X, i, pts);
   MuscleEval e;
   for (std::size_t k = 0; k + 1 < md.points.size(); ++k) e.mtu_length += (pts[k + 1] - pts[k]).norm();
-  const double* z = raw(s.getZ(idx.forces_subsystem)) + idx.z0;
-  const Vector& c = SimTK::Value<Vector>::downcast(s.getDiscreteVariable(idx.forces_subsystem, idx.controls)).get();
-  e.excitation = muscle::clamp_activation(md.activation, raw(c)[i]);
+  e.excitation = muscle::clamp_activation(md.activation, c[i]);
   e.activation = muscle::clamp_activation(md.activation, z[i]);
   e.out = muscle::compute_muscle_output(md.params, e.mtu_length, 0.0, z[n + i] * md.params.optimal_fiber_length,
                                         e.activation);
   return e;
+}
+
+MuscleEval Model::Impl::eval_muscle(const State& s, int i) const {
+  Transform X[kMaxBodies];
+  body_transforms(s, X);
+  Vec3 pts[kMaxPathPoints];
+  return eval_muscle(X, raw(s.getZ(idx.forces_subsystem)) + idx.z0, controls(s), i, pts);
 }
 
 contact::ContactForce Model::Impl::eval_sphere(const State& s, int k) const {
@@ -216,8 +227,7 @@ double Model::Impl::eval_limit(const State& s, int j) const {
 }
 
 double Model::Impl::eval_exo(const State& s, int m) const {
-  const Vector& c = SimTK::Value<Vector>::downcast(s.getDiscreteVariable(idx.forces_subsystem, idx.controls)).get();
-  const double cmd = raw(c)[muscles.size() + m];
+  const double cmd = controls(s)[muscles.size() + m];
   return std::clamp(cmd, -options.exo_torque_limit, options.exo_torque_limit);
 }
 
@@ -360,6 +370,7 @@ Model::Model(const model::ModelSpec& spec, const SimOptions& options) : impl_(st
     for (std::size_t k = 0; k < j->coordinates.size(); ++k)
       coord_mob[j->coordinates[k]] = {mobod.at(b.name).getMobilizedBodyIndex(), static_cast<int>(k)};
     m.bodies.push_back(mobod.at(b.name).getMobilizedBodyIndex());
+    if (int(m.bodies.back()) >= kMaxBodies) throw InputError(spec.name, "too many bodies for src/sim");
   }
   for (int i = 0; i < kNumCoords; ++i)
     if (!coord_mob.count(kCoordinateNames[i]))
@@ -406,8 +417,9 @@ Model::Model(const model::ModelSpec& spec, const SimOptions& options) : impl_(st
     md.activation.activation_time_constant = mu.activation_time_constant;
     md.activation.deactivation_time_constant = mu.deactivation_time_constant;
     md.activation.minimum_activation = mu.minimum_activation;
-    if (mu.path.size() < 2 || mu.path.size() > 8)
-      throw InputError(spec.name, "muscle " + mu.name + ": expected 2..8 path points");
+    if (mu.path.size() < 2 || mu.path.size() > static_cast<std::size_t>(kMaxPathPoints))
+      throw InputError(spec.name, "muscle " + mu.name + ": expected 2.." + std::to_string(kMaxPathPoints) +
+                                      " path points");
     std::set<std::string> crossed;
     for (std::size_t k = 0; k < mu.path.size(); ++k) {
       md.points.push_back(station(mu.path[k].body, mu.path[k].location));
@@ -745,10 +757,12 @@ MuscleGeometry muscle_geometry(const Model& model, const std::array<double, kNum
   MuscleGeometry g;
   SimTK::Vector_<SpatialVec> F(m.matter.getNumBodies());
   Vector f;
-  Vec3 pts[8];
+  Vec3 pts[kMaxPathPoints];
+  Transform X[kMaxBodies];
+  m.body_transforms(s, X);
   for (std::size_t i = 0; i < m.muscles.size(); ++i) {
     const MuscleData& md = m.muscles[i];
-    m.path_points(s, static_cast<int>(i), pts);
+    m.path_points(X, static_cast<int>(i), pts);
     MuscleGeometry::Entry e;
     e.muscle = md.name;
     F.setToZero();

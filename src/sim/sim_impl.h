@@ -17,6 +17,10 @@
 
 namespace exo::sim {
 
+/// Most Simbody bodies (ground included) and path points per muscle this module supports.
+inline constexpr int kMaxBodies = 16;
+inline constexpr int kMaxPathPoints = 8;
+
 /// A point fixed on a Simbody body: the mobilized body and the station in its frame [m].
 struct Station {
   SimTK::MobilizedBodyIndex body;
@@ -86,14 +90,21 @@ struct Model::Impl {
 
   /// Muscle i at state s (realized to Position); the fibre state is read from z.
   MuscleEval eval_muscle(const SimTK::State& s, int i) const;
+  /// The same from prefetched body transforms X (indexed by MobilizedBodyIndex), z (muscle block) and controls;
+  /// writes the ground path points to pts.
+  MuscleEval eval_muscle(const SimTK::Transform* X, const double* z, const double* c, int i, SimTK::Vec3* pts) const;
+  /// Body transforms X_GB of all bodies, indexed by MobilizedBodyIndex (X must hold kMaxBodies).
+  void body_transforms(const SimTK::State& s, SimTK::Transform* X) const;
+  /// The held controls: n excitations then kNumExo exo commands.
+  const double* controls(const SimTK::State& s) const;
   /// Contact force of sphere k (s realized to Velocity).
   contact::ContactForce eval_sphere(const SimTK::State& s, int k) const;
   /// Limit torque of limit j (s realized to Position; uses speeds).
   double eval_limit(const SimTK::State& s, int j) const;
   /// Clamped exo torque m from the held controls.
   double eval_exo(const SimTK::State& s, int m) const;
-  /// Ground positions of a muscle's path points.
-  void path_points(const SimTK::State& s, int i, SimTK::Vec3* out) const;
+  /// Ground positions of a muscle's path points from the body transforms.
+  void path_points(const SimTK::Transform* X, int i, SimTK::Vec3* out) const;
 };
 
 struct SimData::Impl {

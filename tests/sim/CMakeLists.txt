@@ -1,3 +1,7 @@
 if(TARGET exo_sim AND TARGET exo_io)
   exo_add_test(sim/sim LIBS exo_sim exo_io)
 endif()
+if(TARGET exo-sim AND TARGET exo_io)
+  exo_add_test(sim/exo_sim_stage LIBS exo_io LABELS stage)
+  add_dependencies(test_sim_exo_sim_stage exo-sim)
+endif()

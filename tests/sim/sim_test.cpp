@@ -211,6 +211,48 @@ TEST(SimContact, NormalForceAtKnownPenetrationIsKx15ThroughSimbody) {
   EXPECT_NEAR(d.outputs().cop_r[0], exo::model::to_ground(poses[foot], heel->location)[0], 1e-12);
 }
 
+/* Standing at constant activation. The per-muscle activations and the posture were found by a random search
+   (survival of a 3 s stand; the model sways, as any inverted pendulum without feedback does, but stays up for
+   2.5 s). Newton: over the window the mean vertical GRF is BW plus M·Δv_y/T, so it must come out at BW within
+   1 % — unless the reported GRF differs from what the contact force applies or forces act that should not. */
+TEST(SimStanding, ConstantActivationStandsWithVerticalGrfEqualToBodyWeight) {
+  const auto spec = load_spec();
+  exo::sim::Model m(spec);
+  exo::sim::SimData d(m);
+  const double per_leg[7] = {0.0573, 0.1522, 0.2359, 0.1730, 0.0669, 0.0251, 0.1570};  // ham glu ilio vas gas sol ta
+  std::vector<double> a(14);
+  for (int i = 0; i < 14; ++i) a[i] = per_leg[i % 7];
+  exo::sim::Pose p;
+  p.q[coord("pelvis_tilt")] = -0.134;
+  p.q[coord("pelvis_ty")] = 1.0;
+  p.q[coord("hip_flexion_r")] = p.q[coord("hip_flexion_l")] = 0.1545;
+  p.q[coord("knee_angle_r")] = p.q[coord("knee_angle_l")] = -0.0962;
+  p.q[coord("ankle_angle_r")] = p.q[coord("ankle_angle_l")] = -0.0049;
+  exo::sim::ResetOptions ro;
+  ro.activations = a;
+  ro.initial_load = 1.0;
+  ASSERT_EQ(exo::sim::reset(d, p, ro), exo::sim::SimStatus::kOk);
+  EXPECT_NEAR((d.outputs().grf_r[1] + d.outputs().grf_l[1]) / m.body_weight(), 1.0, 1e-6);
+  const std::array<double, kNumExo> cmd{};
+  double sum = 0, impulse = 0, prev = 0, vy0 = 0;
+  int count = 0;
+  for (int k = 1; k <= 500; ++k) {
+    ASSERT_EQ(exo::sim::step(d, a, cmd), exo::sim::SimStatus::kOk) << "fell at t = " << d.time();
+    const double fy = d.outputs().grf_r[1] + d.outputs().grf_l[1];
+    if (k == 100) vy0 = d.outputs().com_velocity[1];
+    if (k > 100) {
+      sum += fy;
+      ++count;
+      impulse += 0.5 * (fy + prev) * 0.005;
+    }
+    prev = fy;
+  }
+  const double bw = m.body_weight(), T = 2.0;
+  EXPECT_NEAR(sum / count / bw, 1.0, 0.01);
+  /* Impulse-momentum over [0.5, 2.5] s: ∫(F_y − BW) dt = M Δv_y (trapezoid on 5 ms samples). */
+  EXPECT_NEAR(impulse - bw * T, m.total_mass() * (d.outputs().com_velocity[1] - vy0), 0.005 * bw * T);
+}
+
 TEST(SimReset, PlacesHeightForInitialLoadAndEquilibratesFibres) {
   const auto spec = load_spec();
   exo::sim::Model m(spec);
