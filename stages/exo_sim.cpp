@@ -269,7 +269,7 @@ int simulate(const exo::model::ModelSpec& spec, const Args& a, const std::string
       w.write_matrix(g + name, rows, cols.size(), v.data(), units, cols);
     };
     mat("time", tr.time, "s", {"time"});
-    mat("q", tr.q, "rad|m (pelvis_tx, pelvis_ty in m)", coords);
+    mat("q", tr.q, "rad|m", coords);
     mat("qdot", tr.qdot, "rad/s|m/s", coords);
     mat("grf_r", tr.grf_r, "N", {"x", "y", "z"});
     mat("grf_l", tr.grf_l, "N", {"x", "y", "z"});
@@ -280,12 +280,12 @@ int simulate(const exo::model::ModelSpec& spec, const Args& a, const std::string
     std::vector<std::string> mcols = muscles;
     mcols.push_back("total");
     mat("metabolic_power", tr.metab, "W", mcols);
-    mat("excitation", tr.exc, "1", muscles);
-    mat("activation", tr.act, "1", muscles);
+    mat("excitation", tr.exc, "-", muscles);
+    mat("activation", tr.act, "-", muscles);
     mat("fiber_length", tr.fib, "m", muscles);
-    mat("muscle_force", tr.force, "1 (F_T / F_max)", muscles);
-    mat("exo_torque", tr.exo, "N*m", {exo::sim::kExoCoordinateNames.begin(), exo::sim::kExoCoordinateNames.end()});
-    mat("limit_torque", tr.lim, "N*m", {exo::sim::kLimitCoordinateNames.begin(), exo::sim::kLimitCoordinateNames.end()});
+    mat("muscle_force", tr.force, "- (F_T / F_max)", muscles);
+    mat("exo_torque", tr.exo, "N·m", {exo::sim::kExoCoordinateNames.begin(), exo::sim::kExoCoordinateNames.end()});
+    mat("limit_torque", tr.lim, "N·m", {exo::sim::kLimitCoordinateNames.begin(), exo::sim::kLimitCoordinateNames.end()});
     w.set_attribute("/episode_000", "seed", static_cast<std::int64_t>(0));
     w.set_attribute("/episode_000", "fell", static_cast<std::int64_t>(fell ? 1 : 0));
     w.set_attribute("/episode_000", "duration", sim_time);

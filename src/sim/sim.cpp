@@ -590,7 +590,8 @@ void fill_outputs(const Model::Impl& m, const State& s, StepOutputs& o) {
   for (auto* v : {&o.excitation, &o.activation, &o.fiber_length, &o.mtu_length, &o.force, &o.norm_length,
                   &o.norm_velocity, &o.metabolic_power})
     v->assign(n, 0.0);
-  o.metabolic_total = muscle::wang2012_basal_power(m.mass);
+  const bool wang = m.options.metabolic_model == MetabolicModel::kWang2012;
+  o.metabolic_total = wang ? muscle::wang2012_basal_power(m.mass) : muscle::uchida2016_basal_power(m.mass);
   for (int i = 0; i < n; ++i) {
     const MuscleData& md = m.muscles[i];
     const MuscleEval e = m.eval_muscle(s, i);
@@ -613,7 +614,9 @@ void fill_outputs(const Model::Impl& m, const State& s, StepOutputs& o) {
     in.force = e.out.tendon_force;
     in.active_fiber_force = e.out.active_fiber_force;
     in.active_force_length = e.out.active_force_length;
-    o.metabolic_power[i] = m.options.muscles ? muscle::compute_wang2012_power(m.metabolic, in) : 0.0;
+    o.metabolic_power[i] = !m.options.muscles ? 0.0
+                           : wang             ? muscle::compute_wang2012_power(m.metabolic, in)
+                                              : muscle::compute_uchida2016_power(m.metabolic, in);
     o.metabolic_total += o.metabolic_power[i];
   }
 }

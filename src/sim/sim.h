@@ -53,11 +53,19 @@ const char* to_string(IntegratorKind k);
 /// The kind for a name above, or nullopt.
 std::optional<IntegratorKind> find_integrator_kind(const std::string& name);
 
+/// Metabolic power model of the outputs (SCONE EffortMeasure measure_type; model-spec §2.4).
+enum class MetabolicModel {
+  kWang2012,    ///< Wang et al. 2012 (SCONE's gait default), basal 1.51·M.
+  kUchida2016,  ///< Uchida et al. 2016 (Umberger 2003/2010 with Uchida's updates), basal 1.2·M.
+};
+
 /// Build and integration options (Drake-style config struct with in-class defaults).
 struct SimOptions {
-  /// Integration scheme. Default chosen by measurement (bench/sim_speed, see the report of issue 3): the
-  /// error-controlled SemiExplicitEuler2 at accuracy 1e-3 — SCONE's OpenSim default — was the fastest scheme
-  /// that stayed within 1e-3 rad/m RMS of an RKMerson 1e-8 reference in both the fall and the standing runs.
+  /// Integration scheme, chosen by measurement (bench/sim_speed, one core, CPU time): against a RungeKuttaMerson
+  /// 1e-8 reference, SemiExplicitEuler2 at accuracy 1e-3 (SCONE's OpenSim default) gave an RMS q error of
+  /// 3e-4 (passive fall) and 1.7e-3 (2.5 s swaying stand) rad|m at 10x / 29x real time; fixed-step
+  /// SemiExplicitEuler needs h = 2.5e-4 for the same accuracy (14x / 13.5x); h = 5e-4 is 1.4e-2 off in the stand
+  /// and h = 1e-3 falls where the reference stands; RungeKutta3 1e-3 is exact to 6e-7 but 10x / 15x.
   IntegratorKind integrator = IntegratorKind::kSemiExplicitEuler2;
   double accuracy = 1e-3;       ///< relative accuracy of error-controlled integrators [-].
   double max_step = 5e-3;       ///< largest step of error-controlled integrators [s] (≤ control_step).
@@ -72,6 +80,7 @@ struct SimOptions {
                                     ///< GaitMeasure termination_height); 0 disables the check.
   double max_speed = 200;         ///< any |generalized speed| above this [rad/s | m/s] is a blow-up.
   double gravity_scale = 1;       ///< multiplies spec.gravity (tests only; 1 in production).
+  MetabolicModel metabolic_model = MetabolicModel::kWang2012;  ///< for StepOutputs::metabolic_power.
 
   /// The first problem with these options, or nullopt.
   std::optional<std::string> validate() const;
@@ -115,8 +124,8 @@ struct StepOutputs {
   std::vector<double> force;                  ///< sensor F = F_T / F_max [-].
   std::vector<double> norm_length;            ///< sensor L = l_f / l_opt [-].
   std::vector<double> norm_velocity;          ///< sensor V = v_f / l_opt [1/s] (SCONE convention, not / v_max).
-  std::vector<double> metabolic_power;        ///< Wang2012 per muscle [W] (without the basal term).
-  double metabolic_total = 0;                 ///< basal 1.51·M + Σ muscles [W] (SCONE EffortMeasure Wang2012).
+  std::vector<double> metabolic_power;        ///< per muscle [W] (SimOptions::metabolic_model, no basal term).
+  double metabolic_total = 0;                 ///< basal (1.51·M Wang2012) + Σ muscles [W] (SCONE EffortMeasure).
 };
 
 /// Each muscle's MTU length and moment arms at a pose.

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstring>
 #include <limits>
+#include <thread>
 
 #include "contact/hunt_crossley.h"
 #include "io/yaml.h"
@@ -426,6 +427,39 @@ TEST(SimOutputs, MetabolicPowerHasTheBasalTermAndPositiveMuscleTerms) {
   }
   EXPECT_NEAR(o.metabolic_total, 1.51 * 74.5314 + sum, 1e-9);
   EXPECT_NEAR(o.com_position[1], o.observation[coord("pelvis_ty")], 0.3);
+  /* Uchida2016 as an option: its own basal term and different muscle terms. */
+  exo::sim::SimOptions opt;
+  opt.metabolic_model = exo::sim::MetabolicModel::kUchida2016;
+  exo::sim::Model mu(spec, opt);
+  exo::sim::SimData du(mu);
+  ASSERT_EQ(exo::sim::reset(du, exo::sim::make_pose(spec, spec.initial_states.front())), exo::sim::SimStatus::kOk);
+  double sum_u = 0;
+  for (double w : du.outputs().metabolic_power) sum_u += w;
+  EXPECT_NEAR(du.outputs().metabolic_total, 1.2 * 74.5314 + sum_u, 1e-9);
+  EXPECT_NE(sum_u, sum);
+}
+
+/* One Model shared by SimData on two threads gives the same trajectories as sequential runs. */
+TEST(SimStep, SharedModelOnTwoThreadsIsBitIdenticalToSequential) {
+  const auto spec = load_spec();
+  exo::sim::Model m(spec);
+  const exo::sim::Pose p = exo::sim::make_pose(spec, spec.initial_states.front());
+  auto run = [&](double exc, std::vector<double>& out) {
+    exo::sim::SimData d(m);
+    exo::sim::reset(d, p);
+    std::vector<double> u(14, exc), cmd(kNumExo, 0.0);
+    for (int k = 0; k < 40 && exo::sim::step(d, u, cmd) == exo::sim::SimStatus::kOk; ++k)
+      out.insert(out.end(), d.outputs().observation.begin(), d.outputs().observation.end());
+  };
+  std::vector<double> a1, b1, a2, b2;
+  run(0.05, a1);
+  run(0.3, b1);
+  std::thread ta([&] { run(0.05, a2); }), tb([&] { run(0.3, b2); });
+  ta.join();
+  tb.join();
+  EXPECT_EQ(a1, a2);
+  EXPECT_EQ(b1, b2);
+  EXPECT_NE(a1, b1);
 }
 
 }  // namespace
