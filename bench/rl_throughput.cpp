@@ -98,10 +98,10 @@ double disc_update_seconds(int batch, int reps) {
 
 /* microseconds per single-observation actor+critic forward; `threads` threads run their own loops concurrently and
    the figure is wall time per step of all threads together */
-double inference_us(const ActorCritic<float>& ac, const Eigen::VectorXf& p, int threads, int steps) {
+double inference_us(const ActorCritic<float>& ac, const Eigen::VectorXf& p, int threads, int steps, int batch = 1) {
   auto loop = [&](int seed) {
     ActorCritic<float>::Workspace ws;
-    Eigen::MatrixXf x = Eigen::MatrixXf::Random(18, 1) * static_cast<float>(seed);
+    Eigen::MatrixXf x = Eigen::MatrixXf::Random(18, batch) * static_cast<float>(seed + 1);
     float sink = 0;
     for (int s = 0; s < steps; ++s) {
       sink += ac.mean_action(p.data(), x, ws)(0, 0) + ac.value(p.data(), x, ws)(0, 0);
@@ -115,7 +115,7 @@ double inference_us(const ActorCritic<float>& ac, const Eigen::VectorXf& p, int 
   volatile float keep = loop(0);
   (void)keep;
   for (auto& t : pool) t.join();
-  return seconds_since(t0) / (static_cast<double>(steps) * threads) * 1e6;
+  return seconds_since(t0) / (static_cast<double>(steps) * threads * batch) * 1e6;
 }
 
 }  // namespace
@@ -154,9 +154,16 @@ int main(int argc, char** argv) {
   exo::Rng rng(3);
   Eigen::VectorXf p(ac.num_params());
   ac.init(p.data(), rng);
-  std::printf("\npolicy inference per env step (batch 1, actor+critic forward):\n");
-  for (int th : {1, 2})
-    std::printf("  %d thread%s: %.1f us/step (%.0f steps/s)\n", th, th > 1 ? "s" : " ", inference_us(ac, p, th, 20000),
-                1e6 / inference_us(ac, p, th, 20000));
+  std::printf("\npolicy inference per env step (actor+critic forward; wall time per env step):\n");
+  for (int th : {1, 2}) {
+    const double us = inference_us(ac, p, th, 20000);
+    std::printf("  batch 1, %d thread%s (each its own env): %.1f us/step (%.0f steps/s)\n", th, th > 1 ? "s" : "", us,
+                1e6 / us);
+  }
+  for (int b : {2, 4, 8, 16}) {
+    const double us = inference_us(ac, p, 1, 20000 / b, b);
+    std::printf("  batch %d, 1 thread (%d envs per call, as the trainer does): %.1f us/step (%.0f steps/s)\n", b, b, us,
+                1e6 / us);
+  }
   return 0;
 }

@@ -27,6 +27,9 @@ Mlp<T>::Mlp(const MlpOptions& options) : options_(options), sizes_(options.sizes
 
 namespace {
 
+/* batches up to this many columns are evaluated column by column (GEMV) in forward passes */
+constexpr Eigen::Index kGemvColumns = 8;
+
 /* f'(z) written in terms of a = f(z) */
 template <typename T, typename M>
 auto activation_slope(Activation act, const M& a) {
@@ -88,7 +91,12 @@ const typename Mlp<T>::Matrix& Mlp<T>::forward(const T* params, const Eigen::Ref
     Eigen::Map<const Vector> b(params + offsets_[k] + out * in, out);
     Matrix& A = ws.act[k + 1];
     A.resize(out, X.cols());
-    A.noalias() = W * ws.act[k];
+    if (X.cols() <= kGemvColumns) {
+      /* matrix-vector products: a GEMM would repack W on every call, which dominates for a few columns */
+      for (Eigen::Index j = 0; j < X.cols(); ++j) A.col(j).noalias() = W * ws.act[k].col(j);
+    } else {
+      A.noalias() = W * ws.act[k];
+    }
     A.colwise() += b;
     if (k + 1 < L) {
       if (options_.activation == Activation::kTanh)
