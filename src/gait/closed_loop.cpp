@@ -1,0 +1,210 @@
+#include "gait/closed_loop.h"
+
+#include <cmath>
+
+#include "core/error.h"
+#include "model/kinematics.h"
+
+namespace exo::gait {
+namespace {
+
+std::size_t body_index(const model::ModelSpec& spec, const std::string& name) {
+  for (std::size_t i = 0; i < spec.bodies.size(); ++i)
+    if (spec.bodies[i].name == name) return i;
+  throw InputError(spec.name, "the gait controller needs a body \"" + name + "\"");
+}
+
+int obs_slot(const std::string& name) {
+  for (int i = 0; i < sim::kNumCoords; ++i)
+    if (name == sim::kCoordinateNames[static_cast<std::size_t>(i)]) return i;
+  return -1;
+}
+
+/* the observed q in spec.coordinates order */
+std::vector<double> spec_q(const SensorMap& map, const sim::StepOutputs& out) {
+  std::vector<double> q(map.spec_to_obs.size());
+  for (std::size_t i = 0; i < q.size(); ++i) q[i] = out.observation[map.spec_to_obs[i]];
+  return q;
+}
+
+double norm3(const std::array<double, 3>& v) { return std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]); }
+
+}  // namespace
+
+SensorMap make_sensor_map(const model::ModelSpec& spec, double body_weight) {
+  EXO_DEMAND(body_weight > 0, "body weight > 0");
+  SensorMap m;
+  m.pelvis = body_index(spec, "pelvis");
+  m.calcn = {body_index(spec, "calcn_r"), body_index(spec, "calcn_l")};
+  m.pelvis_com = spec.bodies[m.pelvis].com;
+  m.calcn_com = {spec.bodies[m.calcn[0]].com, spec.bodies[m.calcn[1]].com};
+  if (spec.coordinates.size() != static_cast<std::size_t>(sim::kNumCoords))
+    throw InputError(spec.name, "expected 9 coordinates, got " + std::to_string(spec.coordinates.size()));
+  for (const model::Coordinate& c : spec.coordinates) {
+    const int s = obs_slot(c.name);
+    if (s < 0) throw InputError(spec.name, "coordinate \"" + c.name + "\" is not one of the 9 of H0914");
+    m.spec_to_obs.push_back(static_cast<std::size_t>(s));
+  }
+  m.body_weight = body_weight;
+  return m;
+}
+
+std::array<double, 2> compute_foot_x(const model::ModelSpec& spec, const SensorMap& map,
+                                     const sim::StepOutputs& out) {
+  const std::vector<model::BodyPose> poses = model::compute_body_poses(spec, spec_q(map, out));
+  std::array<double, 2> x{};
+  for (int leg = 0; leg < 2; ++leg)
+    x[leg] = model::to_ground(poses[map.calcn[leg]], map.calcn_com[leg])[0];
+  return x;
+}
+
+std::array<control::LegGaitInput, 2> compute_leg_inputs(const model::ModelSpec& spec, const SensorMap& map,
+                                                        const sim::StepOutputs& out) {
+  const std::vector<model::BodyPose> poses = model::compute_body_poses(spec, spec_q(map, out));
+  const double pelvis_x = model::to_ground(poses[map.pelvis], map.pelvis_com)[0];
+  std::array<control::LegGaitInput, 2> legs{};
+  for (int leg = 0; leg < 2; ++leg) {
+    legs[leg].load = norm3(leg == 0 ? out.grf_r : out.grf_l) / map.body_weight;
+    legs[leg].sagittal_pos = model::to_ground(poses[map.calcn[leg]], map.calcn_com[leg])[0] - pelvis_x;
+  }
+  return legs;
+}
+
+void compute_controller_input(const model::ModelSpec& spec, const SensorMap& map, const sim::StepOutputs& out,
+                              std::vector<control::MuscleSensors>& muscles, control::ControllerInput& input) {
+  const std::size_t n = out.force.size();
+  EXO_DEMAND(out.norm_length.size() == n && out.norm_velocity.size() == n, "muscle sensor sizes");
+  muscles.resize(n);
+  for (std::size_t i = 0; i < n; ++i) muscles[i] = {out.force[i], out.norm_length[i], out.norm_velocity[i]};
+  input.time = out.time;
+  input.muscles = muscles;
+  input.legs = compute_leg_inputs(spec, map, out);
+  constexpr int kTilt = 0, kKneeR = 4, kKneeL = 7;
+  input.pelvis_tilt = {out.observation[kTilt], out.observation[sim::kNumCoords + kTilt]};
+  input.knee_angle = {control::DofSensors{out.observation[kKneeR], out.observation[sim::kNumCoords + kKneeR]},
+                      control::DofSensors{out.observation[kKneeL], out.observation[sim::kNumCoords + kKneeL]}};
+}
+
+control::ControllerSpec make_controller(const sim::Model& model) {
+  std::vector<std::string> names;
+  for (const model::Muscle& m : model.spec().muscles) names.push_back(m.name);
+  EXO_DEMAND(static_cast<int>(names.size()) == model.num_muscles(), "sim muscles = spec muscles");
+  control::ControllerSpec spec = control::make_gh2010v12_spec(names);
+  spec.control_step = model.options().control_step;
+  return spec;
+}
+
+std::array<double, sim::kNumCoords> make_offsets(const control::ControllerSpec& controller,
+                                                 const control::ReflexGains& gains,
+                                                 const std::array<double, sim::kNumCoords>& extra) {
+  std::array<double, sim::kNumCoords> off = extra;
+  for (const control::CoordinateOffset& o : control::initial_state_offsets(controller.layout, gains)) {
+    const int s = obs_slot(o.coordinate);
+    if (s < 0) throw InputError(o.coordinate + ".offset", "not a coordinate of the model");
+    off[static_cast<std::size_t>(s)] += o.offset;
+  }
+  return off;
+}
+
+double RolloutResult::average_speed() const {
+  return end_time > 0 ? (final_com_x - initial_com_x) / end_time : 0.0;
+}
+
+namespace {
+
+void record(Trajectory& t, const sim::StepOutputs& o, const std::array<double, 2>& foot_x,
+            std::span<const double> excitation, const control::ReflexState& rs) {
+  const double time = o.time;
+  t.time.append(std::span<const double>(&time, 1));
+  t.q.append(std::span<const double>(o.observation.data(), sim::kNumCoords));
+  t.qdot.append(std::span<const double>(o.observation.data() + sim::kNumCoords, sim::kNumCoords));
+  t.grf_r.append(o.grf_r);
+  t.grf_l.append(o.grf_l);
+  t.trunk_velocity.append(o.trunk_velocity);
+  t.com_position.append(o.com_position);
+  t.com_velocity.append(o.com_velocity);
+  t.foot_position.append(foot_x);
+  t.metabolic_power.append(std::span<const double>(&o.metabolic_total, 1));
+  t.excitation.append(excitation);
+  t.activation.append(o.activation);
+  t.force.append(o.force);
+  t.norm_length.append(o.norm_length);
+  t.norm_velocity.append(o.norm_velocity);
+  t.limit_torque.append(o.limit_torque);
+  t.exo_torque.append(o.exo_torque);
+  const std::array<double, 2> gs = {static_cast<double>(rs.legs[0]), static_cast<double>(rs.legs[1])};
+  t.gait_state.append(gs);
+}
+
+}  // namespace
+
+RolloutResult rollout(const sim::Model& model, const control::ControllerSpec& controller,
+                      const control::ReflexGains& gains, const model::InitialState& init,
+                      const RolloutOptions& options) {
+  EXO_DEMAND(options.duration >= 0 && options.record_every >= 1, "rollout options");
+  EXO_DEMAND(gains.values.size() == controller.layout.size(), "gains match the controller layout");
+  const model::ModelSpec& spec = model.spec();
+  const SensorMap map = make_sensor_map(spec, model.body_weight());
+  std::vector<std::string> names;
+  for (const model::Muscle& m : spec.muscles) names.push_back(m.name);
+
+  RolloutResult res;
+  res.trajectory = make_trajectory(names);
+  sim::SimData data(model);
+  sim::ResetOptions ro;
+  ro.offsets = make_offsets(controller, gains, options.extra_offsets);
+  ro.initial_load = options.initial_load;
+  ro.equilibration_activation = options.equilibration_activation;
+  const sim::Pose pose = sim::make_pose(spec, init);
+
+  control::ReflexState rs = control::make_reflex_state(controller);
+  std::vector<control::MuscleSensors> sensors;
+  control::ControllerInput in;
+  std::vector<double> u(names.size(), controller.min_excitation);
+  std::array<double, sim::kNumExo> exo{};
+
+  res.status = sim::reset(data, pose, ro);
+  if (res.status == sim::SimStatus::kOk) {
+    compute_controller_input(spec, map, data.outputs(), sensors, in);
+    control::compute_excitations(controller, gains, in, rs, u);
+    if (options.activations_from_controller) {
+      /* SCONE: re-equilibrate with the controller's t = 0 excitations, then its t = 0 sample is replaced */
+      ro.activations = u;
+      res.status = sim::reset(data, pose, ro);
+      if (res.status == sim::SimStatus::kOk) {
+        compute_controller_input(spec, map, data.outputs(), sensors, in);
+        control::compute_excitations(controller, gains, in, rs, u);
+      }
+    }
+  }
+  res.initial_com_height = data.outputs().com_position[1];
+  res.initial_com_x = data.outputs().com_position[0];
+  res.final_com_x = res.initial_com_x;
+  if (res.status != sim::SimStatus::kOk) return res;
+  record(res.trajectory, data.outputs(), compute_foot_x(spec, map, data.outputs()), u, rs);
+
+  const double h = controller.control_step;
+  const long n_steps = std::lround(options.duration / h);
+  for (long k = 1; k <= n_steps; ++k) {
+    if (options.stop && options.stop()) break;
+    if (options.exo_command) options.exo_command(data.outputs(), exo);
+    const sim::SimStatus st = sim::step(data, u, exo);
+    const bool valid = st == sim::SimStatus::kOk || st == sim::SimStatus::kFell;
+    if (valid) {
+      compute_controller_input(spec, map, data.outputs(), sensors, in);
+      control::compute_excitations(controller, gains, in, rs, u);
+      res.final_com_x = data.outputs().com_position[0];
+      if (k % options.record_every == 0 || st == sim::SimStatus::kFell)
+        record(res.trajectory, data.outputs(), compute_foot_x(spec, map, data.outputs()), u, rs);
+    }
+    res.end_time = data.outputs().time;
+    if (st != sim::SimStatus::kOk) {
+      res.status = st;
+      break;
+    }
+  }
+  res.integrator_steps = data.num_steps();
+  return res;
+}
+
+}  // namespace exo::gait

@@ -1,0 +1,58 @@
+// Shared loading for the gait stage executables (exo-walk, exo-tune, exo-expert): the model of a named subject of
+// pipeline.yaml, the GH2010 gains of a .par file (io::ParEntry → control::ParamValue), and back.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "control/gh2010.h"
+#include "core/error.h"
+#include "core/node.h"
+#include "io/par.h"
+#include "io/yaml.h"
+#include "model/model_spec.h"
+
+namespace exo::stages {
+
+/// The model file of the config's `model` section with the named subject of `subjects` applied.
+inline model::ModelSpec load_subject_model(const Node& root, const std::string& base_dir,
+                                           const std::string& subject) {
+  const Node& model = root.at("model");
+  std::string file = model.at("file").as_string();
+  if (!file.empty() && file[0] != '/') file = base_dir + "/" + file;
+  model::ModelSpec spec = model::make_model_spec(io::load_yaml_file(file));
+  const Node* subjects = root.find("subjects");
+  const Node* s = subjects ? subjects->find(subject) : nullptr;
+  if (!s) throw InputError("subjects." + subject, "no such subject in the config");
+  /* the config's subject carries a `desc` the model's subject reader does not know: pass only the scalings */
+  Node scalings = Node::make_map(s->mark(), s->path());
+  if (const Node* m = s->find("muscles")) scalings.set("muscles", *m);
+  return model::apply_subject(spec, model::make_subject_spec(scalings));
+}
+
+/// Gains from a .par file's `best` column (must cover the layout exactly).
+inline control::ReflexGains load_gains(const control::ParamLayout& layout, const std::string& path) {
+  std::vector<control::ParamValue> values;
+  for (const io::ParEntry& e : io::load_par_file(path)) values.push_back({e.name, e.best, e.mark});
+  return control::make_gains(layout, values, path);
+}
+
+/// Writes gains as a .par (best = mean = the value; std given per parameter or 0).
+inline void save_gains(const control::ParamLayout& layout, const control::ReflexGains& gains,
+                       const std::string& path, const std::vector<double>& stds = {}) {
+  std::vector<io::ParEntry> entries;
+  const std::vector<control::ParamValue> named = control::named_values(layout, gains);
+  for (std::size_t i = 0; i < named.size(); ++i)
+    entries.push_back({named[i].name, named[i].value, named[i].value, i < stds.size() ? stds[i] : 0.0, {}});
+  io::save_par_file(path, entries);
+}
+
+/// The initial state `name` of the spec (InputError naming `key` when missing).
+inline const model::InitialState& find_init(const model::ModelSpec& spec, const std::string& name,
+                                            const std::string& key) {
+  const model::InitialState* s = model::find_initial_state(spec, name);
+  if (!s) throw InputError(key, "no initial state \"" + name + "\" in the model");
+  return *s;
+}
+
+}  // namespace exo::stages
