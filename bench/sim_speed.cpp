@@ -2,9 +2,12 @@
 // accuracy against a tight-tolerance reference run (RungeKuttaMerson, accuracy 1e-8), and the cost of one
 // derivative evaluation with parts of the model switched off (what limits the step and the per-step cost).
 //
-//   bench_sim_speed [--model data/models/h0914v3.yaml] [--scenarios fall,stand] [--repeat 3] [--quick]
+//   bench_sim_speed [--model data/models/h0914v3.yaml] [--scenarios fall,stand,walk] [--par f.par] [--repeat 3]
+//                   [--quick]
 //
-// Scenarios: "fall" = InitStateGait10 (0.2 BW initial load), all excitations 0.05, until the COM drops below
+// Scenarios: "walk" = the GH2010v12 reflex controller (src/control) with data/params/gh2010_init.par (SCONE's
+// Hyfydy-optimised gains, not re-tuned for this engine), InitStateGait10 + the .par offsets, 10 s or until it
+// falls; "fall" = InitStateGait10 (0.2 BW initial load), all excitations 0.05, until the COM drops below
 // 0.85 × its initial height (or 3 s); "stand" = the standing posture and constant per-muscle activations of
 // tests/sim SimStanding, 1 BW initial load, 2.5 s (it sways but stays up). Accuracy = RMS over control steps and the 9 coordinates [rad | m] of q − q_ref over the
 // part both runs have, plus the difference in the time at which the run fell.
@@ -16,7 +19,10 @@
 #include <string>
 #include <vector>
 
+#include "control/gh2010.h"
+#include "control/parameters.h"
 #include "core/error.h"
+#include "io/par.h"
 #include "io/yaml.h"
 #include "model/model_spec.h"
 #include "sim/sim.h"
@@ -26,6 +32,13 @@ namespace {
 using exo::sim::IntegratorKind;
 using exo::sim::kNumCoords;
 
+/* The GH2010v12 reflex controller (src/control) with a .par file's gains, driving the model. */
+struct Walker {
+  exo::control::ControllerSpec spec;
+  exo::control::ReflexGains gains;
+  std::vector<exo::control::CoordinateOffset> offsets;
+};
+
 struct Scenario {
   std::string name;
   exo::sim::Pose pose;
@@ -33,7 +46,26 @@ struct Scenario {
   double seconds = 3;
   double initial_load = 0.2;
   std::vector<double> activations;  ///< per muscle (constant excitations = activations); empty: `excitation`.
+  const Walker* walker = nullptr;   ///< reflex-controlled when set.
 };
+
+exo::control::ControllerInput make_input(const exo::sim::Model& model, const exo::sim::StepOutputs& o,
+                                         std::vector<exo::control::MuscleSensors>& ms) {
+  const int n = model.num_muscles();
+  ms.resize(n);
+  for (int i = 0; i < n; ++i) ms[i] = {o.force[i], o.norm_length[i], o.norm_velocity[i]};
+  exo::control::ControllerInput in;
+  in.time = o.time;
+  in.muscles = ms;
+  const double bw = model.body_weight();
+  auto norm = [](const std::array<double, 3>& f) { return std::sqrt(f[0] * f[0] + f[1] * f[1] + f[2] * f[2]); };
+  in.legs[0] = {norm(o.grf_r) / bw, o.foot_com_r[0] - o.pelvis_com[0]};
+  in.legs[1] = {norm(o.grf_l) / bw, o.foot_com_l[0] - o.pelvis_com[0]};
+  in.pelvis_tilt = {o.observation[0], o.observation[kNumCoords + 0]};
+  in.knee_angle[0] = {o.observation[4], o.observation[kNumCoords + 4]};
+  in.knee_angle[1] = {o.observation[7], o.observation[kNumCoords + 7]};
+  return in;
+}
 
 struct Run {
   double wall = 0;
@@ -61,9 +93,21 @@ Run run_once(const exo::sim::Model& model, const Scenario& sc) {
   ro.activations = sc.activations;
   Run r;
   const double t0 = now();
-  exo::sim::reset(d, sc.pose, ro);
   const int n = model.num_muscles();
   std::vector<double> u = sc.activations.empty() ? std::vector<double>(n, sc.excitation) : sc.activations;
+  std::vector<exo::control::MuscleSensors> ms;
+  exo::control::ReflexState rs;
+  if (sc.walker) {
+    for (const auto& off : sc.walker->offsets)
+      for (int i = 0; i < kNumCoords; ++i)
+        if (off.coordinate == exo::sim::kCoordinateNames[i]) ro.offsets[i] = off.offset;
+    /* SCONE's start: fibres at 0.05, the controller at t = 0, fibres re-equilibrated at its excitations. */
+    exo::sim::reset(d, sc.pose, ro);
+    rs = exo::control::make_reflex_state(sc.walker->spec);
+    exo::control::compute_excitations(sc.walker->spec, sc.walker->gains, make_input(model, d.outputs(), ms), rs, u);
+    ro.activations = u;
+  }
+  exo::sim::reset(d, sc.pose, ro);
   std::vector<double> exo(exo::sim::kNumExo, 0.0);
   const long n_steps = std::lround(sc.seconds / model.options().control_step);
   double grf_sum = 0;
@@ -73,6 +117,8 @@ Run run_once(const exo::sim::Model& model, const Scenario& sc) {
     if (r.status != exo::sim::SimStatus::kOk && r.status != exo::sim::SimStatus::kFell) break;
     const auto& o = d.outputs();
     r.q.insert(r.q.end(), o.observation.begin(), o.observation.begin() + kNumCoords);
+    if (sc.walker && r.status == exo::sim::SimStatus::kOk)
+      exo::control::compute_excitations(sc.walker->spec, sc.walker->gains, make_input(model, o, ms), rs, u);
     if (k >= n_steps - 40) grf_sum += o.grf_r[1] + o.grf_l[1], ++grf_n;
     if (r.status == exo::sim::SimStatus::kFell) break;
   }
@@ -93,8 +139,10 @@ Run run_best(const exo::sim::Model& model, const Scenario& sc, int repeat) {
   return best;
 }
 
-double rms_error(const Run& a, const Run& ref) {
-  const std::size_t n = std::min(a.q.size(), ref.q.size());
+/* RMS of q − q_ref over the first `seconds` (all common control steps when <= 0). */
+double rms_error(const Run& a, const Run& ref, double seconds = 0) {
+  std::size_t n = std::min(a.q.size(), ref.q.size());
+  if (seconds > 0) n = std::min(n, static_cast<std::size_t>(std::lround(seconds / 0.005)) * kNumCoords);
   if (n == 0) return NAN;
   double s = 0;
   for (std::size_t i = 0; i < n; ++i) s += (a.q[i] - ref.q[i]) * (a.q[i] - ref.q[i]);
@@ -112,7 +160,8 @@ struct Config {
 
 int main(int argc, char** argv) {
   std::string model_path = EXO_SOURCE_DIR "/data/models/h0914v3.yaml";
-  std::string scenarios = "fall,stand";
+  std::string scenarios = "fall,stand,walk";
+  std::string par_path = EXO_SOURCE_DIR "/data/params/gh2010_init.par";
   int repeat = 3;
   bool quick = false;
   for (int i = 1; i < argc; ++i) {
@@ -121,8 +170,10 @@ int main(int argc, char** argv) {
     else if (a == "--scenarios" && i + 1 < argc) scenarios = argv[++i];
     else if (a == "--repeat" && i + 1 < argc) repeat = std::max(1, std::atoi(argv[++i]));
     else if (a == "--quick") quick = true;
+    else if (a == "--par" && i + 1 < argc) par_path = argv[++i];
     else {
-      std::fprintf(stderr, "usage: bench_sim_speed [--model f.yaml] [--scenarios fall,stand] [--repeat n] [--quick]\n");
+      std::fprintf(stderr, "usage: bench_sim_speed [--model f.yaml] [--scenarios fall,stand,walk] [--par gains.par] [--repeat n] "
+                   "[--quick]\n");
       return 2;
     }
   }
@@ -155,6 +206,27 @@ int main(int argc, char** argv) {
     s.seconds = 2.5;
     scs.push_back(s);
   }
+  Walker walker;
+  if (scenarios.find("walk") != std::string::npos) {
+    try {
+      std::vector<std::string> names;
+      for (const auto& m : spec.muscles) names.push_back(m.name);
+      walker.spec = exo::control::make_gh2010v12_spec(names);
+      std::vector<exo::control::ParamValue> values;
+      for (const auto& e : exo::io::load_par_file(par_path)) values.push_back({e.name, e.best, e.mark});
+      walker.gains = exo::control::make_gains(walker.spec.layout, values, par_path);
+      walker.offsets = exo::control::initial_state_offsets(walker.spec.layout, walker.gains);
+    } catch (const exo::InputError& e) {
+      std::fprintf(stderr, "%s\n", e.what());
+      return 2;
+    }
+    Scenario s;
+    s.name = "walk";
+    s.pose = exo::sim::make_pose(spec, *exo::model::find_initial_state(spec, "InitStateGait10"));
+    s.seconds = 10;
+    s.walker = &walker;
+    scs.push_back(s);
+  }
   std::vector<Config> configs = {
       {"SemiExplicitEuler2 acc 1e-2", IntegratorKind::kSemiExplicitEuler2, 1e-2, 0},
       {"SemiExplicitEuler2 acc 3e-3", IntegratorKind::kSemiExplicitEuler2, 3e-3, 0},
@@ -164,11 +236,12 @@ int main(int argc, char** argv) {
       {"SemiExplicitEuler h 2.5e-4", IntegratorKind::kSemiExplicitEuler, 0, 2.5e-4},
       {"SemiExplicitEuler h 5e-4", IntegratorKind::kSemiExplicitEuler, 0, 5e-4},
       {"SemiExplicitEuler h 1e-3", IntegratorKind::kSemiExplicitEuler, 0, 1e-3},
+      {"RungeKutta3 acc 1e-2", IntegratorKind::kRungeKutta3, 1e-2, 0},
       {"RungeKutta3 acc 1e-3", IntegratorKind::kRungeKutta3, 1e-3, 0},
       {"RungeKuttaMerson acc 1e-3", IntegratorKind::kRungeKuttaMerson, 1e-3, 0},
       {"RungeKuttaMerson acc 1e-5", IntegratorKind::kRungeKuttaMerson, 1e-5, 0},
   };
-  if (quick) configs = {configs[1], configs[4]};
+  if (quick) configs = {configs[2], configs[5]};  // SemiExplicitEuler2 1e-3 and fixed 2.5e-4
 
   std::printf("bench_sim_speed: H0914v3, 14 muscles, 4 contact spheres, control step 5 ms, one thread;\n"
               "RTF = simulated time / thread CPU time (best of --repeat runs)\n");
@@ -179,12 +252,13 @@ int main(int argc, char** argv) {
     ref_opt.accuracy = 1e-8;
     exo::sim::Model ref_model(spec, ref_opt);
     const Run ref = run_once(ref_model, sc);
-    std::printf("scenario %s: reference ran %.3f s (%s), %ld steps, %ld evals, wall %.2f s; mean vertical GRF over "
-                "the last 0.2 s %.4f BW\n",
-                sc.name.c_str(), ref.sim_time, exo::sim::to_string(ref.status), ref.steps, ref.evals, ref.wall,
+    std::printf("scenario %s: reference ran %.3f s (%s), pelvis_tx %.3f m, %ld steps, %ld evals, cpu %.2f s; mean "
+                "vertical GRF over the last 0.2 s %.4f BW\n",
+                sc.name.c_str(), ref.sim_time, exo::sim::to_string(ref.status),
+                ref.q.empty() ? NAN : ref.q[ref.q.size() - kNumCoords + 1], ref.steps, ref.evals, ref.wall,
                 ref.mean_grf_last);
-    std::printf("  %-30s %9s %9s %8s %8s %8s %9s %10s %8s  %s\n", "integrator", "sim[s]", "cpu[s]", "RTF", "steps/s",
-                "evals/s", "us/eval", "rms err", "dt_fall", "status");
+    std::printf("  %-30s %7s %8s %6s %8s %8s %8s %9s %9s %8s %7s  %s\n", "integrator", "sim[s]", "cpu[s]", "RTF",
+                "steps/s", "evals/s", "us/eval", "rms err", "rms 1s", "dt_fall", "dist[m]", "status");
     for (const Config& c : configs) {
       exo::sim::SimOptions o;
       o.integrator = c.kind;
@@ -195,9 +269,10 @@ int main(int argc, char** argv) {
       const double dt_fall =
           (r.status == exo::sim::SimStatus::kFell && ref.status == exo::sim::SimStatus::kFell) ? r.sim_time - ref.sim_time
                                                                                                : NAN;
-      std::printf("  %-30s %9.3f %9.4f %8.1f %8.0f %8.0f %9.2f %10.2e %8.3f  %s\n", c.label, r.sim_time, r.wall,
-                  r.sim_time / r.wall, r.steps / r.sim_time, r.evals / r.sim_time, 1e6 * r.wall / r.evals,
-                  rms_error(r, ref), dt_fall, exo::sim::to_string(r.status));
+      const double dist = r.q.empty() ? NAN : r.q[r.q.size() - kNumCoords + 1];
+      std::printf("  %-30s %7.3f %8.4f %6.1f %8.0f %8.0f %8.2f %9.2e %9.2e %8.3f %7.3f  %s\n", c.label, r.sim_time,
+                  r.wall, r.sim_time / r.wall, r.steps / r.sim_time, r.evals / r.sim_time, 1e6 * r.wall / r.evals,
+                  rms_error(r, ref), rms_error(r, ref, 1.0), dt_fall, dist, exo::sim::to_string(r.status));
     }
     std::printf("\n");
   }

@@ -2,5 +2,6 @@
 if(Simbody_FOUND AND TARGET exo_model AND TARGET exo_muscle AND TARGET exo_contact)
   exo_add_module(sim
     SOURCES sim.cpp
+            cmaes.cpp
     DEPS exo_model exo_muscle exo_contact SimTKsimbody)
 endif()

@@ -389,6 +389,19 @@ Model::Model(const model::ModelSpec& spec, const SimOptions& options) : impl_(st
   else
     m.torso_com = station(spec.bodies.front().name, spec.bodies.front().com);
 
+  if (const model::Body* pb = model::find_body(spec, "pelvis"))
+    m.pelvis_com = station("pelvis", pb->com);
+  else
+    m.pelvis_com = station(spec.bodies.front().name, spec.bodies.front().com);
+  for (int leg = 0; leg < 2; ++leg) {
+    const model::Side side = leg == 0 ? model::Side::kRight : model::Side::kLeft;
+    std::string foot;
+    for (const auto& sp : spec.contact.spheres)
+      if (sp.side == side) foot = sp.body;
+    if (foot.empty()) throw InputError(spec.name, std::string("no contact sphere on the ") + (leg ? "left" : "right") + " leg");
+    m.foot_com[leg] = station(foot, model::find_body(spec, foot)->com);
+  }
+
   /* Tree structure for crossed coordinates: each Simbody body's parent body and its joint's coordinates. */
   std::map<std::string, std::string> parent_root;
   std::map<std::string, std::vector<std::string>> coords_of_root;
@@ -564,7 +577,13 @@ void fill_outputs(const Model::Impl& m, const State& s, StepOutputs& o) {
   const Vec3 com = m.matter.calcSystemMassCenterLocationInGround(s);
   const Vec3 vcom = m.matter.calcSystemMassCenterVelocityInGround(s);
   const Vec3 vt = m.matter.getMobilizedBody(m.torso_com.body).findStationVelocityInGround(s, m.torso_com.p);
+  const Vec3 pc = m.matter.getMobilizedBody(m.pelvis_com.body).findStationLocationInGround(s, m.pelvis_com.p);
+  const Vec3 fr = m.matter.getMobilizedBody(m.foot_com[0].body).findStationLocationInGround(s, m.foot_com[0].p);
+  const Vec3 fl = m.matter.getMobilizedBody(m.foot_com[1].body).findStationLocationInGround(s, m.foot_com[1].p);
   for (int k = 0; k < 3; ++k) {
+    o.pelvis_com[k] = pc[k];
+    o.foot_com_r[k] = fr[k];
+    o.foot_com_l[k] = fl[k];
     o.com_position[k] = com[k];
     o.com_velocity[k] = vcom[k];
     o.trunk_velocity[k] = vt[k];

@@ -113,6 +113,8 @@ struct StepOutputs {
   std::array<double, 3> com_position{};       ///< whole-body COM in ground [m].
   std::array<double, 3> com_velocity{};       ///< [m/s].
   std::array<double, 3> trunk_velocity{};     ///< velocity of the torso COM in ground [m/s].
+  std::array<double, 3> pelvis_com{};         ///< the pelvis body's own COM (not the torso's) in ground [m].
+  std::array<double, 3> foot_com_r{}, foot_com_l{};  ///< calcn COM of each foot in ground [m] (gait states).
   std::array<double, 3> grf_r{}, grf_l{};     ///< ground reaction force on each foot [N] (x, y, z).
   std::array<double, 3> cop_r{}, cop_l{};     ///< centre of pressure on the ground [m] (0 when no contact).
   std::array<double, 6> limit_torque{};       ///< per kLimitCoordinateNames [N·m] (0 where no limit acts).

@@ -81,6 +81,8 @@ struct Model::Impl {
   std::array<SimTK::UIndex, kNumCoords> u_index{};
   std::array<int, kNumExo> exo_coord{};  ///< index in kCoordinateNames of each exo motor.
   Station torso_com;                      ///< the torso's COM (trunk velocity output).
+  Station pelvis_com;                     ///< the pelvis body's own COM.
+  std::array<Station, 2> foot_com;        ///< COM of the body carrying each leg's contact spheres (r, l).
   std::vector<SimTK::MobilizedBodyIndex> bodies;  ///< every non-ground Simbody body (for transforms).
   std::map<std::string, SimTK::MobilizedBodyIndex> body_index;  ///< spec body name → its Simbody body.
   double mass = 0;
