@@ -25,6 +25,68 @@ std::vector<double> to_doubles(const V& v) {
   return out;
 }
 
+std::string widths(const std::vector<int>& w) {
+  std::string s;
+  for (size_t i = 0; i < w.size(); ++i) {
+    if (i) s += ',';
+    s += std::to_string(w[i]);
+  }
+  return s.empty() ? "-" : s;
+}
+
+/* "obs=18 act=4 activation=tanh actor=512,512 critic=512,512 std0=0.5 normalize=1" */
+std::string encode_policy_options(const PolicyOptions& p, bool normalize) {
+  char std0[40];
+  std::snprintf(std0, sizeof std0, "%.17g", p.initial_std);
+  return "obs=" + std::to_string(p.observation_size) + " act=" + std::to_string(p.action_size) +
+         " activation=" + (p.activation == Activation::kTanh ? "tanh" : "relu") + " actor=" + widths(p.actor_hidden) +
+         " critic=" + widths(p.critic_hidden) + " std0=" + std0 + " normalize=" + (normalize ? "1" : "0");
+}
+
+std::pair<PolicyOptions, bool> decode_policy_options(const std::string& text) {
+  PolicyOptions p;
+  bool normalize = true;
+  std::map<std::string, std::string> kv;
+  size_t pos = 0;
+  while (pos < text.size()) {
+    const size_t end = std::min(text.find(' ', pos), text.size());
+    const std::string item = text.substr(pos, end - pos);
+    const size_t eq = item.find('=');
+    if (eq == std::string::npos) throw InputError("checkpoint policy/options", "expected key=value, got \"" + item + "\"");
+    kv[item.substr(0, eq)] = item.substr(eq + 1);
+    pos = end + 1;
+  }
+  auto get = [&](const std::string& k) -> const std::string& {
+    auto it = kv.find(k);
+    if (it == kv.end()) throw InputError("checkpoint policy/options", "missing " + k);
+    return it->second;
+  };
+  auto list = [&](const std::string& v) {
+    std::vector<int> w;
+    if (v == "-") return w;
+    size_t a = 0;
+    while (a <= v.size()) {
+      const size_t b = std::min(v.find(',', a), v.size());
+      w.push_back(std::stoi(v.substr(a, b - a)));
+      a = b + 1;
+    }
+    return w;
+  };
+  try {
+    p.observation_size = std::stoi(get("obs"));
+    p.action_size = std::stoi(get("act"));
+    p.activation = get("activation") == "relu" ? Activation::kRelu : Activation::kTanh;
+    p.actor_hidden = list(get("actor"));
+    p.critic_hidden = list(get("critic"));
+    p.initial_std = std::stod(get("std0"));
+    normalize = get("normalize") == "1";
+  } catch (const std::logic_error&) {
+    throw InputError("checkpoint policy/options", "malformed number in \"" + text + "\"");
+  }
+  if (auto e = p.validate()) throw InputError("checkpoint policy/options", *e);
+  return {p, normalize};
+}
+
 std::string hms(double s) {
   if (!std::isfinite(s) || s < 0) return "?";
   const long t = static_cast<long>(s + 0.5);
@@ -137,6 +199,38 @@ Trainer::Trainer(const TrainerOptions& options, VecEnv& env, const ExpertData* e
                           "disc/d_expert", "disc/d_policy", "disc/grad_norm", "disc/updates"})
       c.push_back(n);
   row_.values.assign(c.size(), 0.0);
+}
+
+SnapshotPolicy::SnapshotPolicy(const Snapshot& s)
+    : policy_([&] {
+        auto it = s.texts.find("policy/options");
+        if (it == s.texts.end()) throw InputError("checkpoint", "missing text \"policy/options\"");
+        return decode_policy_options(it->second).first;
+      }()) {
+  normalize_ = decode_policy_options(s.texts.at("policy/options")).second;
+  auto arr = [&](const std::string& k, size_t n) -> const std::vector<double>& {
+    auto it = s.arrays.find(k);
+    if (it == s.arrays.end() || it->second.size() != n)
+      throw InputError("checkpoint", "array \"" + k + "\" is missing or has the wrong size");
+    return it->second;
+  };
+  const auto& p = arr("policy/params", policy_.num_params());
+  params_.resize(policy_.num_params());
+  for (int i = 0; i < params_.size(); ++i) params_[i] = static_cast<float>(p[i]);
+  const int n = policy_.options().observation_size;
+  normalizer_ = RunningNormalizer(n);
+  normalizer_.mean = Eigen::Map<const Eigen::VectorXd>(arr("obs_norm/mean", n).data(), n);
+  normalizer_.var = Eigen::Map<const Eigen::VectorXd>(arr("obs_norm/var", n).data(), n);
+  normalizer_.count = arr("obs_norm/count", 1)[0];
+}
+
+Eigen::MatrixXd SnapshotPolicy::act(const Eigen::MatrixXd& raw_obs) const {
+  Eigen::MatrixXf x;
+  if (normalize_)
+    normalizer_.normalize<float>(raw_obs, x);
+  else
+    x = raw_obs.cast<float>();
+  return policy_.mean_action(params_.data(), x, ws_).cast<double>();
 }
 
 Eigen::MatrixXd Trainer::act_deterministic(const Eigen::MatrixXd& raw_obs) const {
@@ -348,6 +442,7 @@ Snapshot Trainer::snapshot() const {
   A["venv/episodes"] = to_doubles(vs.episodes);
   for (size_t e = 0; e < vs.env_states.size(); ++e) A["venv/env_state/" + std::to_string(e)] = vs.env_states[e];
   s.texts["format"] = kFormat;
+  s.texts["policy/options"] = encode_policy_options(policy_.options(), options_.normalize_observations);
   s.texts["rng/actions"] = action_rng_.save_state();
   s.texts["rng/minibatches"] = shuffle_rng_.save_state();
   s.texts["rng/discriminator"] = disc_rng_.save_state();

@@ -80,7 +80,27 @@ struct Snapshot {
   std::map<std::string, std::string> texts;
 };
 
-/// Runs PPO or GAIL-PPO on a vectorised environment (not owned; must outlive the trainer).
+/// The deterministic policy stored in a snapshot (mean action on the frozen observation normaliser), for
+/// evaluation without a Trainer, an environment or expert data.
+class SnapshotPolicy {
+ public:
+  /// Rebuilds the actor from the snapshot's "policy/options" text and parameters; throws InputError when they
+  /// are missing or inconsistent.
+  explicit SnapshotPolicy(const Snapshot& snapshot);
+  const PolicyOptions& options() const { return policy_.options(); }
+  /// Mean actions (act × B) for raw observations (obs × B); unclipped, as the environment expects.
+  Eigen::MatrixXd act(const Eigen::MatrixXd& raw_obs) const;
+
+ private:
+  ActorCritic<float> policy_;
+  Eigen::VectorXf params_;
+  RunningNormalizer normalizer_;
+  bool normalize_ = true;
+  mutable ActorCritic<float>::Workspace ws_;
+};
+
+/// Runs PPO or GAIL-PPO on a vectorised environment (not owned; must outlive the trainer), learning from
+/// `expert` (not owned; must outlive the trainer) when GAIL is enabled.
 class Trainer {
  public:
   /// Throws InputError when options are invalid or the reward weights name terms the environment lacks;

@@ -232,6 +232,24 @@ TEST_P(Resume, ResumedRunEqualsUninterruptedBitForBit) {
 
 INSTANTIATE_TEST_SUITE_P(LoopOrders, Resume, ::testing::Values(LoopOrder::kDiscriminatorFirst, LoopOrder::kPolicyFirst));
 
+TEST(SnapshotPolicy, ActsLikeTheTrainerFromTheSnapshotAlone) {
+  VecEnv env(point_masses(2), 1, 1);
+  TrainerOptions o = small_options();
+  o.policy.actor_hidden = {32, 16};
+  o.policy.activation = Activation::kRelu;
+  o.ppo.n_steps = 64;
+  o.total_steps = 256;
+  Trainer tr(o, env);
+  tr.train(nullptr);
+  const SnapshotPolicy sp(tr.snapshot());
+  EXPECT_EQ(sp.options().actor_hidden, (std::vector<int>{32, 16}));
+  const Eigen::MatrixXd obs = Eigen::MatrixXd::Random(4, 5) * 3.0;
+  EXPECT_EQ(sp.act(obs), tr.act_deterministic(obs));
+  Snapshot broken = tr.snapshot();
+  broken.arrays["policy/params"].pop_back();
+  EXPECT_THROW(SnapshotPolicy{broken}, InputError);
+}
+
 TEST(Trainer, RestoreRejectsAnotherConfiguration) {
   VecEnv env(point_masses(2), 1, 1);
   TrainerOptions o = small_options();
