@@ -1,7 +1,10 @@
 // A Simbody-free front end to SimTKmath's CMA-ES (SimTK::Optimizer with OptimizerAlgorithm::CMAES, Hansen's
 // c-cmaes): a derivative-free, bounded global search used to seed the reflex-gain tuner (src/tune). The
 // population is evaluated on `threads` threads; with a fixed seed the result is identical for any thread count
-// as long as the objective is a pure function of its argument.
+// as long as the objective is a pure function of its argument. Known side effect of Debian's Simbody 3.7: c-cmaes
+// writes its resolved settings to `actparcmaes.par` in the current directory on every call (SimTK passes "none"
+// as the parameter file, which c-cmaes resets before the gate that should skip the write); callers that care
+// run it from a scratch folder.
 #pragma once
 
 #include <cstdint>
