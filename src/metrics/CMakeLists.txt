@@ -1,0 +1,4 @@
+# metrics: pure functions of trajectories (errors against a healthy reference, gait events, DTW, gait measures).
+exo_add_module(metrics
+  SOURCES features.cpp gait_events.cpp dtw.cpp comparison.cpp gait.cpp
+  DEPS exo_core)

@@ -1,0 +1,288 @@
+#include "metrics/comparison.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "core/error.h"
+
+namespace exo::metrics {
+
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+/* feature groups of one episode from row `first` on; contact left in newtons */
+EpisodeFeatures extract_episode(const Trajectory& t, const ComparisonOptions& o, const std::string& where) {
+  if (auto e = validate(t)) throw InputError(where, *e);
+  EpisodeFeatures f;
+  if (t.samples() == 0) return f;
+  const double t0 = t.time[0];
+  Eigen::Index first = 0;
+  while (first < t.samples() && t.time[first] - t0 < o.skip_initial) ++first;
+  const Eigen::Index n = t.samples() - first;
+  f.time = t.time.tail(n).array() - t0;
+  f.joint = extract_features(t, o.joint_features).bottomRows(n);
+  f.full = extract_features(t, o.full_features).bottomRows(n);
+  f.trunk = extract_features(t, o.trunk_features).bottomRows(n);
+  f.contact = extract_features(t, o.contact_features).bottomRows(n);
+  const Eigen::VectorXd power = total_metabolic_power(t, o.metabolic_total_column).tail(n);
+  if (n == 1) {
+    f.metabolic_cost = power[0] / o.body_mass;
+  } else if (n > 1) {
+    f.metabolic_cost =
+        integrate_linear(f.time, power, f.time[0], f.time[n - 1]) / (f.time[n - 1] - f.time[0]) / o.body_mass;
+  }
+  const GaitEvents ev = compute_gait_events(t, o.body_mass * o.gravity, o.events, t0 + o.skip_initial);
+  for (Stride s : ev.strides_r) {
+    s.start -= t0, s.end -= t0, s.toe_off -= t0;
+    f.strides.push_back(s);
+  }
+  return f;
+}
+
+void normalise_contact(EpisodeFeatures& f, const ComparisonOptions& o, const FeatureStats& stats) {
+  switch (o.grf_normalisation) {
+    case GrfNormalisation::kBodyWeight:
+      f.contact /= o.body_mass * o.gravity;
+      break;
+    case GrfNormalisation::kStandardised:
+      f.contact = (f.contact.array().rowwise() / stats.sd.array()).matrix();
+      break;
+    case GrfNormalisation::kNewton:
+      break;
+  }
+}
+
+/* every group of `e` interpolated at the instants `at` (relative time) */
+EpisodeFeatures sample_at(const EpisodeFeatures& e, const Eigen::VectorXd& at) {
+  EpisodeFeatures s;
+  s.time = at;
+  interpolate_rows(e.time, e.joint, at, s.joint);
+  interpolate_rows(e.time, e.full, at, s.full);
+  interpolate_rows(e.time, e.trunk, at, s.trunk);
+  interpolate_rows(e.time, e.contact, at, s.contact);
+  return s;
+}
+
+void add_to(EpisodeFeatures& sum, const EpisodeFeatures& x) {
+  if (sum.joint.size() == 0) {
+    sum = x;
+    return;
+  }
+  sum.joint += x.joint, sum.full += x.full, sum.trunk += x.trunk, sum.contact += x.contact;
+}
+
+void scale(EpisodeFeatures& f, double k) { f.joint *= k, f.full *= k, f.trunk *= k, f.contact *= k; }
+
+/* error sums over paired rows */
+struct Sums {
+  double se_joint = 0, ae_joint = 0, se_trunk = 0, se_contact = 0, se_z = 0, rows = 0;
+};
+
+void add_rows(Sums& s, const EpisodeFeatures& x, const EpisodeFeatures& y, const Eigen::RowVectorXd& sd) {
+  s.se_joint += (x.joint - y.joint).squaredNorm();
+  s.ae_joint += (x.joint - y.joint).cwiseAbs().sum();
+  s.se_trunk += (x.trunk - y.trunk).squaredNorm();
+  s.se_contact += (x.contact - y.contact).squaredNorm();
+  s.se_z += ((x.full - y.full).array().rowwise() / sd.array()).square().sum();
+  s.rows += static_cast<double>(x.joint.rows());
+}
+
+void add_pair(Sums& s, const EpisodeFeatures& x, Eigen::Index i, const EpisodeFeatures& y, Eigen::Index j,
+              const Eigen::RowVectorXd& sd) {
+  s.se_joint += (x.joint.row(i) - y.joint.row(j)).squaredNorm();
+  s.ae_joint += (x.joint.row(i) - y.joint.row(j)).cwiseAbs().sum();
+  s.se_trunk += (x.trunk.row(i) - y.trunk.row(j)).squaredNorm();
+  s.se_contact += (x.contact.row(i) - y.contact.row(j)).squaredNorm();
+  s.se_z += ((x.full.row(i) - y.full.row(j)).array() / sd.array()).square().sum();
+  s.rows += 1;
+}
+
+void finish(Comparison& c, const Sums& s) {
+  c.valid = s.rows > 0;
+  if (!c.valid) {
+    c.mse = c.mae = c.trunk_velocity_mse = c.grf_mse = c.standardised_mse = c.dissimilarity = kNaN;
+    return;
+  }
+  c.mse = s.se_joint / s.rows;
+  c.mae = s.ae_joint / s.rows;
+  c.trunk_velocity_mse = s.se_trunk / s.rows;
+  c.grf_mse = s.se_contact / s.rows;
+  c.standardised_mse = s.se_z / s.rows;
+  c.dissimilarity = c.metabolic_difference + c.trunk_velocity_mse + c.grf_mse + c.standardised_mse;
+}
+
+}  // namespace
+
+const char* to_string(Alignment a) {
+  switch (a) {
+    case Alignment::kTime:
+      return "time";
+    case Alignment::kGaitCycle:
+      return "gait_cycle";
+    case Alignment::kDtw:
+      return "dtw";
+  }
+  return "unknown";
+}
+
+std::optional<std::string> ComparisonOptions::validate() const {
+  if (!(body_mass > 0 && std::isfinite(body_mass)))
+    return "body_mass: expected a mass > 0 kg, got " + std::to_string(body_mass);
+  if (!(gravity > 0)) return "gravity: expected a value > 0, got " + std::to_string(gravity);
+  if (!(skip_initial >= 0)) return "skip_initial: expected a time >= 0 s, got " + std::to_string(skip_initial);
+  if (joint_features.empty() || full_features.empty() || trunk_features.empty() || contact_features.empty())
+    return std::string("features: expected non-empty feature lists, got an empty one");
+  if (cycle_points < 2) return "cycle_points: expected >= 2, got " + std::to_string(cycle_points);
+  if (!(dtw.band_fraction >= 0 && dtw.min_band >= 1))
+    return "dtw: expected band_fraction >= 0 and min_band >= 1, got " + std::to_string(dtw.band_fraction) + ", " +
+           std::to_string(dtw.min_band);
+  if (!(min_std > 0)) return "min_std: expected a value > 0, got " + std::to_string(min_std);
+  return events.validate();
+}
+
+double integrate_linear(const Eigen::VectorXd& time, const Eigen::VectorXd& v, double a, double b) {
+  EXO_DEMAND(time.size() == v.size() && time.size() > 0 && a <= b, "integrate_linear: bad arguments");
+  auto value_at = [&](Eigen::Index k, double s) {  // on segment k..k+1
+    const double w = (s - time[k]) / (time[k + 1] - time[k]);
+    return (1 - w) * v[k] + w * v[k + 1];
+  };
+  double sum = 0;
+  for (Eigen::Index k = 0; k + 1 < time.size(); ++k) {
+    const double lo = std::max(a, time[k]), hi = std::min(b, time[k + 1]);
+    if (hi <= lo) continue;
+    sum += 0.5 * (value_at(k, lo) + value_at(k, hi)) * (hi - lo);
+  }
+  return sum;
+}
+
+Eigen::VectorXd total_metabolic_power(const Trajectory& t, const std::string& total_column) {
+  if (t.metabolic_power.empty())
+    throw InputError("metabolic_power", "expected a recorded metabolic power, got none");
+  const int c = t.metabolic_power.find_column(total_column);
+  if (c >= 0) return t.metabolic_power.values.col(c);
+  return t.metabolic_power.values.rowwise().sum();
+}
+
+Reference make_reference(const std::vector<Trajectory>& healthy, const ComparisonOptions& o) {
+  if (auto e = o.validate()) throw InputError("comparison options", *e);
+  if (healthy.empty()) throw InputError("healthy reference", "expected at least one episode, got none");
+  Reference r;
+  r.options = o;
+  r.time_window = std::numeric_limits<double>::infinity();
+  std::vector<RowMatrix> full, contact;
+  for (std::size_t k = 0; k < healthy.size(); ++k) {
+    const std::string where = "healthy episode " + std::to_string(k);
+    r.episodes.push_back(extract_episode(healthy[k], o, where));
+    const EpisodeFeatures& e = r.episodes.back();
+    if (e.time.size() == 0) throw InputError(where, "expected samples after skip_initial, got none");
+    full.push_back(e.full);
+    contact.push_back(e.contact);
+    r.metabolic_cost += e.metabolic_cost / static_cast<double>(healthy.size());
+    r.time_window = std::min(r.time_window, e.time[e.time.size() - 1]);
+  }
+  r.full_stats = compute_feature_stats(full, o.min_std);
+  r.contact_stats = compute_feature_stats(contact, o.min_std);
+  for (auto& e : r.episodes) normalise_contact(e, o, r.contact_stats);
+  for (const auto& e : r.episodes)
+    for (const Stride& s : e.strides) {
+      add_to(r.mean_cycle, sample_at(e, cycle_instants(s, o.cycle_points)));
+      ++r.cycle_strides;
+    }
+  if (r.cycle_strides > 0) {
+    scale(r.mean_cycle, 1.0 / r.cycle_strides);
+    r.mean_cycle.time = Eigen::VectorXd::LinSpaced(o.cycle_points, 0.0, 1.0);
+  }
+  return r;
+}
+
+Comparison compare_to_reference(const Reference& r, const Trajectory& rollout, Alignment alignment) {
+  const ComparisonOptions& o = r.options;
+  EpisodeFeatures x = extract_episode(rollout, o, "rollout");
+  normalise_contact(x, o, r.contact_stats);
+  Comparison c;
+  c.alignment = alignment;
+  c.grf_units = o.grf_normalisation == GrfNormalisation::kBodyWeight     ? "BW2"
+                : o.grf_normalisation == GrfNormalisation::kStandardised ? "1"
+                                                                         : "N2";
+  c.metabolic_difference = x.time.size() > 0 ? std::abs(x.metabolic_cost - r.metabolic_cost) : kNaN;
+  const Eigen::RowVectorXd& sd = r.full_stats.sd;
+  Sums sums;
+  if (x.time.size() == 0) {
+    finish(c, sums);
+    return c;
+  }
+  switch (alignment) {
+    case Alignment::kTime: {
+      const double end = std::min(r.time_window, x.time[x.time.size() - 1]);
+      Eigen::Index n = 0;
+      while (n < x.time.size() && x.time[n] <= end) ++n;
+      if (n == 0) break;
+      const Eigen::VectorXd at = x.time.head(n);
+      EpisodeFeatures mean;
+      for (const auto& e : r.episodes) add_to(mean, sample_at(e, at));
+      scale(mean, 1.0 / static_cast<double>(r.episodes.size()));
+      EpisodeFeatures xs;
+      xs.joint = x.joint.topRows(n), xs.full = x.full.topRows(n), xs.trunk = x.trunk.topRows(n),
+      xs.contact = x.contact.topRows(n);
+      add_rows(sums, xs, mean, sd);
+      break;
+    }
+    case Alignment::kGaitCycle: {
+      if (r.cycle_strides == 0) break;
+      for (const Stride& s : x.strides) {
+        add_rows(sums, sample_at(x, cycle_instants(s, o.cycle_points)), r.mean_cycle, sd);
+        ++c.strides;
+      }
+      break;
+    }
+    case Alignment::kDtw: {
+      const RowMatrix zx = standardise(x.full, r.full_stats);
+      Sums mean_sums;
+      for (const auto& e : r.episodes) {
+        const DtwResult d = compute_dtw(zx, standardise(e.full, r.full_stats), o.dtw);
+        Sums s;
+        for (const auto& [i, j] : d.path) add_pair(s, x, i, e, j, sd);
+        const double k = 1.0 / static_cast<double>(r.episodes.size());
+        mean_sums.se_joint += k * s.se_joint / s.rows;
+        mean_sums.ae_joint += k * s.ae_joint / s.rows;
+        mean_sums.se_trunk += k * s.se_trunk / s.rows;
+        mean_sums.se_contact += k * s.se_contact / s.rows;
+        mean_sums.se_z += k * s.se_z / s.rows;
+        c.pairs += k * s.rows;
+      }
+      mean_sums.rows = 1;  // the sums above are already means
+      finish(c, mean_sums);
+      return c;
+    }
+  }
+  c.pairs = sums.rows;
+  finish(c, sums);
+  return c;
+}
+
+std::vector<NamedValue> Comparison::named() const {
+  return {{"mse", "rad2", mse},
+          {"mae", "rad", mae},
+          {"dissimilarity", "1", dissimilarity},
+          {"metabolic_difference", "W/kg", metabolic_difference},
+          {"trunk_velocity_mse", "m2/s2", trunk_velocity_mse},
+          {"grf_mse", grf_units, grf_mse},
+          {"standardised_mse", "1", standardised_mse}};
+}
+
+ConditionComparison compare_condition(const Reference& r, const std::vector<Trajectory>& rollouts,
+                                      Alignment alignment) {
+  ConditionComparison out;
+  out.alignment = alignment;
+  std::vector<std::vector<NamedValue>> rows;
+  for (const auto& t : rollouts) {
+    out.rollouts.push_back(compare_to_reference(r, t, alignment));
+    rows.push_back(out.rollouts.back().named());
+  }
+  out.summary = summarise(rows);
+  return out;
+}
+
+}  // namespace exo::metrics
