@@ -4,6 +4,7 @@
 //
 //   exo-sim --model data/models/h0914v3.yaml --seconds 2 --excitation 0.05 --out traj.h5 --sto traj.sto
 //   exo-sim --excitation all=0.05,vasti=0.3 --exo knee_angle_r=20 --subject patient.yaml --initial-state NAME
+//   exo-sim --par data/params/gh2010_init.par --seconds 10 --out walk.h5   (GH2010v12 reflex controller)
 //   exo-sim --pose hip_flexion_r=0.5,knee_angle_r=-0.5 --muscles
 #include <charconv>
 #include <chrono>
@@ -11,13 +12,18 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <ctime>
+#include <optional>
 #include <string>
 #include <vector>
 
+#include "control/gh2010.h"
+#include "control/parameters.h"
 #include "core/error.h"
 #include "core/node.h"
 #include "io/hash.h"
 #include "io/hdf5.h"
+#include "io/par.h"
 #include "io/provenance.h"
 #include "io/sto.h"
 #include "io/yaml.h"
@@ -35,6 +41,7 @@ constexpr const char* kUsage =
     "               [--initial-state NAME] [--initial-load BW] [--activation A] [--subject FILE.yaml]\n"
     "               [--integrator semi_explicit_euler2|semi_explicit_euler|runge_kutta_merson|runge_kutta3]\n"
     "               [--accuracy A] [--fixed-step H] [--control-step H] [--exo-limit NM] [--hip-ankle-limits]\n"
+    "               [--par GAINS.par (GH2010v12 reflex controller instead of constant excitations)]\n"
     "               [--out traj.h5] [--sto traj.sto]\n"
     "       exo-sim [--model FILE.yaml] --pose COORD=VALUE,... --muscles\n";
 
@@ -92,6 +99,7 @@ struct Args {
   double initial_load = 0.2;
   double activation = 0.05;
   std::string subject;
+  std::string par;
   std::string out, sto;
   std::string pose;
   bool muscles = false;
@@ -114,6 +122,7 @@ Args parse_args(int argc, char** argv) {
     else if (k == "--initial-load") a.initial_load = parse_number(k, value(i));
     else if (k == "--activation") a.activation = parse_number(k, value(i));
     else if (k == "--subject") a.subject = value(i);
+    else if (k == "--par") a.par = value(i);
     else if (k == "--out") a.out = value(i);
     else if (k == "--sto") a.sto = value(i);
     else if (k == "--pose") a.pose = value(i);
@@ -193,6 +202,23 @@ struct Trajectory {
   }
 };
 
+/* The reflex controller's sensors from the simulation outputs (SCONE sensor definitions, model-spec §2.3). */
+exo::control::ControllerInput controller_input(const exo::sim::Model& model, const exo::sim::StepOutputs& o,
+                                               std::vector<exo::control::MuscleSensors>& ms) {
+  ms.resize(o.force.size());
+  for (std::size_t i = 0; i < ms.size(); ++i) ms[i] = {o.force[i], o.norm_length[i], o.norm_velocity[i]};
+  exo::control::ControllerInput in;
+  in.time = o.time;
+  in.muscles = ms;
+  auto norm = [](const std::array<double, 3>& f) { return std::sqrt(f[0] * f[0] + f[1] * f[1] + f[2] * f[2]); };
+  in.legs[0] = {norm(o.grf_r) / model.body_weight(), o.foot_com_r[0] - o.pelvis_com[0]};
+  in.legs[1] = {norm(o.grf_l) / model.body_weight(), o.foot_com_l[0] - o.pelvis_com[0]};
+  in.pelvis_tilt = {o.observation[0], o.observation[kNumCoords]};
+  in.knee_angle[0] = {o.observation[4], o.observation[kNumCoords + 4]};
+  in.knee_angle[1] = {o.observation[7], o.observation[kNumCoords + 7]};
+  return in;
+}
+
 std::string joint_of(const exo::model::ModelSpec& spec, const std::string& coord) {
   for (const auto& c : spec.coordinates)
     if (c.name == coord) return c.joint;
@@ -220,22 +246,49 @@ int simulate(const exo::model::ModelSpec& spec, const Args& a, const std::string
       if (slot < 0) throw InputError("--exo", "expected hip_flexion_r|knee_angle_r|hip_flexion_l|knee_angle_l, got \"" + name + "\"");
       cmd[slot] = v;
     }
-  const auto start_time = exo::io::utc_now_iso8601();
-  const auto t0 = std::chrono::steady_clock::now();
-  exo::sim::Model model(spec, a.sim);
-  exo::sim::SimData data(model);
+  /* Optional reflex controller. */
+  std::optional<exo::control::ControllerSpec> cspec;
+  exo::control::ReflexGains gains;
+  exo::control::ReflexState rstate;
+  std::vector<exo::control::MuscleSensors> sensors;
   exo::sim::ResetOptions ro;
   ro.initial_load = a.initial_load;
   ro.equilibration_activation = a.activation;
-  exo::sim::SimStatus st = exo::sim::reset(data, exo::sim::make_pose(spec, *init), ro);
+  if (!a.par.empty()) {
+    std::vector<std::string> names;
+    for (const auto& m : spec.muscles) names.push_back(m.name);
+    cspec = exo::control::make_gh2010v12_spec(names);
+    std::vector<exo::control::ParamValue> values;
+    for (const auto& e : exo::io::load_par_file(a.par)) values.push_back({e.name, e.best, e.mark});
+    gains = exo::control::make_gains(cspec->layout, values, a.par);
+    for (const auto& off : exo::control::initial_state_offsets(cspec->layout, gains))
+      ro.offsets[coordinate_slot(a.par, off.coordinate)] = off.offset;
+    rstate = exo::control::make_reflex_state(*cspec);
+  }
+  const auto start_time = exo::io::utc_now_iso8601();
+  const auto t0 = std::chrono::steady_clock::now();
+  const std::clock_t c0 = std::clock();
+  exo::sim::Model model(spec, a.sim);
+  exo::sim::SimData data(model);
+  const exo::sim::Pose pose = exo::sim::make_pose(spec, *init);
+  exo::sim::SimStatus st = exo::sim::reset(data, pose, ro);
+  if (cspec) {
+    /* SCONE's start: the controller at t = 0, then the fibres re-equilibrated at its excitations. */
+    exo::control::compute_excitations(*cspec, gains, controller_input(model, data.outputs(), sensors), rstate, u);
+    ro.activations = u;
+    st = exo::sim::reset(data, pose, ro);
+  }
   Trajectory tr;
   tr.add(data.outputs());
   const long n_steps = std::lround(a.seconds / a.sim.control_step);
   for (long k = 0; k < n_steps && st == exo::sim::SimStatus::kOk; ++k) {
     st = exo::sim::step(data, u, cmd);
     if (st == exo::sim::SimStatus::kOk || st == exo::sim::SimStatus::kFell) tr.add(data.outputs());
+    if (cspec && st == exo::sim::SimStatus::kOk)
+      exo::control::compute_excitations(*cspec, gains, controller_input(model, data.outputs(), sensors), rstate, u);
   }
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const double cpu = static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC;
   const double sim_time = data.time();
   const bool fell = st == exo::sim::SimStatus::kFell;
   const std::size_t rows = tr.time.size();
@@ -247,7 +300,7 @@ int simulate(const exo::model::ModelSpec& spec, const Args& a, const std::string
                        ", \"excitation\": " + exo::json_quote(a.excitation) + ", \"exo\": " + exo::json_quote(a.exo) +
                        ", \"initial_state\": " + exo::json_quote(a.initial_state) + ", \"initial_load\": " +
                        json_number(a.initial_load) + ", \"activation\": " + json_number(a.activation) +
-                       ", \"subject\": " + exo::json_quote(a.subject) + ", \"integrator\": " +
+                       ", \"subject\": " + exo::json_quote(a.subject) + ", \"par\": " + exo::json_quote(a.par) + ", \"integrator\": " +
                        exo::json_quote(exo::sim::to_string(a.sim.integrator)) + ", \"accuracy\": " +
                        json_number(a.sim.accuracy) + ", \"fixed_step\": " + json_number(a.sim.fixed_step) +
                        ", \"control_step\": " + json_number(a.sim.control_step) + "}";
@@ -258,6 +311,7 @@ int simulate(const exo::model::ModelSpec& spec, const Args& a, const std::string
     p.config_hash = exo::io::sha256_hex(config);
     p.input_hashes.emplace_back(a.model, model_text_hash);
     if (!a.subject.empty()) p.input_hashes.emplace_back(a.subject, exo::io::sha256_file(a.subject));
+    if (!a.par.empty()) p.input_hashes.emplace_back(a.par, exo::io::sha256_file(a.par));
     p.git_revision = exo::io::git_revision(EXO_SOURCE_DIR);
     p.program_version = exo::io::program_version();
     p.start_time = start_time;
@@ -306,7 +360,8 @@ int simulate(const exo::model::ModelSpec& spec, const Args& a, const std::string
   }
   const auto& o = data.outputs();
   std::string s = "{\"simulated_time\": " + json_number(sim_time) + ", \"wall_time\": " + json_number(wall) +
-                  ", \"real_time_factor\": " + json_number(sim_time / wall) + ", \"fell\": " + (fell ? "true" : "false") +
+                  ", \"real_time_factor\": " + json_number(sim_time / wall) +
+                  ", \"cpu_time\": " + json_number(cpu) + ", \"cpu_real_time_factor\": " + json_number(sim_time / cpu) +", \"fell\": " + (fell ? "true" : "false") +
                   ", \"status\": " + exo::json_quote(exo::sim::to_string(st)) + ", \"integrator\": " +
                   exo::json_quote(exo::sim::to_string(a.sim.integrator)) + ", \"integrator_steps\": " +
                   std::to_string(data.num_steps()) + ", \"evaluations\": " + std::to_string(data.num_evaluations()) +

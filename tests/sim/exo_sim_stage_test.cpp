@@ -76,6 +76,23 @@ TEST_F(ExoSimStage, WritesTrajectoryInTheDesignLayoutAndAJsonSummary) {
   EXPECT_EQ(t.values[10 * 18 + 4], q.at(10, 4));  // same numbers in both files
 }
 
+TEST_F(ExoSimStage, ParDrivesTheReflexController) {
+  const std::string h5 = (dir_ / "walk.h5").string();
+  const Result r = run("--model " + kModel + " --par " EXO_SOURCE_DIR "/data/params/gh2010_init.par --seconds 0.5 --out " + h5,
+                       dir_);
+  ASSERT_EQ(r.rc, 0) << r.err;
+  EXPECT_NE(r.out.find("\"fell\": false"), std::string::npos) << r.out;
+  exo::io::H5Reader f(h5);
+  const auto u = f.read_matrix("/episode_000/excitation");
+  ASSERT_EQ(u.rows, 101u);
+  bool varies = false;
+  for (std::size_t r2 = 1; r2 < u.rows; ++r2) varies |= u.at(r2, 3) != u.at(0, 3);  // vasti_r follows reflexes
+  EXPECT_TRUE(varies);
+  const Result bad = run("--model " + kModel + " --par " + (dir_ / "none.par").string(), dir_);
+  EXPECT_EQ(bad.rc, 2);
+  EXPECT_NE(bad.err.find("none.par"), std::string::npos) << bad.err;
+}
+
 TEST_F(ExoSimStage, MusclesPrintsGeometryAsJson) {
   const Result r = run("--model " + kModel + " --pose hip_flexion_r=0.5,knee_angle_r=-0.5 --muscles", dir_);
   ASSERT_EQ(r.rc, 0) << r.err;
