@@ -1,0 +1,297 @@
+#include "render/plots.h"
+
+#include <gnuplot-iostream.h>
+#include <pthread.h>
+#include <signal.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <map>
+#include <optional>
+#include <sstream>
+
+#include "core/error.h"
+#include "io/atomic_file.h"
+
+namespace exo::render {
+namespace {
+
+/* Shortest round-trip decimal text, locale-independent; NaN and infinities as gnuplot's missing
+ * "NaN". */
+std::string num(double v) {
+  if (!std::isfinite(v)) return "NaN";
+  char buf[32];
+  const auto r = std::to_chars(buf, buf + sizeof buf, v);
+  return std::string(buf, r.ptr);
+}
+
+std::string shell_quote(const std::string& s) {
+  std::string out = "'";
+  for (char c : s) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return out + "'";
+}
+
+/* The terminal lines for one output: pngcairo or svg, white background, no enhanced-text markup. */
+std::string terminal(bool png, const FigureOptions& o, const std::string& out) {
+  std::string s = png ? "set terminal pngcairo" : "set terminal svg";
+  s += " size " + std::to_string(o.width) + "," + std::to_string(o.height) + " noenhanced font " +
+       gnuplot_quote(o.font) + " background '#ffffff'\n";
+  return s + "set output " + gnuplot_quote(out) + "\n";
+}
+
+/* Emits `body` once per requested terminal, closing each output before the next. */
+std::string for_each_terminal(const std::string& head, const std::string& body,
+                              const FigureOptions& o, const std::string& png_out,
+                              const std::string& svg_out) {
+  std::string s = head;
+  for (int t = 0; t < 2; ++t) {
+    const std::string& out = t == 0 ? png_out : svg_out;
+    if (out.empty()) continue;
+    s += terminal(t == 0, o, out) + body + "unset multiplot\nset output\n";
+  }
+  return s;
+}
+
+std::string multiplot_line(int panels, const FigureOptions& o) {
+  const int cols = std::max(1, std::min(o.columns, panels));
+  const int rows = (panels + cols - 1) / cols;
+  std::string s = "set multiplot layout " + std::to_string(rows) + "," + std::to_string(cols);
+  if (!o.title.empty()) s += " title " + gnuplot_quote(o.title) + " font ',14'";
+  return s + "\n";
+}
+
+void check_options(const FigureOptions& o, const char* where) {
+  if (o.png_path.empty() && o.svg_path.empty())
+    throw InputError(where, "expected a PNG or SVG path, got neither");
+  if (o.width < 16 || o.height < 16 || o.width > 20000 || o.height > 20000) {
+    throw InputError(where, "expected a size of 16..20000 px, got " + std::to_string(o.width) +
+                                "x" + std::to_string(o.height));
+  }
+}
+
+/* Runs the script on temp paths and publishes both outputs only when gnuplot succeeded. */
+template <class MakeScript>
+void write_figure(const FigureOptions& o, MakeScript make_script) {
+  for (const std::string* p : {&o.png_path, &o.svg_path}) {
+    const std::filesystem::path parent = std::filesystem::path(*p).parent_path();
+    if (!p->empty() && !parent.empty()) io::make_dirs(parent.string());
+  }
+  std::optional<io::TempFile> png, svg;
+  if (!o.png_path.empty()) png.emplace(o.png_path);
+  if (!o.svg_path.empty()) svg.emplace(o.svg_path);
+  run_gnuplot(make_script(png ? png->temp() : std::string(), svg ? svg->temp() : std::string()),
+              o.gnuplot);
+  for (std::optional<io::TempFile>* t : {&png, &svg}) {
+    if (!*t) continue;
+    if (!io::file_exists((*t)->temp())) throw InputError((*t)->final(), "gnuplot wrote no output");
+    (*t)->commit();
+  }
+}
+
+}  // namespace
+
+std::string gnuplot_quote(const std::string& s) {
+  std::string out = "'";
+  for (char c : s) out += c == '\'' ? std::string("''") : std::string(1, c);
+  return out + "'";
+}
+
+std::string default_condition_colour(const std::string& condition) {
+  if (condition == "healthy") return "#1f77b4";
+  if (condition == "pathological") return "#ff7f0e";
+  if (condition == "corrected") return "#2ca02c";
+  return "#555555";
+}
+
+std::string make_joint_angle_script(const std::vector<JointCurve>& curves, const FigureOptions& o,
+                                    const std::string& png_out, const std::string& svg_out) {
+  constexpr const char* kWhere = "figure 2";
+  if (curves.empty()) throw InputError(kWhere, "expected at least one curve, got none");
+  std::vector<std::string> joints;
+  std::string head = "set encoding utf8\nset datafile missing 'NaN'\n";
+  double xmin = INFINITY, xmax = -INFINITY;
+  for (std::size_t c = 0; c < curves.size(); ++c) {
+    const JointCurve& jc = curves[c];
+    const std::string id = jc.condition + "/" + jc.joint;
+    const std::size_t n = jc.x.size();
+    if (n < 2 || jc.mean.size() != n || jc.std_dev.size() != n) {
+      throw InputError(kWhere, id + ": expected x, mean and std of equal length >= 2, got " +
+                                   std::to_string(n) + ", " + std::to_string(jc.mean.size()) +
+                                   ", " + std::to_string(jc.std_dev.size()));
+    }
+    for (std::size_t i = 0; i < n; ++i) {
+      if (!std::isfinite(jc.x[i]) || !std::isfinite(jc.mean[i]) || !std::isfinite(jc.std_dev[i]) ||
+          jc.std_dev[i] < 0) {
+        throw InputError(
+            kWhere, id + ": expected finite x, mean and std >= 0, got x=" + num(jc.x[i]) +
+                        " mean=" + num(jc.mean[i]) + " std=" + num(jc.std_dev[i]) + " at sample " +
+                        std::to_string(i));
+      }
+      if (i > 0 && !(jc.x[i] > jc.x[i - 1])) {
+        throw InputError(kWhere,
+                         id + ": expected increasing x, sample " + std::to_string(i) + " is not");
+      }
+    }
+    xmin = std::min(xmin, jc.x.front());
+    xmax = std::max(xmax, jc.x.back());
+    if (std::find(joints.begin(), joints.end(), jc.joint) == joints.end())
+      joints.push_back(jc.joint);
+    /* Columns: x, mean - std, mean + std, mean. */
+    head += "$c" + std::to_string(c) + " << EOD\n";
+    for (std::size_t i = 0; i < n; ++i) {
+      head += num(jc.x[i]) + " " + num(jc.mean[i] - jc.std_dev[i]) + " " +
+              num(jc.mean[i] + jc.std_dev[i]) + " " + num(jc.mean[i]) + "\n";
+    }
+    head += "EOD\n";
+  }
+  std::string body = multiplot_line(static_cast<int>(joints.size()), o);
+  body += "set xrange [" + num(xmin) + ":" + num(xmax) +
+          "]\nset xlabel 'gait cycle [%]'\n"
+          "set ylabel 'angle [deg]'\nset grid\n";
+  for (std::size_t p = 0; p < joints.size(); ++p) {
+    body += "set title " + gnuplot_quote(joints[p]) + "\n";
+    body += p == 0 ? "set key top left font ',9' spacing 1.1\n" : "unset key\n";
+    std::string bands, lines;
+    for (std::size_t c = 0; c < curves.size(); ++c) {
+      if (curves[c].joint != joints[p]) continue;
+      const std::string col =
+          gnuplot_quote(curves[c].colour.empty() ? default_condition_colour(curves[c].condition)
+                                                 : curves[c].colour);
+      const std::string block = "$c" + std::to_string(c);
+      bands += block + " using 1:2:3 with filledcurves fc rgb " + col +
+               " fs transparent solid 0.25 noborder notitle, ";
+      lines += block + " using 1:4 with lines lc rgb " + col + " lw 2 title " +
+               gnuplot_quote(curves[c].condition) + ", ";
+    }
+    std::string plot = bands + lines;
+    plot.resize(plot.size() - 2);
+    body += "plot " + plot + "\n";
+  }
+  return for_each_terminal(head, body, o, png_out, svg_out);
+}
+
+void write_joint_angle_figure(const std::vector<JointCurve>& curves, const FigureOptions& options) {
+  check_options(options, "figure 2");
+  make_joint_angle_script(curves, options, "", "");  // validates before any file is touched
+  write_figure(options, [&](const std::string& png, const std::string& svg) {
+    return make_joint_angle_script(curves, options, png, svg);
+  });
+}
+
+std::vector<CurvePanel> default_training_panels() {
+  return {
+      {"episode reward (mean)", {"rollout/ep_rew_mean"}, "reward"},
+      {"episode length (mean)", {"rollout/ep_len_mean"}, "steps"},
+      {"discriminator accuracy", {"disc/accuracy_expert", "disc/accuracy_policy"}, "accuracy"},
+      {"discriminator loss", {"disc/loss"}, "loss"},
+  };
+}
+
+std::string make_training_curves_script(const io::CsvTable& log, const std::string& x_column,
+                                        const std::vector<CurvePanel>& panels,
+                                        const FigureOptions& o, const std::string& png_out,
+                                        const std::string& svg_out) {
+  constexpr const char* kWhere = "training curves";
+  if (log.rows.empty()) throw InputError(kWhere, "expected a log with at least one row, got none");
+  if (panels.empty()) throw InputError(kWhere, "expected at least one panel, got none");
+  auto index_of = [&](const std::string& name) {
+    const auto it = std::find(log.columns.begin(), log.columns.end(), name);
+    if (it == log.columns.end()) throw InputError(kWhere, "the log has no column \"" + name + "\"");
+    return static_cast<std::size_t>(it - log.columns.begin());
+  };
+  /* The datablock holds x then every column used, in first-use order. */
+  std::vector<std::size_t> used{index_of(x_column)};
+  std::map<std::string, int> block_column;
+  for (const CurvePanel& p : panels) {
+    if (p.columns.empty()) throw InputError(kWhere, "panel \"" + p.title + "\" names no column");
+    for (const std::string& c : p.columns) {
+      if (block_column.count(c)) continue;
+      used.push_back(index_of(c));
+      block_column[c] = static_cast<int>(used.size());
+    }
+  }
+  std::string head = "set encoding utf8\nset datafile missing 'NaN'\n$log << EOD\n";
+  for (const std::vector<double>& row : log.rows) {
+    EXO_DEMAND(row.size() == log.columns.size(), "CsvTable rows match its header");
+    for (std::size_t k = 0; k < used.size(); ++k) {
+      if (k > 0) head += ' ';
+      head += num(row[used[k]]);
+    }
+    head += "\n";
+  }
+  head += "EOD\n";
+  std::string body = multiplot_line(static_cast<int>(panels.size()), o);
+  body += "set xlabel " + gnuplot_quote(x_column) +
+          "\nset grid\nset key top left font ',9'\n"
+          "set format x '%.3g'\n";
+  static const char* kColours[] = {"#1f77b4", "#d62728", "#2ca02c",
+                                   "#9467bd", "#8c564b", "#ff7f0e"};
+  for (const CurvePanel& p : panels) {
+    body += "set title " + gnuplot_quote(p.title.empty() ? p.columns[0] : p.title) + "\n";
+    body += "set ylabel " + gnuplot_quote(p.ylabel) + "\n";
+    std::string plot;
+    for (std::size_t i = 0; i < p.columns.size(); ++i) {
+      plot += std::string(i ? ", " : "") +
+              "$log using 1:" + std::to_string(block_column[p.columns[i]]) +
+              " with lines lw 2 lc rgb " + gnuplot_quote(kColours[i % 6]) + " title " +
+              gnuplot_quote(p.columns[i]);
+    }
+    body += "plot " + plot + "\n";
+  }
+  return for_each_terminal(head, body, o, png_out, svg_out);
+}
+
+void write_training_curves(const io::CsvTable& log, const std::string& x_column,
+                           const std::vector<CurvePanel>& panels, const FigureOptions& options) {
+  check_options(options, "training curves");
+  make_training_curves_script(log, x_column, panels, options, "", "");
+  write_figure(options, [&](const std::string& png, const std::string& svg) {
+    return make_training_curves_script(log, x_column, panels, options, png, svg);
+  });
+}
+
+void run_gnuplot(const std::string& script, const std::string& gnuplot) {
+  /* Look the program up first: writing into the pipe of a shell that found nothing would raise
+   * SIGPIPE. */
+  bool found = false;
+  if (gnuplot.find('/') != std::string::npos) {
+    found = ::access(gnuplot.c_str(), X_OK) == 0;
+  } else if (const char* path = std::getenv("PATH")) {
+    std::stringstream dirs(path);
+    for (std::string d; !found && std::getline(dirs, d, ':');) {
+      found = ::access(((d.empty() ? std::string(".") : d) + "/" + gnuplot).c_str(), X_OK) == 0;
+    }
+  }
+  if (!found)
+    throw InputError("gnuplot",
+                     "cannot find the program \"" + gnuplot + "\" (install gnuplot-nox)");
+  /* gnuplot's messages go to a hidden temp file (never committed) instead of our stderr. */
+  io::TempFile err((std::filesystem::temp_directory_path() / "exo-gnuplot-stderr").string());
+  /* A gnuplot that dies early must not kill us with SIGPIPE: block it in this thread while writing,
+     then drop a pending one. The thread's signal mask is restored afterwards. */
+  sigset_t pipe_signal, old_mask;
+  sigemptyset(&pipe_signal);
+  sigaddset(&pipe_signal, SIGPIPE);
+  pthread_sigmask(SIG_BLOCK, &pipe_signal, &old_mask);
+  {
+    /* The shell records a failing exit status in the message file, so pclose itself always succeeds
+       (and gnuplot-iostream has nothing to print). */
+    const std::string err_file = shell_quote(err.temp());
+    Gnuplot gp(shell_quote(gnuplot) + " 2>" + err_file +
+               " || echo \"gnuplot exited with status $?\" >>" + err_file);
+    gp << script << "exit\n";
+  }  // ~Gnuplot flushes and pcloses: gnuplot has finished and closed its outputs here
+  const timespec no_wait{0, 0};
+  while (sigtimedwait(&pipe_signal, nullptr, &no_wait) > 0) {
+  }
+  pthread_sigmask(SIG_SETMASK, &old_mask, nullptr);
+  const std::string messages =
+      io::file_exists(err.temp()) ? io::read_file(err.temp()) : std::string();
+  if (!messages.empty()) throw InputError("gnuplot", messages);
+}
+
+}  // namespace exo::render

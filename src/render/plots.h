@@ -1,0 +1,90 @@
+// gnuplot figures (gnuplot-iostream pipe to gnuplot-nox; toolchain.md §6): Figure 2 (joint angles
+// over the gait cycle, mean ± std band per condition) and training curves from the RL CSV log. Each
+// figure is written as PNG (pngcairo) and SVG by one gnuplot process into hidden temp files that
+// are published atomically (io::TempFile::commit), so a reader never sees a half-written figure.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "io/csv_log.h"
+
+namespace exo::render {
+
+/// One condition's curve of one joint over the gait cycle (the metrics stage's
+/// gait-cycle-normalised output).
+struct JointCurve {
+  std::string condition;     ///< "healthy", "pathological", "corrected" (legend text).
+  std::string colour;        ///< "#1f77b4"; empty: default_condition_colour(condition).
+  std::string joint;         ///< panel name, e.g. "hip_flexion_r" (one panel per distinct joint,
+                             ///< first-seen order).
+  std::vector<double> x;     ///< gait cycle [%], increasing, typically 0..100.
+  std::vector<double> mean;  ///< mean over rollouts [deg].
+  std::vector<double>
+      std_dev;  ///< standard deviation over rollouts [deg] (>= 0); the band is mean ± std.
+};
+
+/// The paper's colours: healthy blue #1f77b4, pathological orange #ff7f0e, corrected green #2ca02c;
+/// any other name grey #555555.
+std::string default_condition_colour(const std::string& condition);
+
+/// Where and how large a figure is written.
+struct FigureOptions {
+  std::string png_path;  ///< output PNG (empty: no PNG).
+  std::string svg_path;  ///< output SVG (empty: no SVG).
+  int width = 1600;      ///< [px] (PNG pixels; SVG user units).
+  int height = 800;      ///< [px]
+  int columns = 4;       ///< panels per row of the multiplot.
+  std::string title;     ///< figure title (empty: none).
+  std::string font = "DejaVu Sans,11";
+  std::string gnuplot = "gnuplot";  ///< the executable.
+};
+
+/// The gnuplot script of Figure 2 for the given curves (datablocks, then the multiplot once per
+/// terminal); `png_out` and `svg_out` are the paths gnuplot writes (empty: that terminal is
+/// skipped). Throws InputError
+/// ("figure 2", ...) for empty input, mismatched array lengths, non-finite values or negative std.
+std::string make_joint_angle_script(const std::vector<JointCurve>& curves,
+                                    const FigureOptions& options, const std::string& png_out,
+                                    const std::string& svg_out);
+
+/// Writes Figure 2 (one panel per joint, degrees over the gait cycle [%], a filled mean ± std band
+/// and the mean line per condition, legend in the first panel) to options.png_path and/or svg_path.
+/// Throws InputError when the input is invalid or gnuplot fails (with its error text); no output
+/// file is then created or replaced.
+void write_joint_angle_figure(const std::vector<JointCurve>& curves, const FigureOptions& options);
+
+/// One panel of training curves: several log columns against the same x column.
+struct CurvePanel {
+  std::string title;  ///< panel title (empty: the first column's name).
+  std::vector<std::string>
+      columns;         ///< y columns, e.g. {"disc/accuracy_expert", "disc/accuracy_policy"}.
+  std::string ylabel;  ///< y axis label (empty: none).
+};
+
+/// The panels the report shows by default: episode reward mean, episode length, discriminator
+/// accuracies, discriminator loss (columns of rl::Trainer's log).
+std::vector<CurvePanel> default_training_panels();
+
+/// The gnuplot script of the training curves; NaN entries are missing points. Throws
+/// InputError("training curves", ...) naming a column that the log lacks, or when the log has no
+/// rows.
+std::string make_training_curves_script(const io::CsvTable& log, const std::string& x_column,
+                                        const std::vector<CurvePanel>& panels,
+                                        const FigureOptions& options, const std::string& png_out,
+                                        const std::string& svg_out);
+
+/// Writes training curves (x_column, e.g. "time/total_timesteps", on every panel's x axis) like
+/// write_joint_angle_figure.
+void write_training_curves(const io::CsvTable& log, const std::string& x_column,
+                           const std::vector<CurvePanel>& panels, const FigureOptions& options);
+
+/// Runs `script` through one gnuplot process (gnuplot-iostream), its stderr captured; throws
+/// InputError("gnuplot", <its messages>) when gnuplot printed anything (warnings included) or could
+/// not be started.
+void run_gnuplot(const std::string& script, const std::string& gnuplot = "gnuplot");
+
+/// `s` as a gnuplot single-quoted string literal ('...' with ' doubled).
+std::string gnuplot_quote(const std::string& s);
+
+}  // namespace exo::render

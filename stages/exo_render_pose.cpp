@@ -1,0 +1,162 @@
+// exo-render-pose: draw one pose of the model headless (OSMesa) to a PNG, to look at the model or a
+// posture. Bad input: a message naming the option and value, exit 2.
+//
+//   exo-render-pose --pose hip_flexion_r=0.5,knee_angle_r=-0.6 --activation all=0.1,vasti_r=1 --out
+//   pose.png exo-render-pose --model data/models/h0914v3.yaml --size 800x600 --supersample 2
+//   --no-ground --out pose.png
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "core/error.h"
+#include "io/atomic_file.h"
+#include "io/yaml.h"
+#include "model/kinematics.h"
+#include "model/model_spec.h"
+#include "render/png.h"
+#include "render/renderer.h"
+#include "render/scene.h"
+
+namespace {
+
+using exo::InputError;
+
+constexpr const char* kUsage =
+    "usage: exo-render-pose [--model FILE.yaml] [--pose COORD=VALUE,...] [--activation A | "
+    "NAME=A,...]\n"
+    "                       [--size WxH] [--supersample N] [--no-ground] [--no-muscles] --out "
+    "FILE.png\n"
+    "  coordinates in rad (pelvis_tx/ty in m), defaults from the model (pelvis_ty = 1); activation "
+    "names are\n"
+    "  muscles, side-less groups (vasti) or all; colour blue (a = 0) to red (a = 1).\n";
+
+double parse_number(const std::string& key, const std::string& text) {
+  double v = 0;
+  const char* e = text.data() + text.size();
+  auto r = std::from_chars(text.data(), e, v);
+  if (text.empty() || r.ec != std::errc() || r.ptr != e || !std::isfinite(v))
+    throw InputError(key, "expected a number, got \"" + text + "\"");
+  return v;
+}
+
+int parse_int(const std::string& key, const std::string& text) {
+  int v = 0;
+  const char* e = text.data() + text.size();
+  auto r = std::from_chars(text.data(), e, v);
+  if (text.empty() || r.ec != std::errc() || r.ptr != e)
+    throw InputError(key, "expected an integer, got \"" + text + "\"");
+  return v;
+}
+
+/* "a=1,b=2" → pairs in order; a bare number means ("all", value). */
+std::vector<std::pair<std::string, double>> parse_assignments(const std::string& key,
+                                                              const std::string& text) {
+  std::vector<std::pair<std::string, double>> out;
+  std::size_t start = 0;
+  while (start <= text.size()) {
+    std::size_t end = text.find(',', start);
+    if (end == std::string::npos) end = text.size();
+    const std::string item = text.substr(start, end - start);
+    const std::size_t eq = item.find('=');
+    if (eq == std::string::npos) {
+      out.emplace_back("all", parse_number(key, item));
+    } else {
+      out.emplace_back(item.substr(0, eq),
+                       parse_number(key + " " + item.substr(0, eq), item.substr(eq + 1)));
+    }
+    start = end + 1;
+  }
+  return out;
+}
+
+int run(int argc, char** argv) {
+  std::string model_path = std::string(EXO_SOURCE_DIR) + "/data/models/h0914v3.yaml";
+  std::string pose_text, activation_text, out;
+  exo::render::RenderOptions ro;
+  ro.supersample = 2;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    auto value = [&]() -> std::string {
+      if (i + 1 >= argc) throw InputError(a, "expected a value");
+      return argv[++i];
+    };
+    if (a == "--model")
+      model_path = value();
+    else if (a == "--pose")
+      pose_text = value();
+    else if (a == "--activation")
+      activation_text = value();
+    else if (a == "--out")
+      out = value();
+    else if (a == "--supersample")
+      ro.supersample = parse_int(a, value());
+    else if (a == "--no-ground")
+      ro.scene.ground = false;
+    else if (a == "--no-muscles")
+      ro.scene.muscles = false;
+    else if (a == "--size") {
+      const std::string s = value();
+      const std::size_t x = s.find('x');
+      if (x == std::string::npos) throw InputError(a, "expected WxH, got \"" + s + "\"");
+      ro.width = parse_int(a, s.substr(0, x));
+      ro.height = parse_int(a, s.substr(x + 1));
+    } else if (a == "--help" || a == "-h") {
+      std::fputs(kUsage, stdout);
+      return 0;
+    } else {
+      throw InputError(a, std::string("unknown option\n") + kUsage);
+    }
+  }
+  if (out.empty()) throw InputError("--out", std::string("expected an output PNG path\n") + kUsage);
+  if (ro.width < 1 || ro.height < 1 || ro.width > 8192 || ro.height > 8192)
+    throw InputError("--size", "expected 1..8192 px per side");
+  if (ro.supersample < 1 || ro.supersample > 4) throw InputError("--supersample", "expected 1..4");
+
+  const exo::model::ModelSpec spec =
+      exo::model::make_model_spec(exo::io::load_yaml_file(model_path));
+  std::vector<exo::model::NamedValue> values;
+  if (!pose_text.empty()) {
+    for (const auto& [name, v] : parse_assignments("--pose", pose_text)) {
+      if (exo::model::find_coordinate_index(spec, name) < 0)
+        throw InputError("--pose", "unknown coordinate \"" + name + "\"");
+      values.push_back({name, v});
+    }
+  }
+  exo::render::Pose pose;
+  pose.q = exo::model::make_coordinates(spec, values);
+  pose.activation.assign(spec.muscles.size(), 0.0);
+  if (!activation_text.empty()) {
+    for (const auto& [name, v] : parse_assignments("--activation", activation_text)) {
+      bool matched = false;
+      for (std::size_t m = 0; m < spec.muscles.size(); ++m) {
+        if (exo::model::muscle_matches(name, spec.muscles[m]))
+          pose.activation[m] = v, matched = true;
+      }
+      if (!matched) throw InputError("--activation", "\"" + name + "\" matches no muscle");
+    }
+  }
+  const exo::model::Vec3 pelvis = exo::render::find_pelvis_origin(spec, pose.q);
+  ro.camera = exo::render::make_side_camera({pelvis[0], 0.9, 0}, 1.4, 2.0,
+                                            static_cast<double>(ro.width) / ro.height);
+  ro.ground_centre_x = pelvis[0];
+  exo::render::Renderer renderer;
+  const exo::render::Image img = renderer.render(spec, pose, ro);
+  exo::io::write_file_atomic(out, exo::render::encode_png(img));
+  std::printf("{\"out\": \"%s\", \"width\": %d, \"height\": %d}\n", out.c_str(), img.width,
+              img.height);
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    return run(argc, argv);
+  } catch (const InputError& e) {
+    std::fprintf(stderr, "exo-render-pose: %s\n", e.what());
+    return 2;
+  }
+}

@@ -1,0 +1,6 @@
+exo_add_test(render/image LIBS exo_render)
+exo_add_test(render/png LIBS exo_render)
+exo_add_test(render/scene LIBS exo_render)
+exo_add_test(render/renderer LIBS exo_render)
+exo_add_test(render/filmstrip LIBS exo_render)
+exo_add_test(render/plots LIBS exo_render)

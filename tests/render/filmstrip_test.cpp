@@ -1,0 +1,115 @@
+#include "render/filmstrip.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+
+#include "core/error.h"
+#include "io/yaml.h"
+#include "model/kinematics.h"
+
+namespace exo::render {
+namespace {
+
+model::ModelSpec load_model() {
+  return model::make_model_spec(
+      io::load_yaml_file(std::string(EXO_SOURCE_DIR) + "/data/models/h0914v3.yaml"));
+}
+
+/* q_i(t) = i + 2 t and a(t) = t / 10 sampled every 0.1 s over [0, 1]: linear, so interpolation is
+ * exact. */
+PoseSeries linear_series() {
+  PoseSeries s;
+  for (int k = 0; k <= 10; ++k) {
+    const double t = 0.1 * k;
+    s.time.push_back(t);
+    s.q.push_back({0 + 2 * t, 1 + 2 * t, 2 + 2 * t});
+    s.activation.push_back({t / 10});
+  }
+  return s;
+}
+
+TEST(SampleStride, EvenFramesOverTheStrideAreInterpolated) {
+  const std::vector<Pose> f = sample_stride(linear_series(), 0.25, 0.85, 8);
+  ASSERT_EQ(f.size(), 8u);
+  for (int k = 0; k < 8; ++k) {
+    const double t = 0.25 + 0.6 * k / 8;
+    ASSERT_EQ(f[k].q.size(), 3u);
+    for (int i = 0; i < 3; ++i) EXPECT_NEAR(f[k].q[i], i + 2 * t, 1e-12);
+    ASSERT_EQ(f[k].activation.size(), 1u);
+    EXPECT_NEAR(f[k].activation[0], t / 10, 1e-12);
+  }
+}
+
+TEST(SampleStride, BadInputIsAnInputError) {
+  PoseSeries s = linear_series();
+  EXPECT_THROW(sample_stride(s, 0.5, 0.4, 8), InputError);   // t1 <= t0
+  EXPECT_THROW(sample_stride(s, -0.1, 0.5, 8), InputError);  // before the series
+  EXPECT_THROW(sample_stride(s, 0.2, 1.5, 8), InputError);   // after it
+  EXPECT_THROW(sample_stride(s, 0.2, 0.5, 0), InputError);
+  PoseSeries bad = s;
+  bad.q.pop_back();
+  EXPECT_THROW(sample_stride(bad, 0.2, 0.5, 8), InputError);
+  bad = s;
+  bad.time[3] = bad.time[2];
+  EXPECT_THROW(sample_stride(bad, 0.2, 0.5, 8), InputError);
+}
+
+TEST(Filmstrip, LayoutLabelsAndFollowingCamera) {
+  const model::ModelSpec spec = load_model();
+  FilmstripOptions o;
+  o.frame_width = 40;
+  o.frame_height = 100;
+  o.supersample = 1;
+  o.label_scale = 1;
+  std::vector<FilmstripRow> rows(2);
+  rows[0].label = "(a) healthy";
+  rows[1].label = "";
+  for (int f = 0; f < 3; ++f) {
+    /* Walking forward 0.4 m per frame: the camera follows, so every frame shows the figure centred.
+     */
+    const double x = 0.4 * f;
+    rows[0].frames.push_back({model::make_coordinates(spec, {{"pelvis_tx", x}}), {}});
+    rows[1].frames.push_back(
+        {model::make_coordinates(spec, {{"pelvis_tx", x}, {"hip_flexion_r", 0.6}}), {}});
+  }
+  Renderer r;
+  const Image strip = render_filmstrip(r, spec, rows, o);
+  ASSERT_EQ(strip.width, 120);
+  ASSERT_EQ(strip.height, 200);
+  /* Separators at x = 40, 80 and y = 100. */
+  EXPECT_TRUE(strip.at(40, 50)[0] == to_byte(o.separator_colour.r) &&
+              strip.at(40, 50)[1] == strip.at(40, 50)[0]);
+  EXPECT_EQ(strip.at(80, 150)[0], to_byte(o.separator_colour.r));
+  EXPECT_EQ(strip.at(20, 100)[0], to_byte(o.separator_colour.r));
+  /* The label's first glyph '(' starts at (4, 4): its pixel (3, 0) is ink. No label in row 2. */
+  EXPECT_EQ(strip.at(4 + 3, 4)[0], to_byte(o.label_colour.r));
+  int dark_row2 = 0;
+  for (int y = 100 + 1; y < 100 + 12; ++y) {
+    for (int x = 0; x < 40; ++x) dark_row2 += strip.at(x, y)[0] < 60;
+  }
+  EXPECT_EQ(dark_row2, 0);
+  /* A following camera: the first row's three frames are the same picture shifted along the ground,
+     so the figure's pixels (columns 12..28 of each frame, above the ground) agree between frames
+     (an unmoved camera would see the figure shifted by 20 px). */
+  for (int f = 1; f < 3; ++f) {
+    int differ = 0;
+    for (int y = 15; y < 60; ++y) {
+      for (int x = 12; x < 28; ++x)
+        differ += std::memcmp(strip.at(x, y), strip.at(40 * f + x, y), 3) != 0;
+    }
+    EXPECT_LT(differ, 15) << "frame "
+                          << f;  // float rounding of the shifted scene may move an edge pixel
+  }
+  /* The second row differs from the first (hip flexed). */
+  int differ = 0;
+  for (int y = 0; y < 100; ++y) {
+    for (int x = 0; x < 40; ++x)
+      differ += std::memcmp(strip.at(x, y), strip.at(x, y + 100), 3) != 0;
+  }
+  EXPECT_GT(differ, 20);
+}
+
+}  // namespace
+}  // namespace exo::render

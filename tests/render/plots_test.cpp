@@ -1,0 +1,189 @@
+#include "render/plots.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "core/error.h"
+#include "io/atomic_file.h"
+#include "io/csv_log.h"
+#include "render/png.h"
+#include "testing/scratch_dir.h"
+
+namespace exo::render {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+/* Synthetic gait-cycle curves: per condition and joint, mean = A sin(2 pi x / 100 + phase) +
+ * offset, std const. */
+std::vector<JointCurve> synthetic_curves() {
+  std::vector<JointCurve> out;
+  const char* joints[] = {"pelvis_tilt",  "hip_flexion_r", "hip_flexion_l", "knee_angle_r",
+                          "knee_angle_l", "ankle_angle_r", "ankle_angle_l"};
+  const char* conditions[] = {"healthy", "pathological", "corrected"};
+  for (int j = 0; j < 7; ++j) {
+    for (int c = 0; c < 3; ++c) {
+      JointCurve jc;
+      jc.condition = conditions[c];
+      jc.joint = joints[j];
+      for (int i = 0; i <= 100; ++i) {
+        jc.x.push_back(i);
+        jc.mean.push_back((10 + 10 * j) * std::sin(2 * kPi * i / 100 + 0.3 * c + (j % 2) * kPi) -
+                          5 * c);
+        jc.std_dev.push_back(1.0 + c);
+      }
+      out.push_back(jc);
+    }
+  }
+  return out;
+}
+
+TEST(JointAngleScript, DataBlocksColoursAndBands) {
+  FigureOptions o;
+  o.width = 900;
+  o.height = 500;
+  const std::vector<JointCurve> curves = synthetic_curves();
+  const std::string s = make_joint_angle_script(curves, o, "/tmp/a.png", "/tmp/it's.svg");
+  EXPECT_NE(s.find("set terminal pngcairo size 900,500"), std::string::npos);
+  EXPECT_NE(s.find("set output '/tmp/a.png'"), std::string::npos);
+  EXPECT_NE(s.find("set output '/tmp/it''s.svg'"), std::string::npos);  // quotes doubled
+  EXPECT_NE(s.find("set multiplot layout 2,4"), std::string::npos);     // 7 joints in 4 columns
+  EXPECT_NE(s.find("lc rgb '#1f77b4' lw 2 title 'healthy'"), std::string::npos);
+  EXPECT_NE(s.find("lc rgb '#ff7f0e' lw 2 title 'pathological'"), std::string::npos);
+  EXPECT_NE(s.find("lc rgb '#2ca02c' lw 2 title 'corrected'"), std::string::npos);
+  EXPECT_NE(s.find("with filledcurves fc rgb '#1f77b4'"), std::string::npos);
+  /* Datablock row of curve 0 at x = 25: x, mean - std, mean + std, mean. */
+  const double m = 10 * std::sin(2 * kPi * 25 / 100);
+  /* to_chars prints the shortest round-trip form: re-parsing gives the exact doubles back. */
+  const std::size_t at = s.find("\n25 ", s.find("$c0 << EOD"));
+  ASSERT_NE(at, std::string::npos);
+  double x, lo, hi, mean;
+  ASSERT_EQ(std::sscanf(s.c_str() + at, "\n%lf %lf %lf %lf", &x, &lo, &hi, &mean), 4);
+  EXPECT_EQ(lo, m - 1);
+  EXPECT_EQ(hi, m + 1);
+  EXPECT_EQ(mean, m);
+  /* An explicit colour wins over the default. */
+  std::vector<JointCurve> one(1, curves[0]);
+  one[0].colour = "#123456";
+  EXPECT_NE(make_joint_angle_script(one, o, "p.png", "").find("'#123456'"), std::string::npos);
+  EXPECT_EQ(make_joint_angle_script(one, o, "p.png", "").find("terminal svg"), std::string::npos);
+}
+
+TEST(JointAngleScript, BadCurvesAreInputErrors) {
+  FigureOptions o;
+  std::vector<JointCurve> c(1, synthetic_curves()[0]);
+  EXPECT_THROW(make_joint_angle_script({}, o, "a.png", ""), InputError);
+  auto bad = c;
+  bad[0].std_dev.pop_back();
+  EXPECT_THROW(make_joint_angle_script(bad, o, "a.png", ""), InputError);
+  bad = c;
+  bad[0].std_dev[4] = -1;
+  EXPECT_THROW(make_joint_angle_script(bad, o, "a.png", ""), InputError);
+  bad = c;
+  bad[0].mean[7] = std::nan("");
+  EXPECT_THROW(make_joint_angle_script(bad, o, "a.png", ""), InputError);
+  bad = c;
+  bad[0].x[5] = bad[0].x[4];
+  EXPECT_THROW(make_joint_angle_script(bad, o, "a.png", ""), InputError);
+}
+
+TEST(JointAngleFigure, PngHasTheRequestedSizeAndSvgIsWritten) {
+  exo::testing::ScratchDir dir;
+  FigureOptions o;
+  o.png_path = dir.file("fig/figure2.png");
+  o.svg_path = dir.file("fig/figure2.svg");
+  o.width = 1200;
+  o.height = 640;
+  o.title = "Figure 2: joint angles over the gait cycle (mean ± std)";
+  write_joint_angle_figure(synthetic_curves(), o);
+  const PngSize size = read_png_size(io::read_file(o.png_path), o.png_path);
+  EXPECT_EQ(size.width, 1200);
+  EXPECT_EQ(size.height, 640);
+  const std::string svg = io::read_file(o.svg_path);
+  EXPECT_TRUE(svg.rfind("<?xml", 0) == 0 || svg.rfind("<svg", 0) == 0) << svg.substr(0, 40);
+  EXPECT_NE(svg.find("</svg>"), std::string::npos);
+  EXPECT_NE(svg.find("hip_flexion_r"), std::string::npos);
+  /* Published atomically: only the two figures are in the folder, no temp files. */
+  EXPECT_EQ(io::list_files(dir.file("fig")),
+            (std::vector<std::string>{"figure2.png", "figure2.svg"}));
+  /* The PNG is not blank: it has the three condition colours somewhere. */
+  const Image img = decode_png(io::read_file(o.png_path));
+  bool blue = false, orange = false, green = false;
+  for (std::size_t i = 0; i + 3 < img.rgba.size(); i += 4) {
+    const int r = img.rgba[i], g = img.rgba[i + 1], b = img.rgba[i + 2];
+    blue |= std::abs(r - 0x1f) < 8 && std::abs(g - 0x77) < 8 && std::abs(b - 0xb4) < 8;
+    orange |= std::abs(r - 0xff) < 8 && std::abs(g - 0x7f) < 8 && std::abs(b - 0x0e) < 8;
+    green |= std::abs(r - 0x2c) < 8 && std::abs(g - 0xa0) < 8 && std::abs(b - 0x2c) < 8;
+  }
+  EXPECT_TRUE(blue && orange && green);
+}
+
+TEST(JointAngleFigure, GnuplotFailureLeavesNoFile) {
+  exo::testing::ScratchDir dir;
+  FigureOptions o;
+  o.png_path = dir.file("f.png");
+  o.gnuplot = "/nonexistent/gnuplot";
+  EXPECT_THROW(write_joint_angle_figure(synthetic_curves(), o), InputError);
+  o.gnuplot = "false";  // a "gnuplot" that exits at once without output (and closes the pipe: no
+                        // SIGPIPE death)
+  EXPECT_THROW(write_joint_angle_figure(synthetic_curves(), o), InputError);
+  EXPECT_TRUE(io::list_files(dir.path().string()).empty());
+}
+
+TEST(Gnuplot, ErrorsAreReportedWithGnuplotsMessage) {
+  try {
+    run_gnuplot("set terminal dumb\nplot sin(x) with no_such_style\n");
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("no_such_style"), std::string::npos) << e.what();
+  }
+  EXPECT_NO_THROW(run_gnuplot("set terminal dumb\nset output '/dev/null'\nplot sin(x)\n"));
+}
+
+TEST(Gnuplot, QuotingDoublesSingleQuotes) {
+  EXPECT_EQ(gnuplot_quote("a'b"), "'a''b'");
+  EXPECT_EQ(gnuplot_quote(""), "''");
+}
+
+TEST(TrainingCurves, FromACsvLog) {
+  exo::testing::ScratchDir dir;
+  const std::vector<std::string> cols = {"time/total_timesteps", "rollout/ep_rew_mean",
+                                         "rollout/ep_len_mean",  "disc/loss",
+                                         "disc/accuracy_expert", "disc/accuracy_policy"};
+  {
+    io::CsvLog log = io::CsvLog::create(dir.file("log.csv"), cols);
+    for (int i = 1; i <= 50; ++i) {
+      const double t = 2048.0 * i;
+      log.append({t, 100 * (1 - std::exp(-i / 10.0)), 50.0 + i, i == 3 ? std::nan("") : 1.0 / i,
+                  0.5 + 0.4 * std::exp(-i / 8.0), 0.5 - 0.3 * std::exp(-i / 8.0)});
+    }
+  }
+  const io::CsvTable table = io::read_csv_log(dir.file("log.csv"));
+  FigureOptions o;
+  o.png_path = dir.file("curves.png");
+  o.svg_path = dir.file("curves.svg");
+  o.width = 1000;
+  o.height = 400;
+  const std::string s = make_training_curves_script(table, "time/total_timesteps",
+                                                    default_training_panels(), o, "a.png", "");
+  EXPECT_NE(s.find("$log using 1:5 with lines"),
+            std::string::npos);                 // accuracy_expert is block column 5
+  EXPECT_NE(s.find("NaN"), std::string::npos);  // the missing loss value
+  write_training_curves(table, "time/total_timesteps", default_training_panels(), o);
+  const PngSize size = read_png_size(io::read_file(o.png_path));
+  EXPECT_EQ(size.width, 1000);
+  EXPECT_EQ(size.height, 400);
+  EXPECT_EQ(io::read_file(o.svg_path).rfind("<?xml", 0), 0u);
+  /* A column the log lacks is an input error naming it. */
+  try {
+    make_training_curves_script(table, "time/total_timesteps", {{"x", {"disc/r1"}, ""}}, o, "a.png",
+                                "");
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("disc/r1"), std::string::npos);
+  }
+}
+
+}  // namespace
+}  // namespace exo::render
