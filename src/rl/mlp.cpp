@@ -210,23 +210,33 @@ std::optional<std::string> AdamOptions::validate() const {
 }
 
 template <typename T>
-double update_adam(const AdamOptions& options, double lr, AdamState<T>& state, T* params, T* grad, int n) {
-  if (state.m.size() != n) state.reset(n);
-  Eigen::Map<Eigen::Matrix<T, Eigen::Dynamic, 1>> p(params, n), g(grad, n);
-  const double norm = std::sqrt(static_cast<double>(g.squaredNorm()));
-  if (options.max_grad_norm > 0 && norm > options.max_grad_norm)
-    g *= static_cast<T>(options.max_grad_norm / (norm + 1e-6));
-  ++state.t;
+void update_adam_range(const AdamOptions& options, double lr, double grad_norm, AdamState<T>& state, T* params,
+                       T* grad, int begin, int end) {
+  EXO_DEMAND(state.t >= 1 && begin >= 0 && end <= state.m.size() && begin <= end, "adam range: bad state or range");
+  const int n = end - begin;
+  Eigen::Map<Eigen::Matrix<T, Eigen::Dynamic, 1>> p(params + begin, n), g(grad + begin, n);
+  auto m = state.m.segment(begin, n);
+  auto v = state.v.segment(begin, n);
+  if (options.max_grad_norm > 0 && grad_norm > options.max_grad_norm)
+    g *= static_cast<T>(options.max_grad_norm / (grad_norm + 1e-6));
   const T b1 = static_cast<T>(options.beta1), b2 = static_cast<T>(options.beta2);
-  state.m = b1 * state.m + (T(1) - b1) * g;
-  state.v = b2 * state.v + (T(1) - b2) * g.cwiseProduct(g);
+  m = b1 * m + (T(1) - b1) * g;
+  v = b2 * v + (T(1) - b2) * g.cwiseProduct(g);
   const double c1 = 1.0 - std::pow(options.beta1, static_cast<double>(state.t));
   const double c2 = 1.0 - std::pow(options.beta2, static_cast<double>(state.t));
   /* p -= lr · m̂ / (√v̂ + eps), with m̂ = m / c1, v̂ = v / c2 (PyTorch's formula) */
   const T step = static_cast<T>(lr / c1);
   const T inv_sqrt_c2 = static_cast<T>(1.0 / std::sqrt(c2));
   const T eps = static_cast<T>(options.eps);
-  p.array() -= step * state.m.array() / (state.v.array().sqrt() * inv_sqrt_c2 + eps);
+  p.array() -= step * m.array() / (v.array().sqrt() * inv_sqrt_c2 + eps);
+}
+
+template <typename T>
+double update_adam(const AdamOptions& options, double lr, AdamState<T>& state, T* params, T* grad, int n) {
+  if (state.m.size() != n) state.reset(n);
+  const double norm = std::sqrt(static_cast<double>(Eigen::Map<Eigen::Matrix<T, Eigen::Dynamic, 1>>(grad, n).squaredNorm()));
+  ++state.t;
+  update_adam_range(options, lr, norm, state, params, grad, 0, n);
   return norm;
 }
 
@@ -234,5 +244,9 @@ template class Mlp<float>;
 template class Mlp<double>;
 template double update_adam<float>(const AdamOptions&, double, AdamState<float>&, float*, float*, int);
 template double update_adam<double>(const AdamOptions&, double, AdamState<double>&, double*, double*, int);
+template void update_adam_range<float>(const AdamOptions&, double, double, AdamState<float>&, float*, float*, int,
+                                       int);
+template void update_adam_range<double>(const AdamOptions&, double, double, AdamState<double>&, double*, double*,
+                                        int, int);
 
 }  // namespace exo::rl

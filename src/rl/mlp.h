@@ -106,4 +106,10 @@ struct AdamState {
 template <typename T>
 double update_adam(const AdamOptions& options, double lr, AdamState<T>& state, T* params, T* grad, int n);
 
+/// The part of an Adam step on entries [begin, end), for splitting one step over threads: the caller computes the
+/// global gradient norm and increments state.t once beforehand; clipping scales grad's range in place.
+template <typename T>
+void update_adam_range(const AdamOptions& options, double lr, double grad_norm, AdamState<T>& state, T* params,
+                       T* grad, int begin, int end);
+
 }  // namespace exo::rl

@@ -159,6 +159,7 @@ PpoStats update_ppo(const ActorCritic<float>& policy, Eigen::VectorXf& params, A
   std::vector<int> perm(n);
   Eigen::VectorXf adv_mb(mbs);
   Eigen::VectorXf total_grad(params.size());
+  std::vector<double> partial_sq(workers);
   for (int epoch = 0; epoch < o.n_epochs && !stats.stopped_early; ++epoch) {
     ++stats.epochs;
     std::iota(perm.begin(), perm.end(), 0);
@@ -199,9 +200,7 @@ PpoStats update_ppo(const ActorCritic<float>& policy, Eigen::VectorXf& params, A
                              : PpoLossTerms{};
       });
       PpoLossTerms t;
-      total_grad.setZero();
       for (int w = 0; w < workers; ++w) {
-        total_grad += ws.grads[w];
         t.loss += ws.terms[w].loss;
         t.policy_loss += ws.terms[w].policy_loss;
         t.value_loss += ws.terms[w].value_loss;
@@ -214,8 +213,29 @@ PpoStats update_ppo(const ActorCritic<float>& policy, Eigen::VectorXf& params, A
         stats.stopped_early = true;
         break;
       }
-      stats.grad_norm +=
-          update_adam<float>(o.adam, lr, adam, params.data(), total_grad.data(), static_cast<int>(params.size()));
+      /* gradient reduction and the Adam step, both split over the workers by parameter range */
+      const int np = static_cast<int>(params.size());
+      auto range = [&](int w) {
+        return std::pair<int, int>(static_cast<int>(static_cast<long>(np) * w / workers),
+                                   static_cast<int>(static_cast<long>(np) * (w + 1) / workers));
+      };
+      pool.run(workers, [&](int w) {
+        const auto [lo, hi] = range(w);
+        auto seg = total_grad.segment(lo, hi - lo);
+        seg = ws.grads[0].segment(lo, hi - lo);
+        for (int v = 1; v < workers; ++v) seg += ws.grads[v].segment(lo, hi - lo);
+        partial_sq[w] = static_cast<double>(seg.squaredNorm());
+      });
+      double sq = 0;
+      for (int w = 0; w < workers; ++w) sq += partial_sq[w];
+      const double norm = std::sqrt(sq);
+      if (adam.m.size() != np) adam.reset(np);
+      ++adam.t;
+      pool.run(workers, [&](int w) {
+        const auto [lo, hi] = range(w);
+        update_adam_range<float>(o.adam, lr, norm, adam, params.data(), total_grad.data(), lo, hi);
+      });
+      stats.grad_norm += norm;
       ++stats.gradient_steps;
       stats.loss += t.loss;
       stats.policy_loss += t.policy_loss;
