@@ -9,7 +9,8 @@
 
 namespace exo::metrics::testing {
 
-/// Parameters of the synthetic gait (right heel strikes at t_strike + k·period, left half a period later).
+/// Parameters of the synthetic gait (right heel strikes at t_strike + k·period, left half a period later; the
+/// gait is periodic, so a foot in stance at the first sample starts loaded).
 struct WalkerSpec {
   double duration = 6.0;      ///< [s]
   double dt = 0.005;          ///< sample period [s]
@@ -72,7 +73,7 @@ inline Trajectory make_walker(const WalkerSpec& s) {
       u(k, c + 2) = w * s.ankle_amp * std::cos(th + 2.0);
       const double in_stance = leg_phase(s, tk, strike[leg]) * s.period;
       Block& grf = leg == 0 ? t.grf_r : t.grf_l;
-      if (tk >= strike[leg] - 1e-12 && in_stance < s.stance)
+      if (in_stance < s.stance)  // periodic from t = −∞ (the left foot is loaded at the start)
         grf.values(k, 1) = s.peak_bw * body_weight(s) * std::sin(pi * in_stance / s.stance);
       grf.values(k, 0) = 0.1 * grf.values(k, 1);
     }
