@@ -36,6 +36,38 @@ void check_series(const PoseSeries& s) {
 
 }  // namespace
 
+PoseSeries make_pose_series(const model::ModelSpec& spec, const Trajectory& t) {
+  if (t.q.values.rows() != t.samples()) {
+    throw InputError("trajectory", "expected one q row per time sample, got " +
+                                       std::to_string(t.q.values.rows()) + " rows for " +
+                                       std::to_string(t.samples()) + " samples");
+  }
+  std::vector<int> qcol, acol;
+  for (const model::Coordinate& c : spec.coordinates) qcol.push_back(t.q.column("q", c.name));
+  const bool with_activation = !t.activation.empty();
+  if (with_activation) {
+    if (t.activation.values.rows() != t.samples()) {
+      throw InputError("trajectory", "expected one activation row per time sample, got " +
+                                         std::to_string(t.activation.values.rows()));
+    }
+    for (const model::Muscle& m : spec.muscles)
+      acol.push_back(t.activation.column("activation", m.name));
+  }
+  PoseSeries s;
+  for (Eigen::Index i = 0; i < t.samples(); ++i) {
+    s.time.push_back(t.time[i]);
+    std::vector<double> q;
+    for (int c : qcol) q.push_back(t.q.values(i, c));
+    s.q.push_back(std::move(q));
+    if (with_activation) {
+      std::vector<double> a;
+      for (int c : acol) a.push_back(t.activation.values(i, c));
+      s.activation.push_back(std::move(a));
+    }
+  }
+  return s;
+}
+
 std::vector<Pose> sample_stride(const PoseSeries& s, double t0, double t1, int count) {
   check_series(s);
   if (count < 1)

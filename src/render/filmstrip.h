@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "core/trajectory.h"
 #include "model/model_spec.h"
 #include "render/image.h"
 #include "render/renderer.h"
@@ -20,6 +21,12 @@ struct PoseSeries {
   std::vector<std::vector<double>> q;           ///< [rad | m], one row per time.
   std::vector<std::vector<double>> activation;  ///< [-], one row per time (or empty: all 0).
 };
+
+/// The poses of a recorded episode: q columns matched to spec.coordinates by name (DESIGN.md names)
+/// and activation columns to spec.muscles by name (an empty activation block gives empty activation
+/// rows). Throws InputError("trajectory", ...) naming a coordinate or muscle that the trajectory
+/// lacks.
+PoseSeries make_pose_series(const model::ModelSpec& spec, const Trajectory& trajectory);
 
 /// `count` poses at t0 + k (t1 - t0) / count, k = 0 .. count-1 (one stride from heel strike t0 to
 /// the next heel strike t1, the last frame one step before t1), linearly interpolated between

@@ -59,19 +59,26 @@ class MeshBuilder {
     vertex(a, n, col), vertex(c, n, col), vertex(d, n, col);
   }
 
-  /* A UV sphere with `n` segments around and n / 2 rings. */
+  /* A UV sphere with `n` segments around and n / 2 rings (unit directions computed once per call).
+   */
   void sphere(const Vec3& centre, double r, const Rgb& col, int n) {
     const int rings = std::max(3, n / 2);
-    auto point = [&](int i, int j) {
-      const double theta = kPi * j / rings, phi = 2 * kPi * i / n;
-      return Vec3{std::sin(theta) * std::cos(phi), std::cos(theta),
-                  std::sin(theta) * std::sin(phi)};
+    std::vector<Vec3> dir(static_cast<std::size_t>((n + 1) * (rings + 1)));
+    for (int j = 0; j <= rings; ++j) {
+      const double theta = kPi * j / rings;
+      for (int i = 0; i <= n; ++i) {
+        const double phi = 2 * kPi * i / n;
+        dir[static_cast<std::size_t>(j * (n + 1) + i)] = {
+            std::sin(theta) * std::cos(phi), std::cos(theta), std::sin(theta) * std::sin(phi)};
+      }
+    }
+    auto d = [&](int i, int j) -> const Vec3& {
+      return dir[static_cast<std::size_t>(j * (n + 1) + i)];
     };
+    auto p = [&](const Vec3& u) { return add(centre, scale(u, r)); };
     for (int j = 0; j < rings; ++j) {
       for (int i = 0; i < n; ++i) {
-        const Vec3 n00 = point(i, j), n10 = point(i + 1, j), n01 = point(i, j + 1),
-                   n11 = point(i + 1, j + 1);
-        auto p = [&](const Vec3& u) { return add(centre, scale(u, r)); };
+        const Vec3 &n00 = d(i, j), &n10 = d(i + 1, j), &n01 = d(i, j + 1), &n11 = d(i + 1, j + 1);
         vertex(p(n00), n00, col), vertex(p(n01), n01, col), vertex(p(n11), n11, col);
         vertex(p(n00), n00, col), vertex(p(n11), n11, col), vertex(p(n10), n10, col);
       }

@@ -83,7 +83,7 @@ struct SceneOptions {
   Rgb ground_colour{0.86f, 0.86f, 0.84f};
   Rgb grid_colour{0.55f, 0.55f, 0.55f};
   Rgb bone_colour{0.88f, 0.84f, 0.74f};    ///< right side, pelvis, torso, head.
-  float left_shade = 0.72f;                ///< left-side colour factor.
+  float left_shade = 0.62f;                ///< left-side colour factor.
   Rgb sphere_colour{0.30f, 0.32f, 0.38f};  ///< contact spheres.
   double ground_half_extent = 4;  ///< ground drawn over target.x ± this [m] (and z ± this / 2).
   int tessellation = 16;          ///< segments around a capsule or sphere (>= 6).

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 
@@ -54,6 +55,46 @@ TEST(SampleStride, BadInputIsAnInputError) {
   bad = s;
   bad.time[3] = bad.time[2];
   EXPECT_THROW(sample_stride(bad, 0.2, 0.5, 8), InputError);
+}
+
+TEST(PoseSeriesFromTrajectory, ColumnsAreMatchedByName) {
+  const model::ModelSpec spec = load_model();
+  Trajectory t;
+  t.time = Eigen::VectorXd::LinSpaced(5, 0.0, 0.4);
+  /* q columns in reverse order: the series must come back in spec.coordinates order. */
+  std::vector<std::string> qcols(kTrajectoryCoordinates.rbegin(), kTrajectoryCoordinates.rend());
+  t.q = make_block("rad|m", qcols, 5);
+  std::vector<std::string> mcols;
+  for (const model::Muscle& m : spec.muscles) mcols.push_back(m.name);
+  t.activation = make_block("1", mcols, 5);
+  for (int i = 0; i < 5; ++i) {
+    for (int c = 0; c < 9; ++c) t.q.values(i, c) = 10 * i + c;
+    for (int m = 0; m < static_cast<int>(mcols.size()); ++m)
+      t.activation.values(i, m) = 0.01 * m + i;
+  }
+  const PoseSeries s = make_pose_series(spec, t);
+  ASSERT_EQ(s.time.size(), 5u);
+  ASSERT_EQ(s.activation.size(), 5u);
+  for (int i = 0; i < 5; ++i) {
+    for (std::size_t k = 0; k < spec.coordinates.size(); ++k) {
+      const auto it = std::find(qcols.begin(), qcols.end(), spec.coordinates[k].name);
+      EXPECT_EQ(s.q[i][k], 10 * i + (it - qcols.begin()));
+    }
+    EXPECT_DOUBLE_EQ(s.activation[i][2], 0.02 + i);
+  }
+  /* A frame of it at t = 0.15 interpolates q between samples 1 and 2. */
+  const std::vector<Pose> f = sample_stride(s, 0.15, 0.35, 2);
+  EXPECT_NEAR(f[0].q[0], 15 + 8, 1e-9);  // pelvis_tilt is reversed column 8
+  /* A missing muscle column is an input error naming it. */
+  t.activation.columns[0] = "renamed";
+  try {
+    make_pose_series(spec, t);
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find(spec.muscles[0].name), std::string::npos) << e.what();
+  }
+  t.activation = Block{};
+  EXPECT_TRUE(make_pose_series(spec, t).activation.empty());
 }
 
 TEST(Filmstrip, LayoutLabelsAndFollowingCamera) {
