@@ -35,6 +35,7 @@ struct DiscriminatorOptions {
   int updates_per_iteration = 5;              ///< Adam steps per PPO iteration.
   double reward_epsilon = 1e-8;               ///< ε in −log(1 − D + ε).
 
+  /// An error message when the options are unusable, else nothing.
   std::optional<std::string> validate() const;
 };
 
@@ -65,6 +66,7 @@ class Discriminator {
   /// A discriminator for observations of `observation_size`; options must be valid (EXO_DEMAND).
   Discriminator(int observation_size, const DiscriminatorOptions& options);
 
+  /// Options, network, parameter count, observation width and input width (2× with s′).
   const DiscriminatorOptions& options() const { return options_; }
   const Mlp<T>& net() const { return net_; }
   int num_params() const { return net_.num_params(); }

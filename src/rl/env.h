@@ -32,6 +32,7 @@ struct StepResult {
 class Env {
  public:
   virtual ~Env() = default;
+  /// Observation and action widths.
   virtual int observation_size() const = 0;
   virtual int action_size() const = 0;
   /// Names of the reward terms reported in StepInfo, e.g. {"velocity", "grf", "limit"}.
@@ -69,6 +70,7 @@ class VecEnv {
   /// Takes ownership of ≥ 1 environments of identical sizes; `threads` workers step them (env e on worker e mod threads).
   VecEnv(std::vector<std::unique_ptr<Env>> envs, std::uint64_t seed, int threads);
 
+  /// Number of environments, their sizes, reward terms, seed, and access to one of them.
   int size() const { return static_cast<int>(envs_.size()); }
   int observation_size() const { return obs_size_; }
   int action_size() const { return act_size_; }

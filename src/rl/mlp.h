@@ -47,6 +47,7 @@ class Mlp {
   /// A network of the given shape; the options must be valid (EXO_DEMAND).
   explicit Mlp(const MlpOptions& options);
 
+  /// Parameter count, input and output widths, number of weight layers, options.
   int num_params() const { return num_params_; }
   int input_size() const { return sizes_.front(); }
   int output_size() const { return sizes_.back(); }
@@ -83,6 +84,7 @@ struct AdamOptions {
   double eps = 1e-5;           ///< denominator offset (1e-5 as SB3/CleanRL PPO).
   double max_grad_norm = 0.5;  ///< clip the global L2 norm of the gradient to this; ≤ 0 disables.
 
+  /// An error message when the options are unusable, else nothing.
   std::optional<std::string> validate() const;
 };
 

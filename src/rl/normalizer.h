@@ -18,6 +18,7 @@ struct RunningNormalizer {
   /// Zero mean, unit variance statistics of dimension n.
   explicit RunningNormalizer(int n) : mean(Eigen::VectorXd::Zero(n)), var(Eigen::VectorXd::Ones(n)) {}
 
+  /// Dimension.
   int size() const { return static_cast<int>(mean.size()); }
 
   /// Adds the columns of a batch (n×B) to the statistics (Chan et al. 1979 parallel combination).

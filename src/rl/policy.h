@@ -21,6 +21,7 @@ struct PolicyOptions {
   Activation activation = Activation::kTanh;
   double initial_std = 0.5;                 ///< σ₀ of every action dimension (log-std is learnt from log σ₀).
 
+  /// An error message when the options are unusable, else nothing.
   std::optional<std::string> validate() const;
 };
 
@@ -48,6 +49,7 @@ class ActorCritic {
   /// A policy of the given shape; options must be valid (EXO_DEMAND).
   explicit ActorCritic(const PolicyOptions& options);
 
+  /// Options, the two networks, and the layout of the flat vector [actor | log_std | critic].
   const PolicyOptions& options() const { return options_; }
   const Mlp<T>& actor() const { return actor_; }
   const Mlp<T>& critic() const { return critic_; }

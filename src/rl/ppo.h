@@ -33,6 +33,7 @@ struct PpoOptions {
   bool normalize_advantage = true; ///< per-minibatch advantage standardisation.
   AdamOptions adam{};              ///< Adam (eps 1e-5) with global-norm clipping (max_grad_norm 0.5).
 
+  /// An error message when the options are unusable, else nothing.
   std::optional<std::string> validate() const;
 };
 
@@ -53,6 +54,7 @@ struct RolloutBuffer {
 
   /// Allocates every array for the given sizes.
   void resize(int n_steps, int n_envs, int observation_size, int action_size);
+  /// Number of samples T·N.
   int size() const { return n_steps * n_envs; }
 };
 

@@ -20,6 +20,7 @@ struct PointMassOptions {
   double bound = 3.0;                    ///< leaving |p|∞ > bound terminates the episode [m].
   double effort_weight = 0.05;           ///< weight of the effort term in the env's own reward.
 
+  /// An error message when the options are unusable, else nothing.
   std::optional<std::string> validate() const;
 };
 
@@ -28,6 +29,7 @@ struct PointMassOptions {
 /// terminates with the term "crash" = −1 per remaining step of the horizon.
 class PointMassEnv : public Env {
  public:
+  /// A point mass with valid options (EXO_DEMAND); the Env overrides follow the class comment.
   explicit PointMassEnv(const PointMassOptions& options = {});
   int observation_size() const override { return 4; }
   int action_size() const override { return 2; }
