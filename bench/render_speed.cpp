@@ -158,6 +158,24 @@ int main(int argc, char** argv) {
   fo.svg_path = dir + "/figure2.svg";
   const double fig_ms = best_ms(1, [&] { exo::render::write_joint_angle_figure(curves, fo); });
   std::printf("figure 2 (gnuplot, PNG 1600x800 + SVG): %.0f ms\n", fig_ms);
+  /* Training curves from a synthetic log with rl::Trainer's column names. */
+  exo::io::CsvTable log;
+  log.columns = {"time/total_timesteps", "rollout/ep_rew_mean", "rollout/ep_len_mean", "disc/loss",
+                 "disc/accuracy_expert", "disc/accuracy_policy"};
+  for (int i = 1; i <= 200; ++i) {
+    log.rows.push_back({4096.0 * i, 300 * (1 - std::exp(-i / 40.0)), 1000,
+                        1.4 * std::exp(-i / 60.0) + 0.6, 0.5 + 0.4 * std::exp(-i / 30.0),
+                        0.5 - 0.35 * std::exp(-i / 30.0)});
+  }
+  exo::render::FigureOptions co;
+  co.png_path = dir + "/training_curves.png";
+  co.svg_path = dir + "/training_curves.svg";
+  co.width = 1600;
+  co.height = 400;
+  const std::string warnings = exo::render::write_training_curves(
+      log, "time/total_timesteps", exo::render::default_training_panels(), co);
+  std::printf("training curves: gnuplot warnings: %s\n",
+              warnings.empty() ? "none" : warnings.c_str());
   exo::io::write_file_atomic(dir + "/filmstrip.png", exo::render::encode_png(strip));
   exo::render::RenderOptions po;
   po.supersample = 2;
@@ -166,6 +184,8 @@ int main(int argc, char** argv) {
   po.camera.target[1] = 0.9;
   exo::io::write_file_atomic(dir + "/pose.png",
                              exo::render::encode_png(renderer.render(spec, pose, po)));
-  std::printf("wrote %s/{filmstrip.png, figure2.png, figure2.svg, pose.png}\n", dir.c_str());
+  std::printf(
+      "wrote %s/{filmstrip.png, figure2.png, figure2.svg, pose.png, training_curves.png/.svg}\n",
+      dir.c_str());
   return 0;
 }

@@ -20,6 +20,9 @@
 namespace exo::render {
 namespace {
 
+/* Written into gnuplot's message file by the shell when gnuplot exits with a non-zero status. */
+constexpr const char* kExitMarker = "[exo-render] gnuplot exited with status";
+
 /* Shortest round-trip decimal text, locale-independent; NaN and infinities as gnuplot's missing
  * "NaN". */
 std::string num(double v) {
@@ -75,7 +78,7 @@ void check_options(const FigureOptions& o, const char* where) {
 
 /* Runs the script on temp paths and publishes both outputs only when gnuplot succeeded. */
 template <class MakeScript>
-void write_figure(const FigureOptions& o, MakeScript make_script) {
+std::string write_figure(const FigureOptions& o, MakeScript make_script) {
   for (const std::string* p : {&o.png_path, &o.svg_path}) {
     const std::filesystem::path parent = std::filesystem::path(*p).parent_path();
     if (!p->empty() && !parent.empty()) io::make_dirs(parent.string());
@@ -83,13 +86,32 @@ void write_figure(const FigureOptions& o, MakeScript make_script) {
   std::optional<io::TempFile> png, svg;
   if (!o.png_path.empty()) png.emplace(o.png_path);
   if (!o.svg_path.empty()) svg.emplace(o.svg_path);
-  run_gnuplot(make_script(png ? png->temp() : std::string(), svg ? svg->temp() : std::string()),
-              o.gnuplot);
+  std::string warnings = run_gnuplot(
+      make_script(png ? png->temp() : std::string(), svg ? svg->temp() : std::string()), o.gnuplot);
   for (std::optional<io::TempFile>* t : {&png, &svg}) {
     if (!*t) continue;
     if (!io::file_exists((*t)->temp())) throw InputError((*t)->final(), "gnuplot wrote no output");
     (*t)->commit();
   }
+  return warnings;
+}
+
+/* A 1, 2 or 5 x 10^k tick step giving at most `ticks` intervals over `range`. */
+double nice_step(double range, int ticks) {
+  if (!(range > 0)) return 1;
+  const double raw = range / ticks;
+  const double p = std::pow(10.0, std::floor(std::log10(raw)));
+  for (double m : {1.0, 2.0, 5.0, 10.0}) {
+    if (m * p >= raw) return m * p;
+  }
+  return 10 * p;
+}
+
+bool has_finite(const io::CsvTable& log, std::size_t column) {
+  for (const std::vector<double>& row : log.rows) {
+    if (column < row.size() && std::isfinite(row[column])) return true;
+  }
+  return false;
 }
 
 }  // namespace
@@ -174,10 +196,11 @@ std::string make_joint_angle_script(const std::vector<JointCurve>& curves, const
   return for_each_terminal(head, body, o, png_out, svg_out);
 }
 
-void write_joint_angle_figure(const std::vector<JointCurve>& curves, const FigureOptions& options) {
+std::string write_joint_angle_figure(const std::vector<JointCurve>& curves,
+                                     const FigureOptions& options) {
   check_options(options, "figure 2");
   make_joint_angle_script(curves, options, "", "");  // validates before any file is touched
-  write_figure(options, [&](const std::string& png, const std::string& svg) {
+  return write_figure(options, [&](const std::string& png, const std::string& svg) {
     return make_joint_angle_script(curves, options, png, svg);
   });
 }
@@ -191,17 +214,40 @@ std::vector<CurvePanel> default_training_panels() {
   };
 }
 
+std::vector<CurvePanel> find_available_panels(const io::CsvTable& log,
+                                              const std::vector<CurvePanel>& panels) {
+  std::vector<CurvePanel> out;
+  for (const CurvePanel& p : panels) {
+    CurvePanel kept = p;
+    kept.columns.clear();
+    for (const std::string& c : p.columns) {
+      const auto it = std::find(log.columns.begin(), log.columns.end(), c);
+      if (it != log.columns.end() &&
+          has_finite(log, static_cast<std::size_t>(it - log.columns.begin())))
+        kept.columns.push_back(c);
+    }
+    if (!kept.columns.empty()) out.push_back(std::move(kept));
+  }
+  return out;
+}
+
 std::string make_training_curves_script(const io::CsvTable& log, const std::string& x_column,
                                         const std::vector<CurvePanel>& panels,
                                         const FigureOptions& o, const std::string& png_out,
                                         const std::string& svg_out) {
   constexpr const char* kWhere = "training curves";
-  if (log.rows.empty()) throw InputError(kWhere, "expected a log with at least one row, got none");
+  if (log.rows.size() < 2) {
+    throw InputError(kWhere,
+                     "expected a log with at least 2 rows, got " + std::to_string(log.rows.size()));
+  }
   if (panels.empty()) throw InputError(kWhere, "expected at least one panel, got none");
   auto index_of = [&](const std::string& name) {
     const auto it = std::find(log.columns.begin(), log.columns.end(), name);
     if (it == log.columns.end()) throw InputError(kWhere, "the log has no column \"" + name + "\"");
-    return static_cast<std::size_t>(it - log.columns.begin());
+    const std::size_t k = static_cast<std::size_t>(it - log.columns.begin());
+    if (!has_finite(log, k))
+      throw InputError(kWhere, "column \"" + name + "\" has no finite value");
+    return k;
   };
   /* The datablock holds x then every column used, in first-use order. */
   std::vector<std::size_t> used{index_of(x_column)};
@@ -227,7 +273,14 @@ std::string make_training_curves_script(const io::CsvTable& log, const std::stri
   std::string body = multiplot_line(static_cast<int>(panels.size()), o);
   body += "set xlabel " + gnuplot_quote(x_column) +
           "\nset grid\nset key top left font ',9'\n"
-          "set format x '%.3g'\n";
+          "set format x '%.0s%c'\nset autoscale xfix\n";
+  /* At most 5 x tick intervals: SI-prefixed step counts ("200k") stay readable in narrow panels. */
+  double xmin = INFINITY, xmax = -INFINITY;
+  for (const std::vector<double>& row : log.rows) {
+    if (std::isfinite(row[used[0]]))
+      xmin = std::min(xmin, row[used[0]]), xmax = std::max(xmax, row[used[0]]);
+  }
+  if (xmax > xmin) body += "set xtics " + num(nice_step(xmax - xmin, 5)) + "\n";
   static const char* kColours[] = {"#1f77b4", "#d62728", "#2ca02c",
                                    "#9467bd", "#8c564b", "#ff7f0e"};
   for (const CurvePanel& p : panels) {
@@ -245,16 +298,17 @@ std::string make_training_curves_script(const io::CsvTable& log, const std::stri
   return for_each_terminal(head, body, o, png_out, svg_out);
 }
 
-void write_training_curves(const io::CsvTable& log, const std::string& x_column,
-                           const std::vector<CurvePanel>& panels, const FigureOptions& options) {
+std::string write_training_curves(const io::CsvTable& log, const std::string& x_column,
+                                  const std::vector<CurvePanel>& panels,
+                                  const FigureOptions& options) {
   check_options(options, "training curves");
   make_training_curves_script(log, x_column, panels, options, "", "");
-  write_figure(options, [&](const std::string& png, const std::string& svg) {
+  return write_figure(options, [&](const std::string& png, const std::string& svg) {
     return make_training_curves_script(log, x_column, panels, options, png, svg);
   });
 }
 
-void run_gnuplot(const std::string& script, const std::string& gnuplot) {
+std::string run_gnuplot(const std::string& script, const std::string& gnuplot) {
   /* Look the program up first: writing into the pipe of a shell that found nothing would raise
    * SIGPIPE. */
   bool found = false;
@@ -281,8 +335,8 @@ void run_gnuplot(const std::string& script, const std::string& gnuplot) {
     /* The shell records a failing exit status in the message file, so pclose itself always succeeds
        (and gnuplot-iostream has nothing to print). */
     const std::string err_file = shell_quote(err.temp());
-    Gnuplot gp(shell_quote(gnuplot) + " 2>" + err_file +
-               " || echo \"gnuplot exited with status $?\" >>" + err_file);
+    Gnuplot gp(shell_quote(gnuplot) + " 2>" + err_file + " || echo \"" + std::string(kExitMarker) +
+               " $?\" >>" + err_file);
     gp << script << "exit\n";
   }  // ~Gnuplot flushes and pcloses: gnuplot has finished and closed its outputs here
   const timespec no_wait{0, 0};
@@ -291,7 +345,8 @@ void run_gnuplot(const std::string& script, const std::string& gnuplot) {
   pthread_sigmask(SIG_SETMASK, &old_mask, nullptr);
   const std::string messages =
       io::file_exists(err.temp()) ? io::read_file(err.temp()) : std::string();
-  if (!messages.empty()) throw InputError("gnuplot", messages);
+  if (messages.find(kExitMarker) != std::string::npos) throw InputError("gnuplot", messages);
+  return messages;
 }
 
 }  // namespace exo::render

@@ -50,9 +50,10 @@ std::string make_joint_angle_script(const std::vector<JointCurve>& curves,
 
 /// Writes Figure 2 (one panel per joint, degrees over the gait cycle [%], a filled mean ± std band
 /// and the mean line per condition, legend in the first panel) to options.png_path and/or svg_path.
-/// Throws InputError when the input is invalid or gnuplot fails (with its error text); no output
-/// file is then created or replaced.
-void write_joint_angle_figure(const std::vector<JointCurve>& curves, const FigureOptions& options);
+/// Returns gnuplot's warnings (normally ""). Throws InputError when the input is invalid or gnuplot
+/// fails (with its error text); no output file is then created or replaced.
+std::string write_joint_angle_figure(const std::vector<JointCurve>& curves,
+                                     const FigureOptions& options);
 
 /// One panel of training curves: several log columns against the same x column.
 struct CurvePanel {
@@ -66,23 +67,30 @@ struct CurvePanel {
 /// accuracies, discriminator loss (columns of rl::Trainer's log).
 std::vector<CurvePanel> default_training_panels();
 
+/// The panels restricted to the columns that `log` has with at least one finite value; panels left
+/// without a column are dropped (a run without a discriminator has no disc/ columns).
+std::vector<CurvePanel> find_available_panels(const io::CsvTable& log,
+                                              const std::vector<CurvePanel>& panels);
+
 /// The gnuplot script of the training curves; NaN entries are missing points. Throws
-/// InputError("training curves", ...) naming a column that the log lacks, or when the log has no
-/// rows.
+/// InputError("training curves", ...) naming a column that the log lacks or that has no finite
+/// value, or when the log has fewer than 2 rows.
 std::string make_training_curves_script(const io::CsvTable& log, const std::string& x_column,
                                         const std::vector<CurvePanel>& panels,
                                         const FigureOptions& options, const std::string& png_out,
                                         const std::string& svg_out);
 
 /// Writes training curves (x_column, e.g. "time/total_timesteps", on every panel's x axis) like
-/// write_joint_angle_figure.
-void write_training_curves(const io::CsvTable& log, const std::string& x_column,
-                           const std::vector<CurvePanel>& panels, const FigureOptions& options);
+/// write_joint_angle_figure; returns gnuplot's warnings.
+std::string write_training_curves(const io::CsvTable& log, const std::string& x_column,
+                                  const std::vector<CurvePanel>& panels,
+                                  const FigureOptions& options);
 
-/// Runs `script` through one gnuplot process (gnuplot-iostream), its stderr captured; throws
-/// InputError("gnuplot", <its messages>) when gnuplot printed anything (warnings included) or could
-/// not be started.
-void run_gnuplot(const std::string& script, const std::string& gnuplot = "gnuplot");
+/// Runs `script` through one gnuplot process (gnuplot-iostream) with its stderr captured. Returns
+/// gnuplot's messages (warnings such as "empty y range", normally ""); throws InputError("gnuplot",
+/// <its messages>) when gnuplot exits with an error status (any error in the script) or cannot be
+/// started.
+std::string run_gnuplot(const std::string& script, const std::string& gnuplot = "gnuplot");
 
 /// `s` as a gnuplot single-quoted string literal ('...' with ' doubled).
 std::string gnuplot_quote(const std::string& s);

@@ -138,7 +138,10 @@ TEST(Gnuplot, ErrorsAreReportedWithGnuplotsMessage) {
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("no_such_style"), std::string::npos) << e.what();
   }
-  EXPECT_NO_THROW(run_gnuplot("set terminal dumb\nset output '/dev/null'\nplot sin(x)\n"));
+  EXPECT_EQ(run_gnuplot("set terminal dumb\nset output '/dev/null'\nplot sin(x)\n"), "");
+  /* Warnings are returned, not thrown. */
+  const std::string w = run_gnuplot("set terminal dumb\nset output '/dev/null'\nplot 1\n");
+  EXPECT_NE(w.find("empty y range"), std::string::npos) << w;
 }
 
 TEST(Gnuplot, QuotingDoublesSingleQuotes) {
@@ -183,6 +186,28 @@ TEST(TrainingCurves, FromACsvLog) {
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("disc/r1"), std::string::npos);
   }
+}
+
+TEST(TrainingCurves, AvailablePanelsDropMissingAndEmptyColumns) {
+  io::CsvTable log;
+  log.columns = {"time/total_timesteps", "rollout/ep_rew_mean", "disc/accuracy_expert"};
+  const double nan = std::nan("");
+  log.rows = {{1, 2, nan}, {2, 3, nan}, {3, 4, nan}};
+  const std::vector<CurvePanel> p = find_available_panels(log, default_training_panels());
+  ASSERT_EQ(p.size(), 1u);
+  EXPECT_EQ(p[0].columns, std::vector<std::string>{"rollout/ep_rew_mean"});
+  FigureOptions o;
+  /* An all-NaN column is refused by name (gnuplot would fail on a panel without points). */
+  try {
+    make_training_curves_script(log, "time/total_timesteps", {{"", {"disc/accuracy_expert"}, ""}},
+                                o, "a.png", "");
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("no finite value"), std::string::npos);
+  }
+  log.rows.resize(1);
+  EXPECT_THROW(make_training_curves_script(log, "time/total_timesteps", p, o, "a.png", ""),
+               InputError);
 }
 
 }  // namespace
