@@ -18,7 +18,8 @@ int Block::column(std::string_view block_name, std::string_view name) const {
   if (i >= 0) return i;
   std::string have;
   for (const auto& c : columns) have += (have.empty() ? "" : ", ") + c;
-  throw InputError(block_name, "expected a column \"" + std::string(name) + "\", got columns [" + have + "]");
+  throw InputError(block_name,
+                   "expected a column \"" + std::string(name) + "\", got columns [" + have + "]");
 }
 
 Block make_block(std::string units, std::vector<std::string> columns, Eigen::Index samples) {
@@ -37,7 +38,8 @@ const Block* Trajectory::find_extra(std::string_view name) const {
 
 namespace {
 
-std::optional<std::string> check_block(const std::string& name, const Block& b, Eigen::Index samples) {
+std::optional<std::string> check_block(const std::string& name, const Block& b,
+                                       Eigen::Index samples) {
   if (b.empty()) return std::nullopt;
   if (b.values.rows() != samples)
     return name + ": expected " + std::to_string(samples) + " rows (one per time sample), got " +
@@ -52,10 +54,11 @@ std::optional<std::string> check_block(const std::string& name, const Block& b, 
 
 std::optional<std::string> validate(const Trajectory& t) {
   for (Eigen::Index i = 0; i < t.time.size(); ++i) {
-    if (!std::isfinite(t.time[i])) return "time: expected finite values, got " + std::to_string(t.time[i]);
+    if (!std::isfinite(t.time[i]))
+      return "time: expected finite values, got " + std::to_string(t.time[i]);
     if (i > 0 && !(t.time[i] > t.time[i - 1]))
-      return "time: expected strictly increasing values, got " + std::to_string(t.time[i]) + " after " +
-             std::to_string(t.time[i - 1]) + " at row " + std::to_string(i);
+      return "time: expected strictly increasing values, got " + std::to_string(t.time[i]) +
+             " after " + std::to_string(t.time[i - 1]) + " at row " + std::to_string(i);
   }
   for (const auto& [name, member] : kTrajectoryBlocks)
     if (auto e = check_block(name, t.*member, t.samples())) return e;

@@ -1,6 +1,6 @@
-// A recorded episode as data: named 2-D blocks (rows = time samples) with units and column names, matching the
-// HDF5 trajectory layout of DESIGN.md (io/trajectory.h reads and writes it). Plain data, no behaviour beyond
-// look-ups and a consistency check.
+// A recorded episode as data: named 2-D blocks (rows = time samples) with units and column names,
+// matching the HDF5 trajectory layout of DESIGN.md (io/trajectory.h reads and writes it). Plain
+// data, no behaviour beyond look-ups and a consistency check.
 #pragma once
 
 #include <Eigen/Core>
@@ -14,56 +14,64 @@
 
 namespace exo {
 
-/// Row-major dynamic matrix: one row per time sample (so a block's data pointer is the HDF5 row-major layout).
+/// Row-major dynamic matrix: one row per time sample (so a block's data pointer is the HDF5
+/// row-major layout).
 using RowMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
 
-/// The 9 generalized coordinates in DESIGN.md order (columns of `q` and `qdot`; SCONE/sconegym names).
+/// The 9 generalized coordinates in DESIGN.md order (columns of `q` and `qdot`; SCONE/sconegym
+/// names).
 inline constexpr std::array<const char*, 9> kTrajectoryCoordinates = {
     "pelvis_tilt",   "pelvis_tx",     "pelvis_ty",    "hip_flexion_r", "knee_angle_r",
     "ankle_angle_r", "hip_flexion_l", "knee_angle_l", "ankle_angle_l"};
 
 /// One named-column time series: `values` is samples × columns, `columns` names each column.
 struct Block {
-  std::string units;                 ///< UDUNITS-style text ("rad", "N", "m/s", "1"); may be composite ("rad|m").
-  std::vector<std::string> columns;  ///< one name per column of `values` (may be empty only if `values` is).
-  RowMatrix values;                  ///< samples × columns.
+  std::string units;  ///< UDUNITS-style text ("rad", "N", "m/s", "1"); may be composite ("rad|m").
+  /// One name per column of `values` (may be empty only if `values` is).
+  std::vector<std::string> columns;
+  RowMatrix values;  ///< samples × columns.
 
+  /// True for a block that is not recorded (no values and no columns).
   bool empty() const { return values.size() == 0 && columns.empty(); }
   /// Index of the column called `name`, or -1.
   int find_column(std::string_view name) const;
-  /// Index of the column called `name`; throws InputError("<block>", "no column ...") listing the columns.
+  /// Index of the column called `name`; throws InputError("<block>", "no column ...") listing the
+  /// columns.
   int column(std::string_view block_name, std::string_view name) const;
 };
 
 /// A block with `samples` rows of zeros and the given units and columns.
 Block make_block(std::string units, std::vector<std::string> columns, Eigen::Index samples);
 
-/// One episode (DESIGN.md "A trajectory in HDF5"). Every non-empty block has one row per entry of `time`.
-/// Blocks that an episode does not record (for example `exo_torque` without an exoskeleton) stay empty.
+/// One episode (DESIGN.md "A trajectory in HDF5"). Every non-empty block has one row per entry of
+/// `time`. Blocks that an episode does not record (for example `exo_torque` without an exoskeleton)
+/// stay empty.
 struct Trajectory {
-  Eigen::VectorXd time;     ///< sample times [s], strictly increasing.
-  Block q;                  ///< coordinate values [rad | m], columns kTrajectoryCoordinates.
-  Block qdot;               ///< coordinate speeds [rad/s | m/s], columns kTrajectoryCoordinates.
-  Block grf_r;              ///< ground reaction force on the right foot [N], columns x, y (vertical), z.
-  Block grf_l;              ///< ground reaction force on the left foot [N], columns x, y (vertical), z.
-  Block trunk_velocity;     ///< torso COM velocity in ground [m/s], columns x, y, z.
-  Block metabolic_power;    ///< metabolic power [W]: per muscle, and a column "total" (basal + muscles) if known.
-  Block excitation;         ///< muscle excitations [1], one column per muscle.
-  Block activation;         ///< muscle activations [1], one column per muscle.
-  Block exo_torque;         ///< applied exoskeleton torques [N·m], columns = driven coordinates.
-  Block limit_torque;       ///< joint-limit torques [N·m], columns = limited coordinates.
-  std::vector<std::pair<std::string, Block>> extra;  ///< further datasets (cop_r, com_position, …) by name.
-  std::int64_t seed = 0;    ///< the episode's seed.
-  bool fell = false;        ///< whether the episode ended in a fall.
-  double duration = 0;      ///< simulated duration [s].
+  Eigen::VectorXd time;  ///< sample times [s], strictly increasing.
+  Block q;               ///< coordinate values [rad | m], columns kTrajectoryCoordinates.
+  Block qdot;            ///< coordinate speeds [rad/s | m/s], columns kTrajectoryCoordinates.
+  Block grf_r;  ///< ground reaction force on the right foot [N], columns x, y (vertical), z.
+  Block grf_l;  ///< ground reaction force on the left foot [N], columns x, y (vertical), z.
+  Block trunk_velocity;   ///< torso COM velocity in ground [m/s], columns x, y, z.
+  Block metabolic_power;  ///< metabolic power [W]: per muscle, and a column "total" (basal +
+                          ///< muscles) if known.
+  Block excitation;       ///< muscle excitations [1], one column per muscle.
+  Block activation;       ///< muscle activations [1], one column per muscle.
+  Block exo_torque;       ///< applied exoskeleton torques [N·m], columns = driven coordinates.
+  Block limit_torque;     ///< joint-limit torques [N·m], columns = limited coordinates.
+  /// Further datasets (cop_r, com_position, …) by name.
+  std::vector<std::pair<std::string, Block>> extra;
+  std::int64_t seed = 0;  ///< the episode's seed.
+  bool fell = false;      ///< whether the episode ended in a fall.
+  double duration = 0;    ///< simulated duration [s].
 
   Eigen::Index samples() const { return time.size(); }
   /// The extra block called `name`, or nullptr.
   const Block* find_extra(std::string_view name) const;
 };
 
-/// The named blocks of a Trajectory in DESIGN.md order, as (dataset name, member) pairs: lets readers, writers
-/// and checks iterate over the layout without repeating it.
+/// The named blocks of a Trajectory in DESIGN.md order, as (dataset name, member) pairs: lets
+/// readers, writers and checks iterate over the layout without repeating it.
 inline constexpr std::array<std::pair<const char*, Block Trajectory::*>, 10> kTrajectoryBlocks = {{
     {"q", &Trajectory::q},
     {"qdot", &Trajectory::qdot},
@@ -77,8 +85,9 @@ inline constexpr std::array<std::pair<const char*, Block Trajectory::*>, 10> kTr
     {"limit_torque", &Trajectory::limit_torque},
 }};
 
-/// Why `t` is inconsistent (time not strictly increasing or not finite, a block with the wrong number of rows,
-/// column names not matching the column count, an empty or duplicated extra name), or nullopt when it is fine.
+/// Why `t` is inconsistent (time not strictly increasing or not finite, a block with the wrong
+/// number of rows, column names not matching the column count, an empty or duplicated extra name),
+/// or nullopt when it is fine.
 std::optional<std::string> validate(const Trajectory& t);
 
 }  // namespace exo

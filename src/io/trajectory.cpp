@@ -28,22 +28,24 @@ int episode_index(const std::string& name) {
 }
 
 void write_block(H5Writer& w, const std::string& path, const Block& b) {
-  w.write_matrix(path, static_cast<std::size_t>(b.values.rows()), static_cast<std::size_t>(b.values.cols()),
-                 b.values.data(), b.units, b.columns);
+  w.write_matrix(path, static_cast<std::size_t>(b.values.rows()),
+                 static_cast<std::size_t>(b.values.cols()), b.values.data(), b.units, b.columns);
 }
 
-Block read_block(const H5Reader& r, const std::string& file, const std::string& path, Eigen::Index samples) {
+Block read_block(const H5Reader& r, const std::string& file, const std::string& path,
+                 Eigen::Index samples) {
   const Matrix m = r.read_matrix(path);
   if (static_cast<Eigen::Index>(m.rows) != samples)
-    throw InputError(file, path + ": expected " + std::to_string(samples) + " rows (one per time sample), got " +
-                                   std::to_string(m.rows));
+    throw InputError(file, path + ": expected " + std::to_string(samples) +
+                               " rows (one per time sample), got " + std::to_string(m.rows));
   Block b;
   b.units = r.has_attribute(path, "units") ? r.read_string_attribute(path, "units") : "";
   b.columns = r.read_columns(path);
   if (b.columns.empty() && m.cols == 1) b.columns = {path.substr(path.rfind('/') + 1)};
   if (b.columns.size() != m.cols)
-    throw InputError(file, path + ": expected " + std::to_string(m.cols) + " names in attribute columns, got " +
-                                   std::to_string(b.columns.size()));
+    throw InputError(file, path + ": expected " + std::to_string(m.cols) +
+                               " names in attribute columns, got " +
+                               std::to_string(b.columns.size()));
   b.values = Eigen::Map<const RowMatrix>(m.data.data(), static_cast<Eigen::Index>(m.rows),
                                          static_cast<Eigen::Index>(m.cols));
   return b;
@@ -56,7 +58,8 @@ Trajectory read_episode(const H5Reader& r, const std::string& file, const std::s
   const Matrix time = r.read_matrix(time_path);
   if (time.cols != 1)
     throw InputError(file, time_path + ": expected 1 column, got " + std::to_string(time.cols));
-  t.time = Eigen::Map<const Eigen::VectorXd>(time.data.data(), static_cast<Eigen::Index>(time.rows));
+  t.time =
+      Eigen::Map<const Eigen::VectorXd>(time.data.data(), static_cast<Eigen::Index>(time.rows));
   const std::vector<std::string> members = r.list(g);
   for (const auto& name : members) {
     if (name == "time") continue;
@@ -86,15 +89,18 @@ std::string episode_group_name(int i) {
   return buf;
 }
 
-void write_trajectories(H5Writer& w, const std::vector<Trajectory>& episodes, const std::string& parent) {
+void write_trajectories(H5Writer& w, const std::vector<Trajectory>& episodes,
+                        const std::string& parent) {
   if (!(parent.empty() || parent == "/")) w.create_group(parent);
   for (std::size_t e = 0; e < episodes.size(); ++e) {
     const Trajectory& t = episodes[e];
     const std::string g = join(parent, episode_group_name(static_cast<int>(e)));
     if (auto err = validate(t)) throw InputError(w.path(), g + ": " + *err);
-    if (t.samples() == 0) throw InputError(w.path(), g + ": expected at least one time sample, got none");
+    if (t.samples() == 0)
+      throw InputError(w.path(), g + ": expected at least one time sample, got none");
     w.create_group(g);
-    w.write_matrix(g + "/time", static_cast<std::size_t>(t.samples()), 1, t.time.data(), "s", {"time"});
+    w.write_matrix(g + "/time", static_cast<std::size_t>(t.samples()), 1, t.time.data(), "s",
+                   {"time"});
     for (const auto& [name, member] : kTrajectoryBlocks)
       if (!(t.*member).empty()) write_block(w, g + "/" + name, t.*member);
     for (const auto& [name, b] : t.extra)

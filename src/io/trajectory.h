@@ -1,8 +1,9 @@
-// Trajectories in HDF5, in DESIGN.md's layout: one group per episode (`episode_000`, `episode_001`, …) under a
-// parent group, holding 2-D datasets `time` [s] (one column "time"), `q`, `qdot`, `grf_r`, `grf_l`,
-// `trunk_velocity`, `metabolic_power`, `excitation`, `activation`, `exo_torque`, `limit_torque` (and any extra
-// blocks), each with a `units` attribute and a `columns` attribute; the episode group carries `seed` (int64),
-// `fell` (int64 0/1) and `duration` (double, [s]). Empty blocks are not written and read back empty.
+// Trajectories in HDF5, in DESIGN.md's layout: one group per episode (`episode_000`, `episode_001`,
+// …) under a parent group, holding 2-D datasets `time` [s] (one column "time"), `q`, `qdot`,
+// `grf_r`, `grf_l`, `trunk_velocity`, `metabolic_power`, `excitation`, `activation`, `exo_torque`,
+// `limit_torque` (and any extra blocks), each with a `units` attribute and a `columns` attribute;
+// the episode group carries `seed` (int64), `fell` (int64 0/1) and `duration` (double, [s]). Empty
+// blocks are not written and read back empty.
 #pragma once
 
 #include <string>
@@ -16,16 +17,18 @@ namespace exo::io {
 /// The episode group name for index `i` ("episode_000"; more digits past 999).
 std::string episode_group_name(int i);
 
-/// Writes `episodes` as `<parent>/episode_000`, … into an open writer (parent "/" = the root; other parents are
-/// created). Throws InputError naming the episode when one fails exo::validate() or has no samples.
+/// Writes `episodes` as `<parent>/episode_000`, … into an open writer (parent "/" = the root; other
+/// parents are created). Throws InputError naming the episode when one fails exo::validate() or has
+/// no samples.
 void write_trajectories(H5Writer& writer, const std::vector<Trajectory>& episodes,
                         const std::string& parent = "/");
 
-/// Reads every `episode_NNN` group under `parent` in index order. Members with a `units` attribute that are not
-/// named blocks become Trajectory::extra (sorted by name); other members are ignored. A missing `columns`
-/// attribute reads as the empty list only for single-column datasets. Throws InputError naming the file and
-/// dataset (`file` is the name used in messages) for a missing `time`, row counts that disagree, a `columns`
-/// attribute of the wrong length, or missing episode attributes.
+/// Reads every `episode_NNN` group under `parent` in index order. Members with a `units` attribute
+/// that are not named blocks become Trajectory::extra (sorted by name); other members are ignored.
+/// A missing `columns` attribute reads as the empty list only for single-column datasets. Throws
+/// InputError naming the file and dataset (`file` is the name used in messages) for a missing
+/// `time`, row counts that disagree, a `columns` attribute of the wrong length, or missing episode
+/// attributes.
 std::vector<Trajectory> read_trajectories(const H5Reader& reader, const std::string& file,
                                           const std::string& parent = "/");
 

@@ -13,7 +13,8 @@ namespace {
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 /* feature groups of one episode from row `first` on; contact left in newtons */
-EpisodeFeatures extract_episode(const Trajectory& t, const ComparisonOptions& o, const std::string& where) {
+EpisodeFeatures extract_episode(const Trajectory& t, const ComparisonOptions& o,
+                                const std::string& where) {
   if (auto e = validate(t)) throw InputError(where, *e);
   EpisodeFeatures f;
   if (t.samples() == 0) return f;
@@ -30,10 +31,11 @@ EpisodeFeatures extract_episode(const Trajectory& t, const ComparisonOptions& o,
   if (n == 1) {
     f.metabolic_cost = power[0] / o.body_mass;
   } else if (n > 1) {
-    f.metabolic_cost =
-        integrate_linear(f.time, power, f.time[0], f.time[n - 1]) / (f.time[n - 1] - f.time[0]) / o.body_mass;
+    f.metabolic_cost = integrate_linear(f.time, power, f.time[0], f.time[n - 1]) /
+                       (f.time[n - 1] - f.time[0]) / o.body_mass;
   }
-  const GaitEvents ev = compute_gait_events(t, o.body_mass * o.gravity, o.events, t0 + o.skip_initial);
+  const GaitEvents ev =
+      compute_gait_events(t, o.body_mass * o.gravity, o.events, t0 + o.skip_initial);
   for (Stride s : ev.strides_r) {
     s.start -= t0, s.end -= t0, s.toe_off -= t0;
     f.strides.push_back(s);
@@ -73,14 +75,17 @@ void add_to(EpisodeFeatures& sum, const EpisodeFeatures& x) {
   sum.joint += x.joint, sum.full += x.full, sum.trunk += x.trunk, sum.contact += x.contact;
 }
 
-void scale(EpisodeFeatures& f, double k) { f.joint *= k, f.full *= k, f.trunk *= k, f.contact *= k; }
+void scale(EpisodeFeatures& f, double k) {
+  f.joint *= k, f.full *= k, f.trunk *= k, f.contact *= k;
+}
 
 /* error sums over paired rows */
 struct Sums {
   double se_joint = 0, ae_joint = 0, se_trunk = 0, se_contact = 0, se_z = 0, rows = 0;
 };
 
-void add_rows(Sums& s, const EpisodeFeatures& x, const EpisodeFeatures& y, const Eigen::RowVectorXd& sd) {
+void add_rows(Sums& s, const EpisodeFeatures& x, const EpisodeFeatures& y,
+              const Eigen::RowVectorXd& sd) {
   s.se_joint += (x.joint - y.joint).squaredNorm();
   s.ae_joint += (x.joint - y.joint).cwiseAbs().sum();
   s.se_trunk += (x.trunk - y.trunk).squaredNorm();
@@ -89,8 +94,8 @@ void add_rows(Sums& s, const EpisodeFeatures& x, const EpisodeFeatures& y, const
   s.rows += static_cast<double>(x.joint.rows());
 }
 
-void add_pair(Sums& s, const EpisodeFeatures& x, Eigen::Index i, const EpisodeFeatures& y, Eigen::Index j,
-              const Eigen::RowVectorXd& sd) {
+void add_pair(Sums& s, const EpisodeFeatures& x, Eigen::Index i, const EpisodeFeatures& y,
+              Eigen::Index j, const Eigen::RowVectorXd& sd) {
   s.se_joint += (x.joint.row(i) - y.joint.row(j)).squaredNorm();
   s.ae_joint += (x.joint.row(i) - y.joint.row(j)).cwiseAbs().sum();
   s.se_trunk += (x.trunk.row(i) - y.trunk.row(j)).squaredNorm();
@@ -131,19 +136,22 @@ std::optional<std::string> ComparisonOptions::validate() const {
   if (!(body_mass > 0 && std::isfinite(body_mass)))
     return "body_mass: expected a mass > 0 kg, got " + std::to_string(body_mass);
   if (!(gravity > 0)) return "gravity: expected a value > 0, got " + std::to_string(gravity);
-  if (!(skip_initial >= 0)) return "skip_initial: expected a time >= 0 s, got " + std::to_string(skip_initial);
-  if (joint_features.empty() || full_features.empty() || trunk_features.empty() || contact_features.empty())
+  if (!(skip_initial >= 0))
+    return "skip_initial: expected a time >= 0 s, got " + std::to_string(skip_initial);
+  if (joint_features.empty() || full_features.empty() || trunk_features.empty() ||
+      contact_features.empty())
     return std::string("features: expected non-empty feature lists, got an empty one");
   if (cycle_points < 2) return "cycle_points: expected >= 2, got " + std::to_string(cycle_points);
   if (!(dtw.band_fraction >= 0 && dtw.min_band >= 1))
-    return "dtw: expected band_fraction >= 0 and min_band >= 1, got " + std::to_string(dtw.band_fraction) + ", " +
-           std::to_string(dtw.min_band);
+    return "dtw: expected band_fraction >= 0 and min_band >= 1, got " +
+           std::to_string(dtw.band_fraction) + ", " + std::to_string(dtw.min_band);
   if (!(min_std > 0)) return "min_std: expected a value > 0, got " + std::to_string(min_std);
   return events.validate();
 }
 
 double integrate_linear(const Eigen::VectorXd& time, const Eigen::VectorXd& v, double a, double b) {
-  EXO_DEMAND(time.size() == v.size() && time.size() > 0 && a <= b, "integrate_linear: bad arguments");
+  EXO_DEMAND(time.size() == v.size() && time.size() > 0 && a <= b,
+             "integrate_linear: bad arguments");
   auto value_at = [&](Eigen::Index k, double s) {  // on segment k..k+1
     const double w = (s - time[k]) / (time[k + 1] - time[k]);
     return (1 - w) * v[k] + w * v[k + 1];
@@ -167,7 +175,8 @@ Eigen::VectorXd total_metabolic_power(const Trajectory& t, const std::string& to
 
 Reference make_reference(const std::vector<Trajectory>& healthy, const ComparisonOptions& o) {
   if (auto e = o.validate()) throw InputError("comparison options", *e);
-  if (healthy.empty()) throw InputError("healthy reference", "expected at least one episode, got none");
+  if (healthy.empty())
+    throw InputError("healthy reference", "expected at least one episode, got none");
   Reference r;
   r.options = o;
   r.time_window = std::numeric_limits<double>::infinity();
@@ -176,7 +185,8 @@ Reference make_reference(const std::vector<Trajectory>& healthy, const Compariso
     const std::string where = "healthy episode " + std::to_string(k);
     r.episodes.push_back(extract_episode(healthy[k], o, where));
     const EpisodeFeatures& e = r.episodes.back();
-    if (e.time.size() == 0) throw InputError(where, "expected samples after skip_initial, got none");
+    if (e.time.size() == 0)
+      throw InputError(where, "expected samples after skip_initial, got none");
     full.push_back(e.full);
     contact.push_back(e.contact);
     r.metabolic_cost += e.metabolic_cost / static_cast<double>(healthy.size());
@@ -197,7 +207,8 @@ Reference make_reference(const std::vector<Trajectory>& healthy, const Compariso
   return r;
 }
 
-Comparison compare_to_reference(const Reference& r, const Trajectory& rollout, Alignment alignment) {
+Comparison compare_to_reference(const Reference& r, const Trajectory& rollout,
+                                Alignment alignment) {
   const ComparisonOptions& o = r.options;
   EpisodeFeatures x = extract_episode(rollout, o, "rollout");
   normalise_contact(x, o, r.contact_stats);

@@ -1,30 +1,34 @@
-// Distances of rollouts from the healthy reference: the paper's MSE, MAE and dissimilarity (Table 1), under
-// three alignments of rollouts that differ in length and phase.
+// Distances of rollouts from the healthy reference: the paper's MSE, MAE and dissimilarity
+// (Table 1), under three alignments of rollouts that differ in length and phase.
 //
-// Definitions (copied into the README). Each episode's time is taken relative to its first sample and its rows
-// before `skip_initial` are dropped. Feature groups (features.h): J = joint angles [rad] (7), Z = full joint
-// trajectories (17, z-scored with the healthy pooled per-feature mean and SD), V = trunk velocity [m/s] (3),
-// G = both feet's GRF (6), normalised by body weight (default; or z-scored, or raw newtons).
+// Definitions (copied into the README). Each episode's time is taken relative to its first
+// sample, and its rows before `skip_initial` are dropped. Feature groups (features.h):
+//   J = joint angles [rad] (7); Z = full joint trajectories (17, z-scored with the healthy pooled
+//   per-feature mean and SD); V = trunk velocity [m/s] (3); G = both feet's GRF (6), divided by
+//   body weight (default; or z-scored, or raw newtons).
 // For one rollout x and an alignment that pairs rows of x with rows of a reference y:
-//   mse  = MSE(J_x, J_y) [rad²] and mae = MAE(J_x, J_y) [rad] (summed over features, averaged over pairs);
-//   metabolic_difference = |C_x − C_ref| [W/kg], C = time-average of the total metabolic power over the episode
-//     (trapezoid over the kept rows; column "total", else the sum of all columns) / body mass, C_ref = mean of the
-//     healthy episodes' C (independent of the alignment);
-//   trunk_velocity_mse = MSE(V_x, V_y) [(m/s)²]; grf_mse = MSE(G_x, G_y) [BW²];
+//   mse = MSE(J_x, J_y) [rad²], mae = MAE(J_x, J_y) [rad] (summed over features, averaged over
+//     the pairs);
+//   metabolic_difference = |C_x − C_ref| [W/kg], C = time-average of the total metabolic power
+//     over the kept rows (trapezoid; column "total", else the sum of all columns) / body mass,
+//     C_ref = mean C of the healthy episodes (independent of the alignment);
+//   trunk_velocity_mse = MSE(V_x, V_y) [(m/s)²];  grf_mse = MSE(G_x, G_y) [BW²];
 //   standardised_mse = MSE(z(Z_x), z(Z_y)) [1];
-//   dissimilarity = metabolic_difference + trunk_velocity_mse + grf_mse + standardised_mse (a plain sum of
-//     values in their units, as the paper describes it).
+//   dissimilarity = metabolic_difference + trunk_velocity_mse + grf_mse + standardised_mse
+//     (a plain sum of the values in their units, as the paper describes it).
 // Alignments:
-//   kTime — row i of x (relative time τ_i) against the healthy mean at τ_i (each healthy episode linearly
-//     interpolated at τ_i, then averaged), over τ ≤ the shortest of x and the healthy episodes.
-//   kGaitCycle — each complete right-leg stride of x (heel strike to heel strike, gait_events.h) resampled to
-//     `cycle_points` points (0–100 %) against the healthy mean cycle (all right strides of all healthy episodes,
-//     resampled the same way and averaged); averages run over all points of all strides. Needs ≥ 1 stride in x
-//     and in the reference, otherwise the result is invalid.
-//   kDtw — x against each healthy episode y_k separately along the banded DTW path (dtw.h) of their z-scored
-//     full joint trajectories; averages run over the path's cells; the result is the mean over the y_k.
-// An invalid result (nothing to pair) has NaN in every alignment-dependent value; summaries leave NaN out and
-// count it as missing.
+//   kTime: row i of x (relative time τ_i) against the healthy mean at τ_i (each healthy episode
+//     linearly interpolated at τ_i, then averaged), for τ_i up to the end of the shorter of x and
+//     the shortest healthy episode.
+//   kGaitCycle: each complete right-leg stride of x (heel strike to heel strike, gait_events.h),
+//     resampled to `cycle_points` points (0–100 %), against the healthy mean cycle (all right
+//     strides of all healthy episodes, resampled the same way and averaged); averages run over
+//     all points of all strides. Needs ≥ 1 stride in x and in the reference, else invalid.
+//   kDtw: x against each healthy episode y_k separately, along the banded DTW path (dtw.h) of
+//     their z-scored full joint trajectories; averages run over the path's cells; the result is
+//     the mean over the y_k.
+// An invalid result (nothing to pair) has NaN in every alignment-dependent value; summaries leave
+// NaN out and count it as missing.
 #pragma once
 
 #include <optional>
@@ -47,7 +51,8 @@ enum class Alignment {
 /// "time", "gait_cycle", "dtw".
 const char* to_string(Alignment a);
 /// All alignments, in declaration order.
-inline constexpr Alignment kAllAlignments[] = {Alignment::kTime, Alignment::kGaitCycle, Alignment::kDtw};
+inline constexpr Alignment kAllAlignments[] = {Alignment::kTime, Alignment::kGaitCycle,
+                                               Alignment::kDtw};
 
 /// How the ground-contact-force term is scaled before its MSE.
 enum class GrfNormalisation {
@@ -58,19 +63,19 @@ enum class GrfNormalisation {
 
 /// Settings of the comparison; defaults as documented above.
 struct ComparisonOptions {
-  double body_mass = 0;          ///< subject mass [kg]; required (> 0), for W/kg and BW.
-  double gravity = 9.80665;      ///< [m/s²]
-  double skip_initial = 0;       ///< rows with relative time < this are dropped from every episode [s].
-  std::vector<Feature> joint_features = joint_angle_features();    ///< J.
-  std::vector<Feature> full_features = full_joint_features();      ///< Z.
-  std::vector<Feature> trunk_features = trunk_velocity_features(); ///< V.
-  std::vector<Feature> contact_features = grf_features();          ///< G.
+  double body_mass = 0;      ///< subject mass [kg]; required (> 0), for W/kg and BW.
+  double gravity = 9.80665;  ///< [m/s²]
+  double skip_initial = 0;   ///< rows with relative time < this are dropped from every episode [s].
+  std::vector<Feature> joint_features = joint_angle_features();     ///< J.
+  std::vector<Feature> full_features = full_joint_features();       ///< Z.
+  std::vector<Feature> trunk_features = trunk_velocity_features();  ///< V.
+  std::vector<Feature> contact_features = grf_features();           ///< G.
   GrfNormalisation grf_normalisation = GrfNormalisation::kBodyWeight;
   std::string metabolic_total_column = "total";  ///< column of metabolic_power used as the total.
-  GaitEventOptions events;       ///< heel-strike detection for kGaitCycle.
-  int cycle_points = 101;        ///< points per gait cycle (0, 1, …, 100 %).
-  DtwOptions dtw;                ///< band for kDtw.
-  double min_std = 1e-6;         ///< floor of the z-scoring SD (feature units).
+  GaitEventOptions events;                       ///< heel-strike detection for kGaitCycle.
+  int cycle_points = 101;                        ///< points per gait cycle (0, 1, …, 100 %).
+  DtwOptions dtw;                                ///< band for kDtw.
+  double min_std = 1e-6;                         ///< floor of the z-scoring SD (feature units).
 
   /// An "expected …, got …" message when an option is out of range, else nullopt.
   std::optional<std::string> validate() const;
@@ -78,13 +83,13 @@ struct ComparisonOptions {
 
 /// One episode's feature groups (rows with relative time ≥ skip_initial).
 struct EpisodeFeatures {
-  Eigen::VectorXd time;  ///< time since the episode's first sample [s].
-  RowMatrix joint;       ///< J [rad].
-  RowMatrix full;        ///< Z, raw units (z-scored when compared).
-  RowMatrix trunk;       ///< V [m/s].
-  RowMatrix contact;     ///< G, normalised per ComparisonOptions::grf_normalisation.
-  double metabolic_cost = 0;     ///< C [W/kg].
-  std::vector<Stride> strides;   ///< right-leg strides (relative time).
+  Eigen::VectorXd time;         ///< time since the episode's first sample [s].
+  RowMatrix joint;              ///< J [rad].
+  RowMatrix full;               ///< Z, raw units (z-scored when compared).
+  RowMatrix trunk;              ///< V [m/s].
+  RowMatrix contact;            ///< G, normalised per ComparisonOptions::grf_normalisation.
+  double metabolic_cost = 0;    ///< C [W/kg].
+  std::vector<Stride> strides;  ///< right-leg strides (relative time).
 };
 
 /// The healthy reference, prepared once and compared against many rollouts.
@@ -95,8 +100,9 @@ struct Reference {
   FeatureStats contact_stats;  ///< pooled stats of the raw GRF [N] (used by kStandardised).
   double metabolic_cost = 0;   ///< mean C of the healthy episodes [W/kg].
   double time_window = 0;      ///< the shortest healthy episode's last relative time [s].
-  EpisodeFeatures mean_cycle;  ///< mean gait cycle (cycle_points rows; `time` = 0…1 fraction of the cycle).
-  int cycle_strides = 0;       ///< strides averaged into mean_cycle (0: no cycle alignment possible).
+  /// Mean gait cycle: cycle_points rows; `time` = 0…1, the fraction of the cycle.
+  EpisodeFeatures mean_cycle;
+  int cycle_strides = 0;  ///< strides averaged into mean_cycle (0: no cycle alignment possible).
 };
 
 /// Prepares the reference from the healthy episodes (≥ 1). Throws InputError for invalid options or
@@ -106,11 +112,12 @@ Reference make_reference(const std::vector<Trajectory>& healthy, const Compariso
 /// One rollout's distances from the reference.
 struct Comparison {
   Alignment alignment = Alignment::kTime;
-  bool valid = false;          ///< false when nothing could be paired (values NaN).
-  double pairs = 0;            ///< paired rows (time samples, cycle points × strides, mean DTW path length).
-  int strides = 0;             ///< strides used (kGaitCycle).
-  double mse = 0;              ///< joint angles [rad²].
-  double mae = 0;              ///< joint angles [rad].
+  bool valid = false;  ///< false when nothing could be paired (values NaN).
+  /// Paired rows: time samples, cycle points × strides, or the mean DTW path length.
+  double pairs = 0;
+  int strides = 0;                  ///< strides used (kGaitCycle).
+  double mse = 0;                   ///< joint angles [rad²].
+  double mae = 0;                   ///< joint angles [rad].
   double metabolic_difference = 0;  ///< |C_x − C_ref| [W/kg].
   double trunk_velocity_mse = 0;    ///< [(m/s)²]
   double grf_mse = 0;               ///< [BW²] (kBodyWeight), [1] or [N²]: see grf_units.
@@ -118,13 +125,14 @@ struct Comparison {
   double standardised_mse = 0;      ///< [1]
   double dissimilarity = 0;         ///< sum of the four terms above.
 
-  /// The values as a named list (mse, mae, dissimilarity, metabolic_difference, trunk_velocity_mse, grf_mse,
-  /// standardised_mse) with units.
+  /// The values as a named list (mse, mae, dissimilarity, metabolic_difference, trunk_velocity_mse,
+  /// grf_mse, standardised_mse) with units.
   std::vector<NamedValue> named() const;
 };
 
 /// The distances of `rollout` from `reference` under `alignment`.
-Comparison compare_to_reference(const Reference& reference, const Trajectory& rollout, Alignment alignment);
+Comparison compare_to_reference(const Reference& reference, const Trajectory& rollout,
+                                Alignment alignment);
 
 /// All rollouts of one condition, and their mean ± SD.
 struct ConditionComparison {
@@ -133,13 +141,17 @@ struct ConditionComparison {
   std::vector<NamedStat> summary;  ///< per Comparison::named() entry.
 };
 /// compare_to_reference for every rollout, then summarise.
-ConditionComparison compare_condition(const Reference& reference, const std::vector<Trajectory>& rollouts,
-                                      Alignment alignment);
+ConditionComparison compare_condition(const Reference& reference,
+                                      const std::vector<Trajectory>& rollouts, Alignment alignment);
 
-/// ∫_a^b of the piecewise-linear interpolant of (time, values) [value·s]; a ≤ b within the sampled range.
-double integrate_linear(const Eigen::VectorXd& time, const Eigen::VectorXd& values, double a, double b);
+/// ∫_a^b of the piecewise-linear interpolant of (time, values) [value·s]; a ≤ b within the sampled
+/// range.
+double integrate_linear(const Eigen::VectorXd& time, const Eigen::VectorXd& values, double a,
+                        double b);
 
-/// The total metabolic power column of `t` [W] (`total_column` if present, else the sum of all columns).
-Eigen::VectorXd total_metabolic_power(const Trajectory& t, const std::string& total_column = "total");
+/// The total metabolic power column of `t` [W] (`total_column` if present, else the sum of all
+/// columns).
+Eigen::VectorXd total_metabolic_power(const Trajectory& t,
+                                      const std::string& total_column = "total");
 
 }  // namespace exo::metrics

@@ -9,11 +9,15 @@
 namespace exo::metrics {
 
 DtwResult compute_dtw(const RowMatrix& a, const RowMatrix& b, const DtwOptions& o) {
-  EXO_DEMAND(a.rows() > 0 && b.rows() > 0 && a.cols() == b.cols(), "DTW needs non-empty sequences of equal width");
+  EXO_DEMAND(a.rows() > 0 && b.rows() > 0 && a.cols() == b.cols(),
+             "DTW needs non-empty sequences of equal width");
   const Eigen::Index n = a.rows(), m = b.rows();
   const double slope = n > 1 ? static_cast<double>(m - 1) / static_cast<double>(n - 1) : 0.0;
-  int w = std::max(o.min_band, static_cast<int>(std::ceil(o.band_fraction * static_cast<double>(std::max(n, m)))));
-  if (n > 1 && m > 1) w = std::max({w, static_cast<int>(std::ceil(slope)), static_cast<int>(std::ceil(1 / slope))});
+  int w =
+      std::max(o.min_band,
+               static_cast<int>(std::ceil(o.band_fraction * static_cast<double>(std::max(n, m)))));
+  if (n > 1 && m > 1)
+    w = std::max({w, static_cast<int>(std::ceil(slope)), static_cast<int>(std::ceil(1 / slope))});
   /* band rows: lo[i] .. hi[i] */
   std::vector<Eigen::Index> lo(n), hi(n);
   for (Eigen::Index i = 0; i < n; ++i) {
@@ -35,7 +39,8 @@ DtwResult compute_dtw(const RowMatrix& a, const RowMatrix& b, const DtwOptions& 
   for (Eigen::Index i = 0; i < n; ++i)
     for (Eigen::Index j = lo[i]; j <= hi[i]; ++j) {
       const double d = (a.row(i) - b.row(j)).squaredNorm();
-      double best = (i == 0 && j == 0) ? 0.0 : std::min({at(i - 1, j), at(i, j - 1), at(i - 1, j - 1)});
+      double best =
+          (i == 0 && j == 0) ? 0.0 : std::min({at(i - 1, j), at(i, j - 1), at(i - 1, j - 1)});
       acc[static_cast<std::size_t>(i * width + (j - lo[i]))] = d + best;
     }
   DtwResult r;

@@ -8,8 +8,9 @@
 namespace exo::metrics {
 
 std::vector<Feature> joint_angle_features() {
-  return {{"q", "pelvis_tilt"},  {"q", "hip_flexion_r"}, {"q", "knee_angle_r"}, {"q", "ankle_angle_r"},
-          {"q", "hip_flexion_l"}, {"q", "knee_angle_l"},  {"q", "ankle_angle_l"}};
+  return {{"q", "pelvis_tilt"},   {"q", "hip_flexion_r"}, {"q", "knee_angle_r"},
+          {"q", "ankle_angle_r"}, {"q", "hip_flexion_l"}, {"q", "knee_angle_l"},
+          {"q", "ankle_angle_l"}};
 }
 
 std::vector<Feature> full_joint_features() {
@@ -25,7 +26,8 @@ std::vector<Feature> trunk_velocity_features() {
 }
 
 std::vector<Feature> grf_features() {
-  return {{"grf_r", "x"}, {"grf_r", "y"}, {"grf_r", "z"}, {"grf_l", "x"}, {"grf_l", "y"}, {"grf_l", "z"}};
+  return {{"grf_r", "x"}, {"grf_r", "y"}, {"grf_r", "z"},
+          {"grf_l", "x"}, {"grf_l", "y"}, {"grf_l", "z"}};
 }
 
 const Block* find_block(const Trajectory& t, const std::string& name) {
@@ -39,8 +41,9 @@ RowMatrix extract_features(const Trajectory& t, const std::vector<Feature>& feat
   for (std::size_t f = 0; f < features.size(); ++f) {
     const Block* b = find_block(t, features[f].block);
     if (!b || b->empty())
-      throw InputError(features[f].block, "expected a recorded block for feature " + features[f].block + "." +
-                                              features[f].column + ", got none");
+      throw InputError(features[f].block, "expected a recorded block for feature " +
+                                              features[f].block + "." + features[f].column +
+                                              ", got none");
     const int c = b->column(features[f].block, features[f].column);
     x.col(static_cast<Eigen::Index>(f)) = b->values.col(c);
   }
@@ -48,19 +51,23 @@ RowMatrix extract_features(const Trajectory& t, const std::vector<Feature>& feat
 }
 
 double mean_squared_error(const RowMatrix& x, const RowMatrix& y) {
-  EXO_DEMAND(x.rows() == y.rows() && x.cols() == y.cols() && x.rows() > 0, "MSE needs equal, non-empty shapes");
+  EXO_DEMAND(x.rows() == y.rows() && x.cols() == y.cols() && x.rows() > 0,
+             "MSE needs equal, non-empty shapes");
   return (x - y).squaredNorm() / static_cast<double>(x.rows());
 }
 
 double mean_absolute_error(const RowMatrix& x, const RowMatrix& y) {
-  EXO_DEMAND(x.rows() == y.rows() && x.cols() == y.cols() && x.rows() > 0, "MAE needs equal, non-empty shapes");
+  EXO_DEMAND(x.rows() == y.rows() && x.cols() == y.cols() && x.rows() > 0,
+             "MAE needs equal, non-empty shapes");
   return (x - y).cwiseAbs().sum() / static_cast<double>(x.rows());
 }
 
 double standardised_mse(const RowMatrix& x, const RowMatrix& y, const Eigen::RowVectorXd& sd) {
-  EXO_DEMAND(x.rows() == y.rows() && x.cols() == y.cols() && x.rows() > 0, "MSE needs equal, non-empty shapes");
+  EXO_DEMAND(x.rows() == y.rows() && x.cols() == y.cols() && x.rows() > 0,
+             "MSE needs equal, non-empty shapes");
   EXO_DEMAND(sd.size() == x.cols() && (sd.array() > 0).all(), "one positive sd per feature");
-  return ((x - y).array().rowwise() / sd.array()).matrix().squaredNorm() / static_cast<double>(x.rows());
+  return ((x - y).array().rowwise() / sd.array()).matrix().squaredNorm() /
+         static_cast<double>(x.rows());
 }
 
 FeatureStats compute_feature_stats(const std::vector<RowMatrix>& data, double min_std) {

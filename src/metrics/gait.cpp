@@ -36,8 +36,8 @@ double symmetry_index(double r, double l) {
 }
 
 /* mean over strides of x (time × F) resampled at `points` per stride; empty if no stride */
-RowMatrix mean_cycle(const Eigen::VectorXd& time, const RowMatrix& x, const std::vector<Stride>& strides,
-                     int points) {
+RowMatrix mean_cycle(const Eigen::VectorXd& time, const RowMatrix& x,
+                     const std::vector<Stride>& strides, int points) {
   RowMatrix sum, tmp;
   for (const Stride& s : strides) {
     interpolate_rows(time, x, cycle_instants(s, points), tmp);
@@ -52,8 +52,8 @@ RowMatrix mean_cycle(const Eigen::VectorXd& time, const RowMatrix& x, const std:
 }
 
 /* mean over strides of max − min of each column of the resampled stride */
-Eigen::RowVectorXd mean_rom(const Eigen::VectorXd& time, const RowMatrix& x, const std::vector<Stride>& strides,
-                            int points) {
+Eigen::RowVectorXd mean_rom(const Eigen::VectorXd& time, const RowMatrix& x,
+                            const std::vector<Stride>& strides, int points) {
   Eigen::RowVectorXd sum = Eigen::RowVectorXd::Zero(x.cols());
   RowMatrix tmp;
   for (const Stride& s : strides) {
@@ -70,7 +70,8 @@ std::optional<std::string> GaitOptions::validate() const {
   if (!(body_mass > 0 && std::isfinite(body_mass)))
     return "body_mass: expected a mass > 0 kg, got " + std::to_string(body_mass);
   if (!(gravity > 0)) return "gravity: expected a value > 0, got " + std::to_string(gravity);
-  if (!(skip_initial >= 0)) return "skip_initial: expected a time >= 0 s, got " + std::to_string(skip_initial);
+  if (!(skip_initial >= 0))
+    return "skip_initial: expected a time >= 0 s, got " + std::to_string(skip_initial);
   if (cycle_points < 2) return "cycle_points: expected >= 2, got " + std::to_string(cycle_points);
   return events.validate();
 }
@@ -78,7 +79,8 @@ std::optional<std::string> GaitOptions::validate() const {
 GaitMetrics compute_gait_metrics(const Trajectory& t, const GaitOptions& o) {
   if (auto e = o.validate()) throw InputError("gait options", *e);
   if (auto e = validate(t)) throw InputError("rollout", *e);
-  if (t.samples() < 2) throw InputError("rollout", "expected at least 2 samples, got " + std::to_string(t.samples()));
+  if (t.samples() < 2)
+    throw InputError("rollout", "expected at least 2 samples, got " + std::to_string(t.samples()));
   if (t.q.empty()) throw InputError("q", "expected recorded coordinates, got none");
   const double bw = o.body_mass * o.gravity;
   const double t0 = t.time[0];
@@ -94,7 +96,8 @@ GaitMetrics compute_gait_metrics(const Trajectory& t, const GaitOptions& o) {
   const double travel = value_at(t.time, px, b) - value_at(t.time, px, a);
   g.walking_speed = b > a ? travel / (b - a) : kNaN;
   const Eigen::VectorXd power = total_metabolic_power(t, o.metabolic_total_column);
-  g.cost_of_transport = (b > a && travel > 0) ? integrate_linear(t.time, power, a, b) / (o.body_mass * travel) : kNaN;
+  g.cost_of_transport =
+      (b > a && travel > 0) ? integrate_linear(t.time, power, a, b) / (o.body_mass * travel) : kNaN;
 
   /* stride time, length, stance, peak GRF per leg */
   const std::vector<Stride>* legs[2] = {&ev.strides_r, &ev.strides_l};
@@ -110,7 +113,8 @@ GaitMetrics compute_gait_metrics(const Trajectory& t, const GaitOptions& o) {
     for (const Stride& st : *legs[s]) {
       times.push_back(st.duration());
       lengths.push_back(value_at(t.time, px, st.end) - value_at(t.time, px, st.start));
-      if (std::isfinite(st.toe_off)) stances.push_back(100.0 * (st.toe_off - st.start) / st.duration());
+      if (std::isfinite(st.toe_off))
+        stances.push_back(100.0 * (st.toe_off - st.start) / st.duration());
       double m = -std::numeric_limits<double>::infinity();
       for (Eigen::Index k = 0; k < t.samples(); ++k)
         if (t.time[k] >= st.start && t.time[k] <= st.end) m = std::max(m, grf[s]->values(k, fy));
@@ -128,9 +132,12 @@ GaitMetrics compute_gait_metrics(const Trajectory& t, const GaitOptions& o) {
   g.cadence = 120.0 / g.stride_time;
 
   /* range of motion and cycle profiles */
-  const RowMatrix right = extract_features(
-      t, {{"q", "pelvis_tilt"}, {"q", "hip_flexion_r"}, {"q", "knee_angle_r"}, {"q", "ankle_angle_r"}});
-  const RowMatrix left = extract_features(t, {{"q", "hip_flexion_l"}, {"q", "knee_angle_l"}, {"q", "ankle_angle_l"}});
+  const RowMatrix right = extract_features(t, {{"q", "pelvis_tilt"},
+                                               {"q", "hip_flexion_r"},
+                                               {"q", "knee_angle_r"},
+                                               {"q", "ankle_angle_r"}});
+  const RowMatrix left =
+      extract_features(t, {{"q", "hip_flexion_l"}, {"q", "knee_angle_l"}, {"q", "ankle_angle_l"}});
   const Eigen::RowVectorXd rom_r = mean_rom(t.time, right, ev.strides_r, o.cycle_points);
   const Eigen::RowVectorXd rom_l = mean_rom(t.time, left, ev.strides_l, o.cycle_points);
   g.rom = {rom_r[0], rom_r[1], rom_r[2], rom_r[3], rom_l[0], rom_l[1], rom_l[2]};
@@ -188,7 +195,8 @@ std::vector<NamedValue> GaitMetrics::named() const {
           {"symmetry_profile_rms_ankle", "rad", y.profile_rms_ankle}};
 }
 
-ConditionGait compute_condition_gait(const std::vector<Trajectory>& rollouts, const GaitOptions& o) {
+ConditionGait compute_condition_gait(const std::vector<Trajectory>& rollouts,
+                                     const GaitOptions& o) {
   ConditionGait out;
   std::vector<std::vector<NamedValue>> rows;
   for (const auto& t : rollouts) {
@@ -199,10 +207,12 @@ ConditionGait compute_condition_gait(const std::vector<Trajectory>& rollouts, co
   return out;
 }
 
-CycleProfile compute_cycle_profile(const std::vector<Trajectory>& rollouts, const std::vector<Feature>& features,
-                                   const std::string& leg, const GaitOptions& o) {
+CycleProfile compute_cycle_profile(const std::vector<Trajectory>& rollouts,
+                                   const std::vector<Feature>& features, const std::string& leg,
+                                   const GaitOptions& o) {
   if (auto e = o.validate()) throw InputError("gait options", *e);
-  if (leg != "r" && leg != "l") throw InputError("cycle profile", "expected leg \"r\" or \"l\", got \"" + leg + "\"");
+  if (leg != "r" && leg != "l")
+    throw InputError("cycle profile", "expected leg \"r\" or \"l\", got \"" + leg + "\"");
   CycleProfile p;
   p.features = features;
   p.percent = Eigen::VectorXd::LinSpaced(o.cycle_points, 0.0, 100.0);
@@ -210,10 +220,12 @@ CycleProfile compute_cycle_profile(const std::vector<Trajectory>& rollouts, cons
   for (const auto& t : rollouts) {
     if (auto e = validate(t)) throw InputError("rollout", *e);
     if (t.samples() < 2) continue;
-    const GaitEvents ev = compute_gait_events(t, o.body_mass * o.gravity, o.events, t.time[0] + o.skip_initial);
+    const GaitEvents ev =
+        compute_gait_events(t, o.body_mass * o.gravity, o.events, t.time[0] + o.skip_initial);
     const std::vector<Stride>& strides = leg == "r" ? ev.strides_r : ev.strides_l;
     if (strides.empty()) continue;
-    per_rollout.push_back(mean_cycle(t.time, extract_features(t, features), strides, o.cycle_points));
+    per_rollout.push_back(
+        mean_cycle(t.time, extract_features(t, features), strides, o.cycle_points));
   }
   const Eigen::Index f = static_cast<Eigen::Index>(features.size());
   p.rollouts = static_cast<int>(per_rollout.size());

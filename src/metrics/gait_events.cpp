@@ -11,10 +11,11 @@ std::optional<std::string> GaitEventOptions::validate() const {
   if (!(on_threshold_bw > 0 && on_threshold_bw < 1))
     return "on_threshold_bw: expected a fraction in (0, 1), got " + std::to_string(on_threshold_bw);
   if (!(off_threshold_bw >= 0 && off_threshold_bw < on_threshold_bw))
-    return "off_threshold_bw: expected 0 <= value < on_threshold_bw, got " + std::to_string(off_threshold_bw);
+    return "off_threshold_bw: expected 0 <= value < on_threshold_bw, got " +
+           std::to_string(off_threshold_bw);
   if (!(min_stride_time > 0 && max_stride_time > min_stride_time))
-    return "min_stride_time, max_stride_time: expected 0 < min < max, got " + std::to_string(min_stride_time) +
-           ", " + std::to_string(max_stride_time);
+    return "min_stride_time, max_stride_time: expected 0 < min < max, got " +
+           std::to_string(min_stride_time) + ", " + std::to_string(max_stride_time);
   return std::nullopt;
 }
 
@@ -29,7 +30,8 @@ double crossing(double t0, double f0, double t1, double f1, double level) {
 
 }  // namespace
 
-FootEvents detect_foot_events(const Eigen::VectorXd& time, const Eigen::VectorXd& f, double on, double off) {
+FootEvents detect_foot_events(const Eigen::VectorXd& time, const Eigen::VectorXd& f, double on,
+                              double off) {
   EXO_DEMAND(time.size() == f.size(), "time and force lengths differ");
   EXO_DEMAND(off >= 0 && off < on, "thresholds need 0 <= off < on");
   FootEvents ev;
@@ -54,7 +56,8 @@ std::vector<Stride> make_strides(const FootEvents& ev, const GaitEventOptions& o
     Stride s;
     s.start = ev.heel_strikes[i];
     s.end = ev.heel_strikes[i + 1];
-    if (s.start < t_from || s.duration() < o.min_stride_time || s.duration() > o.max_stride_time) continue;
+    if (s.start < t_from || s.duration() < o.min_stride_time || s.duration() > o.max_stride_time)
+      continue;
     while (to < ev.toe_offs.size() && ev.toe_offs[to] <= s.start) ++to;
     if (to < ev.toe_offs.size() && ev.toe_offs[to] < s.end) s.toe_off = ev.toe_offs[to];
     out.push_back(s);
@@ -62,7 +65,8 @@ std::vector<Stride> make_strides(const FootEvents& ev, const GaitEventOptions& o
   return out;
 }
 
-GaitEvents compute_gait_events(const Trajectory& t, double body_weight, const GaitEventOptions& o, double t_from) {
+GaitEvents compute_gait_events(const Trajectory& t, double body_weight, const GaitEventOptions& o,
+                               double t_from) {
   if (auto e = o.validate()) throw InputError("gait events", *e);
   EXO_DEMAND(body_weight > 0, "body weight must be > 0");
   GaitEvents g;
@@ -70,18 +74,22 @@ GaitEvents compute_gait_events(const Trajectory& t, double body_weight, const Ga
   const char* names[2] = {"grf_r", "grf_l"};
   FootEvents* feet[2] = {&g.right, &g.left};
   for (int s = 0; s < 2; ++s) {
-    if (blocks[s]->empty()) throw InputError(names[s], "expected a recorded ground reaction force, got none");
+    if (blocks[s]->empty())
+      throw InputError(names[s], "expected a recorded ground reaction force, got none");
     const int c = blocks[s]->column(names[s], o.vertical_column);
     const Eigen::VectorXd fy = blocks[s]->values.col(c);
-    *feet[s] = detect_foot_events(t.time, fy, o.on_threshold_bw * body_weight, o.off_threshold_bw * body_weight);
+    *feet[s] = detect_foot_events(t.time, fy, o.on_threshold_bw * body_weight,
+                                  o.off_threshold_bw * body_weight);
   }
   g.strides_r = make_strides(g.right, o, t_from);
   g.strides_l = make_strides(g.left, o, t_from);
   return g;
 }
 
-void interpolate_rows(const Eigen::VectorXd& time, const RowMatrix& x, const Eigen::VectorXd& at, RowMatrix& out) {
-  EXO_DEMAND(time.size() == x.rows() && time.size() > 0, "interpolate_rows: time and rows differ or are empty");
+void interpolate_rows(const Eigen::VectorXd& time, const RowMatrix& x, const Eigen::VectorXd& at,
+                      RowMatrix& out) {
+  EXO_DEMAND(time.size() == x.rows() && time.size() > 0,
+             "interpolate_rows: time and rows differ or are empty");
   out.resize(at.size(), x.cols());
   const Eigen::Index n = time.size();
   Eigen::Index k = 0;  // time[k] <= at[i] < time[k + 1] (monotone walk)

@@ -70,8 +70,9 @@ TEST(Trajectory, InconsistenciesAreReported) {
 }
 
 TEST(Trajectory, BlockTableCoversTheDesignLayout) {
-  const std::vector<std::string> expected = {"q",  "qdot", "grf_r", "grf_l", "trunk_velocity", "metabolic_power",
-                                             "excitation", "activation", "exo_torque", "limit_torque"};
+  const std::vector<std::string> expected = {
+      "q",          "qdot",       "grf_r",      "grf_l",       "trunk_velocity", "metabolic_power",
+      "excitation", "activation", "exo_torque", "limit_torque"};
   ASSERT_EQ(kTrajectoryBlocks.size(), expected.size());
   Trajectory t;
   for (std::size_t i = 0; i < expected.size(); ++i) {

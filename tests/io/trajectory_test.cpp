@@ -13,9 +13,11 @@
 namespace exo::io {
 namespace {
 
-const std::vector<std::string> kCoords(kTrajectoryCoordinates.begin(), kTrajectoryCoordinates.end());
+const std::vector<std::string> kCoords(kTrajectoryCoordinates.begin(),
+                                       kTrajectoryCoordinates.end());
 
-Block random_block(Rng& rng, const std::string& units, std::vector<std::string> cols, Eigen::Index n) {
+Block random_block(Rng& rng, const std::string& units, std::vector<std::string> cols,
+                   Eigen::Index n) {
   Block b = make_block(units, std::move(cols), n);
   for (Eigen::Index i = 0; i < b.values.size(); ++i) b.values.data()[i] = rng.normal();
   return b;
@@ -35,7 +37,8 @@ Trajectory random_episode(Rng& rng, Eigen::Index n, std::int64_t seed, bool fell
   t.metabolic_power = random_block(rng, "W", mcols, n);
   t.excitation = random_block(rng, "1", muscles, n);
   t.activation = random_block(rng, "1", muscles, n);
-  t.exo_torque = random_block(rng, "N*m", {"hip_flexion_r", "knee_angle_r", "hip_flexion_l", "knee_angle_l"}, n);
+  t.exo_torque = random_block(
+      rng, "N*m", {"hip_flexion_r", "knee_angle_r", "hip_flexion_l", "knee_angle_l"}, n);
   t.limit_torque = random_block(rng, "N*m", {"hip_flexion_r", "knee_angle_r"}, n);
   t.extra.emplace_back("cop_r", random_block(rng, "m", {"x", "y", "z"}, n));
   t.seed = seed;
@@ -54,7 +57,8 @@ void expect_same_block(const Block& a, const Block& b, const std::string& name) 
 
 void expect_same(const Trajectory& a, const Trajectory& b) {
   EXPECT_TRUE(a.time == b.time);
-  for (const auto& [name, member] : kTrajectoryBlocks) expect_same_block(a.*member, b.*member, name);
+  for (const auto& [name, member] : kTrajectoryBlocks)
+    expect_same_block(a.*member, b.*member, name);
   ASSERT_EQ(a.extra.size(), b.extra.size());
   for (std::size_t i = 0; i < a.extra.size(); ++i) {
     EXPECT_EQ(a.extra[i].first, b.extra[i].first);
@@ -109,7 +113,8 @@ TEST(TrajectoryH5, SeveralParentsInOneFile) {
     H5Writer w(p);
     w.set_provenance(sample_provenance());
     write_trajectories(w, {random_episode(rng, 10, 1, false)}, "/healthy");
-    write_trajectories(w, {random_episode(rng, 12, 2, false), random_episode(rng, 13, 3, true)}, "/corrected");
+    write_trajectories(w, {random_episode(rng, 12, 2, false), random_episode(rng, 13, 3, true)},
+                       "/corrected");
     w.commit();
   }
   const H5Reader r(p);
@@ -158,7 +163,8 @@ TEST(TrajectoryH5, ForeignFilesAreCheckedOnRead) {
     FAIL() << "no throw";
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("foreign.h5"), std::string::npos) << e.what();
-    EXPECT_NE(std::string(e.what()).find("/episode_000/q: expected 3 rows"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("/episode_000/q: expected 3 rows"), std::string::npos)
+        << e.what();
   }
   {
     H5Writer w(p);
@@ -170,10 +176,12 @@ TEST(TrajectoryH5, ForeignFilesAreCheckedOnRead) {
 }
 
 TEST(TrajectoryH5, LayoutAsSeenFromH5py) {
-  if (std::system("/usr/bin/python3 -c 'import h5py' 2>/dev/null") != 0) GTEST_SKIP() << "python3-h5py missing";
+  if (std::system("/usr/bin/python3 -c 'import h5py' 2>/dev/null") != 0)
+    GTEST_SKIP() << "python3-h5py missing";
   exo::testing::ScratchDir dir;
   Rng rng(7);
-  std::vector<Trajectory> eps = {random_episode(rng, 25, 9, false), random_episode(rng, 30, 10, true)};
+  std::vector<Trajectory> eps = {random_episode(rng, 25, 9, false),
+                                 random_episode(rng, 30, 10, true)};
   eps[1].q.values(4, 3) = 0.125;
   const std::string p = dir.file("layout.h5");
   save_trajectories(p, eps, sample_provenance());
@@ -183,8 +191,10 @@ TEST(TrajectoryH5, LayoutAsSeenFromH5py) {
          "f = h5py.File(sys.argv[1], 'r')\n"
          "assert sorted(f.keys()) == ['episode_000', 'episode_001'], list(f.keys())\n"
          "e = f['episode_001']\n"
-         "assert e.attrs['seed'] == 10 and e.attrs['fell'] == 1 and abs(e.attrs['duration'] - 0.29) < 1e-12\n"
-         "names = ['time','q','qdot','grf_r','grf_l','trunk_velocity','metabolic_power','excitation',\n"
+         "assert e.attrs['seed'] == 10 and e.attrs['fell'] == 1 and abs(e.attrs['duration'] - "
+         "0.29) < 1e-12\n"
+         "names = "
+         "['time','q','qdot','grf_r','grf_l','trunk_velocity','metabolic_power','excitation',\n"
          "         'activation','exo_torque','limit_torque','cop_r']\n"
          "assert sorted(e.keys()) == sorted(names), sorted(e.keys())\n"
          "for n in names:\n"
@@ -195,7 +205,8 @@ TEST(TrajectoryH5, LayoutAsSeenFromH5py) {
          "assert e['time'].attrs['units'] == 's' and list(e['time'].attrs['columns']) == ['time']\n"
          "assert list(e['q'].attrs['columns'])[3] == 'hip_flexion_r'\n"
          "assert e['q'][4, 3] == 0.125\n"
-         "assert list(e['grf_r'].attrs['columns']) == ['x', 'y', 'z'] and e['grf_r'].attrs['units'] == 'N'\n"
+         "assert list(e['grf_r'].attrs['columns']) == ['x', 'y', 'z'] and "
+         "e['grf_r'].attrs['units'] == 'N'\n"
          "assert list(e['metabolic_power'].attrs['columns'])[-1] == 'total'\n"
          "assert f.attrs['stage'] == 'evaluate'\n";
   EXPECT_EQ(std::system(("/usr/bin/python3 " + script + " " + p).c_str()), 0);

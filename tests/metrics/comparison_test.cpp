@@ -22,7 +22,8 @@ ComparisonOptions options_for(const WalkerSpec& s) {
 
 /* offsets every joint angle of q (the 7 features of the joint MSE) by c */
 Trajectory offset_angles(Trajectory t, double c) {
-  for (const auto& f : joint_angle_features()) t.q.values.col(t.q.find_column(f.column)).array() += c;
+  for (const auto& f : joint_angle_features())
+    t.q.values.col(t.q.find_column(f.column)).array() += c;
   return t;
 }
 
@@ -52,12 +53,15 @@ TEST(Comparison, ConstantOffsetGivesFTimesCSquared) {
   const Reference ref = make_reference({h}, options_for(s));
   const double c = 0.1;
   const Trajectory x = offset_angles(h, c);
-  /* z-scored: Σ over the offset features of (c / σ_f)² (the 7 angles are q features of the full set) */
+  /* z-scored: Σ over the offset features of (c / σ_f)² (the 7 angles are q features of the full
+   * set) */
   double z = 0;
   const auto full = full_joint_features();
   for (std::size_t f = 0; f < full.size(); ++f)
     if (full[f].block == "q" && full[f].column != "pelvis_ty")
-      z += c * c / (ref.full_stats.sd[static_cast<Eigen::Index>(f)] * ref.full_stats.sd[static_cast<Eigen::Index>(f)]);
+      z += c * c /
+           (ref.full_stats.sd[static_cast<Eigen::Index>(f)] *
+            ref.full_stats.sd[static_cast<Eigen::Index>(f)]);
   for (Alignment a : {Alignment::kTime, Alignment::kGaitCycle}) {
     const Comparison r = compare_to_reference(ref, x, a);
     EXPECT_NEAR(r.mse, 7 * c * c, 1e-12) << to_string(a);
@@ -135,11 +139,13 @@ TEST(Comparison, ReferenceIsTheHealthyMean) {
     const Comparison r = compare_to_reference(ref, h, a);
     EXPECT_NEAR(r.mse, 0.0, 1e-20) << to_string(a);
   }
-  /* DTW compares with each healthy episode in turn (7c² each unwarped); the warp minimises the z-scored cost,
-     which can only fall below the unwarped one, while the joint MSE along the warp stays near 7c² */
+  /* DTW compares with each healthy episode in turn (7c² each unwarped); the warp minimises the
+     z-scored cost, which can only fall below the unwarped one, while the joint MSE along the warp
+     stays near 7c² */
   const Comparison d = compare_to_reference(ref, h, Alignment::kDtw);
   const Comparison unwarped = compare_to_reference(ref, offset_angles(h, c), Alignment::kTime);
-  EXPECT_LE(d.standardised_mse, unwarped.standardised_mse + 1e-12);  // the same ∓c differences, unwarped
+  EXPECT_LE(d.standardised_mse,
+            unwarped.standardised_mse + 1e-12);  // the same ∓c differences, unwarped
   EXPECT_NEAR(d.mse, 7 * c * c, 0.2 * 7 * c * c);
 }
 
@@ -157,7 +163,8 @@ TEST(Comparison, DelayedRolloutIsZeroOnlyUnderDtw) {
     b.values.topRows(shift).rowwise() = v.row(0);
     b.values.bottomRows(v.rows()) = v;
   }
-  x.time = Eigen::VectorXd::LinSpaced(h.samples() + shift, 0.0, s.dt * static_cast<double>(h.samples() + shift - 1));
+  x.time = Eigen::VectorXd::LinSpaced(h.samples() + shift, 0.0,
+                                      s.dt * static_cast<double>(h.samples() + shift - 1));
   ASSERT_EQ(validate(x), std::nullopt);
   const Reference ref = make_reference({h}, options_for(s));
   const Comparison d = compare_to_reference(ref, x, Alignment::kDtw);
@@ -168,7 +175,8 @@ TEST(Comparison, DelayedRolloutIsZeroOnlyUnderDtw) {
 }
 
 TEST(Comparison, PhaseShiftedRolloutIsZeroPerGaitCycle) {
-  /* a rollout that starts 0.4 s later in its gait: time-aligned it differs, per gait cycle it does not */
+  /* a rollout that starts 0.4 s later in its gait: time-aligned it differs, per gait cycle it does
+   * not */
   const WalkerSpec s;
   WalkerSpec late = s;
   late.t_strike = s.t_strike + 0.4;
@@ -200,8 +208,8 @@ TEST(Comparison, TimeWindowAndInvalidResults) {
   EXPECT_TRUE(std::isnan(c.mse));
   EXPECT_TRUE(std::isnan(c.dissimilarity));
   /* mean ± SD over rollouts leaves the invalid one out and counts it */
-  const ConditionComparison cond =
-      compare_condition(ref, {offset_angles(h, 0.1), offset_angles(h, 0.2), shorter}, Alignment::kGaitCycle);
+  const ConditionComparison cond = compare_condition(
+      ref, {offset_angles(h, 0.1), offset_angles(h, 0.2), shorter}, Alignment::kGaitCycle);
   ASSERT_EQ(cond.rollouts.size(), 3u);
   ASSERT_EQ(cond.summary[0].name, "mse");
   EXPECT_EQ(cond.summary[0].units, "rad2");
@@ -240,7 +248,8 @@ TEST(Comparison, MetabolicCostIsTheTimeAverage) {
   const WalkerSpec s;
   Trajectory h = make_walker(s);
   const double T = h.time[h.samples() - 1];
-  for (Eigen::Index k = 0; k < h.samples(); ++k) h.metabolic_power.values(k, 1) = 200 + 200 * h.time[k] / T;
+  for (Eigen::Index k = 0; k < h.samples(); ++k)
+    h.metabolic_power.values(k, 1) = 200 + 200 * h.time[k] / T;
   const Reference ref = make_reference({h}, options_for(s));
   EXPECT_NEAR(ref.metabolic_cost, 300.0 / s.body_mass, 1e-9);
   /* without a "total" column, the columns are summed: 40 + 300 W */

@@ -20,7 +20,8 @@ double full_dtw_cost(const RowMatrix& a, const RowMatrix& b) {
   D(0, 0) = 0;
   for (Eigen::Index i = 1; i <= n; ++i)
     for (Eigen::Index j = 1; j <= m; ++j)
-      D(i, j) = (a.row(i - 1) - b.row(j - 1)).squaredNorm() + std::min({D(i - 1, j), D(i, j - 1), D(i - 1, j - 1)});
+      D(i, j) = (a.row(i - 1) - b.row(j - 1)).squaredNorm() +
+                std::min({D(i - 1, j), D(i, j - 1), D(i - 1, j - 1)});
   return D(n, m);
 }
 
@@ -98,7 +99,8 @@ TEST(Dtw, WideBandEqualsTheFullRecurrence) {
     EXPECT_GE(compute_dtw(a, b, {0.05, 1}).cost, r.cost - 1e-12);
     /* steps are (1,0), (0,1) or (1,1) */
     for (std::size_t k = 1; k < r.path.size(); ++k) {
-      const auto di = r.path[k].first - r.path[k - 1].first, dj = r.path[k].second - r.path[k - 1].second;
+      const auto di = r.path[k].first - r.path[k - 1].first,
+                 dj = r.path[k].second - r.path[k - 1].second;
       EXPECT_TRUE((di == 1 || di == 0) && (dj == 1 || dj == 0) && di + dj > 0);
     }
   }

@@ -84,7 +84,9 @@ TEST(Features, ZScoringUsesTheReferenceMeanAndSd) {
   EXPECT_EQ(za(1, 1), 0.0);
   /* the reference itself standardises to mean 0, SD 1 */
   Rng rng(3);
-  const RowMatrix r = (random_matrix(rng, 500, 3).array().rowwise() * Eigen::Array3d(2, 5, 0.1).transpose()).matrix();
+  const RowMatrix r =
+      (random_matrix(rng, 500, 3).array().rowwise() * Eigen::Array3d(2, 5, 0.1).transpose())
+          .matrix();
   const FeatureStats rs = compute_feature_stats({r});
   const RowMatrix z = standardise(r, rs);
   for (int f = 0; f < 3; ++f) {
@@ -94,7 +96,8 @@ TEST(Features, ZScoringUsesTheReferenceMeanAndSd) {
   /* standardised MSE = MSE of z-scores */
   RowMatrix shifted = r;
   shifted.col(1).array() += 0.7;
-  EXPECT_NEAR(standardised_mse(shifted, r, rs.sd), mean_squared_error(standardise(shifted, rs), z), 1e-12);
+  EXPECT_NEAR(standardised_mse(shifted, r, rs.sd), mean_squared_error(standardise(shifted, rs), z),
+              1e-12);
   EXPECT_NEAR(standardised_mse(shifted, r, rs.sd), 0.49 / (rs.sd[1] * rs.sd[1]), 1e-12);
 }
 
@@ -107,7 +110,8 @@ TEST(Features, ExtractPicksNamedColumns) {
   t.grf_r.values.col(1).setConstant(700);
   t.extra.emplace_back("cop_r", make_block("m", {"x"}, 4));
   t.extra.back().second.values.setConstant(-1);
-  const RowMatrix x = extract_features(t, {{"q", "knee_angle_l"}, {"grf_r", "y"}, {"q", "pelvis_tilt"}, {"cop_r", "x"}});
+  const RowMatrix x = extract_features(
+      t, {{"q", "knee_angle_l"}, {"grf_r", "y"}, {"q", "pelvis_tilt"}, {"cop_r", "x"}});
   ASSERT_EQ(x.rows(), 4);
   ASSERT_EQ(x.cols(), 4);
   EXPECT_EQ(x(2, 0), 7.0);

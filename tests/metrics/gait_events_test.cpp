@@ -14,7 +14,8 @@ namespace {
 using std::numbers::pi;
 
 TEST(GaitEvents, SinusoidalForceAtKnownCrossings) {
-  /* F = max(0, A sin(ω t)): contact from the crossing of `on` after kT, to the crossing of `off` before kT + T/2 */
+  /* F = max(0, A sin(ω t)): contact from the crossing of `on` after kT, to the crossing of `off`
+   * before kT + T/2 */
   const double A = 800, T = 1.0, w = 2 * pi / T, on = 40, off = 16;
   const Eigen::Index n = 4001;
   const Eigen::VectorXd time = Eigen::VectorXd::LinSpaced(n, 0.0, 4.0);

@@ -35,9 +35,11 @@ TEST(Gait, ConstantSpeedWalker) {
   EXPECT_NEAR(g.stride_length, s.speed * s.period, 1e-6);
   EXPECT_NEAR(g.stride_length_l, s.speed * s.period, 1e-6);
   EXPECT_NEAR(g.cadence, 120.0 / s.period, 1e-4);
-  /* stance from the on-crossing after the strike to the off-crossing before the end of the half-sine */
+  /* stance from the on-crossing after the strike to the off-crossing before the end of the
+   * half-sine */
   const double on = o.events.on_threshold_bw, off = o.events.off_threshold_bw;
-  const double stance = s.stance * (1 - std::asin(off / s.peak_bw) / pi - std::asin(on / s.peak_bw) / pi);
+  const double stance =
+      s.stance * (1 - std::asin(off / s.peak_bw) / pi - std::asin(on / s.peak_bw) / pi);
   EXPECT_NEAR(g.stance_r, 100 * stance / s.period, 1e-3);
   EXPECT_NEAR(g.stance_l, 100 * stance / s.period, 1e-3);
   /* the largest sample of a half-sine sampled every dt lies within one sample of the peak */
@@ -125,7 +127,8 @@ TEST(Gait, CycleProfileMeanAndSdOverRollouts) {
   WalkerSpec a, b;
   b.hip_amp_r = a.hip_amp_r + 0.1;
   const GaitOptions o = options_for(a);
-  const CycleProfile p = compute_cycle_profile({make_walker(a), make_walker(b)}, {{"q", "hip_flexion_r"}}, "r", o);
+  const CycleProfile p =
+      compute_cycle_profile({make_walker(a), make_walker(b)}, {{"q", "hip_flexion_r"}}, "r", o);
   EXPECT_EQ(p.rollouts, 2);
   ASSERT_EQ(p.mean.rows(), 101);
   EXPECT_DOUBLE_EQ(p.percent[100], 100.0);
@@ -137,7 +140,8 @@ TEST(Gait, CycleProfileMeanAndSdOverRollouts) {
     EXPECT_NEAR(p.mean(pt, 0), 0.5 * (va + vb), 1e-4) << pt;
     EXPECT_NEAR(p.sd(pt, 0), std::abs(va - vb) / std::sqrt(2.0), 1e-4) << pt;
   }
-  EXPECT_THROW((void)compute_cycle_profile({make_walker(a)}, {{"q", "hip_flexion_r"}}, "x", o), InputError);
+  EXPECT_THROW((void)compute_cycle_profile({make_walker(a)}, {{"q", "hip_flexion_r"}}, "x", o),
+               InputError);
 }
 
 TEST(Gait, OptionsAreChecked) {

@@ -1,5 +1,5 @@
-// A synthetic walker with closed-form gait: sinusoidal joint angles, half-sine vertical GRF per stance, constant
-// forward speed. Shared by the metrics tests.
+// A synthetic walker with closed-form gait: sinusoidal joint angles, half-sine vertical GRF per
+// stance, constant forward speed. Shared by the metrics tests.
 #pragma once
 
 #include <cmath>
@@ -9,24 +9,24 @@
 
 namespace exo::metrics::testing {
 
-/// Parameters of the synthetic gait (right heel strikes at t_strike + k·period, left half a period later; the
-/// gait is periodic, so a foot in stance at the first sample starts loaded).
+/// Parameters of the synthetic gait (right heel strikes at t_strike + k·period, left half a period
+/// later; the gait is periodic, so a foot in stance at the first sample starts loaded).
 struct WalkerSpec {
-  double duration = 6.0;      ///< [s]
-  double dt = 0.005;          ///< sample period [s]
-  double speed = 1.2;         ///< forward pelvis speed [m/s]
-  double period = 1.1;        ///< stride time [s]
-  double t_strike = 0.3;      ///< first right heel strike of the contact model [s]
-  double stance = 0.66;       ///< stance duration [s]
-  double peak_bw = 1.2;       ///< peak vertical GRF [BW]
-  double body_mass = 75.0;    ///< [kg]
-  double gravity = 9.80665;   ///< [m/s²]
+  double duration = 6.0;                    ///< [s]
+  double dt = 0.005;                        ///< sample period [s]
+  double speed = 1.2;                       ///< forward pelvis speed [m/s]
+  double period = 1.1;                      ///< stride time [s]
+  double t_strike = 0.3;                    ///< first right heel strike of the contact model [s]
+  double stance = 0.66;                     ///< stance duration [s]
+  double peak_bw = 1.2;                     ///< peak vertical GRF [BW]
+  double body_mass = 75.0;                  ///< [kg]
+  double gravity = 9.80665;                 ///< [m/s²]
   double hip_amp_r = 0.5, hip_amp_l = 0.5;  ///< hip amplitude [rad]
-  double knee_amp = 0.6;      ///< [rad]
-  double ankle_amp = 0.25;    ///< [rad]
-  double pelvis_amp = 0.05;   ///< pelvis tilt amplitude (twice per stride) [rad]
-  double metabolic_total = 300.0;  ///< constant total metabolic power [W]
-  double t0 = 0.0;            ///< time of the first sample [s]
+  double knee_amp = 0.6;                    ///< [rad]
+  double ankle_amp = 0.25;                  ///< [rad]
+  double pelvis_amp = 0.05;                 ///< pelvis tilt amplitude (twice per stride) [rad]
+  double metabolic_total = 300.0;           ///< constant total metabolic power [W]
+  double t0 = 0.0;                          ///< time of the first sample [s]
 };
 
 inline double body_weight(const WalkerSpec& s) { return s.body_mass * s.gravity; }
@@ -42,7 +42,8 @@ inline Trajectory make_walker(const WalkerSpec& s) {
   const Eigen::Index n = static_cast<Eigen::Index>(std::llround(s.duration / s.dt)) + 1;
   Trajectory t;
   t.time.resize(n);
-  const std::vector<std::string> coords(kTrajectoryCoordinates.begin(), kTrajectoryCoordinates.end());
+  const std::vector<std::string> coords(kTrajectoryCoordinates.begin(),
+                                        kTrajectoryCoordinates.end());
   t.q = make_block("rad|m", coords, n);
   t.qdot = make_block("rad/s|m/s", coords, n);
   t.grf_r = make_block("N", {"x", "y", "z"}, n);
