@@ -138,6 +138,17 @@ TEST_F(Runner, CommentsFormattingAndEquivalentNumbersRerunNothing) {
   EXPECT_TRUE(started(r.output).empty()) << r.output;
 }
 
+TEST_F(Runner, TouchingFilesWithoutChangingThemRerunsNothing) {
+  ASSERT_EQ(run().exit_code, 0);
+  const auto later = std::filesystem::file_time_type::clock::now() + std::chrono::hours(1);
+  for (const auto& e : std::filesystem::recursive_directory_iterator(dir_.path())) {
+    if (e.is_regular_file()) std::filesystem::last_write_time(e.path(), later);
+  }
+  auto r = run();
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_TRUE(started(r.output).empty()) << r.output;
+}
+
 TEST_F(Runner, ByteIdenticalOutputsDoNotMakeLaterStagesStale) {
   edit("b: {value: y}", "b: {value: y, constant: true}");
   ASSERT_EQ(run().exit_code, 0);
