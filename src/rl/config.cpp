@@ -74,8 +74,8 @@ void check(const Node& n, const std::optional<std::string>& err) {
 
 TrainerOptions make_trainer_options(const Node& node) {
   TrainerOptions o;
-  only_keys(node, {"seed", "total_steps", "threads", "normalize_observations", "episode_window", "policy", "ppo",
-                   "gail", "reward_weights"});
+  only_keys(node, {"seed", "total_steps", "threads", "normalize_observations", "normalize_rewards", "reward_clip",
+                   "episode_window", "policy", "ppo", "gail", "reward_weights"});
   if (const Node* c = node.find("seed")) {
     const std::int64_t s = c->as_int();
     if (s < 0) c->fail("expected a seed ≥ 0, got " + c->describe());
@@ -84,6 +84,8 @@ TrainerOptions make_trainer_options(const Node& node) {
   read(node, "total_steps", o.total_steps);
   read(node, "threads", o.threads);
   read(node, "normalize_observations", o.normalize_observations);
+  read(node, "normalize_rewards", o.normalize_rewards);
+  read(node, "reward_clip", o.reward_clip);
   read(node, "episode_window", o.episode_window);
   if (const Node* p = node.find("policy")) {
     only_keys(*p, {"actor_hidden", "critic_hidden", "activation", "initial_std"});

@@ -7,7 +7,8 @@
 namespace exo::rl {
 
 /// TrainerOptions from a map such as
-///   seed: 1, total_steps: 3e7, threads: 2, normalize_observations: true, episode_window: 100,
+///   seed: 1, total_steps: 3e7, threads: 2, normalize_observations: true, normalize_rewards: false,
+///   reward_clip: 10, episode_window: 100,
 ///   policy: {actor_hidden: [512, 512], critic_hidden: [512, 512], activation: tanh, initial_std: 0.5},
 ///   ppo: {learning_rate, anneal_lr, n_steps, n_epochs, minibatch_size, gamma, gae_lambda, clip_range,
 ///         clip_range_vf, ent_coef, vf_coef, target_kl, normalize_advantage, max_grad_norm, adam_eps},

@@ -66,6 +66,22 @@ void compute_gae(double gamma, double lambda, RolloutBuffer& buf) {
   buf.returns = buf.advantages + buf.values;
 }
 
+void scale_rewards(double gamma, double clip, RolloutBuffer& buf, Eigen::VectorXd& returns,
+                   RunningNormalizer& return_stats) {
+  const int T = buf.n_steps, N = buf.n_envs;
+  EXO_DEMAND(returns.size() == N && return_stats.size() == 1, "scale_rewards: wrong sizes");
+  for (int t = 0; t < T; ++t) {
+    for (int e = 0; e < N; ++e) returns[e] = returns[e] * gamma + buf.rewards[t * N + e];
+    return_stats.update(returns.transpose());
+    const double inv = 1.0 / std::sqrt(return_stats.var[0] + 1e-8);
+    for (int e = 0; e < N; ++e) {
+      const int i = t * N + e;
+      buf.rewards[i] = std::clamp(buf.rewards[i] * inv, -clip, clip);
+      if (buf.terminated[i] || buf.truncated[i]) returns[e] = 0.0;
+    }
+  }
+}
+
 double explained_variance(const Eigen::VectorXd& predicted, const Eigen::VectorXd& target) {
   auto var = [](const Eigen::VectorXd& x) { return (x.array() - x.mean()).square().mean(); };
   const double vy = var(target);

@@ -11,6 +11,7 @@
 
 #include "core/rng.h"
 #include "rl/mlp.h"
+#include "rl/normalizer.h"
 #include "rl/policy.h"
 #include "rl/worker_pool.h"
 
@@ -61,6 +62,12 @@ struct RolloutBuffer {
 /// GAE(γ, λ) over buf.rewards/values into buf.advantages and buf.returns. A terminated step has no successor value;
 /// a truncated step bootstraps from bootstrap_values; both cut the λ-recursion (SB3 buffers.py, rl-notes §1.5).
 void compute_gae(double gamma, double lambda, RolloutBuffer& buf);
+
+/// Reward scaling of SB3's VecNormalize (norm_reward): per step t, the running discounted return of each
+/// environment R ← γR + r is added to `return_stats` (1-D), r is divided by √(Var[R] + 1e-8) and clipped to ±clip,
+/// and R is reset where the episode ended. `returns` (N) carries R across rollouts. Operates on buf.rewards in place.
+void scale_rewards(double gamma, double clip, RolloutBuffer& buf, Eigen::VectorXd& returns,
+                   RunningNormalizer& return_stats);
 
 /// Explained variance 1 − Var[y − ŷ]/Var[y] (NaN when Var[y] = 0), as SB3 logs it.
 double explained_variance(const Eigen::VectorXd& predicted, const Eigen::VectorXd& target);

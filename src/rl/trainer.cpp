@@ -100,6 +100,7 @@ std::string hms(double s) {
 std::optional<std::string> TrainerOptions::validate() const {
   if (total_steps < 1) return "trainer: expected total_steps ≥ 1, got " + std::to_string(total_steps);
   if (threads < 1) return "trainer: expected threads ≥ 1, got " + std::to_string(threads);
+  if (normalize_rewards && !(reward_clip > 0)) return "trainer: expected reward_clip > 0";
   if (episode_window < 1) return "trainer: expected episode_window ≥ 1, got " + std::to_string(episode_window);
   if (auto e = ppo.validate()) return *e;
   if (gail.enabled) {
@@ -182,12 +183,14 @@ Trainer::Trainer(const TrainerOptions& options, VecEnv& env, const ExpertData* e
     term_weight_.push_back(w);
   }
   ep_return_.assign(env.size(), 0.0);
+  running_returns_.setZero(env.size());
   ep_length_.assign(env.size(), 0);
   buf_.resize(options.ppo.n_steps, env.size(), env.observation_size(), env.action_size());
   /* fixed log columns */
   auto& c = row_.names;
   c = {"time/iterations", "time/total_timesteps", "time/fps", "time/elapsed_s", "rollout/ep_rew_mean",
        "rollout/ep_len_mean", "rollout/episodes", "rollout/reward_mean"};
+  if (options.normalize_rewards) c.push_back("rollout/reward_scale");
   for (const auto& n : names) c.push_back("rollout/r_" + n);
   if (disc_) c.push_back("rollout/r_disc");
   for (const char* n : {"train/learning_rate", "train/loss", "train/policy_gradient_loss", "train/value_loss",
@@ -334,15 +337,18 @@ void Trainer::relabel_rewards() {
   }
   if (use_env_reward_) {
     buf_.rewards = env_rewards_;
-    return;
+  } else {
+    buf_.rewards.setZero(m);
+    for (size_t k = 0; k < term_index_.size(); ++k) {
+      if (term_index_[k] < 0)
+        buf_.rewards += term_weight_[k] * disc_rewards_;
+      else
+        buf_.rewards += term_weight_[k] * terms_.row(term_index_[k]).transpose();
+    }
   }
-  buf_.rewards.setZero(m);
-  for (size_t k = 0; k < term_index_.size(); ++k) {
-    if (term_index_[k] < 0)
-      buf_.rewards += term_weight_[k] * disc_rewards_;
-    else
-      buf_.rewards += term_weight_[k] * terms_.row(term_index_[k]).transpose();
-  }
+  mixed_reward_mean_ = buf_.rewards.mean();
+  if (options_.normalize_rewards)
+    scale_rewards(options_.ppo.gamma, options_.reward_clip, buf_, running_returns_, return_norm_);
 }
 
 const LogRow& Trainer::iterate() {
@@ -379,7 +385,8 @@ void Trainer::fill_row(const PpoStats& ps, const DiscriminatorStats* ds, double)
   v.clear();
   v.insert(v.end(), {static_cast<double>(iteration_), static_cast<double>(steps_), last_steps_per_s_, elapsed_s_,
                      mean(window_returns_), mean(window_lengths_), static_cast<double>(episodes_done_),
-                     buf_.rewards.mean()});
+                     mixed_reward_mean_});
+  if (options_.normalize_rewards) v.push_back(1.0 / std::sqrt(return_norm_.var[0] + 1e-8));
   for (int k = 0; k < terms_.rows(); ++k) v.push_back(terms_.row(k).mean());
   if (ds) v.push_back(disc_rewards_.mean());
   v.insert(v.end(), {ps.learning_rate, ps.loss, ps.policy_loss, ps.value_loss, -ps.entropy, ps.approx_kl,
@@ -431,6 +438,10 @@ Snapshot Trainer::snapshot() const {
     A["disc_norm/var"] = to_doubles(disc_norm_.var);
     A["disc_norm/count"] = {disc_norm_.count};
   }
+  A["reward_norm/mean"] = to_doubles(return_norm_.mean);
+  A["reward_norm/var"] = to_doubles(return_norm_.var);
+  A["reward_norm/count"] = {return_norm_.count};
+  A["reward_norm/returns"] = to_doubles(running_returns_);
   A["counters"] = {static_cast<double>(iteration_), static_cast<double>(steps_),
                    static_cast<double>(gradient_steps_), static_cast<double>(episodes_done_), elapsed_s_};
   A["episodes/current_return"] = ep_return_;
@@ -494,6 +505,10 @@ void Trainer::restore(const Snapshot& s) {
     disc_norm_.var = Eigen::Map<const Eigen::VectorXd>(arr("disc_norm/var", n).data(), n);
     disc_norm_.count = arr("disc_norm/count", 1)[0];
   }
+  return_norm_.mean[0] = arr("reward_norm/mean", 1)[0];
+  return_norm_.var[0] = arr("reward_norm/var", 1)[0];
+  return_norm_.count = arr("reward_norm/count", 1)[0];
+  running_returns_ = Eigen::Map<const Eigen::VectorXd>(arr("reward_norm/returns", N).data(), N);
   const auto& c = arr("counters", 5);
   iteration_ = static_cast<std::int64_t>(c[0]);
   steps_ = static_cast<std::int64_t>(c[1]);

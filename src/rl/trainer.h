@@ -48,6 +48,8 @@ struct TrainerOptions {
   /// Reward mixing weights by term name ("disc" = discriminator reward). Empty: the environment's own reward.
   std::map<std::string, double> reward_weights;
   bool normalize_observations = true;       ///< running Welford normaliser of the policy input (clip ±10).
+  bool normalize_rewards = false;           ///< scale mixed rewards by the running return std (SB3 norm_reward).
+  double reward_clip = 10.0;                ///< clip of scaled rewards (SB3 clip_reward).
   int episode_window = 100;                 ///< episodes averaged in rollout/ep_rew_mean (SB3: 100).
 
   std::optional<std::string> validate() const;
@@ -151,6 +153,8 @@ class Trainer {
   Eigen::VectorXf disc_params_;
   AdamState<float> disc_adam_;
   RunningNormalizer disc_norm_;
+  RunningNormalizer return_norm_{1};
+  Eigen::VectorXd running_returns_;
   Rng action_rng_, shuffle_rng_, disc_rng_;
   WorkerPool pool_;
   PpoUpdateWorkspace ppo_ws_;
@@ -166,7 +170,7 @@ class Trainer {
   Eigen::VectorXd env_rewards_, disc_rewards_;
 
   std::int64_t iteration_ = 0, steps_ = 0, gradient_steps_ = 0, episodes_done_ = 0;
-  double elapsed_s_ = 0, last_steps_per_s_ = 0;
+  double elapsed_s_ = 0, last_steps_per_s_ = 0, mixed_reward_mean_ = 0;
   std::vector<double> ep_return_;
   std::vector<std::int64_t> ep_length_;
   std::deque<double> window_returns_, window_lengths_;

@@ -54,6 +54,34 @@ TEST(Gae, EnvironmentsAreInterleavedByStep) {
   EXPECT_DOUBLE_EQ(b.advantages[1], 130.0);  // env 1: 10 + 20 + 100
 }
 
+TEST(ScaleRewards, DividesByTheRunningStdOfTheDiscountedReturnAndResetsAtEpisodeEnds) {
+  RolloutBuffer b;
+  b.resize(3, 2, 1, 1);  // sample i = t·2 + e
+  b.rewards << 1, 2, 3, 4, 5, 6;
+  b.truncated[2] = 1;  // env 0 ends at t = 1
+  Eigen::VectorXd R = Eigen::VectorXd::Zero(2);
+  RunningNormalizer stats(1);
+  stats.count = 0;
+  scale_rewards(0.5, 100.0, b, R, stats);
+  /* returns: t0 (1, 2); t1 (0.5+3, 1+4) = (3.5, 5); t2 env0 restarts: (5, 2.5+6) = (5, 8.5) */
+  const double v0 = 0.25;                                        // var of {1, 2}
+  EXPECT_NEAR(b.rewards[0], 1 / std::sqrt(v0 + 1e-8), 1e-9);
+  Eigen::VectorXd all(4);
+  all << 1, 2, 3.5, 5;
+  const double v1 = (all.array() - all.mean()).square().mean();
+  EXPECT_NEAR(b.rewards[3], 4 / std::sqrt(v1 + 1e-8), 1e-9);
+  EXPECT_NEAR(R[0], 5.0, 1e-12);
+  EXPECT_NEAR(R[1], 8.5, 1e-12);
+  EXPECT_DOUBLE_EQ(stats.count, 6.0);
+  RolloutBuffer c;
+  c.resize(1, 1, 1, 1);
+  c.rewards << 1e6;
+  Eigen::VectorXd R1 = Eigen::VectorXd::Constant(1, 1.0);
+  RunningNormalizer s1(1);
+  scale_rewards(0.99, 10.0, c, R1, s1);
+  EXPECT_DOUBLE_EQ(c.rewards[0], 10.0);  // clipped
+}
+
 struct LossCase {
   double clip_vf;
   double ent_coef;

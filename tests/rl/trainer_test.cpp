@@ -170,6 +170,7 @@ TrainerOptions resume_options(LoopOrder order) {
   o.gail.warmup_iterations = 2;
   o.gail.warmup_updates = 4;
   o.reward_weights = {{"disc", 0.5}, {"distance", 1.0}, {"crash", 1.0}};
+  o.normalize_rewards = true;  // its running return statistics are part of the snapshot too
   return o;
 }
 
