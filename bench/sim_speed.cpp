@@ -1,21 +1,25 @@
-// bench_sim_speed: real-time factor of the H0914v3 Simbody model on one core, per integrator and step, with the
-// accuracy against a tight-tolerance reference run (RungeKuttaMerson, accuracy 1e-8), and the cost of one
-// derivative evaluation with parts of the model switched off (what limits the step and the per-step cost).
+// bench_sim_speed: real-time factor of the H0914v3 Simbody model on one core, per integrator and
+// step, with the accuracy against a tight-tolerance reference run (RungeKuttaMerson, accuracy
+// 1e-8), and the cost of one derivative evaluation with parts of the model switched off (what
+// limits the step and the per-step cost).
 //
-//   bench_sim_speed [--model data/models/h0914v3.yaml] [--scenarios fall,stand,walk] [--par f.par] [--repeat 3]
+//   bench_sim_speed [--model data/models/h0914v3.yaml] [--scenarios fall,stand,walk] [--par f.par]
+//   [--repeat 3]
 //                   [--quick]
 //
-// Scenarios: "walk" = the GH2010v12 reflex controller (src/control) with data/params/gh2010_init.par (SCONE's
-// Hyfydy-optimised gains, not re-tuned for this engine), InitStateGait10 + the .par offsets, 10 s or until it
-// falls; "fall" = InitStateGait10 (0.2 BW initial load), all excitations 0.05, until the COM drops below
-// 0.85 × its initial height (or 3 s); "stand" = the standing posture and constant per-muscle activations of
-// tests/sim SimStanding, 1 BW initial load, 2.5 s (it sways but stays up). Accuracy = RMS over control steps and the 9 coordinates [rad | m] of q − q_ref over the
-// part both runs have, plus the difference in the time at which the run fell.
+// Scenarios: "walk" = the GH2010v12 reflex controller (src/control) with
+// data/params/gh2010_init.par (SCONE's Hyfydy-optimised gains, not re-tuned for this engine),
+// InitStateGait10 + the .par offsets, 10 s or until it falls; "fall" = InitStateGait10 (0.2 BW
+// initial load), all excitations 0.05, until the COM drops below 0.85 × its initial height (or 3
+// s); "stand" = the standing posture and constant per-muscle activations of tests/sim SimStanding,
+// 1 BW initial load, 2.5 s (it sways but stays up). Accuracy = RMS over control steps and the 9
+// coordinates [rad | m] of q − q_ref over the part both runs have, plus the difference in the time
+// at which the run fell.
 #include <algorithm>
-#include <ctime>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <ctime>
 #include <string>
 #include <vector>
 
@@ -45,11 +49,13 @@ struct Scenario {
   double excitation = 0.05;
   double seconds = 3;
   double initial_load = 0.2;
-  std::vector<double> activations;  ///< per muscle (constant excitations = activations); empty: `excitation`.
-  const Walker* walker = nullptr;   ///< reflex-controlled when set.
+  std::vector<double>
+      activations;  ///< per muscle (constant excitations = activations); empty: `excitation`.
+  const Walker* walker = nullptr;  ///< reflex-controlled when set.
 };
 
-exo::control::ControllerInput make_input(const exo::sim::Model& model, const exo::sim::StepOutputs& o,
+exo::control::ControllerInput make_input(const exo::sim::Model& model,
+                                         const exo::sim::StepOutputs& o,
                                          std::vector<exo::control::MuscleSensors>& ms) {
   const int n = model.num_muscles();
   ms.resize(n);
@@ -58,7 +64,9 @@ exo::control::ControllerInput make_input(const exo::sim::Model& model, const exo
   in.time = o.time;
   in.muscles = ms;
   const double bw = model.body_weight();
-  auto norm = [](const std::array<double, 3>& f) { return std::sqrt(f[0] * f[0] + f[1] * f[1] + f[2] * f[2]); };
+  auto norm = [](const std::array<double, 3>& f) {
+    return std::sqrt(f[0] * f[0] + f[1] * f[1] + f[2] * f[2]);
+  };
   in.legs[0] = {norm(o.grf_r) / bw, o.foot_com_r[0] - o.pelvis_com[0]};
   in.legs[1] = {norm(o.grf_l) / bw, o.foot_com_l[0] - o.pelvis_com[0]};
   in.pelvis_tilt = {o.observation[0], o.observation[kNumCoords + 0]};
@@ -77,8 +85,8 @@ struct Run {
   double mean_grf_last = 0;
 };
 
-/* Thread CPU time [s]: the build machines are shared (load 3-6 on 2 cores), so wall time over-states the cost;
-   on an idle core wall = CPU. */
+/* Thread CPU time [s]: the build machines are shared (load 3-6 on 2 cores), so wall time
+   over-states the cost; on an idle core wall = CPU. */
 double now() {
   timespec ts;
   clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
@@ -94,17 +102,20 @@ Run run_once(const exo::sim::Model& model, const Scenario& sc) {
   Run r;
   const double t0 = now();
   const int n = model.num_muscles();
-  std::vector<double> u = sc.activations.empty() ? std::vector<double>(n, sc.excitation) : sc.activations;
+  std::vector<double> u =
+      sc.activations.empty() ? std::vector<double>(n, sc.excitation) : sc.activations;
   std::vector<exo::control::MuscleSensors> ms;
   exo::control::ReflexState rs;
   if (sc.walker) {
     for (const auto& off : sc.walker->offsets)
       for (int i = 0; i < kNumCoords; ++i)
         if (off.coordinate == exo::sim::kCoordinateNames[i]) ro.offsets[i] = off.offset;
-    /* SCONE's start: fibres at 0.05, the controller at t = 0, fibres re-equilibrated at its excitations. */
+    /* SCONE's start: fibres at 0.05, the controller at t = 0, fibres re-equilibrated at its
+     * excitations. */
     exo::sim::reset(d, sc.pose, ro);
     rs = exo::control::make_reflex_state(sc.walker->spec);
-    exo::control::compute_excitations(sc.walker->spec, sc.walker->gains, make_input(model, d.outputs(), ms), rs, u);
+    exo::control::compute_excitations(sc.walker->spec, sc.walker->gains,
+                                      make_input(model, d.outputs(), ms), rs, u);
     ro.activations = u;
   }
   exo::sim::reset(d, sc.pose, ro);
@@ -118,7 +129,8 @@ Run run_once(const exo::sim::Model& model, const Scenario& sc) {
     const auto& o = d.outputs();
     r.q.insert(r.q.end(), o.observation.begin(), o.observation.begin() + kNumCoords);
     if (sc.walker && r.status == exo::sim::SimStatus::kOk)
-      exo::control::compute_excitations(sc.walker->spec, sc.walker->gains, make_input(model, o, ms), rs, u);
+      exo::control::compute_excitations(sc.walker->spec, sc.walker->gains, make_input(model, o, ms),
+                                        rs, u);
     if (k >= n_steps - 40) grf_sum += o.grf_r[1] + o.grf_l[1], ++grf_n;
     if (r.status == exo::sim::SimStatus::kFell) break;
   }
@@ -142,7 +154,8 @@ Run run_best(const exo::sim::Model& model, const Scenario& sc, int repeat) {
 /* RMS of q − q_ref over the first `seconds` (all common control steps when <= 0). */
 double rms_error(const Run& a, const Run& ref, double seconds = 0) {
   std::size_t n = std::min(a.q.size(), ref.q.size());
-  if (seconds > 0) n = std::min(n, static_cast<std::size_t>(std::lround(seconds / 0.005)) * kNumCoords);
+  if (seconds > 0)
+    n = std::min(n, static_cast<std::size_t>(std::lround(seconds / 0.005)) * kNumCoords);
   if (n == 0) return NAN;
   double s = 0;
   for (std::size_t i = 0; i < n; ++i) s += (a.q[i] - ref.q[i]) * (a.q[i] - ref.q[i]);
@@ -166,13 +179,20 @@ int main(int argc, char** argv) {
   bool quick = false;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
-    if (a == "--model" && i + 1 < argc) model_path = argv[++i];
-    else if (a == "--scenarios" && i + 1 < argc) scenarios = argv[++i];
-    else if (a == "--repeat" && i + 1 < argc) repeat = std::max(1, std::atoi(argv[++i]));
-    else if (a == "--quick") quick = true;
-    else if (a == "--par" && i + 1 < argc) par_path = argv[++i];
+    if (a == "--model" && i + 1 < argc)
+      model_path = argv[++i];
+    else if (a == "--scenarios" && i + 1 < argc)
+      scenarios = argv[++i];
+    else if (a == "--repeat" && i + 1 < argc)
+      repeat = std::max(1, std::atoi(argv[++i]));
+    else if (a == "--quick")
+      quick = true;
+    else if (a == "--par" && i + 1 < argc)
+      par_path = argv[++i];
     else {
-      std::fprintf(stderr, "usage: bench_sim_speed [--model f.yaml] [--scenarios fall,stand,walk] [--par gains.par] [--repeat n] "
+      std::fprintf(stderr,
+                   "usage: bench_sim_speed [--model f.yaml] [--scenarios fall,stand,walk] [--par "
+                   "gains.par] [--repeat n] "
                    "[--quick]\n");
       return 2;
     }
@@ -192,7 +212,8 @@ int main(int argc, char** argv) {
     scs.push_back(s);
   }
   if (scenarios.find("stand") != std::string::npos) {
-    /* The standing posture and per-muscle activations of tests/sim (SimStanding): stays up for ~3 s. */
+    /* The standing posture and per-muscle activations of tests/sim (SimStanding): stays up for ~3
+     * s. */
     Scenario s;
     s.name = "stand";
     s.pose.q[0] = -0.134;
@@ -213,7 +234,8 @@ int main(int argc, char** argv) {
       for (const auto& m : spec.muscles) names.push_back(m.name);
       walker.spec = exo::control::make_gh2010v12_spec(names);
       std::vector<exo::control::ParamValue> values;
-      for (const auto& e : exo::io::load_par_file(par_path)) values.push_back({e.name, e.best, e.mark});
+      for (const auto& e : exo::io::load_par_file(par_path))
+        values.push_back({e.name, e.best, e.mark});
       walker.gains = exo::control::make_gains(walker.spec.layout, values, par_path);
       walker.offsets = exo::control::initial_state_offsets(walker.spec.layout, walker.gains);
     } catch (const exo::InputError& e) {
@@ -243,22 +265,28 @@ int main(int argc, char** argv) {
   };
   if (quick) configs = {configs[2], configs[5]};  // SemiExplicitEuler2 1e-3 and fixed 2.5e-4
 
-  std::printf("bench_sim_speed: H0914v3, 14 muscles, 4 contact spheres, control step 5 ms, one thread;\n"
-              "RTF = simulated time / thread CPU time (best of --repeat runs)\n");
-  std::printf("reference: RungeKuttaMerson accuracy 1e-8; error = RMS(q - q_ref) over common control steps [rad|m]\n\n");
+  std::printf(
+      "bench_sim_speed: H0914v3, 14 muscles, 4 contact spheres, control step 5 ms, one thread;\n"
+      "RTF = simulated time / thread CPU time (best of --repeat runs)\n");
+  std::printf(
+      "reference: RungeKuttaMerson accuracy 1e-8; error = RMS(q - q_ref) over common control steps "
+      "[rad|m]\n\n");
   for (const Scenario& sc : scs) {
     exo::sim::SimOptions ref_opt;
     ref_opt.integrator = IntegratorKind::kRungeKuttaMerson;
     ref_opt.accuracy = 1e-8;
     exo::sim::Model ref_model(spec, ref_opt);
     const Run ref = run_once(ref_model, sc);
-    std::printf("scenario %s: reference ran %.3f s (%s), pelvis_tx %.3f m, %ld steps, %ld evals, cpu %.2f s; mean "
-                "vertical GRF over the last 0.2 s %.4f BW\n",
-                sc.name.c_str(), ref.sim_time, exo::sim::to_string(ref.status),
-                ref.q.empty() ? NAN : ref.q[ref.q.size() - kNumCoords + 1], ref.steps, ref.evals, ref.wall,
-                ref.mean_grf_last);
-    std::printf("  %-30s %7s %8s %6s %8s %8s %8s %9s %9s %8s %7s  %s\n", "integrator", "sim[s]", "cpu[s]", "RTF",
-                "steps/s", "evals/s", "us/eval", "rms err", "rms 1s", "dt_fall", "dist[m]", "status");
+    std::printf(
+        "scenario %s: reference ran %.3f s (%s), pelvis_tx %.3f m, %ld steps, %ld evals, cpu %.2f "
+        "s; mean "
+        "vertical GRF over the last 0.2 s %.4f BW\n",
+        sc.name.c_str(), ref.sim_time, exo::sim::to_string(ref.status),
+        ref.q.empty() ? NAN : ref.q[ref.q.size() - kNumCoords + 1], ref.steps, ref.evals, ref.wall,
+        ref.mean_grf_last);
+    std::printf("  %-30s %7s %8s %6s %8s %8s %8s %9s %9s %8s %7s  %s\n", "integrator", "sim[s]",
+                "cpu[s]", "RTF", "steps/s", "evals/s", "us/eval", "rms err", "rms 1s", "dt_fall",
+                "dist[m]", "status");
     for (const Config& c : configs) {
       exo::sim::SimOptions o;
       o.integrator = c.kind;
@@ -267,18 +295,22 @@ int main(int argc, char** argv) {
       exo::sim::Model m(spec, o);
       const Run r = run_best(m, sc, repeat);
       const double dt_fall =
-          (r.status == exo::sim::SimStatus::kFell && ref.status == exo::sim::SimStatus::kFell) ? r.sim_time - ref.sim_time
-                                                                                               : NAN;
+          (r.status == exo::sim::SimStatus::kFell && ref.status == exo::sim::SimStatus::kFell)
+              ? r.sim_time - ref.sim_time
+              : NAN;
       const double dist = r.q.empty() ? NAN : r.q[r.q.size() - kNumCoords + 1];
-      std::printf("  %-30s %7.3f %8.4f %6.1f %8.0f %8.0f %8.2f %9.2e %9.2e %8.3f %7.3f  %s\n", c.label, r.sim_time,
-                  r.wall, r.sim_time / r.wall, r.steps / r.sim_time, r.evals / r.sim_time, 1e6 * r.wall / r.evals,
-                  rms_error(r, ref), rms_error(r, ref, 1.0), dt_fall, dist, exo::sim::to_string(r.status));
+      std::printf("  %-30s %7.3f %8.4f %6.1f %8.0f %8.0f %8.2f %9.2e %9.2e %8.3f %7.3f  %s\n",
+                  c.label, r.sim_time, r.wall, r.sim_time / r.wall, r.steps / r.sim_time,
+                  r.evals / r.sim_time, 1e6 * r.wall / r.evals, rms_error(r, ref),
+                  rms_error(r, ref, 1.0), dt_fall, dist, exo::sim::to_string(r.status));
     }
     std::printf("\n");
   }
 
   /* Cost of one derivative evaluation with parts switched off. */
-  std::printf("cost of one derivative evaluation (realize Position..Acceleration), InitStateGait10, best of 5 x 20000:\n");
+  std::printf(
+      "cost of one derivative evaluation (realize Position..Acceleration), InitStateGait10, best "
+      "of 5 x 20000:\n");
   struct Part {
     const char* label;
     bool muscles, contact, limits;
@@ -288,7 +320,8 @@ int main(int argc, char** argv) {
                         {"no contact", true, false, true},
                         {"no limits", true, true, false},
                         {"bare multibody + gravity", false, false, false}};
-  const exo::sim::Pose pose = exo::sim::make_pose(spec, *exo::model::find_initial_state(spec, "InitStateGait10"));
+  const exo::sim::Pose pose =
+      exo::sim::make_pose(spec, *exo::model::find_initial_state(spec, "InitStateGait10"));
   for (const Part& p : parts) {
     exo::sim::SimOptions o;
     o.muscles = p.muscles;

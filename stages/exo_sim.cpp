@@ -1,14 +1,15 @@
-// exo-sim: simulate the H0914v3 model (src/sim) for T seconds with constant excitations and exo torques, write
-// the trajectory (HDF5, DESIGN.md layout; OpenSim .sto) and print a JSON summary; or, with --muscles, print each
-// muscle's MTU length and moment arms at a pose. Bad input: a message naming the file/key/value, exit 2.
+// exo-sim: simulate the H0914v3 model (src/sim) for T seconds with constant excitations and exo
+// torques, write the trajectory (HDF5, DESIGN.md layout; OpenSim .sto) and print a JSON summary;
+// or, with --muscles, print each muscle's MTU length and moment arms at a pose. Bad input: a
+// message naming the file/key/value, exit 2.
 //
-//   exo-sim --model data/models/h0914v3.yaml --seconds 2 --excitation 0.05 --out traj.h5 --sto traj.sto
-//   exo-sim --excitation all=0.05,vasti=0.3 --exo knee_angle_r=20 --subject patient.yaml --initial-state NAME
-//   exo-sim --par data/params/gh2010_init.par --seconds 10 --out walk.h5   (GH2010v12 reflex controller)
-//   exo-sim --pose hip_flexion_r=0.5,knee_angle_r=-0.5 --muscles
+//   exo-sim --model data/models/h0914v3.yaml --seconds 2 --excitation 0.05 --out traj.h5 --sto
+//   traj.sto exo-sim --excitation all=0.05,vasti=0.3 --exo knee_angle_r=20 --subject patient.yaml
+//   --initial-state NAME exo-sim --par data/params/gh2010_init.par --seconds 10 --out walk.h5
+//   (GH2010v12 reflex controller) exo-sim --pose hip_flexion_r=0.5,knee_angle_r=-0.5 --muscles
+#include <cctype>
 #include <charconv>
 #include <chrono>
-#include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -37,11 +38,16 @@ using exo::sim::kNumCoords;
 using exo::sim::kNumExo;
 
 constexpr const char* kUsage =
-    "usage: exo-sim [--model FILE.yaml] [--seconds T] [--excitation E | NAME=E,...] [--exo COORD=TAU,...]\n"
-    "               [--initial-state NAME] [--initial-load BW] [--activation A] [--subject FILE.yaml]\n"
-    "               [--integrator semi_explicit_euler2|semi_explicit_euler|runge_kutta_merson|runge_kutta3]\n"
-    "               [--accuracy A] [--fixed-step H] [--control-step H] [--exo-limit NM] [--hip-ankle-limits]\n"
-    "               [--par GAINS.par (GH2010v12 reflex controller instead of constant excitations)]\n"
+    "usage: exo-sim [--model FILE.yaml] [--seconds T] [--excitation E | NAME=E,...] [--exo "
+    "COORD=TAU,...]\n"
+    "               [--initial-state NAME] [--initial-load BW] [--activation A] [--subject "
+    "FILE.yaml]\n"
+    "               [--integrator "
+    "semi_explicit_euler2|semi_explicit_euler|runge_kutta_merson|runge_kutta3]\n"
+    "               [--accuracy A] [--fixed-step H] [--control-step H] [--exo-limit NM] "
+    "[--hip-ankle-limits]\n"
+    "               [--par GAINS.par (GH2010v12 reflex controller instead of constant "
+    "excitations)]\n"
     "               [--out traj.h5] [--sto traj.sto]\n"
     "       exo-sim [--model FILE.yaml] --pose COORD=VALUE,... --muscles\n";
 
@@ -56,7 +62,8 @@ double parse_number(const std::string& key, const std::string& text) {
 }
 
 /* "a=1,b=2" → pairs, applied in order; a bare number item "0.05" means ("all", 0.05). */
-std::vector<std::pair<std::string, double>> parse_assignments(const std::string& key, const std::string& text) {
+std::vector<std::pair<std::string, double>> parse_assignments(const std::string& key,
+                                                              const std::string& text) {
   std::vector<std::pair<std::string, double>> out;
   std::size_t start = 0;
   while (start <= text.size()) {
@@ -71,7 +78,8 @@ std::vector<std::pair<std::string, double>> parse_assignments(const std::string&
     }
     if (eq == std::string::npos || eq == 0)
       throw InputError(key, "expected NAME=VALUE, got \"" + item + "\"");
-    out.emplace_back(item.substr(0, eq), parse_number(key + " " + item.substr(0, eq), item.substr(eq + 1)));
+    out.emplace_back(item.substr(0, eq),
+                     parse_number(key + " " + item.substr(0, eq), item.substr(eq + 1)));
     start = end + 1;
   }
   return out;
@@ -114,29 +122,51 @@ Args parse_args(int argc, char** argv) {
   };
   for (int i = 1; i < argc; ++i) {
     const std::string k = argv[i];
-    if (k == "--model") a.model = value(i);
-    else if (k == "--seconds") a.seconds = parse_number(k, value(i));
-    else if (k == "--excitation") a.excitation = value(i);
-    else if (k == "--exo") a.exo = value(i);
-    else if (k == "--initial-state") a.initial_state = value(i);
-    else if (k == "--initial-load") a.initial_load = parse_number(k, value(i));
-    else if (k == "--activation") a.activation = parse_number(k, value(i));
-    else if (k == "--subject") a.subject = value(i);
-    else if (k == "--par") a.par = value(i);
-    else if (k == "--out") a.out = value(i);
-    else if (k == "--sto") a.sto = value(i);
-    else if (k == "--pose") a.pose = value(i);
-    else if (k == "--muscles") a.muscles = true;
-    else if (k == "--accuracy") a.sim.accuracy = parse_number(k, value(i));
-    else if (k == "--fixed-step") a.sim.fixed_step = parse_number(k, value(i));
-    else if (k == "--control-step") a.sim.control_step = parse_number(k, value(i));
-    else if (k == "--exo-limit") a.sim.exo_torque_limit = parse_number(k, value(i));
-    else if (k == "--hip-ankle-limits") a.sim.hip_ankle_limits = true;
+    if (k == "--model")
+      a.model = value(i);
+    else if (k == "--seconds")
+      a.seconds = parse_number(k, value(i));
+    else if (k == "--excitation")
+      a.excitation = value(i);
+    else if (k == "--exo")
+      a.exo = value(i);
+    else if (k == "--initial-state")
+      a.initial_state = value(i);
+    else if (k == "--initial-load")
+      a.initial_load = parse_number(k, value(i));
+    else if (k == "--activation")
+      a.activation = parse_number(k, value(i));
+    else if (k == "--subject")
+      a.subject = value(i);
+    else if (k == "--par")
+      a.par = value(i);
+    else if (k == "--out")
+      a.out = value(i);
+    else if (k == "--sto")
+      a.sto = value(i);
+    else if (k == "--pose")
+      a.pose = value(i);
+    else if (k == "--muscles")
+      a.muscles = true;
+    else if (k == "--accuracy")
+      a.sim.accuracy = parse_number(k, value(i));
+    else if (k == "--fixed-step")
+      a.sim.fixed_step = parse_number(k, value(i));
+    else if (k == "--control-step")
+      a.sim.control_step = parse_number(k, value(i));
+    else if (k == "--exo-limit")
+      a.sim.exo_torque_limit = parse_number(k, value(i));
+    else if (k == "--hip-ankle-limits")
+      a.sim.hip_ankle_limits = true;
     else if (k == "--integrator") {
       const std::string v = value(i);
       const auto kind = exo::sim::find_integrator_kind(v);
-      if (!kind) throw InputError(k, "expected semi_explicit_euler2, semi_explicit_euler, runge_kutta_merson or "
-                                     "runge_kutta3, got \"" + v + "\"");
+      if (!kind)
+        throw InputError(
+            k,
+            "expected semi_explicit_euler2, semi_explicit_euler, runge_kutta_merson or "
+            "runge_kutta3, got \"" +
+                v + "\"");
       a.sim.integrator = *kind;
     } else if (k == "--help" || k == "-h") {
       std::fputs(kUsage, stdout);
@@ -145,7 +175,8 @@ Args parse_args(int argc, char** argv) {
       throw InputError(k, "unknown option");
     }
   }
-  if (!(a.seconds > 0 && a.seconds <= 1e5)) throw InputError("--seconds", "expected a duration in (0, 1e5] s");
+  if (!(a.seconds > 0 && a.seconds <= 1e5))
+    throw InputError("--seconds", "expected a duration in (0, 1e5] s");
   if (auto err = a.sim.validate()) throw InputError("options", *err);
   return a;
 }
@@ -159,18 +190,22 @@ int print_geometry(const exo::model::ModelSpec& spec, const Args& a) {
     if (ci >= 0) q[i] = spec.coordinates[ci].default_value;
   }
   if (!a.pose.empty())
-    for (const auto& [name, v] : parse_assignments("--pose", a.pose)) q[coordinate_slot("--pose", name)] = v;
+    for (const auto& [name, v] : parse_assignments("--pose", a.pose))
+      q[coordinate_slot("--pose", name)] = v;
   const exo::sim::MuscleGeometry g = exo::sim::muscle_geometry(model, q);
   std::string s = "{\"pose\": {";
   for (int i = 0; i < kNumCoords; ++i)
-    s += std::string(i ? ", " : "") + exo::json_quote(exo::sim::kCoordinateNames[i]) + ": " + json_number(q[i]);
-  s += "},\n \"units\": {\"mtu_length\": \"m\", \"moment_arms\": \"m (r = -dL/dq)\"},\n \"muscles\": [";
+    s += std::string(i ? ", " : "") + exo::json_quote(exo::sim::kCoordinateNames[i]) + ": " +
+         json_number(q[i]);
+  s += "},\n \"units\": {\"mtu_length\": \"m\", \"moment_arms\": \"m (r = -dL/dq)\"},\n "
+       "\"muscles\": [";
   for (std::size_t m = 0; m < g.muscles.size(); ++m) {
     const auto& e = g.muscles[m];
     s += std::string(m ? ",\n  " : "\n  ") + "{\"name\": " + exo::json_quote(e.muscle) +
          ", \"mtu_length\": " + json_number(e.mtu_length) + ", \"moment_arms\": {";
     for (std::size_t k = 0; k < e.coordinates.size(); ++k)
-      s += std::string(k ? ", " : "") + exo::json_quote(e.coordinates[k]) + ": " + json_number(e.moment_arms[k]);
+      s += std::string(k ? ", " : "") + exo::json_quote(e.coordinates[k]) + ": " +
+           json_number(e.moment_arms[k]);
     s += "}}";
   }
   s += "]}\n";
@@ -180,7 +215,8 @@ int print_geometry(const exo::model::ModelSpec& spec, const Args& a) {
 
 /* Per-step rows of the trajectory (row-major). */
 struct Trajectory {
-  std::vector<double> time, q, qdot, grf_r, grf_l, cop_r, cop_l, trunk, com, metab, exc, act, fib, force, exo, lim;
+  std::vector<double> time, q, qdot, grf_r, grf_l, cop_r, cop_l, trunk, com, metab, exc, act, fib,
+      force, exo, lim;
   void add(const exo::sim::StepOutputs& o) {
     time.push_back(o.time);
     q.insert(q.end(), o.observation.begin(), o.observation.begin() + kNumCoords);
@@ -202,15 +238,20 @@ struct Trajectory {
   }
 };
 
-/* The reflex controller's sensors from the simulation outputs (SCONE sensor definitions, model-spec §2.3). */
-exo::control::ControllerInput controller_input(const exo::sim::Model& model, const exo::sim::StepOutputs& o,
+/* The reflex controller's sensors from the simulation outputs (SCONE sensor definitions, model-spec
+ * §2.3). */
+exo::control::ControllerInput controller_input(const exo::sim::Model& model,
+                                               const exo::sim::StepOutputs& o,
                                                std::vector<exo::control::MuscleSensors>& ms) {
   ms.resize(o.force.size());
-  for (std::size_t i = 0; i < ms.size(); ++i) ms[i] = {o.force[i], o.norm_length[i], o.norm_velocity[i]};
+  for (std::size_t i = 0; i < ms.size(); ++i)
+    ms[i] = {o.force[i], o.norm_length[i], o.norm_velocity[i]};
   exo::control::ControllerInput in;
   in.time = o.time;
   in.muscles = ms;
-  auto norm = [](const std::array<double, 3>& f) { return std::sqrt(f[0] * f[0] + f[1] * f[1] + f[2] * f[2]); };
+  auto norm = [](const std::array<double, 3>& f) {
+    return std::sqrt(f[0] * f[0] + f[1] * f[1] + f[2] * f[2]);
+  };
   in.legs[0] = {norm(o.grf_r) / model.body_weight(), o.foot_com_r[0] - o.pelvis_com[0]};
   in.legs[1] = {norm(o.grf_l) / model.body_weight(), o.foot_com_l[0] - o.pelvis_com[0]};
   in.pelvis_tilt = {o.observation[0], o.observation[kNumCoords]};
@@ -227,7 +268,9 @@ std::string joint_of(const exo::model::ModelSpec& spec, const std::string& coord
 
 int simulate(const exo::model::ModelSpec& spec, const Args& a, const std::string& model_text_hash) {
   const exo::model::InitialState* init = exo::model::find_initial_state(spec, a.initial_state);
-  if (!init) throw InputError("--initial-state", "no initial state \"" + a.initial_state + "\" in " + a.model);
+  if (!init)
+    throw InputError("--initial-state",
+                     "no initial state \"" + a.initial_state + "\" in " + a.model);
   const int n = static_cast<int>(spec.muscles.size());
   std::vector<double> u(n, 0.01);
   for (const auto& [name, v] : parse_assignments("--excitation", a.excitation)) {
@@ -235,7 +278,8 @@ int simulate(const exo::model::ModelSpec& spec, const Args& a, const std::string
     for (int i = 0; i < n; ++i)
       if (exo::model::muscle_matches(name, spec.muscles[i])) u[i] = v, hit = true;
     if (!hit) throw InputError("--excitation", "\"" + name + "\" matches no muscle");
-    if (!(v >= 0 && v <= 1)) throw InputError("--excitation " + name, "expected a value in [0, 1], got " + json_number(v));
+    if (!(v >= 0 && v <= 1))
+      throw InputError("--excitation " + name, "expected a value in [0, 1], got " + json_number(v));
   }
   std::array<double, kNumExo> cmd{};
   if (!a.exo.empty())
@@ -243,7 +287,10 @@ int simulate(const exo::model::ModelSpec& spec, const Args& a, const std::string
       int slot = -1;
       for (int e = 0; e < kNumExo; ++e)
         if (name == exo::sim::kExoCoordinateNames[e]) slot = e;
-      if (slot < 0) throw InputError("--exo", "expected hip_flexion_r|knee_angle_r|hip_flexion_l|knee_angle_l, got \"" + name + "\"");
+      if (slot < 0)
+        throw InputError(
+            "--exo",
+            "expected hip_flexion_r|knee_angle_r|hip_flexion_l|knee_angle_l, got \"" + name + "\"");
       cmd[slot] = v;
     }
   /* Optional reflex controller. */
@@ -273,8 +320,10 @@ int simulate(const exo::model::ModelSpec& spec, const Args& a, const std::string
   const exo::sim::Pose pose = exo::sim::make_pose(spec, *init);
   exo::sim::SimStatus st = exo::sim::reset(data, pose, ro);
   if (cspec) {
-    /* SCONE's start: the controller at t = 0, then the fibres re-equilibrated at its excitations. */
-    exo::control::compute_excitations(*cspec, gains, controller_input(model, data.outputs(), sensors), rstate, u);
+    /* SCONE's start: the controller at t = 0, then the fibres re-equilibrated at its excitations.
+     */
+    exo::control::compute_excitations(*cspec, gains,
+                                      controller_input(model, data.outputs(), sensors), rstate, u);
     ro.activations = u;
     st = exo::sim::reset(data, pose, ro);
   }
@@ -285,7 +334,8 @@ int simulate(const exo::model::ModelSpec& spec, const Args& a, const std::string
     st = exo::sim::step(data, u, cmd);
     if (st == exo::sim::SimStatus::kOk || st == exo::sim::SimStatus::kFell) tr.add(data.outputs());
     if (cspec && st == exo::sim::SimStatus::kOk)
-      exo::control::compute_excitations(*cspec, gains, controller_input(model, data.outputs(), sensors), rstate, u);
+      exo::control::compute_excitations(
+          *cspec, gains, controller_input(model, data.outputs(), sensors), rstate, u);
   }
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const double cpu = static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC;
@@ -293,17 +343,22 @@ int simulate(const exo::model::ModelSpec& spec, const Args& a, const std::string
   const bool fell = st == exo::sim::SimStatus::kFell;
   const std::size_t rows = tr.time.size();
 
-  std::vector<std::string> coords(exo::sim::kCoordinateNames.begin(), exo::sim::kCoordinateNames.end());
+  std::vector<std::string> coords(exo::sim::kCoordinateNames.begin(),
+                                  exo::sim::kCoordinateNames.end());
   std::vector<std::string> muscles;
   for (const auto& m : spec.muscles) muscles.push_back(m.name);
-  std::string config = "{\"model\": " + exo::json_quote(a.model) + ", \"seconds\": " + json_number(a.seconds) +
-                       ", \"excitation\": " + exo::json_quote(a.excitation) + ", \"exo\": " + exo::json_quote(a.exo) +
-                       ", \"initial_state\": " + exo::json_quote(a.initial_state) + ", \"initial_load\": " +
-                       json_number(a.initial_load) + ", \"activation\": " + json_number(a.activation) +
-                       ", \"subject\": " + exo::json_quote(a.subject) + ", \"par\": " + exo::json_quote(a.par) + ", \"integrator\": " +
-                       exo::json_quote(exo::sim::to_string(a.sim.integrator)) + ", \"accuracy\": " +
-                       json_number(a.sim.accuracy) + ", \"fixed_step\": " + json_number(a.sim.fixed_step) +
-                       ", \"control_step\": " + json_number(a.sim.control_step) + "}";
+  std::string config =
+      "{\"model\": " + exo::json_quote(a.model) + ", \"seconds\": " + json_number(a.seconds) +
+      ", \"excitation\": " + exo::json_quote(a.excitation) +
+      ", \"exo\": " + exo::json_quote(a.exo) +
+      ", \"initial_state\": " + exo::json_quote(a.initial_state) +
+      ", \"initial_load\": " + json_number(a.initial_load) +
+      ", \"activation\": " + json_number(a.activation) +
+      ", \"subject\": " + exo::json_quote(a.subject) + ", \"par\": " + exo::json_quote(a.par) +
+      ", \"integrator\": " + exo::json_quote(exo::sim::to_string(a.sim.integrator)) +
+      ", \"accuracy\": " + json_number(a.sim.accuracy) +
+      ", \"fixed_step\": " + json_number(a.sim.fixed_step) +
+      ", \"control_step\": " + json_number(a.sim.control_step) + "}";
   if (!a.out.empty()) {
     exo::io::H5Writer w(a.out);
     exo::io::Provenance p;
@@ -338,8 +393,10 @@ int simulate(const exo::model::ModelSpec& spec, const Args& a, const std::string
     mat("activation", tr.act, "-", muscles);
     mat("fiber_length", tr.fib, "m", muscles);
     mat("muscle_force", tr.force, "- (F_T / F_max)", muscles);
-    mat("exo_torque", tr.exo, "N·m", {exo::sim::kExoCoordinateNames.begin(), exo::sim::kExoCoordinateNames.end()});
-    mat("limit_torque", tr.lim, "N·m", {exo::sim::kLimitCoordinateNames.begin(), exo::sim::kLimitCoordinateNames.end()});
+    mat("exo_torque", tr.exo, "N·m",
+        {exo::sim::kExoCoordinateNames.begin(), exo::sim::kExoCoordinateNames.end()});
+    mat("limit_torque", tr.lim, "N·m",
+        {exo::sim::kLimitCoordinateNames.begin(), exo::sim::kLimitCoordinateNames.end()});
     w.set_attribute("/episode_000", "seed", static_cast<std::int64_t>(0));
     w.set_attribute("/episode_000", "fell", static_cast<std::int64_t>(fell ? 1 : 0));
     w.set_attribute("/episode_000", "duration", sim_time);
@@ -349,31 +406,42 @@ int simulate(const exo::model::ModelSpec& spec, const Args& a, const std::string
   if (!a.sto.empty()) {
     exo::io::StoTable t;
     t.name = "exo-sim";
-    for (const auto& c : coords) t.columns.push_back("/jointset/" + joint_of(spec, c) + "/" + c + "/value");
-    for (const auto& c : coords) t.columns.push_back("/jointset/" + joint_of(spec, c) + "/" + c + "/speed");
+    for (const auto& c : coords)
+      t.columns.push_back("/jointset/" + joint_of(spec, c) + "/" + c + "/value");
+    for (const auto& c : coords)
+      t.columns.push_back("/jointset/" + joint_of(spec, c) + "/" + c + "/speed");
     t.time = tr.time;
     for (std::size_t r = 0; r < rows; ++r) {
-      t.values.insert(t.values.end(), tr.q.begin() + r * kNumCoords, tr.q.begin() + (r + 1) * kNumCoords);
-      t.values.insert(t.values.end(), tr.qdot.begin() + r * kNumCoords, tr.qdot.begin() + (r + 1) * kNumCoords);
+      t.values.insert(t.values.end(), tr.q.begin() + r * kNumCoords,
+                      tr.q.begin() + (r + 1) * kNumCoords);
+      t.values.insert(t.values.end(), tr.qdot.begin() + r * kNumCoords,
+                      tr.qdot.begin() + (r + 1) * kNumCoords);
     }
     exo::io::save_sto(a.sto, t);
   }
   const auto& o = data.outputs();
-  std::string s = "{\"simulated_time\": " + json_number(sim_time) + ", \"wall_time\": " + json_number(wall) +
+  std::string s = "{\"simulated_time\": " + json_number(sim_time) +
+                  ", \"wall_time\": " + json_number(wall) +
                   ", \"real_time_factor\": " + json_number(sim_time / wall) +
-                  ", \"cpu_time\": " + json_number(cpu) + ", \"cpu_real_time_factor\": " + json_number(sim_time / cpu) +", \"fell\": " + (fell ? "true" : "false") +
-                  ", \"status\": " + exo::json_quote(exo::sim::to_string(st)) + ", \"integrator\": " +
-                  exo::json_quote(exo::sim::to_string(a.sim.integrator)) + ", \"integrator_steps\": " +
-                  std::to_string(data.num_steps()) + ", \"evaluations\": " + std::to_string(data.num_evaluations()) +
+                  ", \"cpu_time\": " + json_number(cpu) +
+                  ", \"cpu_real_time_factor\": " + json_number(sim_time / cpu) +
+                  ", \"fell\": " + (fell ? "true" : "false") +
+                  ", \"status\": " + exo::json_quote(exo::sim::to_string(st)) +
+                  ", \"integrator\": " + exo::json_quote(exo::sim::to_string(a.sim.integrator)) +
+                  ", \"integrator_steps\": " + std::to_string(data.num_steps()) +
+                  ", \"evaluations\": " + std::to_string(data.num_evaluations()) +
                   ",\n \"final_state\": {\"q\": {";
   for (int i = 0; i < kNumCoords; ++i)
-    s += std::string(i ? ", " : "") + exo::json_quote(coords[i]) + ": " + json_number(o.observation[i]);
+    s += std::string(i ? ", " : "") + exo::json_quote(coords[i]) + ": " +
+         json_number(o.observation[i]);
   s += "}, \"qdot\": {";
   for (int i = 0; i < kNumCoords; ++i)
-    s += std::string(i ? ", " : "") + exo::json_quote(coords[i]) + ": " + json_number(o.observation[kNumCoords + i]);
-  s += "}, \"com\": [" + json_number(o.com_position[0]) + ", " + json_number(o.com_position[1]) + ", " +
-       json_number(o.com_position[2]) + "], \"vertical_grf_bw\": " +
-       json_number((o.grf_r[1] + o.grf_l[1]) / model.body_weight()) + "}";
+    s += std::string(i ? ", " : "") + exo::json_quote(coords[i]) + ": " +
+         json_number(o.observation[kNumCoords + i]);
+  s += "}, \"com\": [" + json_number(o.com_position[0]) + ", " + json_number(o.com_position[1]) +
+       ", " + json_number(o.com_position[2]) +
+       "], \"vertical_grf_bw\": " + json_number((o.grf_r[1] + o.grf_l[1]) / model.body_weight()) +
+       "}";
   if (!a.out.empty()) s += ", \"out\": " + exo::json_quote(a.out);
   if (!a.sto.empty()) s += ", \"sto\": " + exo::json_quote(a.sto);
   s += "}\n";

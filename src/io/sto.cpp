@@ -53,7 +53,8 @@ std::string format_sto(const StoTable& t) {
   out += t.in_degrees ? "inDegrees=yes\n" : "inDegrees=no\n";
   out += "endheader\ntime";
   for (const auto& c : t.columns) {
-    EXO_DEMAND(c.find_first_of("\t\n") == std::string::npos, "sto column label with a tab or newline");
+    EXO_DEMAND(c.find_first_of("\t\n") == std::string::npos,
+               "sto column label with a tab or newline");
     out += '\t';
     out += c;
   }
@@ -95,20 +96,24 @@ StoTable parse_sto(const std::string& text, const std::string& where) {
       if (key == "nRows") n_rows = std::stol(val);
       if (key == "nColumns") n_cols = std::stol(val);
     } catch (const std::exception&) {
-      throw InputError(SourceMark{where, lineno, 0}, key, "expected an integer, got \"" + val + "\"");
+      throw InputError(SourceMark{where, lineno, 0}, key,
+                       "expected an integer, got \"" + val + "\"");
     }
     if (key == "inDegrees") t.in_degrees = (val == "yes");
   }
   if (!ended) throw InputError(where, "no 'endheader' line: not an OpenSim .sto file");
-  if (!std::getline(in, line)) throw InputError(where, "missing the column label row after endheader");
+  if (!std::getline(in, line))
+    throw InputError(where, "missing the column label row after endheader");
   ++lineno;
   std::vector<std::string> labels = split_tabs(line);
   if (labels.empty() || labels[0] != "time")
-    throw InputError(SourceMark{where, lineno, 1}, "", "expected the first column label \"time\", got \"" +
-                                                           (labels.empty() ? "" : labels[0]) + "\"");
+    throw InputError(SourceMark{where, lineno, 1}, "",
+                     "expected the first column label \"time\", got \"" +
+                         (labels.empty() ? "" : labels[0]) + "\"");
   if (n_cols >= 0 && static_cast<long>(labels.size()) != n_cols)
-    throw InputError(SourceMark{where, lineno, 1}, "nColumns",
-                     "expected " + std::to_string(n_cols) + " labels, got " + std::to_string(labels.size()));
+    throw InputError(
+        SourceMark{where, lineno, 1}, "nColumns",
+        "expected " + std::to_string(n_cols) + " labels, got " + std::to_string(labels.size()));
   t.columns.assign(labels.begin() + 1, labels.end());
   while (std::getline(in, line)) {
     ++lineno;
@@ -116,7 +121,8 @@ StoTable parse_sto(const std::string& text, const std::string& where) {
     const std::vector<std::string> cells = split_tabs(line);
     if (cells.size() != labels.size())
       throw InputError(SourceMark{where, lineno, 1}, "",
-                       "expected " + std::to_string(labels.size()) + " values, got " + std::to_string(cells.size()));
+                       "expected " + std::to_string(labels.size()) + " values, got " +
+                           std::to_string(cells.size()));
     for (std::size_t c = 0; c < cells.size(); ++c) {
       double v = 0;
       const char* b = cells[c].data();
@@ -137,7 +143,9 @@ StoTable parse_sto(const std::string& text, const std::string& where) {
   return t;
 }
 
-void save_sto(const std::string& path, const StoTable& table) { write_file_atomic(path, format_sto(table)); }
+void save_sto(const std::string& path, const StoTable& table) {
+  write_file_atomic(path, format_sto(table));
+}
 
 StoTable load_sto(const std::string& path) {
   std::ifstream f(path, std::ios::binary);

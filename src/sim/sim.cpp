@@ -1,15 +1,15 @@
 #include "sim/sim.h"
 
-#include "sim/simbody.h"
-
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <mutex>
 #include <set>
 
 #include "core/error.h"
 #include "model/kinematics.h"
 #include "sim/sim_impl.h"
+#include "sim/simbody.h"
 
 namespace exo::sim {
 
@@ -26,7 +26,8 @@ namespace {
 
 Vec3 to_simtk(const model::Vec3& v) { return Vec3(v[0], v[1], v[2]); }
 
-/* Raw pointers into Simbody vectors: Vector::operator[] is a range-checked call in Debian's build. */
+/* Raw pointers into Simbody vectors: Vector::operator[] is a range-checked call in Debian's build.
+ */
 const double* raw(const Vector& v) { return v.size() ? &v[0] : nullptr; }
 double* raw(Vector& v) { return v.size() ? &v[0] : nullptr; }
 
@@ -38,15 +39,15 @@ double smooth_step(double x, double x0, double x1) {
 }
 
 /* Adds a force F (ground) at the ground point p to body b's spatial force about its origin. */
-void add_point_force(SimTK::Vector_<SpatialVec>& body_forces, MobilizedBodyIndex b, const Vec3& origin,
-                     const Vec3& p, const Vec3& f) {
+void add_point_force(SimTK::Vector_<SpatialVec>& body_forces, MobilizedBodyIndex b,
+                     const Vec3& origin, const Vec3& p, const Vec3& f) {
   SpatialVec& sv = body_forces[b];
   sv[0] += (p - origin) % f;
   sv[1] += f;
 }
 
-/* The muscles: one Force::Custom, activation and normalised fibre length as z states, tendon force applied
-   along the straight path segments at the path points. */
+/* The muscles: one Force::Custom, activation and normalised fibre length as z states, tendon force
+   applied along the straight path segments at the path points. */
 class MuscleForce : public SimTK::Force::Custom::Implementation {
  public:
   MuscleForce(const Model::Impl& m, TopologyIndices& idx) : m_(m), idx_(idx) {}
@@ -91,7 +92,8 @@ class MuscleForce : public SimTK::Force::Custom::Implementation {
       if (f == 0) continue;
       for (std::size_t k = 0; k + 1 < md.points.size(); ++k) {
         const MobilizedBodyIndex b0 = md.points[k].body, b1 = md.points[k + 1].body;
-        if (int(b0) == int(b1)) continue;  // a segment within one body exerts no net force or moment on it
+        if (int(b0) == int(b1))
+          continue;  // a segment within one body exerts no net force or moment on it
         const Vec3 d = pts[k + 1] - pts[k];
         const Vec3 fv = (f / d.norm()) * d;
         add_point_force(body_forces, b0, X[b0].p(), pts[k], fv);
@@ -128,8 +130,8 @@ class ContactForce : public SimTK::Force::Custom::Implementation {
   const Model::Impl& m_;
 };
 
-/* Coordinate-limit torques and the four exo motors, both as mobility forces: a generalized force on a pin is
-   an equal and opposite torque on parent and child. */
+/* Coordinate-limit torques and the four exo motors, both as mobility forces: a generalized force on
+   a pin is an equal and opposite torque on parent and child. */
 class JointForce : public SimTK::Force::Custom::Implementation {
  public:
   JointForce(const Model::Impl& m) : m_(m) {}
@@ -161,7 +163,9 @@ void Model::Impl::body_transforms(const State& s, Transform* X) const {
 }
 
 const double* Model::Impl::controls(const State& s) const {
-  return raw(SimTK::Value<Vector>::downcast(s.getDiscreteVariable(idx.forces_subsystem, idx.controls)).get());
+  return raw(
+      SimTK::Value<Vector>::downcast(s.getDiscreteVariable(idx.forces_subsystem, idx.controls))
+          .get());
 }
 
 void Model::Impl::path_points(const Transform* X, int i, Vec3* out) const {
@@ -169,16 +173,18 @@ void Model::Impl::path_points(const Transform* X, int i, Vec3* out) const {
   for (std::size_t k = 0; k < md.points.size(); ++k) out[k] = X[md.points[k].body] * md.points[k].p;
 }
 
-MuscleEval Model::Impl::eval_muscle(const Transform* X, const double* z, const double* c, int i, Vec3* pts) const {
+MuscleEval Model::Impl::eval_muscle(const Transform* X, const double* z, const double* c, int i,
+                                    Vec3* pts) const {
   const int n = static_cast<int>(muscles.size());
   const MuscleData& md = muscles[i];
   path_points(X, i, pts);
   MuscleEval e;
-  for (std::size_t k = 0; k + 1 < md.points.size(); ++k) e.mtu_length += (pts[k + 1] - pts[k]).norm();
+  for (std::size_t k = 0; k + 1 < md.points.size(); ++k)
+    e.mtu_length += (pts[k + 1] - pts[k]).norm();
   e.excitation = muscle::clamp_activation(md.activation, c[i]);
   e.activation = muscle::clamp_activation(md.activation, z[i]);
-  e.out = muscle::compute_muscle_output(md.params, e.mtu_length, 0.0, z[n + i] * md.params.optimal_fiber_length,
-                                        e.activation);
+  e.out = muscle::compute_muscle_output(md.params, e.mtu_length, 0.0,
+                                        z[n + i] * md.params.optimal_fiber_length, e.activation);
   return e;
 }
 
@@ -235,10 +241,14 @@ double Model::Impl::eval_exo(const State& s, int m) const {
 
 const char* to_string(IntegratorKind k) {
   switch (k) {
-    case IntegratorKind::kSemiExplicitEuler2: return "semi_explicit_euler2";
-    case IntegratorKind::kSemiExplicitEuler: return "semi_explicit_euler";
-    case IntegratorKind::kRungeKuttaMerson: return "runge_kutta_merson";
-    case IntegratorKind::kRungeKutta3: return "runge_kutta3";
+    case IntegratorKind::kSemiExplicitEuler2:
+      return "semi_explicit_euler2";
+    case IntegratorKind::kSemiExplicitEuler:
+      return "semi_explicit_euler";
+    case IntegratorKind::kRungeKuttaMerson:
+      return "runge_kutta_merson";
+    case IntegratorKind::kRungeKutta3:
+      return "runge_kutta3";
   }
   return "?";
 }
@@ -252,10 +262,14 @@ std::optional<IntegratorKind> find_integrator_kind(const std::string& name) {
 
 const char* to_string(SimStatus s) {
   switch (s) {
-    case SimStatus::kOk: return "ok";
-    case SimStatus::kFell: return "fell";
-    case SimStatus::kNumericalFailure: return "numerical_failure";
-    case SimStatus::kIntegratorFailure: return "integrator_failure";
+    case SimStatus::kOk:
+      return "ok";
+    case SimStatus::kFell:
+      return "fell";
+    case SimStatus::kNumericalFailure:
+      return "numerical_failure";
+    case SimStatus::kIntegratorFailure:
+      return "integrator_failure";
   }
   return "?";
 }
@@ -264,7 +278,8 @@ std::optional<std::string> SimOptions::validate() const {
   auto bad = [](const char* key, const char* what, double v) {
     return std::string(key) + ": expected " + what + ", got " + std::to_string(v);
   };
-  if (!(control_step > 0 && control_step <= 1)) return bad("control_step", "a step in (0, 1] s", control_step);
+  if (!(control_step > 0 && control_step <= 1))
+    return bad("control_step", "a step in (0, 1] s", control_step);
   if (!(accuracy > 0 && accuracy < 1)) return bad("accuracy", "a value in (0, 1)", accuracy);
   if (!(max_step > 0)) return bad("max_step", "> 0 s", max_step);
   if (!(fixed_step > 0 && fixed_step <= control_step))
@@ -291,8 +306,9 @@ Pose make_pose(const model::ModelSpec& spec, const model::InitialState& state) {
   auto put = [&](const std::vector<model::NamedValue>& vals, std::array<double, kNumCoords>& out) {
     for (const auto& nv : vals) {
       const int slot = coordinate_slot(nv.name);
-      if (slot < 0) throw InputError(state.source.empty() ? state.name : state.source,
-                                     nv.name + ": not a coordinate of the model");
+      if (slot < 0)
+        throw InputError(state.source.empty() ? state.name : state.source,
+                         nv.name + ": not a coordinate of the model");
       out[slot] = nv.value;
     }
   };
@@ -301,17 +317,21 @@ Pose make_pose(const model::ModelSpec& spec, const model::InitialState& state) {
   return p;
 }
 
-Model::Model(const model::ModelSpec& spec, const SimOptions& options) : impl_(std::make_unique<Impl>()) {
-  Impl& m = *impl_;
+namespace {
+
+/* Builds the Simbody System of `m` (a fresh Impl) from a spec and options. */
+void build_system(Model::Impl& m, const model::ModelSpec& spec, const SimOptions& options) {
   if (auto err = options.validate()) throw InputError("sim options", *err);
-  if (auto err = model::validate(spec)) throw InputError(spec.name.empty() ? "model" : spec.name, *err);
+  if (auto err = model::validate(spec))
+    throw InputError(spec.name.empty() ? "model" : spec.name, *err);
   m.spec = spec;
   m.options = options;
 
   /* Merge welded bodies into their parents: every spec body maps to (Simbody body root, offset). */
   struct Mapped {
     std::string root;
-    Vec3 offset{0, 0, 0};  // spec body frame origin in the root body's frame (all joint orientations are 0)
+    Vec3 offset{
+        0, 0, 0};  // spec body frame origin in the root body's frame (all joint orientations are 0)
   };
   std::map<std::string, Mapped> mapped;
   mapped["ground"] = {"ground", Vec3(0)};
@@ -320,11 +340,14 @@ Model::Model(const model::ModelSpec& spec, const SimOptions& options) : impl_(st
     const model::Joint* j = model::find_joint_of_child(spec, b.name);
     if (!j) throw InputError(spec.name, "body " + b.name + ": no joint has it as child");
     joint_of[b.name] = j;
-    if (!mapped.count(j->parent)) throw InputError(spec.name, "joint " + j->name + ": parent listed after child");
+    if (!mapped.count(j->parent))
+      throw InputError(spec.name, "joint " + j->name + ": parent listed after child");
     if (j->type == model::JointType::kWeld) {
       const Mapped& pm = mapped[j->parent];
-      if (pm.root == "ground") throw InputError(spec.name, "joint " + j->name + ": weld to ground not supported");
-      mapped[b.name] = {pm.root, pm.offset + to_simtk(j->location_in_parent) - to_simtk(j->location_in_child)};
+      if (pm.root == "ground")
+        throw InputError(spec.name, "joint " + j->name + ": weld to ground not supported");
+      mapped[b.name] = {
+          pm.root, pm.offset + to_simtk(j->location_in_parent) - to_simtk(j->location_in_child)};
     } else {
       mapped[b.name] = {b.name, Vec3(0)};
     }
@@ -337,7 +360,8 @@ Model::Model(const model::ModelSpec& spec, const SimOptions& options) : impl_(st
     const Mapped& mp = mapped[b.name];
     const Vec3 com = mp.offset + to_simtk(b.com);
     const SimTK::Inertia central(b.inertia[0], b.inertia[1], b.inertia[2]);
-    /* SimTK's default-constructed Vec3/Inertia are NaN in Debian's (debug) build: start from explicit zeros. */
+    /* SimTK's default-constructed Vec3/Inertia are NaN in Debian's (debug) build: start from
+     * explicit zeros. */
     first_moment.try_emplace(mp.root, Vec3(0));
     inertia.try_emplace(mp.root, SimTK::Inertia(0));
     mass[mp.root] += b.mass;
@@ -347,7 +371,8 @@ Model::Model(const model::ModelSpec& spec, const SimOptions& options) : impl_(st
   /* Mobilizers. */
   std::map<std::string, MobilizedBody> mobod;
   mobod.emplace("ground", m.matter.Ground());
-  std::map<std::string, std::pair<MobilizedBodyIndex, int>> coord_mob;  // coordinate -> (mobod, q within it)
+  std::map<std::string, std::pair<MobilizedBodyIndex, int>>
+      coord_mob;  // coordinate -> (mobod, q within it)
   for (const auto& b : spec.bodies) {
     const model::Joint* j = joint_of[b.name];
     if (j->type == model::JointType::kWeld) continue;
@@ -359,28 +384,35 @@ Model::Model(const model::ModelSpec& spec, const SimOptions& options) : impl_(st
     const Transform X_PF(pm.offset + to_simtk(j->location_in_parent));
     const Transform X_BM(to_simtk(j->location_in_child));
     if (j->type == model::JointType::kPlanar) {
-      if (j->coordinates.size() != 3) throw InputError(spec.name, "joint " + j->name + ": planar needs 3 coordinates");
+      if (j->coordinates.size() != 3)
+        throw InputError(spec.name, "joint " + j->name + ": planar needs 3 coordinates");
       MobilizedBody::Planar pl(parent, X_PF, SimTK::Body::Rigid(mp), X_BM);
       mobod.emplace(b.name, pl);
     } else {
-      if (j->coordinates.size() != 1) throw InputError(spec.name, "joint " + j->name + ": pin needs 1 coordinate");
+      if (j->coordinates.size() != 1)
+        throw InputError(spec.name, "joint " + j->name + ": pin needs 1 coordinate");
       MobilizedBody::Pin pin(parent, X_PF, SimTK::Body::Rigid(mp), X_BM);
       mobod.emplace(b.name, pin);
     }
     for (std::size_t k = 0; k < j->coordinates.size(); ++k)
-      coord_mob[j->coordinates[k]] = {mobod.at(b.name).getMobilizedBodyIndex(), static_cast<int>(k)};
+      coord_mob[j->coordinates[k]] = {mobod.at(b.name).getMobilizedBodyIndex(),
+                                      static_cast<int>(k)};
     m.bodies.push_back(mobod.at(b.name).getMobilizedBodyIndex());
-    if (int(m.bodies.back()) >= kMaxBodies) throw InputError(spec.name, "too many bodies for src/sim");
+    if (int(m.bodies.back()) >= kMaxBodies)
+      throw InputError(spec.name, "too many bodies for src/sim");
   }
   for (int i = 0; i < kNumCoords; ++i)
     if (!coord_mob.count(kCoordinateNames[i]))
-      throw InputError(spec.name, std::string("coordinate ") + kCoordinateNames[i] + ": missing from the model");
+      throw InputError(
+          spec.name, std::string("coordinate ") + kCoordinateNames[i] + ": missing from the model");
   for (const auto& [name, mp] : mapped)
     if (mp.root != "ground") m.body_index[name] = mobod.at(mp.root).getMobilizedBodyIndex();
   auto station = [&](const std::string& body, const model::Vec3& p) {
     auto it = mapped.find(body);
-    if (it == mapped.end() || it->second.root == "ground") throw InputError(spec.name, "unknown body " + body);
-    return Station{mobod.at(it->second.root).getMobilizedBodyIndex(), it->second.offset + to_simtk(p)};
+    if (it == mapped.end() || it->second.root == "ground")
+      throw InputError(spec.name, "unknown body " + body);
+    return Station{mobod.at(it->second.root).getMobilizedBodyIndex(),
+                   it->second.offset + to_simtk(p)};
   };
   m.mass = model::total_mass(spec);
   /* The torso COM (trunk velocity); falls back to the pelvis COM if the model has no torso body. */
@@ -398,11 +430,14 @@ Model::Model(const model::ModelSpec& spec, const SimOptions& options) : impl_(st
     std::string foot;
     for (const auto& sp : spec.contact.spheres)
       if (sp.side == side) foot = sp.body;
-    if (foot.empty()) throw InputError(spec.name, std::string("no contact sphere on the ") + (leg ? "left" : "right") + " leg");
+    if (foot.empty())
+      throw InputError(
+          spec.name, std::string("no contact sphere on the ") + (leg ? "left" : "right") + " leg");
     m.foot_com[leg] = station(foot, model::find_body(spec, foot)->com);
   }
 
-  /* Tree structure for crossed coordinates: each Simbody body's parent body and its joint's coordinates. */
+  /* Tree structure for crossed coordinates: each Simbody body's parent body and its joint's
+   * coordinates. */
   std::map<std::string, std::string> parent_root;
   std::map<std::string, std::vector<std::string>> coords_of_root;
   for (const auto& b : spec.bodies) {
@@ -431,14 +466,15 @@ Model::Model(const model::ModelSpec& spec, const SimOptions& options) : impl_(st
     md.activation.deactivation_time_constant = mu.deactivation_time_constant;
     md.activation.minimum_activation = mu.minimum_activation;
     if (mu.path.size() < 2 || mu.path.size() > static_cast<std::size_t>(kMaxPathPoints))
-      throw InputError(spec.name, "muscle " + mu.name + ": expected 2.." + std::to_string(kMaxPathPoints) +
-                                      " path points");
+      throw InputError(spec.name, "muscle " + mu.name + ": expected 2.." +
+                                      std::to_string(kMaxPathPoints) + " path points");
     std::set<std::string> crossed;
     for (std::size_t k = 0; k < mu.path.size(); ++k) {
       md.points.push_back(station(mu.path[k].body, mu.path[k].location));
       if (k == 0) continue;
       /* Joints on the tree path between consecutive points' bodies. */
-      const auto a = ancestors(mapped[mu.path[k - 1].body].root), b = ancestors(mapped[mu.path[k].body].root);
+      const auto a = ancestors(mapped[mu.path[k - 1].body].root),
+                 b = ancestors(mapped[mu.path[k].body].root);
       const std::set<std::string> sa(a.begin(), a.end()), sb(b.begin(), b.end());
       for (const auto& x : a)
         if (!sb.count(x)) crossed.insert(x);
@@ -465,8 +501,10 @@ Model::Model(const model::ModelSpec& spec, const SimOptions& options) : impl_(st
   m.contact.transition_velocity = mat.transition_velocity;
   if (options.contact) {
     for (const auto& sp : spec.contact.spheres) {
-      SphereData sd{station(sp.body, sp.location), sp.radius, sp.side == model::Side::kLeft ? 1 : 0};
-      if (sp.side == model::Side::kNone) throw InputError(spec.name, "contact sphere " + sp.name + ": no side");
+      SphereData sd{station(sp.body, sp.location), sp.radius,
+                    sp.side == model::Side::kLeft ? 1 : 0};
+      if (sp.side == model::Side::kNone)
+        throw InputError(spec.name, "contact sphere " + sp.name + ": no side");
       m.spheres.push_back(sd);
     }
   }
@@ -474,10 +512,12 @@ Model::Model(const model::ModelSpec& spec, const SimOptions& options) : impl_(st
   /* Limits. */
   for (const auto& l : spec.limits) {
     const bool knee = l.coordinate.rfind("knee", 0) == 0;
-    const bool on = l.enabled_by_default ? options.knee_limits : (options.hip_ankle_limits && !knee);
+    const bool on =
+        l.enabled_by_default ? options.knee_limits : (options.hip_ankle_limits && !knee);
     if (!on) continue;
     LimitData ld{l, coordinate_slot(l.coordinate), -1};
-    if (ld.coord < 0) throw InputError(spec.name, "limit " + l.name + ": unknown coordinate " + l.coordinate);
+    if (ld.coord < 0)
+      throw InputError(spec.name, "limit " + l.name + ": unknown coordinate " + l.coordinate);
     for (int s = 0; s < 6; ++s)
       if (l.coordinate == kLimitCoordinateNames[s]) ld.out_slot = s;
     m.limits.push_back(ld);
@@ -488,10 +528,12 @@ Model::Model(const model::ModelSpec& spec, const SimOptions& options) : impl_(st
   const model::Vec3& g = spec.gravity;
   const Vec3 gv = options.gravity_scale * to_simtk(g);
   SimTK::Force::UniformGravity(m.forces, m.matter, gv);
-  SimTK::Force::Custom(m.forces, new MuscleForce(m, m.idx));  // the subsystem owns the implementations
+  SimTK::Force::Custom(m.forces,
+                       new MuscleForce(m, m.idx));  // the subsystem owns the implementations
   if (options.contact) SimTK::Force::Custom(m.forces, new ContactForce(m));
   SimTK::Force::Custom(m.forces, new JointForce(m));
-  m.weight = m.mass * std::sqrt(g[0] * g[0] + g[1] * g[1] + g[2] * g[2]) * std::abs(options.gravity_scale);
+  m.weight =
+      m.mass * std::sqrt(g[0] * g[0] + g[1] * g[1] + g[2] * g[2]) * std::abs(options.gravity_scale);
 
   m.system.realizeTopology();
   m.default_state = m.system.getDefaultState();
@@ -503,11 +545,19 @@ Model::Model(const model::ModelSpec& spec, const SimOptions& options) : impl_(st
   }
 }
 
+}  // namespace
+
+Model::Model(const model::ModelSpec& spec, const SimOptions& options)
+    : impl_(std::make_unique<Impl>()) {
+  build_system(*impl_, spec, options);
+}
+
 Model::~Model() = default;
 const model::ModelSpec& Model::spec() const { return impl_->spec; }
 const SimOptions& Model::options() const { return impl_->options; }
 int Model::num_muscles() const { return static_cast<int>(impl_->muscles.size()); }
 double Model::total_mass() const {
+  std::lock_guard<std::mutex> lock(impl_->mutex);
   State s = impl_->default_state;
   impl_->system.realize(s, Stage::Instance);
   return impl_->matter.calcSystemMass(s);
@@ -545,7 +595,9 @@ std::unique_ptr<SimTK::Integrator> make_integrator(const Model::Impl& m) {
 }
 
 Vector& upd_controls(const Model::Impl& m, State& s) {
-  return SimTK::Value<Vector>::updDowncast(s.updDiscreteVariable(m.idx.forces_subsystem, m.idx.controls)).upd();
+  return SimTK::Value<Vector>::updDowncast(
+             s.updDiscreteVariable(m.idx.forces_subsystem, m.idx.controls))
+      .upd();
 }
 
 bool state_is_sane(const Model::Impl& m, const State& s) {
@@ -576,10 +628,14 @@ void fill_outputs(const Model::Impl& m, const State& s, StepOutputs& o) {
   }
   const Vec3 com = m.matter.calcSystemMassCenterLocationInGround(s);
   const Vec3 vcom = m.matter.calcSystemMassCenterVelocityInGround(s);
-  const Vec3 vt = m.matter.getMobilizedBody(m.torso_com.body).findStationVelocityInGround(s, m.torso_com.p);
-  const Vec3 pc = m.matter.getMobilizedBody(m.pelvis_com.body).findStationLocationInGround(s, m.pelvis_com.p);
-  const Vec3 fr = m.matter.getMobilizedBody(m.foot_com[0].body).findStationLocationInGround(s, m.foot_com[0].p);
-  const Vec3 fl = m.matter.getMobilizedBody(m.foot_com[1].body).findStationLocationInGround(s, m.foot_com[1].p);
+  const Vec3 vt =
+      m.matter.getMobilizedBody(m.torso_com.body).findStationVelocityInGround(s, m.torso_com.p);
+  const Vec3 pc =
+      m.matter.getMobilizedBody(m.pelvis_com.body).findStationLocationInGround(s, m.pelvis_com.p);
+  const Vec3 fr =
+      m.matter.getMobilizedBody(m.foot_com[0].body).findStationLocationInGround(s, m.foot_com[0].p);
+  const Vec3 fl =
+      m.matter.getMobilizedBody(m.foot_com[1].body).findStationLocationInGround(s, m.foot_com[1].p);
   for (int k = 0; k < 3; ++k) {
     o.pelvis_com[k] = pc[k];
     o.foot_com_r[k] = fr[k];
@@ -601,16 +657,19 @@ void fill_outputs(const Model::Impl& m, const State& s, StepOutputs& o) {
     moment[leg][1] += c.point[2] * c.force[1];
   }
   for (int leg = 0; leg < 2; ++leg)
-    if ((*grf[leg])[1] > 0) *cop[leg] = {moment[leg][0] / (*grf[leg])[1], 0, moment[leg][1] / (*grf[leg])[1]};
+    if ((*grf[leg])[1] > 0)
+      *cop[leg] = {moment[leg][0] / (*grf[leg])[1], 0, moment[leg][1] / (*grf[leg])[1]};
   o.limit_torque = {};
   for (std::size_t j = 0; j < m.limits.size(); ++j)
-    if (m.limits[j].out_slot >= 0) o.limit_torque[m.limits[j].out_slot] += m.eval_limit(s, static_cast<int>(j));
+    if (m.limits[j].out_slot >= 0)
+      o.limit_torque[m.limits[j].out_slot] += m.eval_limit(s, static_cast<int>(j));
   for (int e = 0; e < kNumExo; ++e) o.exo_torque[e] = m.eval_exo(s, e);
-  for (auto* v : {&o.excitation, &o.activation, &o.fiber_length, &o.mtu_length, &o.force, &o.norm_length,
-                  &o.norm_velocity, &o.metabolic_power})
+  for (auto* v : {&o.excitation, &o.activation, &o.fiber_length, &o.mtu_length, &o.force,
+                  &o.norm_length, &o.norm_velocity, &o.metabolic_power})
     v->assign(n, 0.0);
   const bool wang = m.options.metabolic_model == MetabolicModel::kWang2012;
-  o.metabolic_total = wang ? muscle::wang2012_basal_power(m.mass) : muscle::uchida2016_basal_power(m.mass);
+  o.metabolic_total =
+      wang ? muscle::wang2012_basal_power(m.mass) : muscle::uchida2016_basal_power(m.mass);
   for (int i = 0; i < n; ++i) {
     const MuscleData& md = m.muscles[i];
     const MuscleEval e = m.eval_muscle(s, i);
@@ -644,7 +703,8 @@ void fill_outputs(const Model::Impl& m, const State& s, StepOutputs& o) {
 double vertical_grf(const Model::Impl& m, const State& s) {
   m.system.realize(s, Stage::Velocity);
   double fy = 0;
-  for (std::size_t k = 0; k < m.spheres.size(); ++k) fy += m.eval_sphere(s, static_cast<int>(k)).force[1];
+  for (std::size_t k = 0; k < m.spheres.size(); ++k)
+    fy += m.eval_sphere(s, static_cast<int>(k)).force[1];
   return fy;
 }
 
@@ -652,10 +712,14 @@ double vertical_grf(const Model::Impl& m, const State& s) {
 
 SimData::SimData(const Model& model) : impl_(std::make_unique<Impl>()) {
   impl_->model = &model;
-  impl_->integ = make_integrator(model.impl());
-  State s = model.impl().default_state;
+  /* A private System per SimData (0.3 ms to build): Simbody 3.7's System is not safe to step from several
+     threads at once, so this is what makes one Model shareable between threads. */
+  impl_->sys = std::make_unique<Model::Impl>();
+  build_system(*impl_->sys, model.spec(), model.options());
+  impl_->integ = make_integrator(*impl_->sys);
+  State s = impl_->sys->default_state;
   impl_->integ->initialize(s);
-  fill_outputs(model.impl(), impl_->integ->getState(), outputs_);
+  fill_outputs(*impl_->sys, impl_->integ->getState(), outputs_);
 }
 SimData::~SimData() = default;
 SimData::SimData(SimData&&) noexcept = default;
@@ -666,7 +730,7 @@ long SimData::num_evaluations() const { return impl_->integ->getNumRealizations(
 
 SimStatus reset(SimData& data, const Pose& pose, const ResetOptions& options) {
   SimData::Impl& d = *data.impl_;
-  const Model::Impl& m = d.model->impl();
+  const Model::Impl& m = *d.sys;
   const int n = static_cast<int>(m.muscles.size());
   State s = m.default_state;
   s.setTime(0);
@@ -684,7 +748,8 @@ SimStatus reset(SimData& data, const Pose& pose, const ResetOptions& options) {
   double* z = raw(s.updZ(m.idx.forces_subsystem)) + m.idx.z0;
   for (int i = 0; i < n; ++i) {
     const double a = muscle::clamp_activation(
-        m.muscles[i].activation, options.activations.empty() ? options.equilibration_activation : options.activations[i]);
+        m.muscles[i].activation,
+        options.activations.empty() ? options.equilibration_activation : options.activations[i]);
     z[i] = a;
     c[i] = a;
   }
@@ -692,7 +757,8 @@ SimStatus reset(SimData& data, const Pose& pose, const ResetOptions& options) {
   m.system.realize(s, Stage::Position);
   for (int i = 0; i < n; ++i) {
     const MuscleEval e = m.eval_muscle(s, i);
-    const muscle::EquilibriumResult eq = muscle::compute_fiber_equilibrium(m.muscles[i].params, e.mtu_length, z[i]);
+    const muscle::EquilibriumResult eq =
+        muscle::compute_fiber_equilibrium(m.muscles[i].params, e.mtu_length, z[i]);
     z[n + i] = eq.fiber_length / m.muscles[i].params.optimal_fiber_length;
   }
   /* Pelvis height: vertical GRF = initial_load · BW, by bisection on pelvis_ty. */
@@ -733,9 +799,10 @@ SimStatus reset(SimData& data, const Pose& pose, const ResetOptions& options) {
   return data.status_;
 }
 
-SimStatus step(SimData& data, std::span<const double> excitations, std::span<const double> exo_command) {
+SimStatus step(SimData& data, std::span<const double> excitations,
+               std::span<const double> exo_command) {
   SimData::Impl& d = *data.impl_;
-  const Model::Impl& m = d.model->impl();
+  const Model::Impl& m = *d.sys;
   const int n = static_cast<int>(m.muscles.size());
   EXO_DEMAND(static_cast<int>(excitations.size()) == n, "step: one excitation per muscle");
   EXO_DEMAND(static_cast<int>(exo_command.size()) == kNumExo, "step: kNumExo exo commands");
@@ -756,7 +823,8 @@ SimStatus step(SimData& data, std::span<const double> excitations, std::span<con
   try {
     while (in.getTime() < t_next) {
       const SimTK::Integrator::SuccessfulStepStatus st = in.stepTo(t_next, t_next);
-      if (st == SimTK::Integrator::EndOfSimulation) return data.status_ = SimStatus::kIntegratorFailure;
+      if (st == SimTK::Integrator::EndOfSimulation)
+        return data.status_ = SimStatus::kIntegratorFailure;
       if (!state_is_sane(m, in.getState())) return data.status_ = SimStatus::kNumericalFailure;
     }
   } catch (const std::exception&) {
@@ -773,6 +841,7 @@ SimStatus step(SimData& data, std::span<const double> excitations, std::span<con
 
 MuscleGeometry muscle_geometry(const Model& model, const std::array<double, kNumCoords>& qv) {
   const Model::Impl& m = model.impl();
+  std::lock_guard<std::mutex> lock(m.mutex);  // the Model's own System: one thread at a time
   State s = m.default_state;
   for (int i = 0; i < kNumCoords; ++i) s.updQ()[m.q_index[i]] = qv[i];
   m.system.realize(s, Stage::Position);
@@ -795,7 +864,8 @@ MuscleGeometry muscle_geometry(const Model& model, const std::array<double, kNum
       const Vec3 fv = dv / dv.norm();
       const MobilizedBodyIndex b0 = md.points[k].body, b1 = md.points[k + 1].body;
       add_point_force(F, b0, m.matter.getMobilizedBody(b0).getBodyTransform(s).p(), pts[k], fv);
-      add_point_force(F, b1, m.matter.getMobilizedBody(b1).getBodyTransform(s).p(), pts[k + 1], -fv);
+      add_point_force(F, b1, m.matter.getMobilizedBody(b1).getBodyTransform(s).p(), pts[k + 1],
+                      -fv);
     }
     m.matter.multiplyBySystemJacobianTranspose(s, F, f);
     e.coordinates = md.crossed;
@@ -806,14 +876,14 @@ MuscleGeometry muscle_geometry(const Model& model, const std::array<double, kNum
 }
 
 double mechanical_energy(const SimData& data) {
-  const Model::Impl& m = data.model().impl();
+  const Model::Impl& m = *data.impl().sys;
   const State& s = data.impl().integ->getState();
   m.system.realize(s, Stage::Dynamics);
   return m.system.calcEnergy(s);
 }
 
 std::array<double, 6> applied_force(const SimData& data, const std::string& body) {
-  const Model::Impl& m = data.model().impl();
+  const Model::Impl& m = *data.impl().sys;
   auto it = m.body_index.find(body);
   if (it == m.body_index.end()) throw InputError("applied_force", "unknown body " + body);
   const State& s = data.impl().integ->getState();
@@ -823,7 +893,7 @@ std::array<double, 6> applied_force(const SimData& data, const std::string& body
 }
 
 double evaluate_derivatives(SimData& data) {
-  const Model::Impl& m = data.model().impl();
+  const Model::Impl& m = *data.impl().sys;
   State& s = data.impl().scratch;
   if (s.getNumSubsystems() == 0) s = data.impl().integ->getState();
   s.updQ();  // invalidates Stage::Position, as an integrator stage does
@@ -835,7 +905,7 @@ double evaluate_derivatives(SimData& data) {
 }
 
 void set_speeds(SimData& data, const std::array<double, kNumCoords>& u) {
-  const Model::Impl& m = data.model().impl();
+  const Model::Impl& m = *data.impl().sys;
   SimTK::Integrator& in = *data.impl().integ;
   State& s = in.updAdvancedState();
   for (int i = 0; i < kNumCoords; ++i) s.updU()[m.u_index[i]] = u[i];

@@ -1,15 +1,18 @@
-// The H0914v3 musculoskeletal model on Simbody (the only Simbody user; DESIGN.md). Data-oriented like MuJoCo:
-// an immutable built `Model` (the Simbody System made from a model::ModelSpec and SimOptions) and a mutable
-// `SimData` (State + integrator + outputs of the last step), with free functions between them.
+// The H0914v3 musculoskeletal model on Simbody (the only Simbody user; DESIGN.md). Data-oriented
+// like MuJoCo: an immutable built `Model` (the Simbody System made from a model::ModelSpec and
+// SimOptions) and a mutable `SimData` (State + integrator + outputs of the last step), with free
+// functions between them.
 //
-// Multibody: pelvis (+ welded torso, merged into one rigid body) on a Planar mobilizer q = (pelvis_tilt,
-// pelvis_tx, pelvis_ty), Pins about z at hips, knees and ankles, with SCONE's names and signs (model-spec §1.1).
-// Forces: gravity; the 14 muscles as one Force::Custom whose activation and normalised fibre length are
-// continuous z states (m2012fast curves, elastic tendon, constant-thickness pennation, fibre damping; the tendon
-// force is applied at the path points along the straight segments); Hunt-Crossley sphere-plane contact (two
-// spheres per foot, y = 0, Hollars friction) as a Force::Custom; coordinate-limit torques; four ideal exo torque
-// motors (hip and knee, both legs) applied as mobility forces, i.e. equal and opposite on parent and child.
-// Controls (excitations, exo commands) are held over one control step as a discrete variable of the State.
+// Multibody: pelvis (+ welded torso, merged into one rigid body) on a Planar mobilizer q =
+// (pelvis_tilt, pelvis_tx, pelvis_ty), Pins about z at hips, knees and ankles, with SCONE's names
+// and signs (model-spec §1.1). Forces: gravity; the 14 muscles as one Force::Custom whose
+// activation and normalised fibre length are continuous z states (m2012fast curves, elastic tendon,
+// constant-thickness pennation, fibre damping; the tendon force is applied at the path points along
+// the straight segments); Hunt-Crossley sphere-plane contact (two spheres per foot, y = 0, Hollars
+// friction) as a Force::Custom; coordinate-limit torques; four ideal exo torque motors (hip and
+// knee, both legs) applied as mobility forces, i.e. equal and opposite on parent and child.
+// Controls (excitations, exo commands) are held over one control step as a discrete variable of the
+// State.
 #pragma once
 
 #include <array>
@@ -31,21 +34,26 @@ inline constexpr int kNumExo = 4;
 inline constexpr int kNumObs = 2 * kNumCoords;
 /// Coordinate order of observations, poses and q/qdot outputs (DESIGN.md; SCONE/sconegym order).
 inline constexpr std::array<const char*, kNumCoords> kCoordinateNames = {
-    "pelvis_tilt",  "pelvis_tx",     "pelvis_ty",     "hip_flexion_r", "knee_angle_r",
+    "pelvis_tilt",   "pelvis_tx",     "pelvis_ty",    "hip_flexion_r", "knee_angle_r",
     "ankle_angle_r", "hip_flexion_l", "knee_angle_l", "ankle_angle_l"};
 /// The coordinates driven by the exo motors, in action order (DESIGN.md).
-inline constexpr std::array<const char*, kNumExo> kExoCoordinateNames = {"hip_flexion_r", "knee_angle_r",
-                                                                          "hip_flexion_l", "knee_angle_l"};
+inline constexpr std::array<const char*, kNumExo> kExoCoordinateNames = {
+    "hip_flexion_r", "knee_angle_r", "hip_flexion_l", "knee_angle_l"};
 /// The six leg coordinates whose limit torques are reported (limit_torque columns).
 inline constexpr std::array<const char*, 6> kLimitCoordinateNames = {
-    "hip_flexion_r", "knee_angle_r", "ankle_angle_r", "hip_flexion_l", "knee_angle_l", "ankle_angle_l"};
+    "hip_flexion_r", "knee_angle_r", "ankle_angle_r",
+    "hip_flexion_l", "knee_angle_l", "ankle_angle_l"};
 
-/// Integration schemes that were measured for this model (bench/sim_speed.cpp; see SimOptions::integrator).
+/// Integration schemes that were measured for this model (bench/sim_speed.cpp; see
+/// SimOptions::integrator).
 enum class IntegratorKind {
-  kSemiExplicitEuler2,  ///< Simbody SemiExplicitEuler2Integrator, error-controlled (`accuracy`), max step `max_step`.
-  kSemiExplicitEuler,   ///< Simbody SemiExplicitEulerIntegrator, fixed step `fixed_step` (symplectic Euler).
-  kRungeKuttaMerson,    ///< Simbody RungeKuttaMersonIntegrator, error-controlled (used as the tight reference).
-  kRungeKutta3,         ///< Simbody RungeKutta3Integrator, error-controlled.
+  kSemiExplicitEuler2,  ///< Simbody SemiExplicitEuler2Integrator, error-controlled (`accuracy`),
+                        ///< max step `max_step`.
+  kSemiExplicitEuler,  ///< Simbody SemiExplicitEulerIntegrator, fixed step `fixed_step` (symplectic
+                       ///< Euler).
+  kRungeKuttaMerson,   ///< Simbody RungeKuttaMersonIntegrator, error-controlled (used as the tight
+                       ///< reference).
+  kRungeKutta3,        ///< Simbody RungeKutta3Integrator, error-controlled.
 };
 
 /// "semi_explicit_euler2", "semi_explicit_euler", "runge_kutta_merson", "runge_kutta3".
@@ -61,36 +69,47 @@ enum class MetabolicModel {
 
 /// Build and integration options (Drake-style config struct with in-class defaults).
 struct SimOptions {
-  /// Integration scheme, chosen by measurement (bench/sim_speed, one core, CPU time): against a RungeKuttaMerson
-  /// 1e-8 reference, SemiExplicitEuler2 at accuracy 1e-3 (SCONE's OpenSim default) gave an RMS q error of
-  /// 3e-4 (passive fall) and 1.7e-3 (2.5 s swaying stand) rad|m at 10x / 29x real time; fixed-step
-  /// SemiExplicitEuler needs h = 2.5e-4 for the same accuracy (14x / 13.5x); h = 5e-4 is 1.4e-2 off in the stand
-  /// and h = 1e-3 falls where the reference stands; RungeKutta3 1e-3 is exact to 6e-7 but 10x / 15x.
+  /// Integration scheme, chosen by measurement (bench/sim_speed, one core, CPU time): against a
+  /// RungeKuttaMerson 1e-8 reference, SemiExplicitEuler2 at accuracy 1e-3 (SCONE's OpenSim default)
+  /// gave an RMS q error of 3e-4 (passive fall) and 1.7e-3 (2.5 s swaying stand) rad|m at 10x / 29x
+  /// real time; fixed-step SemiExplicitEuler needs h = 2.5e-4 for the same accuracy (14x / 13.5x);
+  /// h = 5e-4 is 1.4e-2 off in the stand and h = 1e-3 falls where the reference stands; RungeKutta3
+  /// 1e-3 is exact to 6e-7 but 10x / 15x.
   IntegratorKind integrator = IntegratorKind::kSemiExplicitEuler2;
-  double accuracy = 1e-3;       ///< relative accuracy of error-controlled integrators [-].
-  double max_step = 5e-3;       ///< largest step of error-controlled integrators [s] (≤ control_step).
-  double fixed_step = 2e-4;     ///< step of kSemiExplicitEuler [s] (stability edge ≈ 5e-4, toolchain.md §2.4).
-  double control_step = 0.005;  ///< controls are held for this long per step() [s] (SCONE fixed_control_step_size).
-  bool muscles = true;          ///< include the 14 muscle-tendon units (else: no muscle force, z states frozen).
-  bool contact = true;          ///< include foot-ground contact.
-  bool knee_limits = true;      ///< the OpenSim KneeLimit forces (limits enabled_by_default in the spec).
-  bool hip_ankle_limits = false;  ///< also the optional hfd hip/ankle limits (enabled_by_default = false).
-  double exo_torque_limit = 50;   ///< exo commands are clamped to ±this [N·m] (DESIGN.md action scale).
-  double fall_com_fraction = 0.85;  ///< fell when COM height < this × the COM height after reset (SCONE
-                                    ///< GaitMeasure termination_height); 0 disables the check.
-  double max_speed = 200;         ///< any |generalized speed| above this [rad/s | m/s] is a blow-up.
-  double gravity_scale = 1;       ///< multiplies spec.gravity (tests only; 1 in production).
-  MetabolicModel metabolic_model = MetabolicModel::kWang2012;  ///< for StepOutputs::metabolic_power.
+  double accuracy = 1e-3;  ///< relative accuracy of error-controlled integrators [-].
+  double max_step = 5e-3;  ///< largest step of error-controlled integrators [s] (≤ control_step).
+  double fixed_step =
+      2e-4;  ///< step of kSemiExplicitEuler [s] (stability edge ≈ 5e-4, toolchain.md §2.4).
+  double control_step =
+      0.005;  ///< controls are held for this long per step() [s] (SCONE fixed_control_step_size).
+  bool muscles =
+      true;  ///< include the 14 muscle-tendon units (else: no muscle force, z states frozen).
+  bool contact = true;  ///< include foot-ground contact.
+  bool knee_limits =
+      true;  ///< the OpenSim KneeLimit forces (limits enabled_by_default in the spec).
+  bool hip_ankle_limits =
+      false;  ///< also the optional hfd hip/ankle limits (enabled_by_default = false).
+  double exo_torque_limit =
+      50;  ///< exo commands are clamped to ±this [N·m] (DESIGN.md action scale).
+  double fall_com_fraction =
+      0.85;                  ///< fell when COM height < this × the COM height after reset (SCONE
+                             ///< GaitMeasure termination_height); 0 disables the check.
+  double max_speed = 200;    ///< any |generalized speed| above this [rad/s | m/s] is a blow-up.
+  double gravity_scale = 1;  ///< multiplies spec.gravity (tests only; 1 in production).
+  MetabolicModel metabolic_model =
+      MetabolicModel::kWang2012;  ///< for StepOutputs::metabolic_power.
 
   /// The first problem with these options, or nullopt.
   std::optional<std::string> validate() const;
 };
 
-/// The result of reset() or step() (STYLE.md error channel 3: expected numerical failures are statuses).
+/// The result of reset() or step() (STYLE.md error channel 3: expected numerical failures are
+/// statuses).
 enum class SimStatus {
-  kOk,                 ///< advanced normally.
-  kFell,               ///< COM below fall_com_fraction × initial height (the state is still valid).
-  kNumericalFailure,   ///< a NaN/Inf or a blow-up (|u| > max_speed, non-physical muscle state) at this step.
+  kOk,                ///< advanced normally.
+  kFell,              ///< COM below fall_com_fraction × initial height (the state is still valid).
+  kNumericalFailure,  ///< a NaN/Inf or a blow-up (|u| > max_speed, non-physical muscle state) at
+                      ///< this step.
   kIntegratorFailure,  ///< the Simbody integrator gave up (step size underflow, exception).
 };
 /// "ok", "fell", "numerical_failure", "integrator_failure".
@@ -102,8 +121,8 @@ struct Pose {
   std::array<double, kNumCoords> u{};
 };
 
-/// The pose of an initial-state entry of the spec (missing coordinates take the spec defaults / zero speed).
-/// Throws InputError if a name in the state is not a coordinate.
+/// The pose of an initial-state entry of the spec (missing coordinates take the spec defaults /
+/// zero speed). Throws InputError if a name in the state is not a coordinate.
 Pose make_pose(const model::ModelSpec& spec, const model::InitialState& state);
 
 /// Everything reported after each step (all SI; legs r then l).
@@ -113,40 +132,48 @@ struct StepOutputs {
   std::array<double, 3> com_position{};       ///< whole-body COM in ground [m].
   std::array<double, 3> com_velocity{};       ///< [m/s].
   std::array<double, 3> trunk_velocity{};     ///< velocity of the torso COM in ground [m/s].
-  std::array<double, 3> pelvis_com{};         ///< the pelvis body's own COM (not the torso's) in ground [m].
-  std::array<double, 3> foot_com_r{}, foot_com_l{};  ///< calcn COM of each foot in ground [m] (gait states).
-  std::array<double, 3> grf_r{}, grf_l{};     ///< ground reaction force on each foot [N] (x, y, z).
-  std::array<double, 3> cop_r{}, cop_l{};     ///< centre of pressure on the ground [m] (0 when no contact).
-  std::array<double, 6> limit_torque{};       ///< per kLimitCoordinateNames [N·m] (0 where no limit acts).
-  std::array<double, kNumExo> exo_torque{};   ///< applied (clamped) exo torques [N·m].
-  std::vector<double> excitation;             ///< held excitations, clamped to [a_min, 1] [-] (per muscle).
-  std::vector<double> activation;             ///< a [-].
-  std::vector<double> fiber_length;           ///< l_f [m].
-  std::vector<double> mtu_length;             ///< path length [m].
-  std::vector<double> force;                  ///< sensor F = F_T / F_max [-].
-  std::vector<double> norm_length;            ///< sensor L = l_f / l_opt [-].
-  std::vector<double> norm_velocity;          ///< sensor V = v_f / l_opt [1/s] (SCONE convention, not / v_max).
-  std::vector<double> metabolic_power;        ///< per muscle [W] (SimOptions::metabolic_model, no basal term).
-  double metabolic_total = 0;                 ///< basal (1.51·M Wang2012) + Σ muscles [W] (SCONE EffortMeasure).
+  std::array<double, 3>
+      pelvis_com{};  ///< the pelvis body's own COM (not the torso's) in ground [m].
+  std::array<double, 3> foot_com_r{},
+      foot_com_l{};                        ///< calcn COM of each foot in ground [m] (gait states).
+  std::array<double, 3> grf_r{}, grf_l{};  ///< ground reaction force on each foot [N] (x, y, z).
+  std::array<double, 3> cop_r{},
+      cop_l{};  ///< centre of pressure on the ground [m] (0 when no contact).
+  std::array<double, 6>
+      limit_torque{};  ///< per kLimitCoordinateNames [N·m] (0 where no limit acts).
+  std::array<double, kNumExo> exo_torque{};  ///< applied (clamped) exo torques [N·m].
+  std::vector<double> excitation;    ///< held excitations, clamped to [a_min, 1] [-] (per muscle).
+  std::vector<double> activation;    ///< a [-].
+  std::vector<double> fiber_length;  ///< l_f [m].
+  std::vector<double> mtu_length;    ///< path length [m].
+  std::vector<double> force;         ///< sensor F = F_T / F_max [-].
+  std::vector<double> norm_length;   ///< sensor L = l_f / l_opt [-].
+  std::vector<double>
+      norm_velocity;  ///< sensor V = v_f / l_opt [1/s] (SCONE convention, not / v_max).
+  std::vector<double>
+      metabolic_power;         ///< per muscle [W] (SimOptions::metabolic_model, no basal term).
+  double metabolic_total = 0;  ///< basal (1.51·M Wang2012) + Σ muscles [W] (SCONE EffortMeasure).
 };
 
 /// Each muscle's MTU length and moment arms at a pose.
 struct MuscleGeometry {
   struct Entry {
     std::string muscle;
-    double mtu_length = 0;                    ///< [m]
-    std::vector<std::string> coordinates;     ///< crossed coordinates (tree path between its bodies).
-    std::vector<double> moment_arms;          ///< r = −dL/dq per crossed coordinate [m].
+    double mtu_length = 0;                 ///< [m]
+    std::vector<std::string> coordinates;  ///< crossed coordinates (tree path between its bodies).
+    std::vector<double> moment_arms;       ///< r = −dL/dq per crossed coordinate [m].
   };
   std::vector<Entry> muscles;
 };
 
-/// The immutable built model: the Simbody System for one ModelSpec and SimOptions. Thread-safe to share
-/// (const) between SimData on different threads. Must outlive every SimData made from it.
+/// The immutable built model: a validated ModelSpec + SimOptions and its Simbody System (used for geometry).
+/// Safe to share between threads: each SimData builds its own private System from it (0.3 ms), because
+/// Simbody 3.7's System is not safe to step from several threads at once (two threads stepping SimData on one
+/// System crashed or diverged). Must outlive every SimData made from it.
 class Model {
  public:
-  /// Builds the System. Throws InputError for invalid options or a spec that does not have H0914's structure
-  /// (the 9 named coordinates, calcn_r/calcn_l feet, known bodies).
+  /// Builds the System. Throws InputError for invalid options or a spec that does not have H0914's
+  /// structure (the 9 named coordinates, calcn_r/calcn_l feet, known bodies).
   Model(const model::ModelSpec& spec, const SimOptions& options = {});
   ~Model();
   Model(const Model&) = delete;
@@ -169,12 +196,14 @@ class Model {
 
 /// Options of reset().
 struct ResetOptions {
-  std::array<double, kNumCoords> offsets{};  ///< added to the initial coordinate values [rad | m] (SCONE
-                                             ///< initial_state_offset; pelvis_ty's entry is ignored).
-  double equilibration_activation = 0.05;    ///< activation at which fibres are equilibrated [-].
-  std::vector<double> activations;           ///< per-muscle activations (overrides the above when not empty).
-  double initial_load = 0.2;                 ///< pelvis_ty is placed so the vertical GRF = this × BW (bisection).
-  bool place_height = true;                  ///< false: keep pelvis_ty as given.
+  std::array<double, kNumCoords>
+      offsets{};  ///< added to the initial coordinate values [rad | m] (SCONE
+                  ///< initial_state_offset; pelvis_ty's entry is ignored).
+  double equilibration_activation = 0.05;  ///< activation at which fibres are equilibrated [-].
+  std::vector<double>
+      activations;            ///< per-muscle activations (overrides the above when not empty).
+  double initial_load = 0.2;  ///< pelvis_ty is placed so the vertical GRF = this × BW (bisection).
+  bool place_height = true;   ///< false: keep pelvis_ty as given.
 };
 
 /// The mutable simulation data: Simbody State, integrator, and the outputs of the last step.
@@ -208,35 +237,40 @@ class SimData {
   SimStatus status_ = SimStatus::kOk;
 };
 
-/// Sets the state from `pose` + offsets, equilibrates the fibres (tendon force = fibre force at zero fibre
-/// velocity) at the given activation, places pelvis_ty so the vertical GRF is initial_load·BW, and
-/// initialises the integrator at t = 0. Returns kNumericalFailure if the pose gives a non-finite state.
+/// Sets the state from `pose` + offsets, equilibrates the fibres (tendon force = fibre force at
+/// zero fibre velocity) at the given activation, places pelvis_ty so the vertical GRF is
+/// initial_load·BW, and initialises the integrator at t = 0. Returns kNumericalFailure if the pose
+/// gives a non-finite state.
 SimStatus reset(SimData& data, const Pose& pose, const ResetOptions& options = {});
 
-/// Advances one control step holding `excitations` (one per muscle, clamped to [a_min, 1]) and `exo_command`
-/// (kNumExo torques [N·m] in kExoCoordinateNames order, clamped to ±exo_torque_limit). Non-finite inputs, NaN
-/// states and blow-ups are returned as kNumericalFailure at the step they happen; never resets silently.
-SimStatus step(SimData& data, std::span<const double> excitations, std::span<const double> exo_command);
+/// Advances one control step holding `excitations` (one per muscle, clamped to [a_min, 1]) and
+/// `exo_command` (kNumExo torques [N·m] in kExoCoordinateNames order, clamped to
+/// ±exo_torque_limit). Non-finite inputs, NaN states and blow-ups are returned as kNumericalFailure
+/// at the step they happen; never resets silently.
+SimStatus step(SimData& data, std::span<const double> excitations,
+               std::span<const double> exo_command);
 
-/// MTU lengths and moment arms r = −dL/dq (from the Simbody Jacobian transpose of a unit tension) at `q`
-/// (kCoordinateNames order).
+/// MTU lengths and moment arms r = −dL/dq (from the Simbody Jacobian transpose of a unit tension)
+/// at `q` (kCoordinateNames order).
 MuscleGeometry muscle_geometry(const Model& model, const std::array<double, kNumCoords>& q);
 
-/// The total mechanical energy (kinetic + gravitational) of the current state [J] (for conservation checks).
+/// The total mechanical energy (kinetic + gravitational) of the current state [J] (for conservation
+/// checks).
 double mechanical_energy(const SimData& data);
 
-/// The spatial force that all force elements apply to the Simbody body carrying spec body `body` at the current
-/// state: (moment about the body origin, force), both in ground [N·m, N] (gravity included). Throws InputError
-/// for an unknown body.
+/// The spatial force that all force elements apply to the Simbody body carrying spec body `body` at
+/// the current state: (moment about the body origin, force), both in ground [N·m, N] (gravity
+/// included). Throws InputError for an unknown body.
 std::array<double, 6> applied_force(const SimData& data, const std::string& body);
 
-/// One full derivative evaluation (realize Position → Acceleration) at the current state, as the integrator
-/// does per RHS evaluation; returns the sum of the generalized accelerations (so the work cannot be optimised
-/// away). For profiling (bench/sim_speed.cpp); does not change the trajectory.
+/// One full derivative evaluation (realize Position → Acceleration) at the current state, as the
+/// integrator does per RHS evaluation; returns the sum of the generalized accelerations (so the
+/// work cannot be optimised away). For profiling (bench/sim_speed.cpp); does not change the
+/// trajectory.
 double evaluate_derivatives(SimData& data);
 
-/// Overwrites the generalized speeds of the current state (tests: perturb, blow up); re-initialises the
-/// integrator.
+/// Overwrites the generalized speeds of the current state (tests: perturb, blow up); re-initialises
+/// the integrator.
 void set_speeds(SimData& data, const std::array<double, kNumCoords>& u);
 
 }  // namespace exo::sim

@@ -1,11 +1,11 @@
-// Internal to src/sim: the Simbody objects behind sim::Model and sim::SimData. Only src/sim includes this.
+// Internal to src/sim: the Simbody objects behind sim::Model and sim::SimData. Only src/sim
+// includes this.
 #pragma once
-
-#include "sim/simbody.h"
 
 #include <array>
 #include <map>
 #include <memory>
+#include <mutex>
 #include <string>
 #include <vector>
 
@@ -14,6 +14,7 @@
 #include "muscle/hill.h"
 #include "muscle/metabolics.h"
 #include "sim/sim.h"
+#include "sim/simbody.h"
 
 namespace exo::sim {
 
@@ -32,9 +33,9 @@ struct MuscleData {
   std::string name;
   muscle::MuscleParams params;
   muscle::ActivationParams activation;
-  std::vector<Station> points;              ///< path points origin → insertion.
-  std::vector<std::string> crossed;         ///< crossed coordinate names (tree order).
-  std::vector<int> crossed_index;           ///< their index in kCoordinateNames.
+  std::vector<Station> points;       ///< path points origin → insertion.
+  std::vector<std::string> crossed;  ///< crossed coordinate names (tree order).
+  std::vector<int> crossed_index;    ///< their index in kCoordinateNames.
 };
 
 /// One contact sphere.
@@ -61,8 +62,8 @@ struct MuscleEval {
 
 /// Indices that Simbody assigns at realizeTopology (written once, while the Model is built).
 struct TopologyIndices {
-  SimTK::ZIndex z0;                      ///< first muscle z: a[0..n), then l_f/l_opt [0..n).
-  SimTK::DiscreteVariableIndex controls; ///< Vector: n excitations then kNumExo exo commands.
+  SimTK::ZIndex z0;                       ///< first muscle z: a[0..n), then l_f/l_opt [0..n).
+  SimTK::DiscreteVariableIndex controls;  ///< Vector: n excitations then kNumExo exo commands.
   SimTK::SubsystemIndex forces_subsystem;
 };
 
@@ -80,21 +81,25 @@ struct Model::Impl {
   std::array<SimTK::QIndex, kNumCoords> q_index{};
   std::array<SimTK::UIndex, kNumCoords> u_index{};
   std::array<int, kNumExo> exo_coord{};  ///< index in kCoordinateNames of each exo motor.
-  Station torso_com;                      ///< the torso's COM (trunk velocity output).
-  Station pelvis_com;                     ///< the pelvis body's own COM.
-  std::array<Station, 2> foot_com;        ///< COM of the body carrying each leg's contact spheres (r, l).
-  std::vector<SimTK::MobilizedBodyIndex> bodies;  ///< every non-ground Simbody body (for transforms).
-  std::map<std::string, SimTK::MobilizedBodyIndex> body_index;  ///< spec body name → its Simbody body.
+  Station torso_com;                     ///< the torso's COM (trunk velocity output).
+  Station pelvis_com;                    ///< the pelvis body's own COM.
+  std::array<Station, 2> foot_com;  ///< COM of the body carrying each leg's contact spheres (r, l).
+  std::vector<SimTK::MobilizedBodyIndex>
+      bodies;  ///< every non-ground Simbody body (for transforms).
+  std::map<std::string, SimTK::MobilizedBodyIndex>
+      body_index;  ///< spec body name → its Simbody body.
   double mass = 0;
   double weight = 0;
   TopologyIndices idx;
   SimTK::State default_state;
+  mutable std::mutex mutex;  ///< serialises muscle_geometry()/total_mass() on a shared Model.
 
   /// Muscle i at state s (realized to Position); the fibre state is read from z.
   MuscleEval eval_muscle(const SimTK::State& s, int i) const;
-  /// The same from prefetched body transforms X (indexed by MobilizedBodyIndex), z (muscle block) and controls;
-  /// writes the ground path points to pts.
-  MuscleEval eval_muscle(const SimTK::Transform* X, const double* z, const double* c, int i, SimTK::Vec3* pts) const;
+  /// The same from prefetched body transforms X (indexed by MobilizedBodyIndex), z (muscle block)
+  /// and controls; writes the ground path points to pts.
+  MuscleEval eval_muscle(const SimTK::Transform* X, const double* z, const double* c, int i,
+                         SimTK::Vec3* pts) const;
   /// Body transforms X_GB of all bodies, indexed by MobilizedBodyIndex (X must hold kMaxBodies).
   void body_transforms(const SimTK::State& s, SimTK::Transform* X) const;
   /// The held controls: n excitations then kNumExo exo commands.
@@ -110,6 +115,7 @@ struct Model::Impl {
 };
 
 struct SimData::Impl {
+  std::unique_ptr<Model::Impl> sys;  ///< this SimData's own System (declared first: destroyed last).
   const Model* model = nullptr;
   std::unique_ptr<SimTK::Integrator> integ;
   long step_index = 0;

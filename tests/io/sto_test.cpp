@@ -28,7 +28,8 @@ TEST(Sto, HeaderFollowsOpenSimVersion3) {
   EXPECT_NE(s.find("nRows=5\n"), std::string::npos);
   EXPECT_NE(s.find("nColumns=3\n"), std::string::npos);
   EXPECT_NE(s.find("inDegrees=no\n"), std::string::npos);
-  EXPECT_NE(s.find("endheader\ntime\t/jointset/hip_r/hip_flexion_r/value\t/jointset/hip_r/hip_flexion_r/speed\n"),
+  EXPECT_NE(s.find("endheader\ntime\t/jointset/hip_r/hip_flexion_r/value\t/jointset/hip_r/"
+                   "hip_flexion_r/speed\n"),
             std::string::npos);
 }
 
@@ -57,14 +58,17 @@ TEST(Sto, MalformedRowNamesLine) {
     FAIL() << "no error";
   } catch (const exo::InputError& e) {
     EXPECT_NE(std::string(e.what()).find("bad.sto:6"), std::string::npos) << e.what();
-    EXPECT_NE(std::string(e.what()).find("expected 2 values, got 1"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("expected 2 values, got 1"), std::string::npos)
+        << e.what();
   }
   EXPECT_THROW(exo::io::parse_sto("x\ntime\n", "nohdr.sto"), exo::InputError);
   EXPECT_THROW(exo::io::parse_sto("x\nendheader\ntime\ta\n0\tabc\n", "num.sto"), exo::InputError);
 }
 
 TEST(Sto, ReadsSconeVersion1File) {
-  const std::string text = "name\nversion=1\nnRows=1\nnColumns=3\ninDegrees=no\nendheader\ntime\tq\tu\n2.25\t-0.03\t1.0\n";
+  const std::string text =
+      "name\nversion=1\nnRows=1\nnColumns=3\ninDegrees=no\nendheader\ntime\tq\tu\n2.25\t-0.03\t1."
+      "0\n";
   const auto t = exo::io::parse_sto(text, "scone.sto");
   ASSERT_EQ(t.columns.size(), 2u);
   EXPECT_DOUBLE_EQ(t.time[0], 2.25);

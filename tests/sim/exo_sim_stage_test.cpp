@@ -36,8 +36,8 @@ class ExoSimStage : public ::testing::Test {
  protected:
   void SetUp() override {
     dir_ = std::filesystem::temp_directory_path() /
-           ("exo_sim_stage_" + std::to_string(::testing::UnitTest::GetInstance()->random_seed()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+           ("exo_sim_stage_" + std::to_string(::testing::UnitTest::GetInstance()->random_seed()) +
+            "_" + ::testing::UnitTest::GetInstance()->current_test_info()->name());
     std::filesystem::create_directories(dir_);
   }
   void TearDown() override { std::filesystem::remove_all(dir_); }
@@ -46,7 +46,8 @@ class ExoSimStage : public ::testing::Test {
 
 TEST_F(ExoSimStage, WritesTrajectoryInTheDesignLayoutAndAJsonSummary) {
   const std::string h5 = (dir_ / "traj.h5").string(), sto = (dir_ / "traj.sto").string();
-  const Result r = run("--model " + kModel + " --seconds 0.05 --excitation 0.05,vasti=0.2 --out " + h5 + " --sto " + sto,
+  const Result r = run("--model " + kModel + " --seconds 0.05 --excitation 0.05,vasti=0.2 --out " +
+                           h5 + " --sto " + sto,
                        dir_);
   ASSERT_EQ(r.rc, 0) << r.err;
   EXPECT_NE(r.out.find("\"simulated_time\": 0.05"), std::string::npos) << r.out;
@@ -57,8 +58,8 @@ TEST_F(ExoSimStage, WritesTrajectoryInTheDesignLayoutAndAJsonSummary) {
   EXPECT_EQ(q.rows, 11u);  // t = 0 plus 10 control steps
   EXPECT_EQ(q.cols, 9u);
   EXPECT_EQ(f.read_columns("/episode_000/q").front(), "pelvis_tilt");
-  for (const char* name : {"time", "qdot", "grf_r", "grf_l", "trunk_velocity", "metabolic_power", "excitation",
-                           "activation", "exo_torque", "limit_torque"}) {
+  for (const char* name : {"time", "qdot", "grf_r", "grf_l", "trunk_velocity", "metabolic_power",
+                           "excitation", "activation", "exo_torque", "limit_torque"}) {
     const std::string path = std::string("/episode_000/") + name;
     EXPECT_TRUE(f.exists(path)) << name;
     EXPECT_TRUE(f.has_attribute(path, "units")) << name;
@@ -78,15 +79,18 @@ TEST_F(ExoSimStage, WritesTrajectoryInTheDesignLayoutAndAJsonSummary) {
 
 TEST_F(ExoSimStage, ParDrivesTheReflexController) {
   const std::string h5 = (dir_ / "walk.h5").string();
-  const Result r = run("--model " + kModel + " --par " EXO_SOURCE_DIR "/data/params/gh2010_init.par --seconds 0.5 --out " + h5,
-                       dir_);
+  const Result r =
+      run("--model " + kModel +
+              " --par " EXO_SOURCE_DIR "/data/params/gh2010_init.par --seconds 0.5 --out " + h5,
+          dir_);
   ASSERT_EQ(r.rc, 0) << r.err;
   EXPECT_NE(r.out.find("\"fell\": false"), std::string::npos) << r.out;
   exo::io::H5Reader f(h5);
   const auto u = f.read_matrix("/episode_000/excitation");
   ASSERT_EQ(u.rows, 101u);
   bool varies = false;
-  for (std::size_t r2 = 1; r2 < u.rows; ++r2) varies |= u.at(r2, 3) != u.at(0, 3);  // vasti_r follows reflexes
+  for (std::size_t r2 = 1; r2 < u.rows; ++r2)
+    varies |= u.at(r2, 3) != u.at(0, 3);  // vasti_r follows reflexes
   EXPECT_TRUE(varies);
   const Result bad = run("--model " + kModel + " --par " + (dir_ / "none.par").string(), dir_);
   EXPECT_EQ(bad.rc, 2);
@@ -94,7 +98,8 @@ TEST_F(ExoSimStage, ParDrivesTheReflexController) {
 }
 
 TEST_F(ExoSimStage, MusclesPrintsGeometryAsJson) {
-  const Result r = run("--model " + kModel + " --pose hip_flexion_r=0.5,knee_angle_r=-0.5 --muscles", dir_);
+  const Result r =
+      run("--model " + kModel + " --pose hip_flexion_r=0.5,knee_angle_r=-0.5 --muscles", dir_);
   ASSERT_EQ(r.rc, 0) << r.err;
   EXPECT_NE(r.out.find("\"name\": \"hamstrings_r\""), std::string::npos);
   EXPECT_NE(r.out.find("\"hip_flexion_r\": -0.0658"), std::string::npos) << r.out;

@@ -1,4 +1,5 @@
-// sim: the Simbody model of H0914v3 against closed forms and independent computations (model-spec §1.4, §1.5).
+// sim: the Simbody model of H0914v3 against closed forms and independent computations (model-spec
+// §1.4, §1.5).
 #include "sim/sim.h"
 
 #include <gtest/gtest.h>
@@ -21,7 +22,8 @@ using exo::sim::kNumExo;
 constexpr double kDeg = M_PI / 180.0;
 
 exo::model::ModelSpec load_spec() {
-  return exo::model::make_model_spec(exo::io::load_yaml_file(EXO_SOURCE_DIR "/data/models/h0914v3.yaml"));
+  return exo::model::make_model_spec(
+      exo::io::load_yaml_file(EXO_SOURCE_DIR "/data/models/h0914v3.yaml"));
 }
 
 int coord(const char* name) {
@@ -39,7 +41,8 @@ std::array<double, kNumCoords> leg_pose(double hip, double knee, double ankle) {
   return q;
 }
 
-const exo::sim::MuscleGeometry::Entry& find(const exo::sim::MuscleGeometry& g, const std::string& name) {
+const exo::sim::MuscleGeometry::Entry& find(const exo::sim::MuscleGeometry& g,
+                                            const std::string& name) {
   for (const auto& e : g.muscles)
     if (e.muscle == name) return e;
   ADD_FAILURE() << "no muscle " << name;
@@ -66,23 +69,31 @@ struct GeomRow {
   double hip_deg, knee_deg, ankle_deg, L, r_hip, r_knee, r_ankle;
 };
 constexpr GeomRow kTable[] = {
-    {"hamstrings_r", 0, 0, 0, 0.4047, -5.74, -2.92, 0},   {"hamstrings_r", 30, -30, 0, 0.4208, -6.58, -3.42, 0},
-    {"hamstrings_r", 20, -60, -20, 0.3922, -6.51, -2.97, 0}, {"glut_max_r", 0, 0, 0, 0.2095, -5.57, 0, 0},
-    {"glut_max_r", 30, -30, 0, 0.2363, -4.58, 0, 0},      {"iliopsoas_r", 0, 0, 0, 0.2646, 3.56, 0, 0},
-    {"iliopsoas_r", 30, -30, 0, 0.2435, 4.43, 0, 0},      {"vasti_r", 0, 0, 0, 0.1812, 0, 3.75, 0},
-    {"vasti_r", 20, -60, -20, 0.2264, 0, 3.98, 0},        {"gastroc_r", 0, 0, 0, 0.4504, 0, -2.04, -4.31},
-    {"gastroc_r", 20, -60, -20, 0.4138, 0, -1.60, -4.50}, {"soleus_r", 0, 0, 0, 0.2906, 0, 0, -4.18},
-    {"soleus_r", -10, -5, 10, 0.2977, 0, 0, -3.85},       {"tib_ant_r", 0, 0, 0, 0.3038, 0, 0, 4.60},
+    {"hamstrings_r", 0, 0, 0, 0.4047, -5.74, -2.92, 0},
+    {"hamstrings_r", 30, -30, 0, 0.4208, -6.58, -3.42, 0},
+    {"hamstrings_r", 20, -60, -20, 0.3922, -6.51, -2.97, 0},
+    {"glut_max_r", 0, 0, 0, 0.2095, -5.57, 0, 0},
+    {"glut_max_r", 30, -30, 0, 0.2363, -4.58, 0, 0},
+    {"iliopsoas_r", 0, 0, 0, 0.2646, 3.56, 0, 0},
+    {"iliopsoas_r", 30, -30, 0, 0.2435, 4.43, 0, 0},
+    {"vasti_r", 0, 0, 0, 0.1812, 0, 3.75, 0},
+    {"vasti_r", 20, -60, -20, 0.2264, 0, 3.98, 0},
+    {"gastroc_r", 0, 0, 0, 0.4504, 0, -2.04, -4.31},
+    {"gastroc_r", 20, -60, -20, 0.4138, 0, -1.60, -4.50},
+    {"soleus_r", 0, 0, 0, 0.2906, 0, 0, -4.18},
+    {"soleus_r", -10, -5, 10, 0.2977, 0, 0, -3.85},
+    {"tib_ant_r", 0, 0, 0, 0.3038, 0, 0, 4.60},
     {"tib_ant_r", 20, -60, -20, 0.3190, 0, 0, 4.10},
 };
 
 TEST(SimGeometry, MtuLengthsAndMomentArmsMatchTheTableWithin1mm) {
   exo::sim::Model m(load_spec());
   for (const auto& row : kTable) {
-    const auto g = exo::sim::muscle_geometry(m, leg_pose(row.hip_deg * kDeg, row.knee_deg * kDeg, row.ankle_deg * kDeg));
+    const auto g = exo::sim::muscle_geometry(
+        m, leg_pose(row.hip_deg * kDeg, row.knee_deg * kDeg, row.ankle_deg * kDeg));
     const auto& e = find(g, row.muscle);
-    SCOPED_TRACE(std::string(row.muscle) + " at " + std::to_string(row.hip_deg) + "," + std::to_string(row.knee_deg) +
-                 "," + std::to_string(row.ankle_deg));
+    SCOPED_TRACE(std::string(row.muscle) + " at " + std::to_string(row.hip_deg) + "," +
+                 std::to_string(row.knee_deg) + "," + std::to_string(row.ankle_deg));
     EXPECT_NEAR(e.mtu_length, row.L, 1e-3);
     EXPECT_NEAR(arm(e, "hip_flexion_r"), row.r_hip / 100, 1e-3);
     EXPECT_NEAR(arm(e, "knee_angle_r"), row.r_knee / 100, 1e-3);
@@ -93,8 +104,10 @@ TEST(SimGeometry, MtuLengthsAndMomentArmsMatchTheTableWithin1mm) {
 TEST(SimGeometry, CrossedCoordinatesFollowTheTree) {
   exo::sim::Model m(load_spec());
   const auto g = exo::sim::muscle_geometry(m, leg_pose(0, 0, 0));
-  EXPECT_EQ(find(g, "hamstrings_r").coordinates, (std::vector<std::string>{"hip_flexion_r", "knee_angle_r"}));
-  EXPECT_EQ(find(g, "gastroc_l").coordinates, (std::vector<std::string>{"knee_angle_l", "ankle_angle_l"}));
+  EXPECT_EQ(find(g, "hamstrings_r").coordinates,
+            (std::vector<std::string>{"hip_flexion_r", "knee_angle_r"}));
+  EXPECT_EQ(find(g, "gastroc_l").coordinates,
+            (std::vector<std::string>{"knee_angle_l", "ankle_angle_l"}));
   EXPECT_EQ(find(g, "soleus_r").coordinates, (std::vector<std::string>{"ankle_angle_r"}));
   EXPECT_EQ(find(g, "glut_max_l").coordinates, (std::vector<std::string>{"hip_flexion_l"}));
 }
@@ -112,7 +125,9 @@ TEST(SimGeometry, MomentArmIsMinusDLdqByFiniteDifferences) {
   for (const auto& e : g.muscles) {
     /* The MTU length agrees with the Simbody-free kinematics of src/model. */
     const std::vector<double> qv(q.begin(), q.end());
-    EXPECT_NEAR(e.mtu_length, exo::model::compute_mtu_length(spec, *exo::model::find_muscle(spec, e.muscle), qv), 1e-12)
+    EXPECT_NEAR(e.mtu_length,
+                exo::model::compute_mtu_length(spec, *exo::model::find_muscle(spec, e.muscle), qv),
+                1e-12)
         << e.muscle;
     for (std::size_t k = 0; k < e.coordinates.size(); ++k) {
       const int c = coord(e.coordinates[k].c_str());
@@ -121,7 +136,8 @@ TEST(SimGeometry, MomentArmIsMinusDLdqByFiniteDifferences) {
       qm[c] -= h;
       const double lp = find(exo::sim::muscle_geometry(m, qp), e.muscle).mtu_length;
       const double lm = find(exo::sim::muscle_geometry(m, qm), e.muscle).mtu_length;
-      EXPECT_NEAR(e.moment_arms[k], -(lp - lm) / (2 * h), 1e-8) << e.muscle << " about " << e.coordinates[k];
+      EXPECT_NEAR(e.moment_arms[k], -(lp - lm) / (2 * h), 1e-8)
+          << e.muscle << " about " << e.coordinates[k];
       EXPECT_GT(std::abs(e.moment_arms[k]), 1e-3) << e.muscle << " about " << e.coordinates[k];
     }
   }
@@ -174,7 +190,8 @@ TEST(SimDynamics, EnergyIsConservedWithoutMusclesContactAndDamping) {
   EXPECT_LT(max_dev / max_ke_scale, 1e-4) << "E0 = " << e0;
 }
 
-/* Places the model in the air except the right heel sphere, which penetrates the ground by x with zero speed. */
+/* Places the model in the air except the right heel sphere, which penetrates the ground by x with
+ * zero speed. */
 TEST(SimContact, NormalForceAtKnownPenetrationIsKx15ThroughSimbody) {
   const auto spec = load_spec();
   exo::sim::SimOptions o;
@@ -186,7 +203,8 @@ TEST(SimContact, NormalForceAtKnownPenetrationIsKx15ThroughSimbody) {
   exo::sim::Pose p;
   p.q = leg_pose(0, 0, 0.4);  // dorsiflexed right foot: the toe is off the ground
   p.q[coord("knee_angle_l")] = -1.2;
-  /* Heel-sphere centre height from the Simbody-free kinematics, then shift the pelvis so it sinks by x. */
+  /* Heel-sphere centre height from the Simbody-free kinematics, then shift the pelvis so it sinks
+   * by x. */
   const exo::model::ContactSphere* heel = nullptr;
   for (const auto& s : spec.contact.spheres)
     if (s.name == "heel_r") heel = &s;
@@ -212,15 +230,17 @@ TEST(SimContact, NormalForceAtKnownPenetrationIsKx15ThroughSimbody) {
   EXPECT_NEAR(d.outputs().cop_r[0], exo::model::to_ground(poses[foot], heel->location)[0], 1e-12);
 }
 
-/* Standing at constant activation. The per-muscle activations and the posture were found by a random search
-   (survival of a 3 s stand; the model sways, as any inverted pendulum without feedback does, but stays up for
-   2.5 s). Newton: over the window the mean vertical GRF is BW plus M·Δv_y/T, so it must come out at BW within
-   1 % — unless the reported GRF differs from what the contact force applies or forces act that should not. */
+/* Standing at constant activation. The per-muscle activations and the posture were found by a
+   random search (survival of a 3 s stand; the model sways, as any inverted pendulum without
+   feedback does, but stays up for 2.5 s). Newton: over the window the mean vertical GRF is BW plus
+   M·Δv_y/T, so it must come out at BW within 1 % — unless the reported GRF differs from what the
+   contact force applies or forces act that should not. */
 TEST(SimStanding, ConstantActivationStandsWithVerticalGrfEqualToBodyWeight) {
   const auto spec = load_spec();
   exo::sim::Model m(spec);
   exo::sim::SimData d(m);
-  const double per_leg[7] = {0.0573, 0.1522, 0.2359, 0.1730, 0.0669, 0.0251, 0.1570};  // ham glu ilio vas gas sol ta
+  const double per_leg[7] = {0.0573, 0.1522, 0.2359, 0.1730,
+                             0.0669, 0.0251, 0.1570};  // ham glu ilio vas gas sol ta
   std::vector<double> a(14);
   for (int i = 0; i < 14; ++i) a[i] = per_leg[i % 7];
   exo::sim::Pose p;
@@ -251,14 +271,16 @@ TEST(SimStanding, ConstantActivationStandsWithVerticalGrfEqualToBodyWeight) {
   const double bw = m.body_weight(), T = 2.0;
   EXPECT_NEAR(sum / count / bw, 1.0, 0.01);
   /* Impulse-momentum over [0.5, 2.5] s: ∫(F_y − BW) dt = M Δv_y (trapezoid on 5 ms samples). */
-  EXPECT_NEAR(impulse - bw * T, m.total_mass() * (d.outputs().com_velocity[1] - vy0), 0.005 * bw * T);
+  EXPECT_NEAR(impulse - bw * T, m.total_mass() * (d.outputs().com_velocity[1] - vy0),
+              0.005 * bw * T);
 }
 
 TEST(SimReset, PlacesHeightForInitialLoadAndEquilibratesFibres) {
   const auto spec = load_spec();
   exo::sim::Model m(spec);
   exo::sim::SimData d(m);
-  const exo::sim::Pose p = exo::sim::make_pose(spec, *exo::model::find_initial_state(spec, "InitStateGait10"));
+  const exo::sim::Pose p =
+      exo::sim::make_pose(spec, *exo::model::find_initial_state(spec, "InitStateGait10"));
   ASSERT_EQ(exo::sim::reset(d, p), exo::sim::SimStatus::kOk);
   const auto& o = d.outputs();
   EXPECT_NEAR((o.grf_r[1] + o.grf_l[1]) / m.body_weight(), 0.2, 1e-6);
@@ -267,14 +289,16 @@ TEST(SimReset, PlacesHeightForInitialLoadAndEquilibratesFibres) {
   EXPECT_EQ(o.observation[kNumCoords + coord("pelvis_tx")], 1.0);
   for (int i = 0; i < 14; ++i) {
     EXPECT_NEAR(o.activation[i], 0.05, 1e-15);
-    EXPECT_NEAR(o.norm_velocity[i], 0.0, 1e-5) << i;  // static equilibrium: the force balance gives v_f = 0
+    EXPECT_NEAR(o.norm_velocity[i], 0.0, 1e-5)
+        << i;  // static equilibrium: the force balance gives v_f = 0
   }
   /* Offsets move the coordinate values, not pelvis_tx. */
   exo::sim::ResetOptions ro;
   ro.offsets[coord("knee_angle_r")] = -0.1;
   ro.offsets[coord("pelvis_tx")] = 5;
   ASSERT_EQ(exo::sim::reset(d, p, ro), exo::sim::SimStatus::kOk);
-  EXPECT_DOUBLE_EQ(d.outputs().observation[coord("knee_angle_r")], p.q[coord("knee_angle_r")] - 0.1);
+  EXPECT_DOUBLE_EQ(d.outputs().observation[coord("knee_angle_r")],
+                   p.q[coord("knee_angle_r")] - 0.1);
   EXPECT_EQ(d.outputs().observation[coord("pelvis_tx")], 0.0);
 }
 
@@ -299,12 +323,14 @@ TEST(SimExo, TorqueSaturatesAtTheLimitAndAcceleratesTheJointTheRightWay) {
   const auto big = run({0, 1000, 0, 0});
   const auto at_limit = run({0, 50, 0, 0});
   EXPECT_EQ(big.exo_torque[1], 50.0);
-  EXPECT_EQ(std::memcmp(big.observation.data(), at_limit.observation.data(), sizeof big.observation), 0);
-  EXPECT_GT(big.observation[kNumCoords + coord("knee_angle_r")], 0.1);   // extends the knee
+  EXPECT_EQ(
+      std::memcmp(big.observation.data(), at_limit.observation.data(), sizeof big.observation), 0);
+  EXPECT_GT(big.observation[kNumCoords + coord("knee_angle_r")], 0.1);  // extends the knee
   const auto neg = run({0, -1000, 0, 0});
   EXPECT_EQ(neg.exo_torque[1], -50.0);
   EXPECT_LT(neg.observation[kNumCoords + coord("knee_angle_r")], -0.1);  // flexes it
-  /* Hip flexion torque: the thigh flexes and, equal and opposite, the pelvis tilts the other way. */
+  /* Hip flexion torque: the thigh flexes and, equal and opposite, the pelvis tilts the other way.
+   */
   const auto hip = run({20, 0, 0, 0});
   EXPECT_EQ(hip.exo_torque[0], 20.0);
   EXPECT_GT(hip.observation[kNumCoords + coord("hip_flexion_r")], 0.1);
@@ -325,13 +351,15 @@ TEST(SimSubject, PathologyFactorsReachTheBuiltModel) {
   const auto pspec = exo::model::apply_subject(spec, patient);
   exo::sim::Model healthy(spec), sick(pspec);
   exo::sim::SimData dh(healthy), ds(sick);
-  const exo::sim::Pose p = exo::sim::make_pose(spec, *exo::model::find_initial_state(spec, "InitStateGait10"));
+  const exo::sim::Pose p =
+      exo::sim::make_pose(spec, *exo::model::find_initial_state(spec, "InitStateGait10"));
   ASSERT_EQ(exo::sim::reset(dh, p), exo::sim::SimStatus::kOk);
   ASSERT_EQ(exo::sim::reset(ds, p), exo::sim::SimStatus::kOk);
   for (int i = 0; i < 14; ++i) {
     const std::string name = spec.muscles[i].name;
     if (name.rfind("hamstrings", 0) == 0) {
-      /* Same MTU length, shorter optimal fibre: a larger normalised fibre length and more passive force. */
+      /* Same MTU length, shorter optimal fibre: a larger normalised fibre length and more passive
+       * force. */
       EXPECT_EQ(dh.outputs().mtu_length[i], ds.outputs().mtu_length[i]);
       EXPECT_GT(ds.outputs().norm_length[i], dh.outputs().norm_length[i] * 1.1) << name;
       EXPECT_NE(ds.outputs().force[i], dh.outputs().force[i]) << name;
@@ -344,7 +372,8 @@ TEST(SimSubject, PathologyFactorsReachTheBuiltModel) {
 TEST(SimStep, SameInputsGiveBitIdenticalTrajectories) {
   const auto spec = load_spec();
   exo::sim::Model m(spec);
-  const exo::sim::Pose p = exo::sim::make_pose(spec, *exo::model::find_initial_state(spec, "InitStateGait10"));
+  const exo::sim::Pose p =
+      exo::sim::make_pose(spec, *exo::model::find_initial_state(spec, "InitStateGait10"));
   auto run = [&] {
     exo::sim::SimData d(m);
     EXPECT_EQ(exo::sim::reset(d, p), exo::sim::SimStatus::kOk);
@@ -370,7 +399,8 @@ TEST(SimStep, ControlStepsAdvanceExactly) {
   const auto spec = load_spec();
   exo::sim::Model m(spec);
   exo::sim::SimData d(m);
-  ASSERT_EQ(exo::sim::reset(d, exo::sim::make_pose(spec, spec.initial_states.front())), exo::sim::SimStatus::kOk);
+  ASSERT_EQ(exo::sim::reset(d, exo::sim::make_pose(spec, spec.initial_states.front())),
+            exo::sim::SimStatus::kOk);
   std::vector<double> u(14, 0.05), cmd(kNumExo, 0.0);
   for (int k = 1; k <= 10; ++k) {
     ASSERT_EQ(exo::sim::step(d, u, cmd), exo::sim::SimStatus::kOk);
@@ -385,14 +415,16 @@ TEST(SimStep, NanInputIsDetectedAtItsStepAndNeverReset) {
   const auto spec = load_spec();
   exo::sim::Model m(spec);
   exo::sim::SimData d(m);
-  ASSERT_EQ(exo::sim::reset(d, exo::sim::make_pose(spec, spec.initial_states.front())), exo::sim::SimStatus::kOk);
+  ASSERT_EQ(exo::sim::reset(d, exo::sim::make_pose(spec, spec.initial_states.front())),
+            exo::sim::SimStatus::kOk);
   std::vector<double> u(14, 0.05), cmd(kNumExo, 0.0);
   for (int k = 0; k < 5; ++k) ASSERT_EQ(exo::sim::step(d, u, cmd), exo::sim::SimStatus::kOk);
   u[3] = std::numeric_limits<double>::quiet_NaN();
   EXPECT_EQ(exo::sim::step(d, u, cmd), exo::sim::SimStatus::kNumericalFailure);
   u[3] = 0.05;
   const double t = d.time();
-  EXPECT_EQ(exo::sim::step(d, u, cmd), exo::sim::SimStatus::kNumericalFailure);  // sticky: no silent reset
+  EXPECT_EQ(exo::sim::step(d, u, cmd),
+            exo::sim::SimStatus::kNumericalFailure);  // sticky: no silent reset
   EXPECT_EQ(d.time(), t);
   EXPECT_EQ(d.status(), exo::sim::SimStatus::kNumericalFailure);
 }
@@ -403,7 +435,8 @@ TEST(SimStep, NanAndBlowUpInTheStateAreDetectedAtTheirStep) {
   std::vector<double> u(14, 0.05), cmd(kNumExo, 0.0);
   for (double bad : {std::numeric_limits<double>::quiet_NaN(), 1e6}) {
     exo::sim::SimData d(m);
-    ASSERT_EQ(exo::sim::reset(d, exo::sim::make_pose(spec, spec.initial_states.front())), exo::sim::SimStatus::kOk);
+    ASSERT_EQ(exo::sim::reset(d, exo::sim::make_pose(spec, spec.initial_states.front())),
+              exo::sim::SimStatus::kOk);
     for (int k = 0; k < 3; ++k) ASSERT_EQ(exo::sim::step(d, u, cmd), exo::sim::SimStatus::kOk);
     std::array<double, kNumCoords> speeds{};
     for (int i = 0; i < kNumCoords; ++i) speeds[i] = d.outputs().observation[kNumCoords + i];
@@ -418,7 +451,8 @@ TEST(SimOutputs, MetabolicPowerHasTheBasalTermAndPositiveMuscleTerms) {
   const auto spec = load_spec();
   exo::sim::Model m(spec);
   exo::sim::SimData d(m);
-  ASSERT_EQ(exo::sim::reset(d, exo::sim::make_pose(spec, spec.initial_states.front())), exo::sim::SimStatus::kOk);
+  ASSERT_EQ(exo::sim::reset(d, exo::sim::make_pose(spec, spec.initial_states.front())),
+            exo::sim::SimStatus::kOk);
   const auto& o = d.outputs();
   double sum = 0;
   for (double w : o.metabolic_power) {
@@ -432,24 +466,31 @@ TEST(SimOutputs, MetabolicPowerHasTheBasalTermAndPositiveMuscleTerms) {
   opt.metabolic_model = exo::sim::MetabolicModel::kUchida2016;
   exo::sim::Model mu(spec, opt);
   exo::sim::SimData du(mu);
-  ASSERT_EQ(exo::sim::reset(du, exo::sim::make_pose(spec, spec.initial_states.front())), exo::sim::SimStatus::kOk);
+  ASSERT_EQ(exo::sim::reset(du, exo::sim::make_pose(spec, spec.initial_states.front())),
+            exo::sim::SimStatus::kOk);
   double sum_u = 0;
   for (double w : du.outputs().metabolic_power) sum_u += w;
   EXPECT_NEAR(du.outputs().metabolic_total, 1.2 * 74.5314 + sum_u, 1e-9);
   EXPECT_NE(sum_u, sum);
 }
 
-/* One Model shared by SimData on two threads gives the same trajectories as sequential runs. */
+/* One Model shared by SimData on two threads (each SimData has its own Simbody System: stepping one System from
+   two threads crashed or diverged with Debian's Simbody 3.7) gives the same trajectories as sequential runs. */
 TEST(SimStep, SharedModelOnTwoThreadsIsBitIdenticalToSequential) {
   const auto spec = load_spec();
-  exo::sim::Model m(spec);
   const exo::sim::Pose p = exo::sim::make_pose(spec, spec.initial_states.front());
+  exo::sim::Model m(spec);
   auto run = [&](double exc, std::vector<double>& out) {
-    exo::sim::SimData d(m);
-    exo::sim::reset(d, p);
-    std::vector<double> u(14, exc), cmd(kNumExo, 0.0);
-    for (int k = 0; k < 40 && exo::sim::step(d, u, cmd) == exo::sim::SimStatus::kOk; ++k)
-      out.insert(out.end(), d.outputs().observation.begin(), d.outputs().observation.end());
+    for (int rep = 0; rep < 3; ++rep) {
+      out.clear();
+      exo::sim::SimData d(m);
+      exo::sim::reset(d, p);
+      std::vector<double> u(14, exc), cmd(kNumExo, 0.0);
+      for (int k = 0; k < 40 && exo::sim::step(d, u, cmd) == exo::sim::SimStatus::kOk; ++k)
+        out.insert(out.end(), d.outputs().observation.begin(), d.outputs().observation.end());
+      const auto g = exo::sim::muscle_geometry(m, {0, 0, 1, 0.1 * exc, 0, 0, 0, 0, 0});  // concurrent geometry
+      out.push_back(g.muscles[0].mtu_length);
+    }
   };
   std::vector<double> a1, b1, a2, b2;
   run(0.05, a1);
