@@ -6,6 +6,8 @@
 #include <vector>
 
 #include "control/gh2010.h"
+#include "gait/trajectory.h"
+#include "io/hdf5.h"
 #include "core/error.h"
 #include "core/node.h"
 #include "io/par.h"
@@ -45,6 +47,23 @@ inline void save_gains(const control::ParamLayout& layout, const control::Reflex
   for (std::size_t i = 0; i < named.size(); ++i)
     entries.push_back({named[i].name, named[i].value, named[i].value, i < stds.size() ? stds[i] : 0.0, {}});
   io::save_par_file(path, entries);
+}
+
+/// Writes one episode in DESIGN.md's trajectory layout: a group with every series as a 2-D dataset (units,
+/// columns) and the attributes seed, fell, duration.
+inline void write_episode(io::H5Writer& w, const std::string& group, const gait::Trajectory& t, std::uint64_t seed,
+                          bool fell, double duration) {
+  w.create_group(group);
+  for (const gait::Series* s : t.all())
+    w.write_matrix(group + "/" + s->name, s->rows(), s->cols(), s->values.data(), s->unit, s->columns);
+  w.set_attribute(group, "seed", static_cast<std::int64_t>(seed));
+  w.set_attribute(group, "fell", static_cast<std::int64_t>(fell ? 1 : 0));
+  w.set_attribute(group, "duration", duration);
+}
+
+/// Resolves a path written in the config relative to the config's folder.
+inline std::string config_path(const std::string& base_dir, const std::string& written) {
+  return !written.empty() && written[0] == '/' ? written : base_dir + "/" + written;
 }
 
 /// The initial state `name` of the spec (InputError naming `key` when missing).

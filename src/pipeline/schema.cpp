@@ -262,6 +262,9 @@ static Rule sections_rule() {
   r.add("model", model_section());
   r.add("subjects", subjects_section());
   r.add("selftest", selftest_section());
+  r.add("controller", controller_section());
+  r.add("tuning", tuning_section());
+  r.add("expert", expert_section());
   return r;
 }
 

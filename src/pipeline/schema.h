@@ -70,6 +70,9 @@ std::string schema_markdown();
 
 /* config sections, one builder per file under sections/ */
 Rule model_section();
+Rule controller_section();
+Rule tuning_section();
+Rule expert_section();
 Rule subjects_section();
 Rule selftest_section();
 
