@@ -47,7 +47,7 @@ RolloutBuffer random_rollout(int n, exo::Rng& rng) {
   return b;
 }
 
-/* samples per second of one PPO epoch over n samples (median of `reps` epochs) */
+/* samples per second of one PPO epoch over n samples (best of `reps` epochs: least disturbed by other load) */
 Rate ppo_rate(const ActorCritic<float>& ac, int minibatch, int threads, int n, int reps) {
   exo::Rng rng(1);
   Eigen::VectorXf p(ac.num_params());
@@ -71,7 +71,7 @@ Rate ppo_rate(const ActorCritic<float>& ac, int minibatch, int threads, int n, i
   std::sort(t.begin(), t.end());
   std::sort(c.begin(), c.end());
   const double samples = (n / minibatch) * minibatch;
-  return {samples / t[t.size() / 2], samples / c[c.size() / 2]};
+  return {samples / t.front(), samples / c.front()};
 }
 
 /* seconds per discriminator update (batch B expert + B policy, WGAN-GP) */
@@ -142,7 +142,7 @@ int main(int argc, char** argv) {
               "1-thr CPU-time");
   for (int mb : {64, 256, 512}) {
     for (int th : {1, 2}) {
-      const Rate rate = ppo_rate(ac, mb, th, n, 3);
+      const Rate rate = ppo_rate(ac, mb, th, n, 5);
       const double hours = (kRunSteps * kEpochs / rate.wall + disc_run_s) / 3600.0;
       std::printf("%10d %8d %16.0f %22.2f", mb, th, rate.wall, hours);
       if (th == 1) std::printf(" %10.0f (%.2f h)", rate.cpu, (kRunSteps * kEpochs / rate.cpu + disc_run_s) / 3600.0);
