@@ -302,6 +302,47 @@ TEST(SimReset, PlacesHeightForInitialLoadAndEquilibratesFibres) {
   EXPECT_EQ(d.outputs().observation[coord("pelvis_tx")], 0.0);
 }
 
+/* Limit torques against their closed forms (model-spec §1.3): OpenSim CoordinateLimitForce at the knee,
+   the optional Hyfydy hip/ankle limits by config. */
+TEST(SimLimits, LimitTorquesMatchTheirClosedForms) {
+  const auto spec = load_spec();
+  exo::sim::Pose p;
+  p.q = leg_pose(-0.7, 0.1, 0.6);  // hip beyond −30°, knee hyperextended beyond −5°, ankle beyond 25°
+  p.u[coord("knee_angle_r")] = 0.5;
+  exo::sim::ResetOptions ro;
+  ro.place_height = false;
+  const double k_knee = 2 / kDeg, d_knee = 0.5 / kDeg, up = -5 * kDeg;
+  {
+    exo::sim::Model m(spec);  // default: knee limits only
+    exo::sim::SimData d(m);
+    ASSERT_EQ(exo::sim::reset(d, p, ro), exo::sim::SimStatus::kOk);
+    const auto& t = d.outputs().limit_torque;  // hip_r knee_r ankle_r hip_l knee_l ankle_l
+    EXPECT_NEAR(t[1], -k_knee * (0.1 - up) - d_knee * 0.5, 1e-6);
+    EXPECT_EQ(t[0], 0.0);
+    EXPECT_EQ(t[2], 0.0);
+    EXPECT_NEAR(t[4], -k_knee * (0 - up), 1e-6);  // the straight left knee (0 > −5°) is hyperextended too
+  }
+  {
+    exo::sim::SimOptions o;
+    o.hip_ankle_limits = true;
+    exo::sim::Model m(spec, o);
+    exo::sim::SimData d(m);
+    ASSERT_EQ(exo::sim::reset(d, p, ro), exo::sim::SimStatus::kOk);
+    const auto& t = d.outputs().limit_torque;
+    EXPECT_NEAR(t[0], 500 * (-30 * kDeg + 0.7), 1e-6);      // pushes the hip back into flexion
+    EXPECT_NEAR(t[2], -500 * (0.6 - 0.436332313), 1e-6);  // pushes the ankle into plantarflexion
+    EXPECT_NEAR(t[1], -k_knee * (0.1 - up) - d_knee * 0.5, 1e-6);
+  }
+  {
+    exo::sim::SimOptions o;
+    o.knee_limits = false;
+    exo::sim::Model m(spec, o);
+    exo::sim::SimData d(m);
+    ASSERT_EQ(exo::sim::reset(d, p, ro), exo::sim::SimStatus::kOk);
+    EXPECT_EQ(d.outputs().limit_torque[1], 0.0);
+  }
+}
+
 TEST(SimExo, TorqueSaturatesAtTheLimitAndAcceleratesTheJointTheRightWay) {
   exo::sim::SimOptions o;
   o.muscles = false;
