@@ -69,12 +69,13 @@ enum class MetabolicModel {
 
 /// Build and integration options (Drake-style config struct with in-class defaults).
 struct SimOptions {
-  /// Integration scheme, chosen by measurement (bench/sim_speed, one core, CPU time): against a
-  /// RungeKuttaMerson 1e-8 reference, SemiExplicitEuler2 at accuracy 1e-3 (SCONE's OpenSim default)
-  /// gave an RMS q error of 3e-4 (passive fall) and 1.7e-3 (2.5 s swaying stand) rad|m at 10x / 29x
-  /// real time; fixed-step SemiExplicitEuler needs h = 2.5e-4 for the same accuracy (14x / 13.5x);
-  /// h = 5e-4 is 1.4e-2 off in the stand and h = 1e-3 falls where the reference stands; RungeKutta3
-  /// 1e-3 is exact to 6e-7 but 10x / 15x.
+  /// Integration scheme, chosen by measurement (bench/sim_speed, one core, CPU time, loaded 2-core VM)
+  /// against a RungeKuttaMerson 1e-8 reference. SemiExplicitEuler2 at accuracy 1e-3 (SCONE's OpenSim
+  /// default): 10 s GH2010 reflex walk 9.5x real time, walks 9.08 m vs 9.24 m, RMS q error over the first
+  /// 1 s 3e-3 rad|m; passive fall 10.7x (3e-4); 2.5 s stand 25x (1.7e-3). Rejected: accuracy 1e-2 (11x)
+  /// falls at 9.8 s of the walk; fixed-step SemiExplicitEuler h = 5e-4 (19x) falls at 4.7 s, h = 2.5e-4 is
+  /// no faster (9.5x) and h >= 1e-3 is inaccurate or unstable (contact stiffness); RungeKutta3 1e-3 is
+  /// exact (7e-6 over 1 s) but 2.4x slower (3.9x).
   IntegratorKind integrator = IntegratorKind::kSemiExplicitEuler2;
   double accuracy = 1e-3;  ///< relative accuracy of error-controlled integrators [-].
   double max_step = 5e-3;  ///< largest step of error-controlled integrators [s] (≤ control_step).
