@@ -79,6 +79,17 @@ void scale(EpisodeFeatures& f, double k) {
   f.joint *= k, f.full *= k, f.trunk *= k, f.contact *= k;
 }
 
+/* the rows of `e` with time <= end (at least the first) */
+EpisodeFeatures head_until(const EpisodeFeatures& e, double end) {
+  Eigen::Index n = 1;
+  while (n < e.time.size() && e.time[n] <= end) ++n;
+  EpisodeFeatures h;
+  h.time = e.time.head(n);
+  h.joint = e.joint.topRows(n), h.full = e.full.topRows(n), h.trunk = e.trunk.topRows(n);
+  h.contact = e.contact.topRows(n);
+  return h;
+}
+
 /* error sums over paired rows */
 struct Sums {
   double se_joint = 0, ae_joint = 0, se_trunk = 0, se_contact = 0, se_z = 0, rows = 0;
@@ -249,12 +260,15 @@ Comparison compare_to_reference(const Reference& r, const Trajectory& rollout,
       break;
     }
     case Alignment::kDtw: {
-      const RowMatrix zx = standardise(x.full, r.full_stats);
       Sums mean_sums;
       for (const auto& e : r.episodes) {
-        const DtwResult d = compute_dtw(zx, standardise(e.full, r.full_stats), o.dtw);
+        /* the common time window of x and this healthy episode, then fixed-end DTW */
+        const double end = std::min(x.time[x.time.size() - 1], e.time[e.time.size() - 1]);
+        const EpisodeFeatures xw = head_until(x, end), ew = head_until(e, end);
+        const DtwResult d = compute_dtw(standardise(xw.full, r.full_stats),
+                                        standardise(ew.full, r.full_stats), o.dtw);
         Sums s;
-        for (const auto& [i, j] : d.path) add_pair(s, x, i, e, j, sd);
+        for (const auto& [i, j] : d.path) add_pair(s, xw, i, ew, j, sd);
         const double k = 1.0 / static_cast<double>(r.episodes.size());
         mean_sums.se_joint += k * s.se_joint / s.rows;
         mean_sums.ae_joint += k * s.ae_joint / s.rows;

@@ -24,9 +24,11 @@
 //     resampled to `cycle_points` points (0–100 %), against the healthy mean cycle (all right
 //     strides of all healthy episodes, resampled the same way and averaged); averages run over
 //     all points of all strides. Needs ≥ 1 stride in x and in the reference, else invalid.
-//   kDtw: x against each healthy episode y_k separately, along the banded DTW path (dtw.h) of
-//     their z-scored full joint trajectories; averages run over the path's cells; the result is
-//     the mean over the y_k.
+//   kDtw: x against each healthy episode y_k separately, both cut to their common time window
+//     (up to the end of the shorter), along the banded DTW path (dtw.h) of their z-scored full
+//     joint trajectories; averages run over the path's cells; the result is the mean over the
+//     y_k. (Without the cut, the fixed path end would pair the whole surplus of the longer
+//     episode with the last sample of the shorter.)
 // An invalid result (nothing to pair) has NaN in every alignment-dependent value; summaries leave
 // NaN out and count it as missing.
 #pragma once

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
+#include <utility>
 
 #include "core/error.h"
 
@@ -16,6 +18,9 @@ std::optional<std::string> GaitEventOptions::validate() const {
   if (!(min_stride_time > 0 && max_stride_time > min_stride_time))
     return "min_stride_time, max_stride_time: expected 0 < min < max, got " +
            std::to_string(min_stride_time) + ", " + std::to_string(max_stride_time);
+  if (!(min_contact_time >= 0 && min_swing_time >= 0))
+    return "min_contact_time, min_swing_time: expected times >= 0 s, got " +
+           std::to_string(min_contact_time) + ", " + std::to_string(min_swing_time);
   return std::nullopt;
 }
 
@@ -31,20 +36,39 @@ double crossing(double t0, double f0, double t1, double f1, double level) {
 }  // namespace
 
 FootEvents detect_foot_events(const Eigen::VectorXd& time, const Eigen::VectorXd& f, double on,
-                              double off) {
+                              double off, double min_contact, double min_swing) {
   EXO_DEMAND(time.size() == f.size(), "time and force lengths differ");
   EXO_DEMAND(off >= 0 && off < on, "thresholds need 0 <= off < on");
-  FootEvents ev;
-  if (time.size() == 0) return ev;
+  EXO_DEMAND(min_contact >= 0 && min_swing >= 0, "debouncing times must be >= 0");
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  /* contacts as [start, end) intervals; -inf: loaded at the first sample, +inf: still loaded */
+  std::vector<std::pair<double, double>> contacts;
+  if (time.size() == 0) return {};
   bool contact = f[0] >= on;
+  if (contact) contacts.emplace_back(-kInf, kInf);
   for (Eigen::Index k = 1; k < time.size(); ++k) {
     if (!contact && f[k] >= on) {
       contact = true;
-      ev.heel_strikes.push_back(crossing(time[k - 1], f[k - 1], time[k], f[k], on));
+      contacts.emplace_back(crossing(time[k - 1], f[k - 1], time[k], f[k], on), kInf);
     } else if (contact && f[k] < off) {
       contact = false;
-      ev.toe_offs.push_back(crossing(time[k - 1], f[k - 1], time[k], f[k], off));
+      contacts.back().second = crossing(time[k - 1], f[k - 1], time[k], f[k], off);
     }
+  }
+  /* join contacts separated by a short flight, then drop short contacts */
+  std::vector<std::pair<double, double>> joined;
+  for (const auto& c : contacts) {
+    if (!joined.empty() && c.first - joined.back().second < min_swing) {
+      joined.back().second = c.second;
+    } else {
+      joined.push_back(c);
+    }
+  }
+  FootEvents ev;
+  for (const auto& [start, end] : joined) {
+    if (end - start < min_contact) continue;
+    if (std::isfinite(start)) ev.heel_strikes.push_back(start);
+    if (std::isfinite(end)) ev.toe_offs.push_back(end);
   }
   return ev;
 }
@@ -78,8 +102,9 @@ GaitEvents compute_gait_events(const Trajectory& t, double body_weight, const Ga
       throw InputError(names[s], "expected a recorded ground reaction force, got none");
     const int c = blocks[s]->column(names[s], o.vertical_column);
     const Eigen::VectorXd fy = blocks[s]->values.col(c);
-    *feet[s] = detect_foot_events(t.time, fy, o.on_threshold_bw * body_weight,
-                                  o.off_threshold_bw * body_weight);
+    *feet[s] =
+        detect_foot_events(t.time, fy, o.on_threshold_bw * body_weight,
+                           o.off_threshold_bw * body_weight, o.min_contact_time, o.min_swing_time);
   }
   g.strides_r = make_strides(g.right, o, t_from);
   g.strides_l = make_strides(g.left, o, t_from);

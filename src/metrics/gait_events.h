@@ -5,6 +5,10 @@
 //   rises to ≥ on_threshold_bw · BW and ends when it falls to < off_threshold_bw · BW (off < on,
 //   so noise around one threshold cannot chatter). A foot already loaded at the first sample is
 //   in contact, without an event.
+// - Debouncing in time: a flight shorter than min_swing_time between two contacts joins them
+//   into one (a bounce), then a contact shorter than min_contact_time is dropped (a scuff of the
+//   swinging foot). Measured on H0914 reflex walking (exo-sim --par gh2010_init.par): 13–16 ms
+//   contact blips in the first strides, which would otherwise split strides.
 // - Heel strike = the start of a contact, toe-off = its end; each event time is the linear
 //   interpolation of the threshold crossing between the two samples that bracket it (sub-sample
 //   accuracy).
@@ -34,6 +38,8 @@ struct GaitEventOptions {
   double off_threshold_bw = 0.02;
   double min_stride_time = 0.4;       ///< shorter strides are dropped [s] (default 0.4 s).
   double max_stride_time = 2.5;       ///< longer strides are dropped [s] (default 2.5 s).
+  double min_contact_time = 0.05;     ///< shorter contacts are ignored [s] (default 50 ms).
+  double min_swing_time = 0.05;       ///< shorter flights join their contacts [s] (default 50 ms).
   std::string vertical_column = "y";  ///< the vertical column of grf_r / grf_l (OpenSim: y up).
 
   /// An "expected …, got …" message when the options are inconsistent, else nullopt.
@@ -64,9 +70,10 @@ struct GaitEvents {
 };
 
 /// Heel strikes and toe-offs of one vertical-force signal sampled at `time` (equal lengths), with
-/// thresholds in newtons (0 ≤ off < on).
+/// thresholds in newtons (0 ≤ off < on) and the debouncing times [s] (≥ 0; 0 = none).
 FootEvents detect_foot_events(const Eigen::VectorXd& time, const Eigen::VectorXd& vertical_force,
-                              double on_threshold, double off_threshold);
+                              double on_threshold, double off_threshold,
+                              double min_contact_time = 0, double min_swing_time = 0);
 
 /// Strides from consecutive heel strikes, filtered by the options' duration limits and `t_from`.
 std::vector<Stride> make_strides(const FootEvents& events, const GaitEventOptions& options,

@@ -149,29 +149,52 @@ TEST(Comparison, ReferenceIsTheHealthyMean) {
   EXPECT_NEAR(d.mse, 7 * c * c, 0.2 * 7 * c * c);
 }
 
-TEST(Comparison, DelayedRolloutIsZeroOnlyUnderDtw) {
-  /* the same walker whose every signal starts 0.1 s later (held at its first sample meanwhile) */
-  WalkerSpec s;
-  const Trajectory h = make_walker(s);
-  const Eigen::Index shift = 20;
-  Trajectory x = h;
+/* `t` with every block held at its first (at_start) or last row for `extra` more samples */
+Trajectory pad(const Trajectory& t, Eigen::Index extra, bool at_start, double dt) {
+  Trajectory x = t;
   for (auto [name, member] : kTrajectoryBlocks) {
     Block& b = x.*member;
     if (b.empty()) continue;
     const RowMatrix v = b.values;
-    b.values.resize(v.rows() + shift, v.cols());
-    b.values.topRows(shift).rowwise() = v.row(0);
-    b.values.bottomRows(v.rows()) = v;
+    b.values.resize(v.rows() + extra, v.cols());
+    if (at_start) {
+      b.values.topRows(extra).rowwise() = v.row(0);
+      b.values.bottomRows(v.rows()) = v;
+    } else {
+      b.values.topRows(v.rows()) = v;
+      b.values.bottomRows(extra).rowwise() = v.row(v.rows() - 1);
+    }
   }
-  x.time = Eigen::VectorXd::LinSpaced(h.samples() + shift, 0.0,
-                                      s.dt * static_cast<double>(h.samples() + shift - 1));
+  const Eigen::Index n = t.samples() + extra;
+  x.time = Eigen::VectorXd::LinSpaced(n, 0.0, dt * static_cast<double>(n - 1));
+  return x;
+}
+
+TEST(Comparison, DelayedRolloutIsZeroOnlyUnderDtw) {
+  /* the same walker whose every signal starts 0.1 s later (held at its first sample meanwhile),
+     against a healthy episode of the same length (held at its last sample at the end) */
+  WalkerSpec s;
+  const Trajectory h = make_walker(s);
+  const Trajectory x = pad(h, 20, true, s.dt), y = pad(h, 20, false, s.dt);
   ASSERT_EQ(validate(x), std::nullopt);
-  const Reference ref = make_reference({h}, options_for(s));
+  ASSERT_EQ(validate(y), std::nullopt);
+  const Reference ref = make_reference({y}, options_for(s));
   const Comparison d = compare_to_reference(ref, x, Alignment::kDtw);
   EXPECT_NEAR(d.mse, 0.0, 1e-20);
   EXPECT_NEAR(d.standardised_mse, 0.0, 1e-20);
   EXPECT_NEAR(d.trunk_velocity_mse, 0.0, 1e-20);
+  EXPECT_GT(d.pairs, static_cast<double>(x.samples()));
   EXPECT_GT(compare_to_reference(ref, x, Alignment::kTime).mse, 0.01);
+}
+
+TEST(Comparison, DtwUsesTheCommonTimeWindow) {
+  /* a rollout that goes on twice as long as the healthy episode: its surplus is not compared */
+  WalkerSpec s, longer = s;
+  longer.duration = 2 * s.duration;
+  const Reference ref = make_reference({make_walker(s)}, options_for(s));
+  const Comparison d = compare_to_reference(ref, make_walker(longer), Alignment::kDtw);
+  EXPECT_NEAR(d.mse, 0.0, 1e-20);
+  EXPECT_NEAR(d.pairs, static_cast<double>(make_walker(s).samples()), 1e-9);
 }
 
 TEST(Comparison, PhaseShiftedRolloutIsZeroPerGaitCycle) {

@@ -46,6 +46,29 @@ TEST(GaitEvents, HysteresisIgnoresChatterAndInitialContact) {
   EXPECT_GT(detect_foot_events(time, f, 40, 39.9).heel_strikes.size(), 2u);
 }
 
+TEST(GaitEvents, ShortContactsAndFlightsAreDebounced) {
+  /* 1 ms samples: a 10 ms scuff in the swing, a stance with a 10 ms bounce, a long stance */
+  const Eigen::Index n = 1000;
+  const Eigen::VectorXd time = Eigen::VectorXd::LinSpaced(n, 0.0, 0.999);
+  Eigen::VectorXd f = Eigen::VectorXd::Zero(n);
+  auto load = [&](double a, double b) {
+    for (Eigen::Index k = 0; k < n; ++k)
+      if (time[k] >= a && time[k] < b) f[k] = 500;
+  };
+  load(0.100, 0.110);  // scuff
+  load(0.300, 0.500);  // stance ...
+  load(0.510, 0.650);  // ... with a bounce at 0.500–0.510
+  load(0.800, 2.000);  // still loaded at the end
+  const FootEvents raw = detect_foot_events(time, f, 40, 20);
+  EXPECT_EQ(raw.heel_strikes.size(), 4u);
+  const FootEvents ev = detect_foot_events(time, f, 40, 20, 0.05, 0.05);
+  ASSERT_EQ(ev.heel_strikes.size(), 2u);
+  ASSERT_EQ(ev.toe_offs.size(), 1u);
+  EXPECT_NEAR(ev.heel_strikes[0], 0.300, 1e-3);
+  EXPECT_NEAR(ev.toe_offs[0], 0.650, 1e-3);
+  EXPECT_NEAR(ev.heel_strikes[1], 0.800, 1e-3);
+}
+
 TEST(GaitEvents, StridesAreFilteredAndGetTheirToeOff) {
   FootEvents ev;
   ev.heel_strikes = {0.1, 1.1, 1.2, 2.3, 6.0};
