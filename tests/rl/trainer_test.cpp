@@ -102,6 +102,8 @@ TEST(Trainer, PpoSolvesPointMassReach) {
 struct GailCase {
   GradientPenalty penalty;
   double lambda;
+  LoopOrder order = LoopOrder::kDiscriminatorFirst;
+  bool next_observation = false;  // D(s, s′)
 };
 
 class GailToy : public ::testing::TestWithParam<GailCase> {};
@@ -121,6 +123,8 @@ TEST_P(GailToy, PureDiscriminatorRewardImitatesScriptedExpert) {
   o.gail.discriminator.batch_size = 256;
   o.gail.discriminator.penalty = GetParam().penalty;
   o.gail.discriminator.penalty_weight = GetParam().lambda;
+  o.gail.loop_order = GetParam().order;
+  o.gail.discriminator.use_next_observation = GetParam().next_observation;
   o.reward_weights = {{"disc", 1.0}};
   Trainer tr(o, venv, &ex);
   Eigen::MatrixXd e_states, l_states;
@@ -149,7 +153,8 @@ TEST_P(GailToy, PureDiscriminatorRewardImitatesScriptedExpert) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Penalties, GailToy,
-                         ::testing::Values(GailCase{GradientPenalty::kWganGp, 10.0}, GailCase{GradientPenalty::kR1, 1.0}));
+                         ::testing::Values(GailCase{GradientPenalty::kWganGp, 10.0}, GailCase{GradientPenalty::kR1, 1.0},
+                                           GailCase{GradientPenalty::kWganGp, 10.0, LoopOrder::kPolicyFirst, true}));
 
 TrainerOptions resume_options(LoopOrder order) {
   TrainerOptions o = small_options();
