@@ -18,48 +18,15 @@
 #include "render/plots.h"
 #include "render/png.h"
 #include "render/renderer.h"
+#include "render/synthetic_gait.h"
 
 namespace {
 
 using exo::model::ModelSpec;
 constexpr double kPi = 3.14159265358979323846;
 
-/* A synthetic gait at phase phi in [0, 1): hip/knee/ankle sinusoids, left leg half a cycle later,
-   pelvis height chosen so the lowest contact sphere touches the ground. `stiff_knee` scales the
-   knee flexion (a crude "pathological" variant for the figure layout only). */
-exo::render::Pose synthetic_pose(const ModelSpec& spec, double phi, double speed,
-                                 double stride_time, double stiff_knee, double bias) {
-  auto leg = [&](double p, const char* side) {
-    const double hip = 0.45 * std::cos(2 * kPi * p) + 0.1 + bias;
-    const double knee =
-        -stiff_knee * (0.15 + 0.5 * std::pow(std::max(0.0, std::sin(2 * kPi * (p - 0.55))), 2) +
-                       0.2 * std::pow(std::max(0.0, std::sin(2 * kPi * p / 0.4)), 2) * (p < 0.4));
-    const double ankle = 0.2 * std::sin(2 * kPi * (p - 0.1)) - 0.05;
-    return std::vector<exo::model::NamedValue>{{std::string("hip_flexion_") + side, hip},
-                                               {std::string("knee_angle_") + side, knee},
-                                               {std::string("ankle_angle_") + side, ankle}};
-  };
-  std::vector<exo::model::NamedValue> v = leg(phi, "r");
-  for (const auto& x : leg(std::fmod(phi + 0.5, 1.0), "l")) v.push_back(x);
-  v.push_back({"pelvis_tx", speed * stride_time * phi});
-  v.push_back({"pelvis_tilt", -0.05});
-  exo::render::Pose pose;
-  pose.q = exo::model::make_coordinates(spec, v);
-  const auto poses = exo::model::compute_body_poses(spec, pose.q);
-  double lowest = 1e9;
-  for (const auto& s : spec.contact.spheres) {
-    std::size_t b = 0;
-    while (spec.bodies[b].name != s.body) ++b;
-    lowest = std::min(lowest, exo::model::to_ground(poses[b], s.location)[1] - s.radius);
-  }
-  pose.q[static_cast<std::size_t>(exo::model::find_coordinate_index(spec, "pelvis_ty"))] -= lowest;
-  pose.activation.resize(spec.muscles.size());
-  for (std::size_t m = 0; m < spec.muscles.size(); ++m) {
-    const double p = spec.muscles[m].side == exo::model::Side::kLeft ? phi + 0.5 : phi;
-    pose.activation[m] = std::clamp(
-        0.5 + 0.5 * std::sin(2 * kPi * (p + 0.13 * static_cast<double>(m % 7))), 0.0, 1.0);
-  }
-  return pose;
+exo::render::Pose synthetic_pose(const ModelSpec& spec, double phi, double knee, double bias) {
+  return exo::testing::synthetic_pose(spec, phi, {knee, bias});
 }
 
 template <class F>
@@ -87,7 +54,7 @@ int main(int argc, char** argv) {
       "context creation: %.1f ms (%s)\n",
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t_ctx).count(),
       renderer.describe().c_str());
-  const exo::render::Pose pose = synthetic_pose(spec, 0.3, 1.2, 1.1, 1.0, 0.0);
+  const exo::render::Pose pose = synthetic_pose(spec, 0.3, 1.0, 0.0);
   const exo::render::Mesh mesh = exo::render::make_pose_mesh(spec, pose, {}, 0);
   std::printf("mesh: %zu triangles, %zu grid lines; build %.3f ms\n", mesh.triangle_count(),
               mesh.line_positions.size() / 6,
@@ -117,7 +84,7 @@ int main(int argc, char** argv) {
   for (int r = 0; r < 3; ++r) {
     rows[r].label = labels[r];
     for (int f = 0; f < 8; ++f)
-      rows[r].frames.push_back(synthetic_pose(spec, f / 8.0, 1.2, 1.1, knee[r], bias[r]));
+      rows[r].frames.push_back(synthetic_pose(spec, f / 8.0, knee[r], bias[r]));
   }
   exo::render::Image strip;
   const double strip_ms =
@@ -143,7 +110,7 @@ int main(int argc, char** argv) {
     for (int c = 0; c < 3; ++c) {
       exo::render::JointCurve jc{conditions[c], "", j, {}, {}, {}};
       for (int i = 0; i <= 100; ++i) {
-        const exo::render::Pose p = synthetic_pose(spec, i / 100.0, 1.2, 1.1, knee[c], bias[c]);
+        const exo::render::Pose p = synthetic_pose(spec, i / 100.0, knee[c], bias[c]);
         jc.x.push_back(i);
         jc.mean.push_back(p.q[static_cast<std::size_t>(qi)] * 180 / kPi);
         jc.std_dev.push_back(1.0 + 0.5 * c);
