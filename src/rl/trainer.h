@@ -130,6 +130,8 @@ class Trainer {
   const Eigen::VectorXf& discriminator_params() const { return disc_params_; }
   const RunningNormalizer& discriminator_normalizer() const { return disc_norm_; }
   const std::optional<Discriminator<float>>& discriminator() const { return disc_; }
+  /// The last iteration's rollout (rewards, GAE advantages, bootstrap values), for diagnostics and tests.
+  const RolloutBuffer& last_rollout() const { return buf_; }
   std::int64_t iteration() const { return iteration_; }
   std::int64_t steps() const { return steps_; }
 

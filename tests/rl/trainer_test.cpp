@@ -256,6 +256,63 @@ TEST(SnapshotPolicy, ActsLikeTheTrainerFromTheSnapshotAlone) {
   EXPECT_THROW(SnapshotPolicy{broken}, InputError);
 }
 
+/* 1-D task with a constant observation: reward 1 per step, truncated at the horizon or terminated there */
+class CountdownEnv : public Env {
+ public:
+  explicit CountdownEnv(bool terminate) : terminate_(terminate) {}
+  int observation_size() const override { return 1; }
+  int action_size() const override { return 1; }
+  std::vector<std::string> reward_term_names() const override { return {"one"}; }
+  std::vector<double> reset(std::uint64_t) override {
+    t_ = 0;
+    return {0.5};
+  }
+  StepResult step(std::span<const double>) override {
+    StepResult r;
+    ++t_;
+    r.observation = {t_ == 3 ? 2.0 : 0.5};  // a distinct final observation
+    r.reward = 1.0;
+    r.info.reward_terms = {1.0};
+    r.terminated = terminate_ && t_ == 3;
+    r.truncated = !terminate_ && t_ == 3;
+    return r;
+  }
+
+ private:
+  bool terminate_;
+  int t_ = 0;
+};
+
+TEST(Trainer, TruncationBootstrapsFromTheFinalObservationTerminationDoesNot) {
+  for (bool terminate : {false, true}) {
+    std::vector<std::unique_ptr<Env>> v;
+    v.push_back(std::make_unique<CountdownEnv>(terminate));
+    VecEnv env(std::move(v), 1, 1);
+    TrainerOptions o = small_options();
+    o.normalize_observations = false;
+    o.ppo.n_steps = 6;
+    o.ppo.minibatch_size = 6;
+    o.total_steps = 6;
+    Trainer tr(o, env);
+    /* values of the initial parameters (the rollout's) */
+    ActorCritic<float>::Workspace ws;
+    Eigen::MatrixXf x(1, 2);
+    x << 0.5f, 2.0f;
+    const Eigen::MatrixXf V = tr.policy().value(tr.policy_params().data(), x, ws);
+    tr.iterate();
+    const RolloutBuffer& b = tr.last_rollout();
+    for (int i : {2, 5}) {
+      EXPECT_EQ(b.truncated[i], terminate ? 0 : 1);
+      EXPECT_EQ(b.terminated[i], terminate ? 1 : 0);
+      EXPECT_EQ(b.bootstrap_values[i], terminate ? 0.0 : static_cast<double>(V(0, 1)));
+      const double next = terminate ? 0.0 : o.ppo.gamma * static_cast<double>(V(0, 1));
+      EXPECT_NEAR(b.advantages[i], 1.0 + next - static_cast<double>(V(0, 0)), 1e-12);
+    }
+    EXPECT_EQ(b.truncated[1] + b.terminated[1], 0);
+    EXPECT_NE(V(0, 1), 0.0f);
+  }
+}
+
 TEST(Trainer, RestoreRejectsAnotherConfiguration) {
   VecEnv env(point_masses(2), 1, 1);
   TrainerOptions o = small_options();
