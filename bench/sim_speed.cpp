@@ -26,6 +26,7 @@
 #include "control/gh2010.h"
 #include "control/parameters.h"
 #include "core/error.h"
+#include "gait/closed_loop.h"
 #include "io/par.h"
 #include "io/yaml.h"
 #include "model/model_spec.h"
@@ -40,7 +41,9 @@ using exo::sim::kNumCoords;
 struct Walker {
   exo::control::ControllerSpec spec;
   exo::control::ReflexGains gains;
-  std::vector<exo::control::CoordinateOffset> offsets;
+  std::array<double, kNumCoords> offsets{};
+  const exo::model::ModelSpec* model = nullptr;
+  exo::gait::SensorMap map;
 };
 
 struct Scenario {
@@ -53,27 +56,6 @@ struct Scenario {
       activations;  ///< per muscle (constant excitations = activations); empty: `excitation`.
   const Walker* walker = nullptr;  ///< reflex-controlled when set.
 };
-
-exo::control::ControllerInput make_input(const exo::sim::Model& model,
-                                         const exo::sim::StepOutputs& o,
-                                         std::vector<exo::control::MuscleSensors>& ms) {
-  const int n = model.num_muscles();
-  ms.resize(n);
-  for (int i = 0; i < n; ++i) ms[i] = {o.force[i], o.norm_length[i], o.norm_velocity[i]};
-  exo::control::ControllerInput in;
-  in.time = o.time;
-  in.muscles = ms;
-  const double bw = model.body_weight();
-  auto norm = [](const std::array<double, 3>& f) {
-    return std::sqrt(f[0] * f[0] + f[1] * f[1] + f[2] * f[2]);
-  };
-  in.legs[0] = {norm(o.grf_r) / bw, o.foot_com_r[0] - o.pelvis_com[0]};
-  in.legs[1] = {norm(o.grf_l) / bw, o.foot_com_l[0] - o.pelvis_com[0]};
-  in.pelvis_tilt = {o.observation[0], o.observation[kNumCoords + 0]};
-  in.knee_angle[0] = {o.observation[4], o.observation[kNumCoords + 4]};
-  in.knee_angle[1] = {o.observation[7], o.observation[kNumCoords + 7]};
-  return in;
-}
 
 struct Run {
   double wall = 0;
@@ -105,17 +87,20 @@ Run run_once(const exo::sim::Model& model, const Scenario& sc) {
   std::vector<double> u =
       sc.activations.empty() ? std::vector<double>(n, sc.excitation) : sc.activations;
   std::vector<exo::control::MuscleSensors> ms;
+  exo::control::ControllerInput cin;
   exo::control::ReflexState rs;
+  auto make_input = [&](const exo::sim::StepOutputs& o) -> const exo::control::ControllerInput& {
+    exo::gait::compute_controller_input(*sc.walker->model, sc.walker->map, o, ms, cin);
+    return cin;
+  };
   if (sc.walker) {
-    for (const auto& off : sc.walker->offsets)
-      for (int i = 0; i < kNumCoords; ++i)
-        if (off.coordinate == exo::sim::kCoordinateNames[i]) ro.offsets[i] = off.offset;
+    ro.offsets = sc.walker->offsets;
     /* SCONE's start: fibres at 0.05, the controller at t = 0, fibres re-equilibrated at its
      * excitations. */
     exo::sim::reset(d, sc.pose, ro);
     rs = exo::control::make_reflex_state(sc.walker->spec);
-    exo::control::compute_excitations(sc.walker->spec, sc.walker->gains,
-                                      make_input(model, d.outputs(), ms), rs, u);
+    exo::control::compute_excitations(sc.walker->spec, sc.walker->gains, make_input(d.outputs()),
+                                      rs, u);
     ro.activations = u;
   }
   exo::sim::reset(d, sc.pose, ro);
@@ -129,8 +114,7 @@ Run run_once(const exo::sim::Model& model, const Scenario& sc) {
     const auto& o = d.outputs();
     r.q.insert(r.q.end(), o.observation.begin(), o.observation.begin() + kNumCoords);
     if (sc.walker && r.status == exo::sim::SimStatus::kOk)
-      exo::control::compute_excitations(sc.walker->spec, sc.walker->gains, make_input(model, o, ms),
-                                        rs, u);
+      exo::control::compute_excitations(sc.walker->spec, sc.walker->gains, make_input(o), rs, u);
     if (k >= n_steps - 40) grf_sum += o.grf_r[1] + o.grf_l[1], ++grf_n;
     if (r.status == exo::sim::SimStatus::kFell) break;
   }
@@ -237,7 +221,9 @@ int main(int argc, char** argv) {
       for (const auto& e : exo::io::load_par_file(par_path))
         values.push_back({e.name, e.best, e.mark});
       walker.gains = exo::control::make_gains(walker.spec.layout, values, par_path);
-      walker.offsets = exo::control::initial_state_offsets(walker.spec.layout, walker.gains);
+      walker.offsets = exo::gait::make_offsets(walker.spec, walker.gains);
+      walker.model = &spec;
+      walker.map = exo::gait::make_sensor_map(spec, exo::sim::Model(spec).body_weight());
     } catch (const exo::InputError& e) {
       std::fprintf(stderr, "%s\n", e.what());
       return 2;

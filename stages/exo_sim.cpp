@@ -22,6 +22,7 @@
 #include "control/parameters.h"
 #include "core/error.h"
 #include "core/node.h"
+#include "gait/closed_loop.h"
 #include "io/hash.h"
 #include "io/hdf5.h"
 #include "io/par.h"
@@ -238,28 +239,6 @@ struct Trajectory {
   }
 };
 
-/* The reflex controller's sensors from the simulation outputs (SCONE sensor definitions, model-spec
- * §2.3). */
-exo::control::ControllerInput controller_input(const exo::sim::Model& model,
-                                               const exo::sim::StepOutputs& o,
-                                               std::vector<exo::control::MuscleSensors>& ms) {
-  ms.resize(o.force.size());
-  for (std::size_t i = 0; i < ms.size(); ++i)
-    ms[i] = {o.force[i], o.norm_length[i], o.norm_velocity[i]};
-  exo::control::ControllerInput in;
-  in.time = o.time;
-  in.muscles = ms;
-  auto norm = [](const std::array<double, 3>& f) {
-    return std::sqrt(f[0] * f[0] + f[1] * f[1] + f[2] * f[2]);
-  };
-  in.legs[0] = {norm(o.grf_r) / model.body_weight(), o.foot_com_r[0] - o.pelvis_com[0]};
-  in.legs[1] = {norm(o.grf_l) / model.body_weight(), o.foot_com_l[0] - o.pelvis_com[0]};
-  in.pelvis_tilt = {o.observation[0], o.observation[kNumCoords]};
-  in.knee_angle[0] = {o.observation[4], o.observation[kNumCoords + 4]};
-  in.knee_angle[1] = {o.observation[7], o.observation[kNumCoords + 7]};
-  return in;
-}
-
 std::string joint_of(const exo::model::ModelSpec& spec, const std::string& coord) {
   for (const auto& c : spec.coordinates)
     if (c.name == coord) return c.joint;
@@ -298,6 +277,7 @@ int simulate(const exo::model::ModelSpec& spec, const Args& a, const std::string
   exo::control::ReflexGains gains;
   exo::control::ReflexState rstate;
   std::vector<exo::control::MuscleSensors> sensors;
+  exo::control::ControllerInput cin;
   exo::sim::ResetOptions ro;
   ro.initial_load = a.initial_load;
   ro.equilibration_activation = a.activation;
@@ -305,11 +285,11 @@ int simulate(const exo::model::ModelSpec& spec, const Args& a, const std::string
     std::vector<std::string> names;
     for (const auto& m : spec.muscles) names.push_back(m.name);
     cspec = exo::control::make_gh2010v12_spec(names);
+    cspec->control_step = a.sim.control_step;
     std::vector<exo::control::ParamValue> values;
     for (const auto& e : exo::io::load_par_file(a.par)) values.push_back({e.name, e.best, e.mark});
     gains = exo::control::make_gains(cspec->layout, values, a.par);
-    for (const auto& off : exo::control::initial_state_offsets(cspec->layout, gains))
-      ro.offsets[coordinate_slot(a.par, off.coordinate)] = off.offset;
+    ro.offsets = exo::gait::make_offsets(*cspec, gains);
     rstate = exo::control::make_reflex_state(*cspec);
   }
   const auto start_time = exo::io::utc_now_iso8601();
@@ -318,12 +298,18 @@ int simulate(const exo::model::ModelSpec& spec, const Args& a, const std::string
   exo::sim::Model model(spec, a.sim);
   exo::sim::SimData data(model);
   const exo::sim::Pose pose = exo::sim::make_pose(spec, *init);
+  const exo::gait::SensorMap smap = exo::gait::make_sensor_map(spec, model.body_weight());
+  auto controller_input =
+      [&](const exo::sim::StepOutputs& o) -> const exo::control::ControllerInput& {
+    exo::gait::compute_controller_input(spec, smap, o, sensors,
+                                        cin);  // sensors per model-spec §1.6, §2.3
+    return cin;
+  };
   exo::sim::SimStatus st = exo::sim::reset(data, pose, ro);
   if (cspec) {
     /* SCONE's start: the controller at t = 0, then the fibres re-equilibrated at its excitations.
      */
-    exo::control::compute_excitations(*cspec, gains,
-                                      controller_input(model, data.outputs(), sensors), rstate, u);
+    exo::control::compute_excitations(*cspec, gains, controller_input(data.outputs()), rstate, u);
     ro.activations = u;
     st = exo::sim::reset(data, pose, ro);
   }
@@ -334,8 +320,7 @@ int simulate(const exo::model::ModelSpec& spec, const Args& a, const std::string
     st = exo::sim::step(data, u, cmd);
     if (st == exo::sim::SimStatus::kOk || st == exo::sim::SimStatus::kFell) tr.add(data.outputs());
     if (cspec && st == exo::sim::SimStatus::kOk)
-      exo::control::compute_excitations(
-          *cspec, gains, controller_input(model, data.outputs(), sensors), rstate, u);
+      exo::control::compute_excitations(*cspec, gains, controller_input(data.outputs()), rstate, u);
   }
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const double cpu = static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC;

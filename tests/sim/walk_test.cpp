@@ -7,6 +7,7 @@
 
 #include "control/gh2010.h"
 #include "control/parameters.h"
+#include "gait/closed_loop.h"
 #include "io/par.h"
 #include "io/yaml.h"
 #include "model/model_spec.h"
@@ -30,28 +31,15 @@ TEST(SimWalk, ReflexControllerWalksFiveSecondsWithAlternatingStance) {
   exo::sim::Model model(spec);
   exo::sim::SimData d(model);
   exo::sim::ResetOptions ro;
-  for (const auto& off : exo::control::initial_state_offsets(cspec.layout, gains))
-    for (int i = 0; i < kNumCoords; ++i)
-      if (off.coordinate == exo::sim::kCoordinateNames[i]) ro.offsets[i] = off.offset;
+  ro.offsets = exo::gait::make_offsets(cspec, gains);
   const auto pose =
       exo::sim::make_pose(spec, *exo::model::find_initial_state(spec, "InitStateGait10"));
+  const exo::gait::SensorMap map = exo::gait::make_sensor_map(spec, model.body_weight());
   std::vector<exo::control::MuscleSensors> ms;
-  auto input = [&](const exo::sim::StepOutputs& o) {
-    ms.resize(o.force.size());
-    for (std::size_t i = 0; i < ms.size(); ++i)
-      ms[i] = {o.force[i], o.norm_length[i], o.norm_velocity[i]};
-    exo::control::ControllerInput in;
-    in.time = o.time;
-    in.muscles = ms;
-    auto norm = [](const std::array<double, 3>& f) {
-      return std::sqrt(f[0] * f[0] + f[1] * f[1] + f[2] * f[2]);
-    };
-    in.legs[0] = {norm(o.grf_r) / model.body_weight(), o.foot_com_r[0] - o.pelvis_com[0]};
-    in.legs[1] = {norm(o.grf_l) / model.body_weight(), o.foot_com_l[0] - o.pelvis_com[0]};
-    in.pelvis_tilt = {o.observation[0], o.observation[kNumCoords]};
-    in.knee_angle[0] = {o.observation[4], o.observation[kNumCoords + 4]};
-    in.knee_angle[1] = {o.observation[7], o.observation[kNumCoords + 7]};
-    return in;
+  exo::control::ControllerInput cin;
+  auto input = [&](const exo::sim::StepOutputs& o) -> const exo::control::ControllerInput& {
+    exo::gait::compute_controller_input(spec, map, o, ms, cin);
+    return cin;
   };
   /* SCONE's start: fibres at 0.05, controller at t = 0, fibres re-equilibrated at its excitations.
    */
@@ -66,6 +54,10 @@ TEST(SimWalk, ReflexControllerWalksFiveSecondsWithAlternatingStance) {
   for (int k = 0; k < 1000; ++k) {
     ASSERT_EQ(exo::sim::step(d, u, exo), exo::sim::SimStatus::kOk) << "at t = " << d.time();
     const auto& o = d.outputs();
+    /* Cross-check: Simbody's foot COM against src/gait's Simbody-free kinematics of the same q. */
+    const auto foot_x = exo::gait::compute_foot_x(spec, map, o);
+    ASSERT_NEAR(o.foot_com_r[0], foot_x[0], 1e-9);
+    ASSERT_NEAR(o.foot_com_l[0], foot_x[1], 1e-9);
     if (o.time > 1.0) {
       const double load[2] = {o.grf_r[1] / model.body_weight(), o.grf_l[1] / model.body_weight()};
       for (int leg = 0; leg < 2; ++leg) {
