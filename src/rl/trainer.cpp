@@ -530,6 +530,12 @@ void Trainer::restore(const Snapshot& s) {
     throw InputError("checkpoint", "expected environment seed " + std::to_string(env_.seed()) + ", got " +
                                        text("venv/seed"));
   env_.restore(vs);
+  /* environments without a state snapshot restart their episode: their partial returns restart too */
+  for (int e = 0; e < N; ++e)
+    if (vs.env_states[e].empty() || !env_.env(e).snapshot_state()) {
+      ep_return_[e] = 0.0;
+      ep_length_[e] = 0;
+    }
   action_rng_.load_state(text("rng/actions"));
   shuffle_rng_.load_state(text("rng/minibatches"));
   disc_rng_.load_state(text("rng/discriminator"));
