@@ -164,7 +164,9 @@ int run(int argc, char** argv) {
     }
     /* Panels ordered pelvis, right leg, left leg (first-seen order of the curves' joints). */
     exo::render::Renderer renderer;
-    const exo::render::Image strip = exo::render::render_filmstrip(renderer, spec, rows);
+    exo::render::FilmstripOptions film;
+    film.frame_captions = exo::render::stride_captions(frames);
+    const exo::render::Image strip = exo::render::render_filmstrip(renderer, spec, rows, film);
     exo::io::write_file_atomic(out_dir + "/figure1.png", exo::render::encode_png(strip));
     exo::render::FigureOptions fo;
     fo.png_path = out_dir + "/figure2.png";

@@ -139,7 +139,24 @@ Image render_filmstrip(Renderer& renderer, const model::ModelSpec& spec,
                 rows[r].label, o.label_scale, o.label_colour);
     }
   }
+  for (std::size_t r = 0; r < rows.size() && o.caption_scale > 0; ++r) {
+    for (std::size_t f = 0; f < frames && f < o.frame_captions.size(); ++f) {
+      const std::string& text = o.frame_captions[f];
+      const int x = o.frame_width * static_cast<int>(f) +
+                    (o.frame_width - text_width(text, o.caption_scale)) / 2;
+      const int y = o.frame_height * static_cast<int>(r + 1) - 10 * o.caption_scale;
+      draw_text(strip, x, y, text, o.caption_scale, o.label_colour);
+    }
+  }
   return strip;
+}
+
+std::vector<std::string> stride_captions(int count) {
+  std::vector<std::string> out;
+  for (int k = 0; k < count; ++k) {
+    out.push_back(std::to_string(static_cast<int>(std::lround(100.0 * k / count))) + "%");
+  }
+  return out;
 }
 
 }  // namespace exo::render

@@ -55,7 +55,15 @@ struct FilmstripOptions {
   Rgb separator_colour{0.6f, 0.6f, 0.6f};  ///< 1 px lines between frames and rows.
   SceneOptions scene;
   Rgb background{1, 1, 1};
+  /// Text under every frame of every row, left to right ("0%", "13%", ...; see stride_captions);
+  /// empty: none. Drawn centred near the frame's bottom edge at caption_scale.
+  std::vector<std::string> frame_captions;
+  int caption_scale = 2;
 };
+
+/// "0%", "13%", ... : the gait-cycle percentage of each of `count` evenly spaced frames
+/// (sample_stride).
+std::vector<std::string> stride_captions(int count);
 
 /// Renders the rows (all with the same number of frames) into one image of frames x frame_width by
 /// rows x frame_height pixels; the camera of each frame looks at its pelvis (x) at target_height.

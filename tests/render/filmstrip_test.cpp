@@ -97,6 +97,12 @@ TEST(PoseSeriesFromTrajectory, ColumnsAreMatchedByName) {
   EXPECT_TRUE(make_pose_series(spec, t).activation.empty());
 }
 
+TEST(Filmstrip, StrideCaptions) {
+  EXPECT_EQ(stride_captions(8),
+            (std::vector<std::string>{"0%", "13%", "25%", "38%", "50%", "63%", "75%", "88%"}));
+  EXPECT_EQ(stride_captions(1), std::vector<std::string>{"0%"});
+}
+
 TEST(Filmstrip, LayoutLabelsAndFollowingCamera) {
   const model::ModelSpec spec = load_model();
   FilmstripOptions o;
@@ -150,6 +156,23 @@ TEST(Filmstrip, LayoutLabelsAndFollowingCamera) {
       differ += std::memcmp(strip.at(x, y), strip.at(x, y + 100), 3) != 0;
   }
   EXPECT_GT(differ, 20);
+  /* Captions: ink near each frame's bottom edge only where a caption is given. */
+  o.frame_captions = {"0%", "33%"};
+  o.caption_scale = 1;
+  const Image captioned = render_filmstrip(r, spec, rows, o);
+  auto ink_at_bottom = [&](int frame, int row) {
+    int ink = 0;
+    for (int y = 100 * (row + 1) - 10; y < 100 * (row + 1) - 3; ++y) {
+      for (int x = 40 * frame + 1; x < 40 * frame + 39; ++x) {
+        ink += captioned.at(x, y)[0] == to_byte(o.label_colour.r) &&
+               captioned.at(x, y)[2] == to_byte(o.label_colour.b);
+      }
+    }
+    return ink;
+  };
+  EXPECT_GT(ink_at_bottom(0, 0), 5);
+  EXPECT_GT(ink_at_bottom(1, 1), 5);
+  EXPECT_EQ(ink_at_bottom(2, 0), 0);
 }
 
 }  // namespace
