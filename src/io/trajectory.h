@@ -25,10 +25,12 @@ void write_trajectories(H5Writer& writer, const std::vector<Trajectory>& episode
 
 /// Reads every `episode_NNN` group under `parent` in index order. Members with a `units` attribute
 /// that are not named blocks become Trajectory::extra (sorted by name); other members are ignored.
-/// A missing `columns` attribute reads as the empty list only for single-column datasets. Throws
-/// InputError naming the file and dataset (`file` is the name used in messages) for a missing
-/// `time`, row counts that disagree, a `columns` attribute of the wrong length, or missing episode
-/// attributes.
+/// A single-column dataset without a `columns` attribute gets its own name as the column name;
+/// a missing `units` attribute reads as "". Other attributes of the episode group (for example
+/// exo-sim's `status`) are not read. Throws InputError naming the file and dataset (`file` is the
+/// name used in messages) for a missing `time`, row counts that disagree, a missing or wrong-length
+/// `columns` attribute on a multi-column dataset, missing episode attributes, or an episode that
+/// fails exo::validate().
 std::vector<Trajectory> read_trajectories(const H5Reader& reader, const std::string& file,
                                           const std::string& parent = "/");
 
