@@ -5,12 +5,12 @@
 //   rl::TrainerOptions opt = rl::make_trainer_options(config.at("training"));        // rl/config.h
 //   rl::VecEnv venv(make_envs(n), derive_seed(seed, "envs"), 2);                       // env/ implements rl::Env
 //   rl::Trainer tr(opt, venv, &expert);                                                 // expert: rl::ExpertData
-//   if (resuming) { auto d = io::load_checkpoint(p); tr.restore({d.arrays, d.texts}); }
+//   if (resuming) { auto d = io::load_checkpoint(ckpt); tr.restore({d.arrays, d.texts}); }
 //   auto log = resuming ? io::CsvLog::resume(csv, tr.log_columns(), tr.iteration())
 //                       : io::CsvLog::create(csv, tr.log_columns());
 //   tr.train([&](const rl::Progress& p, const rl::LogRow& row) {
 //     log.append(row.values); report(rl::format_progress(p, row));
-//     if (p.iteration % 10 == 0) { auto s = tr.snapshot(); io::save_checkpoint(p, {s.arrays, s.texts}); }
+//     if (p.iteration % 10 == 0) { auto s = tr.snapshot(); io::save_checkpoint(ckpt, {s.arrays, s.texts}); }
 //     return !stop_requested; });
 #pragma once
 
