@@ -8,6 +8,8 @@
 #include "control/gh2010.h"
 #include "gait/trajectory.h"
 #include "io/hdf5.h"
+#include "io/sto.h"
+#include "sim/sim.h"
 #include "core/error.h"
 #include "core/node.h"
 #include "io/par.h"
@@ -59,6 +61,29 @@ inline void write_episode(io::H5Writer& w, const std::string& group, const gait:
   w.set_attribute(group, "seed", static_cast<std::int64_t>(seed));
   w.set_attribute(group, "fell", static_cast<std::int64_t>(fell ? 1 : 0));
   w.set_attribute(group, "duration", duration);
+}
+
+/// An OpenSim .sto table of one episode: every coordinate's value and speed (radians,
+/// `/jointset/<joint>/<coord>/value|speed`) and every muscle's activation (`/forceset/<muscle>/activation`), so
+/// it opens in OpenSim or SCONE Studio.
+inline io::StoTable make_sto(const model::ModelSpec& spec, const gait::Trajectory& t, const std::string& name) {
+  io::StoTable s;
+  s.name = name;
+  auto joint_of = [&](const std::string& c) {
+    for (const model::Coordinate& k : spec.coordinates)
+      if (k.name == c) return k.joint;
+    return std::string("unknown");
+  };
+  for (const char* c : sim::kCoordinateNames) s.columns.push_back("/jointset/" + joint_of(c) + "/" + c + "/value");
+  for (const char* c : sim::kCoordinateNames) s.columns.push_back("/jointset/" + joint_of(c) + "/" + c + "/speed");
+  for (const std::string& m : t.activation.columns) s.columns.push_back("/forceset/" + m + "/activation");
+  s.time = t.time.column(0);
+  for (std::size_t r = 0; r < t.rows(); ++r) {
+    for (std::size_t c = 0; c < t.q.cols(); ++c) s.values.push_back(t.q.at(r, c));
+    for (std::size_t c = 0; c < t.qdot.cols(); ++c) s.values.push_back(t.qdot.at(r, c));
+    for (std::size_t c = 0; c < t.activation.cols(); ++c) s.values.push_back(t.activation.at(r, c));
+  }
+  return s;
 }
 
 /// Resolves a path written in the config relative to the config's folder.
