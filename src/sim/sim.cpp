@@ -777,14 +777,18 @@ SimStatus reset(SimData& data, const Pose& pose, const ResetOptions& options) {
       s.updQ()[qy] = y;
       return vertical_grf(m, s);
     };
-    if (target > 0 && force_at(lo) > target) {
+    const double f_lo = target > 0 ? force_at(lo) : 0;
+    double y = hi;  // no load wanted, or no load possible (spheres moving apart fast): just touching
+    if (f_lo > target) {
       for (int it = 0; it < 60; ++it) {
         const double mid = 0.5 * (lo + hi);
         (force_at(mid) > target ? lo : hi) = mid;
       }
+      y = 0.5 * (lo + hi);
+    } else if (f_lo > 0) {
+      y = lo;  // the load is not reachable within 5 cm: as close as it gets
     }
-    s.updQ()[qy] = 0.5 * (lo + hi);
-    if (!(target > 0)) s.updQ()[qy] = hi;
+    s.updQ()[qy] = y;
   }
   d.step_index = 0;
   data.status_ = SimStatus::kOk;
