@@ -324,5 +324,38 @@ int main(int argc, char** argv) {
     }
     std::printf("  %-28s %7.2f us   (checksum %.3g)\n", p.label, 1e6 * best, sink);
   }
+  /* What limits the step: the fixed-step SemiExplicitEuler stand (2.5 s) at growing h, with the
+     contact stiffness, the friction transition velocity or the fibre damping changed one at a time.
+   */
+  for (const Scenario& sc : scs) {
+    if (sc.name != "stand") continue;
+    std::printf(
+        "\nstability of fixed-step SemiExplicitEuler, stand scenario (status at the end or where "
+        "it stopped):\n");
+    struct Variant {
+      const char* label;
+      double E, vt, damping;
+    };
+    const Variant variants[] = {{"model as is", 1, 1, 1},
+                                {"contact stiffness E / 4", 0.25, 1, 1},
+                                {"friction v_t x 4", 1, 4, 1},
+                                {"fibre damping x 3", 1, 1, 3}};
+    for (const Variant& v : variants) {
+      exo::model::ModelSpec vs = spec;
+      vs.contact.material.stiffness *= v.E;
+      vs.contact.material.transition_velocity *= v.vt;
+      for (auto& mu : vs.muscles) mu.fiber_damping *= v.damping;
+      std::printf("  %-26s", v.label);
+      for (double h : {5e-4, 1e-3, 2.5e-3, 5e-3}) {
+        exo::sim::SimOptions o;
+        o.integrator = IntegratorKind::kSemiExplicitEuler;
+        o.fixed_step = h;
+        exo::sim::Model m(vs, o);
+        const Run r = run_once(m, sc);
+        std::printf("  h=%.1e: %s@%.2fs", h, exo::sim::to_string(r.status), r.sim_time);
+      }
+      std::printf("\n");
+    }
+  }
   return 0;
 }
