@@ -111,6 +111,20 @@ TEST(ClosedLoop, PlacementLoadSeenByTheController) {
   EXPECT_GE(legs[0].load + legs[1].load, vertical - 1e-12);
 }
 
+TEST(ClosedLoop, SagittalPositionAgreesWithSimbodyComs) {
+  /* cross-check: planar kinematics of the observed q vs the sim's own pelvis and calcn COMs (Simbody) */
+  const model::ModelSpec spec = load_spec();
+  const sim::Model model(spec);
+  sim::SimData data(model);
+  ASSERT_EQ(sim::reset(data, sim::make_pose(spec, *model::find_initial_state(spec, "InitStateH0918Gait10ActA"))),
+            sim::SimStatus::kOk);
+  const sim::StepOutputs& o = data.outputs();
+  const auto legs = compute_leg_inputs(spec, make_sensor_map(spec, model.body_weight()), o);
+  EXPECT_NEAR(legs[0].sagittal_pos, o.foot_com_r[0] - o.pelvis_com[0], 1e-9);
+  EXPECT_NEAR(legs[1].sagittal_pos, o.foot_com_l[0] - o.pelvis_com[0], 1e-9);
+  EXPECT_GT(std::abs(legs[0].sagittal_pos - legs[1].sagittal_pos), 0.05);  // the legs are apart in this state
+}
+
 TEST(ClosedLoop, ShortRolloutIsBitIdenticalTwice) {
   const model::ModelSpec spec = load_spec();
   const sim::Model model(spec);
