@@ -331,7 +331,7 @@ int main(int argc, char** argv) {
     if (sc.name != "stand") continue;
     std::printf(
         "\nstability of fixed-step SemiExplicitEuler, stand scenario (status at the end or where "
-        "it stopped):\n");
+        "it stopped; fell = a different motion, numerical_failure = blow-up):\n");
     struct Variant {
       const char* label;
       double E, vt, damping;
