@@ -49,7 +49,12 @@ TEST_P(DiscGrad, LossGradientMatchesFiniteDifferences) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Penalties, DiscGrad,
-                         ::testing::Values(GradientPenalty::kNone, GradientPenalty::kWganGp, GradientPenalty::kR1));
+                         ::testing::Values(GradientPenalty::kNone, GradientPenalty::kWganGp, GradientPenalty::kR1),
+                         [](const auto& info) {
+                           return info.param == GradientPenalty::kNone ? "none"
+                                  : info.param == GradientPenalty::kR1 ? "r1"
+                                                                       : "wgan_gp";
+                         });
 
 TEST(Discriminator, PenaltyValuesMatchTheirDefinitions) {
   /* a linear discriminator d = wᵀx + c has ∇ₓd = w everywhere: WGAN-GP = λ(‖w‖−1)², R1 = λ‖w‖² */

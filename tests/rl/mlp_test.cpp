@@ -100,7 +100,8 @@ TEST_P(MlpGrad, InputGradientAndItsWeightGradientMatchFiniteDifferences) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(Activations, MlpGrad, ::testing::Values(Activation::kTanh, Activation::kRelu));
+INSTANTIATE_TEST_SUITE_P(Activations, MlpGrad, ::testing::Values(Activation::kTanh, Activation::kRelu),
+                         [](const auto& info) { return info.param == Activation::kTanh ? "tanh" : "relu"; });
 
 TEST(Mlp, ReluPenaltyWeightGradientMatchesFiniteDifferencesAwayFromKinks) {
   /* with ReLU the penalty depends on which units are active; small steps do not change that pattern */

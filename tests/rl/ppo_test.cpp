@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <string>
 
 namespace exo::rl {
 namespace {
@@ -143,7 +144,11 @@ TEST_P(PpoLossGrad, MatchesFiniteDifferences) {
 
 INSTANTIATE_TEST_SUITE_P(Variants, PpoLossGrad,
                          ::testing::Values(LossCase{0.0, 0.0}, LossCase{0.2, 0.0}, LossCase{0.0, 0.01},
-                                           LossCase{0.3, 0.05}));
+                                           LossCase{0.3, 0.05}),
+                         [](const auto& info) {
+                           return std::string(info.param.clip_vf > 0 ? "value_clip" : "no_value_clip") +
+                                  (info.param.ent_coef > 0 ? "_entropy" : "");
+                         });
 
 RolloutBuffer regression_buffer(Rng& rng, int n) {
   /* a one-step bandit: reward = −(a − obs)² so the best mean action equals the observation */

@@ -154,7 +154,13 @@ TEST_P(GailToy, PureDiscriminatorRewardImitatesScriptedExpert) {
 
 INSTANTIATE_TEST_SUITE_P(Penalties, GailToy,
                          ::testing::Values(GailCase{GradientPenalty::kWganGp, 10.0}, GailCase{GradientPenalty::kR1, 1.0},
-                                           GailCase{GradientPenalty::kWganGp, 10.0, LoopOrder::kPolicyFirst, true}));
+                                           GailCase{GradientPenalty::kWganGp, 10.0, LoopOrder::kPolicyFirst, true}),
+                         [](const auto& info) {
+                           std::string n = info.param.penalty == GradientPenalty::kR1 ? "r1" : "wgan_gp";
+                           if (info.param.order == LoopOrder::kPolicyFirst) n += "_policy_first";
+                           if (info.param.next_observation) n += "_next_obs";
+                           return n;
+                         });
 
 TrainerOptions resume_options(LoopOrder order) {
   TrainerOptions o = small_options();
@@ -236,7 +242,10 @@ TEST_P(Resume, ResumedRunEqualsUninterruptedBitForBit) {
   EXPECT_EQ(a, b);
 }
 
-INSTANTIATE_TEST_SUITE_P(LoopOrders, Resume, ::testing::Values(LoopOrder::kDiscriminatorFirst, LoopOrder::kPolicyFirst));
+INSTANTIATE_TEST_SUITE_P(LoopOrders, Resume, ::testing::Values(LoopOrder::kDiscriminatorFirst, LoopOrder::kPolicyFirst),
+                         [](const auto& info) {
+                           return info.param == LoopOrder::kPolicyFirst ? "policy_first" : "discriminator_first";
+                         });
 
 TEST(SnapshotPolicy, ActsLikeTheTrainerFromTheSnapshotAlone) {
   VecEnv env(point_masses(2), 1, 1);
