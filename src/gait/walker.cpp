@@ -1,0 +1,89 @@
+#include "gait/walker.h"
+
+#include "core/error.h"
+#include "core/rng.h"
+
+namespace exo::gait {
+
+std::array<double, sim::kNumCoords> draw_offsets(std::uint64_t seed, double std) {
+  EXO_DEMAND(std >= 0, "offset std >= 0");
+  std::array<double, sim::kNumCoords> off{};
+  if (std == 0) return off;
+  Rng rng(seed);
+  for (std::size_t c = 0; c < off.size(); ++c)
+    if (c != 1 && c != 2) off[c] = std * rng.normal();  // not pelvis_tx / pelvis_ty
+  return off;
+}
+
+Walker::Walker(const sim::Model& model)
+    : model_(model), map_(make_sensor_map(model.spec(), model.body_weight())), data_(model) {}
+
+sim::SimStatus Walker::reset(const control::ControllerSpec& controller, const control::ReflexGains& gains,
+                             const model::InitialState& init, const WalkerStart& start) {
+  EXO_DEMAND(gains.values.size() == controller.layout.size(), "gains match the controller layout");
+  const model::ModelSpec& spec = model_.spec();
+  controller_ = &controller;
+  gains_ = &gains;
+  sim::ResetOptions ro;
+  ro.offsets = make_offsets(controller, gains, start.extra_offsets);
+  ro.initial_load = start.initial_load;
+  ro.equilibration_activation = start.equilibration_activation;
+  const sim::Pose pose = sim::make_pose(spec, init);
+  reflex_ = control::make_reflex_state(controller);
+  excitation_.assign(spec.muscles.size(), controller.min_excitation);
+
+  status_ = sim::reset(data_, pose, ro);
+  if (status_ == sim::SimStatus::kOk) {
+    compute_controller_input(spec, map_, data_.outputs(), sensors_, input_);
+    control::compute_excitations(controller, gains, input_, reflex_, excitation_);
+    if (start.activations_from_controller) {
+      ro.activations = excitation_;
+      status_ = sim::reset(data_, pose, ro);
+      if (status_ == sim::SimStatus::kOk) {
+        compute_controller_input(spec, map_, data_.outputs(), sensors_, input_);
+        control::compute_excitations(controller, gains, input_, reflex_, excitation_);
+      }
+    }
+  }
+  initial_com_height_ = data_.outputs().com_position[1];
+  initial_com_x_ = data_.outputs().com_position[0];
+  return status_;
+}
+
+sim::SimStatus Walker::step(std::span<const double> exo_command) {
+  EXO_DEMAND(controller_ != nullptr, "Walker::step after reset");
+  EXO_DEMAND(exo_command.size() == static_cast<std::size_t>(sim::kNumExo), "4 exo torques");
+  if (status_ != sim::SimStatus::kOk) return status_;
+  status_ = sim::step(data_, excitation_, exo_command);
+  if (status_ == sim::SimStatus::kOk || status_ == sim::SimStatus::kFell) {
+    compute_controller_input(model_.spec(), map_, data_.outputs(), sensors_, input_);
+    control::compute_excitations(*controller_, *gains_, input_, reflex_, excitation_);
+  }
+  return status_;
+}
+
+void Walker::record(Trajectory& t) const {
+  const sim::StepOutputs& o = data_.outputs();
+  const double time = o.time;
+  t.time.append(std::span<const double>(&time, 1));
+  t.q.append(std::span<const double>(o.observation.data(), sim::kNumCoords));
+  t.qdot.append(std::span<const double>(o.observation.data() + sim::kNumCoords, sim::kNumCoords));
+  t.grf_r.append(o.grf_r);
+  t.grf_l.append(o.grf_l);
+  t.trunk_velocity.append(o.trunk_velocity);
+  t.com_position.append(o.com_position);
+  t.com_velocity.append(o.com_velocity);
+  t.foot_position.append(compute_foot_x(model_.spec(), map_, o));
+  t.metabolic_power.append(std::span<const double>(&o.metabolic_total, 1));
+  t.excitation.append(excitation_);
+  t.activation.append(o.activation);
+  t.force.append(o.force);
+  t.norm_length.append(o.norm_length);
+  t.norm_velocity.append(o.norm_velocity);
+  t.limit_torque.append(o.limit_torque);
+  t.exo_torque.append(o.exo_torque);
+  const std::array<double, 2> gs = {static_cast<double>(reflex_.legs[0]), static_cast<double>(reflex_.legs[1])};
+  t.gait_state.append(gs);
+}
+
+}  // namespace exo::gait

@@ -1,0 +1,84 @@
+// A steppable closed reflex loop: the same sequence as gait::rollout() (reset, SCONE's re-equilibration with the
+// controller's t = 0 excitations, then controller → sim::step every control step), but advanced one control step
+// at a time by the caller, who supplies the exo torques of each step. The exoskeleton environment (src/env) is built
+// on it; with zero exo torque it reproduces rollout()'s trajectory bit for bit (tests/gait/walker_test.cpp).
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "control/gh2010.h"
+#include "gait/closed_loop.h"
+#include "gait/trajectory.h"
+#include "model/model_spec.h"
+#include "sim/sim.h"
+
+namespace exo::gait {
+
+/// How an episode starts (the start-related fields of RolloutOptions, same defaults).
+struct WalkerStart {
+  std::array<double, sim::kNumCoords> extra_offsets{};  ///< added to the gains' initial-state offsets [rad | m].
+  double initial_load = 0.2;                            ///< vertical GRF at placement [BW].
+  double equilibration_activation = 0.05;               ///< [1].
+  bool activations_from_controller = true;              ///< re-equilibrate with the t = 0 excitations (SCONE).
+};
+
+/// Seed-drawn perturbations of the initial offsets: N(0, std²) on each coordinate except pelvis_tx and pelvis_ty
+/// (the scheme of exo-expert's episodes k > 0), from exo::Rng(seed). std = 0 gives zeros.
+std::array<double, sim::kNumCoords> draw_offsets(std::uint64_t seed, double std);
+
+/// One closed-loop episode in progress. Holds references to the model, controller and gains given to reset(),
+/// which must outlive the walker (or the next reset()). Not thread-safe; one walker per thread.
+class Walker {
+ public:
+  /// Builds the simulation data for `model` (which must outlive the walker).
+  explicit Walker(const sim::Model& model);
+
+  /// Starts an episode at `init` + the gains' offsets + start.extra_offsets exactly as rollout() does; returns the
+  /// status (kOk, or a numerical failure of the placement). The controller has computed the excitations for the
+  /// first step.
+  sim::SimStatus reset(const control::ControllerSpec& controller, const control::ReflexGains& gains,
+                       const model::InitialState& init, const WalkerStart& start = {});
+
+  /// Advances one control step (controller.control_step) holding the current excitations and `exo_command`
+  /// (sim::kNumExo torques [N·m], kExoCoordinateNames order; clamped to ±exo_torque_limit by the sim), then lets
+  /// the controller compute the next excitations when the state is valid (kOk or kFell). After a failure or a
+  /// fall, further calls return the same status without advancing.
+  sim::SimStatus step(std::span<const double> exo_command);
+
+  /// Status of the last reset()/step().
+  sim::SimStatus status() const { return status_; }
+  /// Outputs at the current time.
+  const sim::StepOutputs& outputs() const { return data_.outputs(); }
+  /// Excitations the controller computed for the next step (model muscle order).
+  const std::vector<double>& excitations() const { return excitation_; }
+  const control::ReflexState& reflex_state() const { return reflex_; }
+  /// COM height and x right after the initial placement [m].
+  double initial_com_height() const { return initial_com_height_; }
+  double initial_com_x() const { return initial_com_x_; }
+  const sim::Model& model() const { return model_; }
+  const SensorMap& sensor_map() const { return map_; }
+  /// Simbody integrator steps since reset.
+  long integrator_steps() const { return data_.num_steps(); }
+
+  /// Appends the current sample to `t` (made with make_trajectory for the model's muscles), the same row
+  /// rollout() records.
+  void record(Trajectory& t) const;
+
+ private:
+  const sim::Model& model_;
+  SensorMap map_;
+  sim::SimData data_;
+  const control::ControllerSpec* controller_ = nullptr;
+  const control::ReflexGains* gains_ = nullptr;
+  control::ReflexState reflex_;
+  std::vector<control::MuscleSensors> sensors_;
+  control::ControllerInput input_;
+  std::vector<double> excitation_;
+  sim::SimStatus status_ = sim::SimStatus::kNumericalFailure;
+  double initial_com_height_ = 0, initial_com_x_ = 0;
+};
+
+}  // namespace exo::gait
