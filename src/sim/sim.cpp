@@ -295,6 +295,59 @@ std::optional<std::string> SimOptions::validate() const {
   return std::nullopt;
 }
 
+SimOptions make_sim_options(const Node& node) {
+  SimOptions o;
+  if (node.is_null()) return o;
+  if (!node.is_map()) node.fail("expected a map of sim options, got " + node.describe());
+  for (const Node::Entry& e : node.entries()) {
+    const Node& v = e.value;
+    const std::string& k = e.key;
+    if (k == "integrator") {
+      const auto kind = find_integrator_kind(v.as_string());
+      if (!kind)
+        v.fail(
+            "expected semi_explicit_euler2, semi_explicit_euler, runge_kutta_merson or "
+            "runge_kutta3, got " +
+            v.describe());
+      o.integrator = *kind;
+    } else if (k == "accuracy")
+      o.accuracy = v.as_double();
+    else if (k == "max_step")
+      o.max_step = v.as_double();
+    else if (k == "fixed_step")
+      o.fixed_step = v.as_double();
+    else if (k == "control_step")
+      o.control_step = v.as_double();
+    else if (k == "muscles")
+      o.muscles = v.as_bool();
+    else if (k == "contact")
+      o.contact = v.as_bool();
+    else if (k == "knee_limits")
+      o.knee_limits = v.as_bool();
+    else if (k == "hip_ankle_limits")
+      o.hip_ankle_limits = v.as_bool();
+    else if (k == "exo_torque_limit")
+      o.exo_torque_limit = v.as_double();
+    else if (k == "fall_com_fraction")
+      o.fall_com_fraction = v.as_double();
+    else if (k == "max_speed")
+      o.max_speed = v.as_double();
+    else if (k == "metabolic_model") {
+      const std::string& m = v.as_string();
+      if (m == "wang2012")
+        o.metabolic_model = MetabolicModel::kWang2012;
+      else if (m == "uchida2016")
+        o.metabolic_model = MetabolicModel::kUchida2016;
+      else
+        v.fail("expected wang2012 or uchida2016, got " + v.describe());
+    } else {
+      throw InputError(e.key_mark, join_path(node.path(), k), "unknown sim option");
+    }
+  }
+  if (auto err = o.validate()) node.fail(*err);
+  return o;
+}
+
 /* ---------------------------------------------------------------- Model */
 
 Pose make_pose(const model::ModelSpec& spec, const model::InitialState& state) {
@@ -712,8 +765,8 @@ double vertical_grf(const Model::Impl& m, const State& s) {
 
 SimData::SimData(const Model& model) : impl_(std::make_unique<Impl>()) {
   impl_->model = &model;
-  /* A private System per SimData (0.3 ms to build): Simbody 3.7's System is not safe to step from several
-     threads at once, so this is what makes one Model shareable between threads. */
+  /* A private System per SimData (0.3 ms to build): Simbody 3.7's System is not safe to step from
+     several threads at once, so this is what makes one Model shareable between threads. */
   impl_->sys = std::make_unique<Model::Impl>();
   build_system(*impl_->sys, model.spec(), model.options());
   impl_->integ = make_integrator(*impl_->sys);
@@ -778,7 +831,8 @@ SimStatus reset(SimData& data, const Pose& pose, const ResetOptions& options) {
       return vertical_grf(m, s);
     };
     const double f_lo = target > 0 ? force_at(lo) : 0;
-    double y = hi;  // no load wanted, or no load possible (spheres moving apart fast): just touching
+    double y =
+        hi;  // no load wanted, or no load possible (spheres moving apart fast): just touching
     if (f_lo > target) {
       for (int it = 0; it < 60; ++it) {
         const double mid = 0.5 * (lo + hi);

@@ -22,6 +22,7 @@
 #include <string>
 #include <vector>
 
+#include "core/node.h"
 #include "model/model_spec.h"
 
 namespace exo::sim {
@@ -69,13 +70,13 @@ enum class MetabolicModel {
 
 /// Build and integration options (Drake-style config struct with in-class defaults).
 struct SimOptions {
-  /// Integration scheme, chosen by measurement (bench/sim_speed, one core, CPU time, loaded 2-core VM)
-  /// against a RungeKuttaMerson 1e-8 reference. SemiExplicitEuler2 at accuracy 1e-3 (SCONE's OpenSim
-  /// default): 10 s GH2010 reflex walk 9.5x real time, walks 9.08 m vs 9.24 m, RMS q error over the first
-  /// 1 s 3e-3 rad|m; passive fall 10.7x (3e-4); 2.5 s stand 25x (1.7e-3). Rejected: accuracy 1e-2 (11x)
-  /// falls at 9.8 s of the walk; fixed-step SemiExplicitEuler h = 5e-4 (19x) falls at 4.7 s, h = 2.5e-4 is
-  /// no faster (9.5x) and h >= 1e-3 is inaccurate or unstable (contact stiffness); RungeKutta3 1e-3 is
-  /// exact (7e-6 over 1 s) but 2.4x slower (3.9x).
+  /// Integration scheme, chosen by measurement (bench/sim_speed, one core, CPU time, loaded 2-core
+  /// VM) against a RungeKuttaMerson 1e-8 reference. SemiExplicitEuler2 at accuracy 1e-3 (SCONE's
+  /// OpenSim default): 10 s GH2010 reflex walk 9.5x real time, walks 9.08 m vs 9.24 m, RMS q error
+  /// over the first 1 s 3e-3 rad|m; passive fall 10.7x (3e-4); 2.5 s stand 25x (1.7e-3). Rejected:
+  /// accuracy 1e-2 (11x) falls at 9.8 s of the walk; fixed-step SemiExplicitEuler h = 5e-4 (19x)
+  /// falls at 4.7 s, h = 2.5e-4 is no faster (9.5x) and h >= 1e-3 is inaccurate or unstable
+  /// (contact stiffness); RungeKutta3 1e-3 is exact (7e-6 over 1 s) but 2.4x slower (3.9x).
   IntegratorKind integrator = IntegratorKind::kSemiExplicitEuler2;
   double accuracy = 1e-3;  ///< relative accuracy of error-controlled integrators [-].
   double max_step = 5e-3;  ///< largest step of error-controlled integrators [s] (≤ control_step).
@@ -103,6 +104,15 @@ struct SimOptions {
   /// The first problem with these options, or nullopt.
   std::optional<std::string> validate() const;
 };
+
+/// SimOptions from a config section (e.g. pipeline.yaml `sim:`), keys as the field names:
+/// integrator
+/// ("semi_explicit_euler2" ...), accuracy, max_step, fixed_step, control_step, muscles, contact,
+/// knee_limits, hip_ankle_limits, exo_torque_limit, fall_com_fraction, max_speed, metabolic_model
+/// ("wang2012" | "uchida2016"); missing keys keep the defaults. A null node gives the defaults.
+/// Throws InputError naming the key (unknown key, wrong type, or the first problem validate()
+/// finds).
+SimOptions make_sim_options(const Node& node);
 
 /// The result of reset() or step() (STYLE.md error channel 3: expected numerical failures are
 /// statuses).
@@ -167,10 +177,11 @@ struct MuscleGeometry {
   std::vector<Entry> muscles;
 };
 
-/// The immutable built model: a validated ModelSpec + SimOptions and its Simbody System (used for geometry).
-/// Safe to share between threads: each SimData builds its own private System from it (0.3 ms), because
-/// Simbody 3.7's System is not safe to step from several threads at once (two threads stepping SimData on one
-/// System crashed or diverged). Must outlive every SimData made from it.
+/// The immutable built model: a validated ModelSpec + SimOptions and its Simbody System (used for
+/// geometry). Safe to share between threads: each SimData builds its own private System from it
+/// (0.3 ms), because Simbody 3.7's System is not safe to step from several threads at once (two
+/// threads stepping SimData on one System crashed or diverged). Must outlive every SimData made
+/// from it.
 class Model {
  public:
   /// Builds the System. Throws InputError for invalid options or a spec that does not have H0914's

@@ -157,6 +157,31 @@ TEST(SimOptions, ValidateNamesTheBadKey) {
   EXPECT_THROW(exo::sim::Model(load_spec(), o), exo::InputError);
 }
 
+TEST(SimOptions, FromConfigWithErrorsNamingTheKey) {
+  const auto o = exo::sim::make_sim_options(
+      exo::io::parse_yaml("integrator: semi_explicit_euler\nfixed_step: 2.5e-4\nhip_ankle_limits: "
+                          "true\nmetabolic_model: uchida2016\n",
+                          "cfg.yaml"));
+  EXPECT_EQ(o.integrator, exo::sim::IntegratorKind::kSemiExplicitEuler);
+  EXPECT_EQ(o.fixed_step, 2.5e-4);
+  EXPECT_TRUE(o.hip_ankle_limits);
+  EXPECT_EQ(o.metabolic_model, exo::sim::MetabolicModel::kUchida2016);
+  EXPECT_EQ(exo::sim::make_sim_options(exo::Node()).accuracy, exo::sim::SimOptions{}.accuracy);
+  auto error = [](const std::string& text) {
+    try {
+      exo::sim::make_sim_options(exo::io::parse_yaml(text, "cfg.yaml"));
+    } catch (const exo::InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_NE(error("accuracy: abc\n").find("cfg.yaml:1"), std::string::npos)
+      << error("accuracy: abc\n");
+  EXPECT_NE(error("acuracy: 1e-3\n").find("acuracy"), std::string::npos);
+  EXPECT_NE(error("integrator: euler\n").find("euler"), std::string::npos);
+  EXPECT_NE(error("control_step: -1\n").find("control_step"), std::string::npos);
+}
+
 TEST(SimDynamics, EnergyIsConservedWithoutMusclesContactAndDamping) {
   exo::sim::SimOptions o;
   o.muscles = false;
@@ -302,12 +327,13 @@ TEST(SimReset, PlacesHeightForInitialLoadAndEquilibratesFibres) {
   EXPECT_EQ(d.outputs().observation[coord("pelvis_tx")], 0.0);
 }
 
-/* Limit torques against their closed forms (model-spec §1.3): OpenSim CoordinateLimitForce at the knee,
-   the optional Hyfydy hip/ankle limits by config. */
+/* Limit torques against their closed forms (model-spec §1.3): OpenSim CoordinateLimitForce at the
+   knee, the optional Hyfydy hip/ankle limits by config. */
 TEST(SimLimits, LimitTorquesMatchTheirClosedForms) {
   const auto spec = load_spec();
   exo::sim::Pose p;
-  p.q = leg_pose(-0.7, 0.1, 0.6);  // hip beyond −30°, knee hyperextended beyond −5°, ankle beyond 25°
+  p.q =
+      leg_pose(-0.7, 0.1, 0.6);  // hip beyond −30°, knee hyperextended beyond −5°, ankle beyond 25°
   p.u[coord("knee_angle_r")] = 0.5;
   exo::sim::ResetOptions ro;
   ro.place_height = false;
@@ -320,7 +346,8 @@ TEST(SimLimits, LimitTorquesMatchTheirClosedForms) {
     EXPECT_NEAR(t[1], -k_knee * (0.1 - up) - d_knee * 0.5, 1e-6);
     EXPECT_EQ(t[0], 0.0);
     EXPECT_EQ(t[2], 0.0);
-    EXPECT_NEAR(t[4], -k_knee * (0 - up), 1e-6);  // the straight left knee (0 > −5°) is hyperextended too
+    EXPECT_NEAR(t[4], -k_knee * (0 - up),
+                1e-6);  // the straight left knee (0 > −5°) is hyperextended too
   }
   {
     exo::sim::SimOptions o;
@@ -329,7 +356,7 @@ TEST(SimLimits, LimitTorquesMatchTheirClosedForms) {
     exo::sim::SimData d(m);
     ASSERT_EQ(exo::sim::reset(d, p, ro), exo::sim::SimStatus::kOk);
     const auto& t = d.outputs().limit_torque;
-    EXPECT_NEAR(t[0], 500 * (-30 * kDeg + 0.7), 1e-6);      // pushes the hip back into flexion
+    EXPECT_NEAR(t[0], 500 * (-30 * kDeg + 0.7), 1e-6);    // pushes the hip back into flexion
     EXPECT_NEAR(t[2], -500 * (0.6 - 0.436332313), 1e-6);  // pushes the ankle into plantarflexion
     EXPECT_NEAR(t[1], -k_knee * (0.1 - up) - d_knee * 0.5, 1e-6);
   }
@@ -515,8 +542,9 @@ TEST(SimOutputs, MetabolicPowerHasTheBasalTermAndPositiveMuscleTerms) {
   EXPECT_NE(sum_u, sum);
 }
 
-/* One Model shared by SimData on two threads (each SimData has its own Simbody System: stepping one System from
-   two threads crashed or diverged with Debian's Simbody 3.7) gives the same trajectories as sequential runs. */
+/* One Model shared by SimData on two threads (each SimData has its own Simbody System: stepping one
+   System from two threads crashed or diverged with Debian's Simbody 3.7) gives the same
+   trajectories as sequential runs. */
 TEST(SimStep, SharedModelOnTwoThreadsIsBitIdenticalToSequential) {
   const auto spec = load_spec();
   const exo::sim::Pose p = exo::sim::make_pose(spec, spec.initial_states.front());
@@ -529,7 +557,8 @@ TEST(SimStep, SharedModelOnTwoThreadsIsBitIdenticalToSequential) {
       std::vector<double> u(14, exc), cmd(kNumExo, 0.0);
       for (int k = 0; k < 40 && exo::sim::step(d, u, cmd) == exo::sim::SimStatus::kOk; ++k)
         out.insert(out.end(), d.outputs().observation.begin(), d.outputs().observation.end());
-      const auto g = exo::sim::muscle_geometry(m, {0, 0, 1, 0.1 * exc, 0, 0, 0, 0, 0});  // concurrent geometry
+      const auto g =
+          exo::sim::muscle_geometry(m, {0, 0, 1, 0.1 * exc, 0, 0, 0, 0, 0});  // concurrent geometry
       out.push_back(g.muscles[0].mtu_length);
     }
   };
