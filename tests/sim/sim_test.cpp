@@ -300,6 +300,41 @@ TEST(SimStanding, ConstantActivationStandsWithVerticalGrfEqualToBodyWeight) {
               0.005 * bw * T);
 }
 
+/* Muscles exert internal forces only: without gravity, contact, limits and exo, the forces Simbody
+   applies to all bodies sum to zero, and so do their moments about the ground origin (tendon pulls
+   are equal and opposite along each segment), while single bodies do get large forces. */
+TEST(SimMuscles, TendonForcesAreInternal) {
+  const auto spec = load_spec();
+  exo::sim::SimOptions o;
+  o.contact = false;
+  o.knee_limits = false;
+  o.gravity_scale = 0;
+  exo::sim::Model m(spec, o);
+  exo::sim::SimData d(m);
+  exo::sim::Pose p;
+  p.q = leg_pose(0.3, -0.8, 0.1);
+  p.q[coord("hip_flexion_l")] = -0.2;
+  p.q[coord("knee_angle_l")] = -0.3;
+  exo::sim::ResetOptions ro;
+  ro.place_height = false;
+  ro.equilibration_activation = 0.5;
+  ASSERT_EQ(exo::sim::reset(d, p, ro), exo::sim::SimStatus::kOk);
+  const std::vector<double> qv(p.q.begin(), p.q.end());
+  const auto poses = exo::model::compute_body_poses(spec, qv);
+  double sum[6] = {0, 0, 0, 0, 0, 0}, largest = 0;
+  for (std::size_t b = 0; b < spec.bodies.size(); ++b) {
+    if (spec.bodies[b].name == "torso") continue;  // welded: the same Simbody body as the pelvis
+    const auto f = exo::sim::applied_force(d, spec.bodies[b].name);
+    const auto& r = poses[b].origin;  // moment about the ground origin: M_B + r × F
+    const double mo[3] = {f[0] + r[1] * f[5] - r[2] * f[4], f[1] + r[2] * f[3] - r[0] * f[5],
+                          f[2] + r[0] * f[4] - r[1] * f[3]};
+    for (int k = 0; k < 3; ++k) sum[k] += mo[k], sum[3 + k] += f[3 + k];
+    largest = std::max(largest, std::hypot(f[3], f[4], f[5]));
+  }
+  EXPECT_GT(largest, 500.0);  // half-activated muscles pull hard on single bodies
+  for (int k = 0; k < 6; ++k) EXPECT_NEAR(sum[k], 0.0, 1e-9 * largest) << k;
+}
+
 TEST(SimReset, PlacesHeightForInitialLoadAndEquilibratesFibres) {
   const auto spec = load_spec();
   exo::sim::Model m(spec);
