@@ -14,12 +14,12 @@
 // --frames poses from right heel strike on. Figure 2 shows metrics::compute_cycle_profile (per
 // rollout the mean over its strides, then mean ± sample SD over rollouts), pelvis tilt and
 // right-leg angles over right strides, left-leg angles over left strides, in degrees.
-#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <string>
 #include <vector>
 
+#include "cli.h"
 #include "core/error.h"
 #include "io/atomic_file.h"
 #include "io/csv_log.h"
@@ -40,15 +40,6 @@ constexpr const char* kUsage =
     "                   [--training-log log.csv] [--skip-initial S] [--frames N] [--group /]\n"
     "                   [--model FILE.yaml]\n";
 constexpr double kPi = 3.14159265358979323846;
-
-double parse_number(const std::string& key, const std::string& text) {
-  double v = 0;
-  const char* e = text.data() + text.size();
-  auto r = std::from_chars(text.data(), e, v);
-  if (text.empty() || r.ec != std::errc() || r.ptr != e || !std::isfinite(v))
-    throw InputError(key, "expected a number, got \"" + text + "\"");
-  return v;
-}
 
 struct Condition {
   std::string name;
@@ -81,9 +72,9 @@ int run(int argc, char** argv) {
     } else if (a == "--training-log") {
       log_path = value();
     } else if (a == "--skip-initial") {
-      skip_initial = parse_number(a, value());
+      skip_initial = exo::cli::parse_number(a, value());
     } else if (a == "--frames") {
-      frames = static_cast<int>(parse_number(a, value()));
+      frames = exo::cli::parse_int(a, value());
     } else if (a == "--group") {
       group = value();
     } else if (a == "--model") {
@@ -195,10 +186,5 @@ int run(int argc, char** argv) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  try {
-    return run(argc, argv);
-  } catch (const InputError& e) {
-    std::fprintf(stderr, "exo-figures: %s\n", e.what());
-    return 2;
-  }
+  return exo::cli::run_main("exo-figures", [&] { return run(argc, argv); });
 }

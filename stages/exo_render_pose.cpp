@@ -4,13 +4,13 @@
 //   exo-render-pose --pose hip_flexion_r=0.5,knee_angle_r=-0.6 --activation all=0.1,vasti_r=1 --out
 //   pose.png exo-render-pose --model data/models/h0914v3.yaml --size 800x600 --supersample 2
 //   --no-ground --out pose.png
-#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <string>
 #include <utility>
 #include <vector>
 
+#include "cli.h"
 #include "core/error.h"
 #include "io/atomic_file.h"
 #include "io/yaml.h"
@@ -33,45 +33,6 @@ constexpr const char* kUsage =
     "names are\n"
     "  muscles, side-less groups (vasti) or all; colour blue (a = 0) to red (a = 1).\n";
 
-double parse_number(const std::string& key, const std::string& text) {
-  double v = 0;
-  const char* e = text.data() + text.size();
-  auto r = std::from_chars(text.data(), e, v);
-  if (text.empty() || r.ec != std::errc() || r.ptr != e || !std::isfinite(v))
-    throw InputError(key, "expected a number, got \"" + text + "\"");
-  return v;
-}
-
-int parse_int(const std::string& key, const std::string& text) {
-  int v = 0;
-  const char* e = text.data() + text.size();
-  auto r = std::from_chars(text.data(), e, v);
-  if (text.empty() || r.ec != std::errc() || r.ptr != e)
-    throw InputError(key, "expected an integer, got \"" + text + "\"");
-  return v;
-}
-
-/* "a=1,b=2" → pairs in order; a bare number means ("all", value). */
-std::vector<std::pair<std::string, double>> parse_assignments(const std::string& key,
-                                                              const std::string& text) {
-  std::vector<std::pair<std::string, double>> out;
-  std::size_t start = 0;
-  while (start <= text.size()) {
-    std::size_t end = text.find(',', start);
-    if (end == std::string::npos) end = text.size();
-    const std::string item = text.substr(start, end - start);
-    const std::size_t eq = item.find('=');
-    if (eq == std::string::npos) {
-      out.emplace_back("all", parse_number(key, item));
-    } else {
-      out.emplace_back(item.substr(0, eq),
-                       parse_number(key + " " + item.substr(0, eq), item.substr(eq + 1)));
-    }
-    start = end + 1;
-  }
-  return out;
-}
-
 int run(int argc, char** argv) {
   std::string model_path = std::string(EXO_SOURCE_DIR) + "/data/models/h0914v3.yaml";
   std::string pose_text, activation_text, out;
@@ -92,7 +53,7 @@ int run(int argc, char** argv) {
     else if (a == "--out")
       out = value();
     else if (a == "--supersample")
-      ro.supersample = parse_int(a, value());
+      ro.supersample = exo::cli::parse_int(a, value());
     else if (a == "--no-ground")
       ro.scene.ground = false;
     else if (a == "--no-muscles")
@@ -101,8 +62,8 @@ int run(int argc, char** argv) {
       const std::string s = value();
       const std::size_t x = s.find('x');
       if (x == std::string::npos) throw InputError(a, "expected WxH, got \"" + s + "\"");
-      ro.width = parse_int(a, s.substr(0, x));
-      ro.height = parse_int(a, s.substr(x + 1));
+      ro.width = exo::cli::parse_int(a, s.substr(0, x));
+      ro.height = exo::cli::parse_int(a, s.substr(x + 1));
     } else if (a == "--help" || a == "-h") {
       std::fputs(kUsage, stdout);
       return 0;
@@ -119,7 +80,7 @@ int run(int argc, char** argv) {
       exo::model::make_model_spec(exo::io::load_yaml_file(model_path));
   std::vector<exo::model::NamedValue> values;
   if (!pose_text.empty()) {
-    for (const auto& [name, v] : parse_assignments("--pose", pose_text)) {
+    for (const auto& [name, v] : exo::cli::parse_assignments("--pose", pose_text)) {
       if (exo::model::find_coordinate_index(spec, name) < 0)
         throw InputError("--pose", "unknown coordinate \"" + name + "\"");
       values.push_back({name, v});
@@ -129,7 +90,7 @@ int run(int argc, char** argv) {
   pose.q = exo::model::make_coordinates(spec, values);
   pose.activation.assign(spec.muscles.size(), 0.0);
   if (!activation_text.empty()) {
-    for (const auto& [name, v] : parse_assignments("--activation", activation_text)) {
+    for (const auto& [name, v] : exo::cli::parse_assignments("--activation", activation_text)) {
       bool matched = false;
       for (std::size_t m = 0; m < spec.muscles.size(); ++m) {
         if (exo::model::muscle_matches(name, spec.muscles[m]))
@@ -153,10 +114,5 @@ int run(int argc, char** argv) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  try {
-    return run(argc, argv);
-  } catch (const InputError& e) {
-    std::fprintf(stderr, "exo-render-pose: %s\n", e.what());
-    return 2;
-  }
+  return exo::cli::run_main("exo-render-pose", [&] { return run(argc, argv); });
 }

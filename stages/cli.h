@@ -1,0 +1,69 @@
+// Small command-line helpers shared by the stand-alone tool mains (exo-render-pose, exo-figures):
+// numbers and "name=value,..." lists with InputError messages naming the option, and the
+// exit-2-on-InputError wrapper.
+#pragma once
+
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "core/error.h"
+
+namespace exo::cli {
+
+/// A finite number; throws InputError(key, "expected a number, got ...").
+inline double parse_number(const std::string& key, const std::string& text) {
+  double v = 0;
+  const char* e = text.data() + text.size();
+  auto r = std::from_chars(text.data(), e, v);
+  if (text.empty() || r.ec != std::errc() || r.ptr != e || !std::isfinite(v))
+    throw InputError(key, "expected a number, got \"" + text + "\"");
+  return v;
+}
+
+/// An integer; throws InputError(key, "expected an integer, got ...").
+inline int parse_int(const std::string& key, const std::string& text) {
+  int v = 0;
+  const char* e = text.data() + text.size();
+  auto r = std::from_chars(text.data(), e, v);
+  if (text.empty() || r.ec != std::errc() || r.ptr != e)
+    throw InputError(key, "expected an integer, got \"" + text + "\"");
+  return v;
+}
+
+/// "a=1,b=2" as (name, value) pairs in order; a bare number means ("all", value).
+inline std::vector<std::pair<std::string, double>> parse_assignments(const std::string& key,
+                                                                     const std::string& text) {
+  std::vector<std::pair<std::string, double>> out;
+  std::size_t start = 0;
+  while (start <= text.size()) {
+    std::size_t end = text.find(',', start);
+    if (end == std::string::npos) end = text.size();
+    const std::string item = text.substr(start, end - start);
+    const std::size_t eq = item.find('=');
+    if (eq == std::string::npos) {
+      out.emplace_back("all", parse_number(key, item));
+    } else {
+      out.emplace_back(item.substr(0, eq),
+                       parse_number(key + " " + item.substr(0, eq), item.substr(eq + 1)));
+    }
+    start = end + 1;
+  }
+  return out;
+}
+
+/// Runs `body` and turns an InputError into "<tool>: <message>" on stderr and exit code 2.
+template <class Body>
+int run_main(const char* tool, Body body) {
+  try {
+    return body();
+  } catch (const InputError& e) {
+    std::fprintf(stderr, "%s: %s\n", tool, e.what());
+    return 2;
+  }
+}
+
+}  // namespace exo::cli
