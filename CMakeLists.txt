@@ -50,7 +50,8 @@ endif()
 string(REPLACE "-O2" "-O3" CMAKE_CXX_FLAGS_RELEASE "${CMAKE_CXX_FLAGS_RELEASE}")
 
 # Warnings apply to our own code only (third-party headers come in as -isystem through imported targets).
-set(EXO_WARNINGS -Wall -Wextra -Wpedantic)
+# -Wno-restrict: GCC 12's -Wrestrict fires falsely inside libstdc++ on `"literal" + std::string` (GCC bug 105329).
+set(EXO_WARNINGS -Wall -Wextra -Wpedantic -Wno-restrict)
 
 # The git revision is read at run time by the provenance code (src/io); the build only fixes the program version.
 set(EXO_VERSION ${PROJECT_VERSION})
@@ -141,7 +142,7 @@ function(exo_add_test path)
 endfunction()
 
 # Every module folder with a CMakeLists.txt takes part; modules are ordered so that users come after providers.
-set(EXO_MODULE_ORDER core io model muscle contact sim control gait tune rl env metrics render pipeline)
+set(EXO_MODULE_ORDER core io model muscle contact sim control gait tune rl env metrics render report pipeline)
 foreach(m ${EXO_MODULE_ORDER})
   if(EXISTS ${PROJECT_SOURCE_DIR}/src/${m}/CMakeLists.txt)
     add_subdirectory(src/${m})

@@ -75,5 +75,7 @@ Rule tuning_section();
 Rule expert_section();
 Rule subjects_section();
 Rule selftest_section();
+Rule metrics_section();
+Rule report_section();
 
 }  // namespace exo::pipeline

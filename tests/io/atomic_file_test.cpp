@@ -79,3 +79,19 @@ TEST(AtomicFile, UnwritableFolderNamesTheFile) {
 
 }  // namespace
 }  // namespace exo::io
+
+#include "io/encoding.h"
+
+namespace exo::io {
+namespace {
+
+TEST(Encoding, Base64KnownVectors) {
+  EXPECT_EQ(base64_encode(""), "");
+  EXPECT_EQ(base64_encode("f"), "Zg==");
+  EXPECT_EQ(base64_encode("fo"), "Zm8=");
+  EXPECT_EQ(base64_encode("foobar"), "Zm9vYmFy");
+  EXPECT_EQ(base64_encode(std::string("\x89PNG\r\n\x1a\n", 8)), "iVBORw0KGgo=");
+}
+
+}  // namespace
+}  // namespace exo::io

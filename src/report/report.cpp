@@ -1,0 +1,269 @@
+#include "report/report.h"
+
+#include <cmath>
+#include <cstdio>
+
+namespace exo::report {
+
+namespace {
+
+double number_at(const Node* n, const std::string& path) {
+  const Node* v = n ? n->find_path(path) : nullptr;
+  return v && v->is_number() ? v->as_double() : NAN;
+}
+
+Summary summary_at(const Node* condition, const std::string& metric) {
+  Summary s;
+  s.mean = number_at(condition, metric + ".mean");
+  s.sd = number_at(condition, metric + ".sd");
+  const double n = number_at(condition, metric + ".n");
+  s.n = std::isfinite(n) ? static_cast<int>(n) : 0;
+  return s;
+}
+
+std::string fmt(double v, const char* f = "%.4g") {
+  if (!std::isfinite(v)) return "n/a";
+  char buf[48];
+  std::snprintf(buf, sizeof buf, f, v);
+  return buf;
+}
+
+std::string alignment_of(const Node& metrics) {
+  const Node* a = metrics.find("table_alignment");
+  return a && a->is_scalar() ? a->text() : "time";
+}
+
+/* (label, key) pairs of the gait table */
+const std::pair<const char*, const char*> kGaitRows[] = {
+    {"walking speed", "walking_speed"},       {"stride time", "stride_time"},
+    {"stride length", "stride_length"},       {"cadence", "cadence"},
+    {"stance right", "stance_r"},             {"stance left", "stance_l"},
+    {"cost of transport", "cost_of_transport"}, {"peak GRF right", "peak_grf_r"},
+    {"peak GRF left", "peak_grf_l"},
+};
+
+const char* kConditions[] = {"healthy", "pathological", "corrected"};
+
+std::string units_of(const Node& metrics, const std::string& path) {
+  const Node* u = metrics.find_path(path + ".units");
+  return u && u->is_scalar() ? u->text() : "";
+}
+
+/* rows of a table as cells: used by both renderers */
+struct Table {
+  std::vector<std::string> header;
+  std::vector<std::vector<std::string>> rows;
+};
+
+Table table1(const ReportInputs& in) {
+  Table t;
+  t.header = {"condition", "MSE (ours)", "MSE (paper)", "MAE (ours)", "MAE (paper)", "dissimilarity (ours)",
+              "dissimilarity (paper)"};
+  for (const Table1Row& r : make_table1(in.metrics)) {
+    std::vector<std::string> row{r.condition};
+    for (std::size_t m = 0; m < 3; ++m) {
+      row.push_back(format_summary(r.ours[m]) + (r.ours[m].n ? " (n=" + std::to_string(r.ours[m].n) + ")" : ""));
+      row.push_back(format_summary(r.paper[m]));
+    }
+    t.rows.push_back(row);
+  }
+  const auto rows = make_table1(in.metrics);
+  if (rows.size() == 2) {
+    std::vector<std::string> row{"change patho → corrected"};
+    for (std::size_t m = 0; m < 3; ++m) {
+      row.push_back(fmt(relative_change(rows[0].ours[m].mean, rows[1].ours[m].mean), "%+.1f %%"));
+      row.push_back(fmt(relative_change(rows[0].paper[m].mean, rows[1].paper[m].mean), "%+.1f %%"));
+    }
+    t.rows.push_back(row);
+  }
+  return t;
+}
+
+Table alignments_table(const ReportInputs& in) {
+  Table t;
+  t.header = {"alignment", "condition", "MSE [rad²]", "MAE [rad]", "metabolic |Δ| [W/kg]", "trunk vel. MSE",
+              "GRF MSE", "standardised MSE", "dissimilarity"};
+  const char* metrics[] = {"mse", "mae", "metabolic_difference", "trunk_velocity_mse", "grf_mse",
+                           "standardised_mse", "dissimilarity"};
+  const Node* comparison = in.metrics.find("comparison");
+  if (comparison == nullptr || !comparison->is_map()) return t;
+  for (const auto& a : comparison->entries()) {
+    for (const char* c : kConditions) {
+      const Node* cond = a.value.find(c);
+      if (cond == nullptr) continue;
+      std::vector<std::string> row{a.key, c};
+      for (const char* m : metrics) row.push_back(format_summary(summary_at(cond, m)));
+      t.rows.push_back(row);
+    }
+  }
+  return t;
+}
+
+Table gait_table(const ReportInputs& in) {
+  Table t;
+  t.header = {"measure"};
+  const Node* gait = in.metrics.find("gait");
+  if (gait == nullptr || !gait->is_map()) return t;
+  for (const char* c : kConditions) {
+    if (gait->find(c)) t.header.push_back(c);
+  }
+  for (const auto& [label, key] : kGaitRows) {
+    std::string units;
+    std::vector<std::string> row;
+    for (const char* c : kConditions) {
+      const Node* cond = gait->find(c);
+      if (cond == nullptr) continue;
+      row.push_back(format_summary(summary_at(cond, key)));
+      if (units.empty()) units = units_of(*cond, key);
+    }
+    row.insert(row.begin(), std::string(label) + (units.empty() ? "" : " [" + units + "]"));
+    t.rows.push_back(row);
+  }
+  return t;
+}
+
+std::string html_table(const Table& t) {
+  std::string s = "<table>\n<tr>";
+  for (const auto& h : t.header) s += "<th>" + html_escape(h) + "</th>";
+  s += "</tr>\n";
+  for (const auto& r : t.rows) {
+    s += "<tr>";
+    for (const auto& c : r) s += "<td>" + html_escape(c) + "</td>";
+    s += "</tr>\n";
+  }
+  return s + "</table>\n";
+}
+
+std::string md_table(const Table& t) {
+  const auto cell = [](std::string c) {
+    for (std::size_t p = 0; (p = c.find('|', p)) != std::string::npos; p += 2) c.replace(p, 1, "\\|");
+    return c;
+  };
+  std::string s = "|";
+  for (const auto& h : t.header) s += " " + cell(h) + " |";
+  s += "\n|";
+  for (std::size_t i = 0; i < t.header.size(); ++i) s += "---|";
+  s += "\n";
+  for (const auto& r : t.rows) {
+    s += "|";
+    for (const auto& c : r) s += " " + cell(c) + " |";
+    s += "\n";
+  }
+  return s;
+}
+
+const char* kDefinitions =
+    "MSE and MAE: joint angles [rad] summed over the 7 joint features and averaged over aligned samples; "
+    "dissimilarity = |metabolic cost difference| [W/kg] + trunk-velocity MSE [(m/s)²] + GRF MSE [BW²] + "
+    "standardised MSE of the full joint trajectories (z-scored with the healthy data); mean ± sample SD over "
+    "rollouts. Exact definitions: README.md, \"Metrics\", and src/metrics/comparison.h.";
+
+}  // namespace
+
+double relative_change(double pathological, double corrected) {
+  if (!std::isfinite(pathological) || !std::isfinite(corrected) || pathological == 0) return NAN;
+  return (corrected - pathological) / pathological * 100.0;
+}
+
+std::vector<Table1Row> make_table1(const Node& metrics, const PaperTable1& paper) {
+  const Node* t = metrics.find_path("comparison." + alignment_of(metrics));
+  std::vector<Table1Row> rows;
+  for (const char* c : {"pathological", "corrected"}) {
+    Table1Row r;
+    r.condition = c;
+    const Node* cond = t ? t->find(c) : nullptr;
+    for (std::size_t m = 0; m < 3; ++m) {
+      r.ours[m] = cond ? summary_at(cond, kTable1Metrics[m]) : Summary{NAN, NAN, 0};
+    }
+    r.paper = r.condition == "pathological" ? paper.pathological : paper.corrected;
+    rows.push_back(r);
+  }
+  return rows;
+}
+
+std::string format_summary(const Summary& s) {
+  if (!std::isfinite(s.mean)) return "n/a";
+  return fmt(s.mean) + " ± " + fmt(s.sd, "%.2g");
+}
+
+std::string html_escape(const std::string& s) {
+  std::string o;
+  for (char c : s) {
+    switch (c) {
+      case '&': o += "&amp;"; break;
+      case '<': o += "&lt;"; break;
+      case '>': o += "&gt;"; break;
+      case '"': o += "&quot;"; break;
+      case '\'': o += "&#39;"; break;
+      default: o += c;
+    }
+  }
+  return o;
+}
+
+std::string render_html(const ReportInputs& in) {
+  std::string h =
+      "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">\n<title>" + html_escape(in.title) +
+      "</title>\n<style>body{font-family:sans-serif;max-width:1200px;margin:2em auto;padding:0 1em;color:#222}"
+      "table{border-collapse:collapse;margin:1em 0}td,th{border:1px solid #bbb;padding:4px 8px;text-align:right}"
+      "th{background:#eee}td:first-child,th:first-child{text-align:left}.stale{background:#fdd;border:2px solid "
+      "#c00;padding:1em;font-weight:bold}figure{margin:1em 0}img{max-width:100%}pre{background:#f6f6f6;"
+      "padding:1em;overflow:auto;font-size:85%}.meta{color:#555}</style></head><body>\n";
+  h += "<h1>" + html_escape(in.title) + "</h1>\n";
+  h += "<p class=\"meta\">profile <b>" + html_escape(in.profile) + "</b> · built " + html_escape(in.created) +
+       " · git " + html_escape(in.git_revision) + " · config " + html_escape(in.config_hash.substr(0, 12)) +
+       "</p>\n";
+  h += kStaleMarker;
+  h += "\n";
+  if (!in.stale.empty()) {
+    h += "<div class=\"stale\" id=\"stale\">STALE: this report is older than its inputs.<ul>";
+    for (const auto& r : in.stale) h += "<li>" + html_escape(r) + "</li>";
+    h += "</ul>Rerun <code>make pipeline</code> to bring it up to date.</div>\n";
+  }
+  h += "<h2>Table 1</h2>\n<p>Alignment: <b>" + html_escape(alignment_of(in.metrics)) + "</b>. " +
+       html_escape(kDefinitions) + "</p>\n" + html_table(table1(in));
+  h += "<h2>All alignments and dissimilarity terms</h2>\n" + html_table(alignments_table(in));
+  h += "<h2>Gait measures</h2>\n" + html_table(gait_table(in));
+  h += "<h2>Figures</h2>\n";
+  if (in.figures.empty()) h += "<p>No figures in this run.</p>\n";
+  for (const Figure& f : in.figures) {
+    h += "<figure><img alt=\"" + html_escape(f.name) + "\" src=\"data:" + f.mime + ";base64," +
+         f.bytes /* already base64 */ + "\"><figcaption>" + html_escape(f.caption) + " <i>(" +
+         html_escape(f.source) + ")</i></figcaption></figure>\n";
+  }
+  h += "<h2>Provenance</h2>\n<table><tr><th>item</th><th>value</th></tr>";
+  h += "<tr><td>git revision</td><td>" + html_escape(in.git_revision) + "</td></tr>";
+  h += "<tr><td>seed (report stage)</td><td>" + std::to_string(in.seed) + "</td></tr>";
+  for (const auto& [k, v] : in.input_hashes) {
+    h += "<tr><td>" + html_escape(k) + "</td><td><code>" + html_escape(v) + "</code></td></tr>";
+  }
+  h += "</table>\n";
+  if (!in.stages.empty()) {
+    h += "<h3>Stages</h3><table><tr><th>stage</th><th>state</th></tr>";
+    for (const auto& [k, v] : in.stages) h += "<tr><td>" + html_escape(k) + "</td><td>" + html_escape(v) + "</td></tr>";
+    h += "</table>\n";
+  }
+  h += "<h3>Resolved configuration</h3><pre>" + html_escape(in.config_yaml) + "</pre>\n</body></html>\n";
+  return h;
+}
+
+std::string render_markdown(const ReportInputs& in) {
+  std::string m = "# " + in.title + "\n\nProfile **" + in.profile + "**, built " + in.created + ", git " +
+                  in.git_revision + ", config " + in.config_hash.substr(0, 12) + ".\n\n";
+  if (!in.stale.empty()) {
+    m += "> **STALE**: this report is older than its inputs:\n";
+    for (const auto& r : in.stale) m += "> - " + r + "\n";
+    m += "\n";
+  }
+  m += "## Table 1\n\nAlignment: **" + alignment_of(in.metrics) + "**. " + kDefinitions + "\n\n" + md_table(table1(in));
+  m += "\n## All alignments and dissimilarity terms\n\n" + md_table(alignments_table(in));
+  m += "\n## Gait measures\n\n" + md_table(gait_table(in));
+  m += "\n## Figures\n\n";
+  for (const Figure& f : in.figures) m += "![" + f.name + "](" + f.source + ")\n\n" + f.caption + "\n\n";
+  m += "## Provenance\n\n| item | value |\n|---|---|\n| git revision | " + in.git_revision + " |\n";
+  for (const auto& [k, v] : in.input_hashes) m += "| " + k + " | `" + v + "` |\n";
+  m += "\n```yaml\n" + in.config_yaml + "```\n";
+  return m;
+}
+
+}  // namespace exo::report

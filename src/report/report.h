@@ -1,0 +1,83 @@
+// The reproduction's report as documents: Table 1 beside the paper's values, the alternative alignments, gait
+// measures, figures and a provenance appendix, rendered as self-contained HTML (figures inlined, no external
+// references) and as Markdown. Pure functions of their inputs; src/io writes the files.
+#pragma once
+
+#include <array>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "core/node.h"
+
+namespace exo::report {
+
+/// A mean ± SD over rollouts (n finite values); NaN when absent.
+struct Summary {
+  double mean = 0;
+  double sd = 0;
+  int n = 0;
+};
+
+/// The paper's Table 1 (MSE, MAE, dissimilarity; mean ± SD over 10 rollouts).
+struct PaperTable1 {
+  std::array<Summary, 3> pathological{{{1.09, 0.012, 10}, {2.12, 0.014, 10}, {14.33, 0.002, 10}}};
+  std::array<Summary, 3> corrected{{{0.96, 0.001, 10}, {1.82, 0.001, 10}, {6.89, 0.004, 10}}};
+};
+
+/// The three Table 1 columns, in order.
+inline constexpr std::array<const char*, 3> kTable1Metrics = {"mse", "mae", "dissimilarity"};
+
+/// One row of Table 1: our values and the paper's.
+struct Table1Row {
+  std::string condition;         ///< "pathological" or "corrected".
+  std::array<Summary, 3> ours;   ///< per kTable1Metrics (NaN mean when the condition is missing).
+  std::array<Summary, 3> paper;
+};
+
+/// Table 1 from a metrics.json tree (exo-metrics) at its `table_alignment`.
+std::vector<Table1Row> make_table1(const Node& metrics, const PaperTable1& paper = {});
+
+/// Relative change from pathological to corrected [%] ((corrected − patho) / patho · 100; NaN if undefined).
+double relative_change(double pathological, double corrected);
+
+/// A figure to inline.
+struct Figure {
+  std::string name;     ///< dataset name in report.h5 ("figure1").
+  std::string caption;  ///< one paragraph.
+  std::string mime;     ///< "image/png" or "image/svg+xml".
+  std::string bytes;    ///< the file's content.
+  std::string source;   ///< the file it came from (relative), for the caption.
+};
+
+/// Everything a report shows.
+struct ReportInputs {
+  std::string title = "exorehab: Active Gait Rehabilitation using Inverse Reinforcement Learning — reproduction";
+  std::string profile;
+  std::string created;        ///< UTC time.
+  std::string git_revision;
+  std::string config_hash;
+  std::string config_yaml;    ///< the resolved config of the report's sections.
+  std::uint64_t seed = 0;
+  std::vector<std::pair<std::string, std::string>> input_hashes;  ///< (input, SHA-256).
+  std::vector<std::pair<std::string, std::string>> stages;        ///< (stage, state) from the run folder's lock.
+  std::vector<std::string> stale;  ///< reasons the report is older than its inputs (empty: current).
+  Node metrics;                    ///< metrics.json.
+  std::vector<Figure> figures;
+};
+
+/// Where render_html leaves room for a stale banner added later (exo-pipeline marks a report whose inputs
+/// changed after it was built).
+inline constexpr const char* kStaleMarker = "<!--exo:stale-->";
+
+/// The self-contained HTML page (UTF-8; figures as data: URIs; no external resource of any kind).
+std::string render_html(const ReportInputs& in);
+/// The Markdown report (figures referenced by file name, next to report.md).
+std::string render_markdown(const ReportInputs& in);
+
+/// "1.09 ± 0.012"; "n/a" for NaN.
+std::string format_summary(const Summary& s);
+/// HTML-escapes text (&, <, >, ", ').
+std::string html_escape(const std::string& s);
+
+}  // namespace exo::report

@@ -1,0 +1,147 @@
+// exo-report: reports/<profile>/{index.html, report.md, report.h5, metrics.json} from metrics.json and the figures:
+// Table 1 beside the paper's values with the relative change pathological → corrected, every alignment and
+// dissimilarity term, gait measures, the figures inlined, and a provenance appendix. The same files are also the
+// stage's outputs in data/runs/<profile>/report/.
+#include <cmath>
+#include <filesystem>
+
+#include "io/atomic_file.h"
+#include "io/encoding.h"
+#include "io/hdf5.h"
+#include "io/yaml.h"
+#include "pipeline/runner.h"
+#include "pipeline/stage.h"
+#include "pipeline/state.h"
+#include "report/report.h"
+
+namespace {
+
+using namespace exo;
+namespace fs = std::filesystem;
+
+/* captions of the figures the render stage writes, by file name */
+std::string caption_for(const std::string& name) {
+  if (name.rfind("figure1", 0) == 0) {
+    return "Figure 1: one stride of (a) the healthy, (b) the pathological and (c) the corrected gait (OSMesa).";
+  }
+  if (name.rfind("figure2", 0) == 0) {
+    return "Figure 2: hip, knee and ankle angles (both legs) and pelvis tilt over the gait cycle, mean ± SD over "
+           "rollouts; healthy blue, pathological orange, corrected green.";
+  }
+  if (name.rfind("training", 0) == 0) return "Training curves from the training log.";
+  return name;
+}
+
+void write_tree(io::H5Writer& w, const std::string& group, const Node& n) {
+  /* metric entries {mean, sd, n, units, rollouts: [...]} become a dataset with attributes */
+  if (n.is_map() && n.find("rollouts") && n.find("mean")) {
+    std::vector<double> v;
+    for (const Node& x : n.at("rollouts").items()) v.push_back(x.is_number() ? x.as_double() : NAN);
+    w.write_vector(group, v, n.get_string("units", ""));
+    for (const char* k : {"mean", "sd"}) {
+      const Node* x = n.find(k);
+      w.set_attribute(group, k, x && x->is_number() ? x->as_double() : NAN);
+    }
+    w.set_attribute(group, "n", static_cast<std::int64_t>(n.get_double("n", 0)));
+    return;
+  }
+  if (n.is_map()) {
+    for (const auto& e : n.entries()) write_tree(w, group + "/" + e.key, e.value);
+  } else if (n.is_scalar()) {
+    const std::string parent = group.substr(0, group.find_last_of('/'));
+    const std::string name = group.substr(group.find_last_of('/') + 1);
+    if (n.is_number()) {
+      w.set_attribute(parent.empty() ? "/" : parent, name, n.as_double());
+    } else {
+      w.set_attribute(parent.empty() ? "/" : parent, name, n.text());
+    }
+  }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  return pipeline::run_stage_main(argc, argv, [](pipeline::StageContext& ctx) {
+    const Node* cfg = ctx.config().root.find("report");
+    report::ReportInputs in;
+    if (cfg && cfg->find("title")) in.title = cfg->at("title").as_string();
+    in.profile = ctx.config().profile;
+    in.created = ctx.provenance().start_time;
+    in.git_revision = ctx.provenance().git_revision;
+    in.config_hash = ctx.provenance().config_hash;
+    in.config_yaml = io::to_yaml(ctx.config().root);
+    in.seed = ctx.seed();
+    in.input_hashes = ctx.provenance().input_hashes;
+
+    std::string metrics_json;
+    for (const std::string& written : ctx.spec().inputs) {
+      const std::string path = ctx.input(written);
+      const std::string name = fs::path(written).filename().string();
+      if (name == "metrics.json") {
+        metrics_json = io::read_file(path);
+        in.metrics = io::parse_yaml(metrics_json, path);
+      } else if (name.size() > 4 && (name.substr(name.size() - 4) == ".png" || name.substr(name.size() - 4) == ".svg")) {
+        report::Figure f;
+        f.name = fs::path(name).stem().string();
+        f.mime = name.substr(name.size() - 4) == ".png" ? "image/png" : "image/svg+xml";
+        f.bytes = io::read_file(path);
+        f.source = name;
+        f.caption = caption_for(name);
+        in.figures.push_back(f);
+      }
+    }
+    if (metrics_json.empty()) {
+      throw InputError(ctx.config().file, "stage " + ctx.spec().name + " must read a metrics.json");
+    }
+    /* the state of every stage, from the run folder's lock */
+    const pipeline::LockFile lock = pipeline::load_lock(pipeline::lock_path(ctx.config()));
+    for (const pipeline::StageSpec& s : ctx.config().stages) {
+      const auto it = lock.stages.find(s.name);
+      in.stages.emplace_back(s.name, it == lock.stages.end() ? "never run" : "finished " + it->second.finished);
+    }
+
+    /* report.h5: every metric value per rollout and aggregated, Table 1, figures as datasets, provenance */
+    io::H5Writer h5(ctx.output("report.h5"));
+    h5.set_provenance(ctx.provenance());
+    write_tree(h5, "/metrics", in.metrics);
+    for (const report::Table1Row& r : report::make_table1(in.metrics)) {
+      for (std::size_t m = 0; m < 3; ++m) {
+        const std::string g = "/table1/" + r.condition + "/" + report::kTable1Metrics[m];
+        h5.set_attribute(g, "mean", r.ours[m].mean);
+        h5.set_attribute(g, "sd", r.ours[m].sd);
+        h5.set_attribute(g, "n", std::int64_t{r.ours[m].n});
+        h5.set_attribute(g, "paper_mean", r.paper[m].mean);
+        h5.set_attribute(g, "paper_sd", r.paper[m].sd);
+      }
+    }
+    for (const report::Figure& f : in.figures) h5.write_bytes("/figures/" + f.name, f.bytes, f.mime);
+    h5.commit();
+
+    const std::string md = report::render_markdown(in);
+    for (report::Figure& f : in.figures) f.bytes = io::base64_encode(f.bytes);
+    const std::string html = report::render_html(in);
+    io::write_file_atomic(ctx.output("index.html"), html);
+    io::write_file_atomic(ctx.output("report.md"), md);
+    io::write_file_atomic(ctx.output("metrics.json"), metrics_json);
+
+    /* publish to reports/<profile>/ (each file atomically), with the figures report.md refers to */
+    const std::string dest = ctx.config().reports_dir;
+    io::make_dirs(dest);
+    for (const std::string& out : ctx.spec().outputs) {
+      io::write_file_atomic((fs::path(dest) / out).string(), io::read_file(ctx.output(out)));
+    }
+    for (const std::string& written : ctx.spec().inputs) {
+      const std::string name = fs::path(written).filename().string();
+      if (name.size() > 4 && (name.substr(name.size() - 4) == ".png" || name.substr(name.size() - 4) == ".svg")) {
+        io::write_file_atomic((fs::path(dest) / name).string(), io::read_file(ctx.input(written)));
+      }
+    }
+    const auto t1 = report::make_table1(in.metrics);
+    std::string line = "report " + (fs::path(dest) / "index.html").string();
+    if (t1.size() == 2) {
+      line += ": MSE patho " + report::format_summary(t1[0].ours[0]) + " → corrected " +
+              report::format_summary(t1[1].ours[0]);
+    }
+    ctx.set_summary_line(line);
+  });
+}

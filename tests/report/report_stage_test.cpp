@@ -1,0 +1,155 @@
+// exo-metrics → exo-report end to end on synthetic rollouts (three conditions of a closed-form walker), through
+// the real runner: Table 1 values, ordering (corrected between healthy and pathological), a self-contained
+// index.html, report.h5 readable in h5py with the table, and the report marked stale when its inputs change.
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <fstream>
+
+#include "io/atomic_file.h"
+#include "io/hdf5.h"
+#include "io/trajectory.h"
+#include "io/yaml.h"
+#include "metrics/synthetic_walker.h"
+#include "report/report.h"
+#include "testing/run_command.h"
+#include "testing/scratch_dir.h"
+
+namespace exo {
+namespace {
+
+using metrics::testing::WalkerSpec;
+using metrics::testing::make_walker;
+
+std::string format_exact(double v) {
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%.17g", v);
+  return buf;
+}
+
+void write_rollouts(const std::string& path, double corrected_knee) {
+  io::H5Writer w(path);
+  io::Provenance p;
+  p.stage = "synthetic";
+  w.set_provenance(p);
+  const std::pair<const char*, double> conditions[] = {
+      {"healthy", 0.6}, {"pathological", 0.3}, {"corrected", corrected_knee}};
+  for (const auto& [name, knee] : conditions) {
+    std::vector<Trajectory> eps;
+    for (int i = 0; i < 3; ++i) {
+      WalkerSpec s;
+      s.duration = 4.0;
+      s.knee_amp = knee;
+      s.speed = 1.2 + 0.01 * i;
+      s.body_mass = 74.5314;
+      Trajectory t = make_walker(s);
+      t.seed = i;
+      eps.push_back(t);
+    }
+    io::write_trajectories(w, eps, std::string("/") + name);
+  }
+  w.commit();
+}
+
+class ReportStage : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    std::ofstream(dir_.file("pipeline.yaml"))
+        << "seed: 3\n"
+           "stages:\n"
+           "  metrics: {cmd: exo-metrics, config: [model, metrics], inputs: [rollouts.h5],\n"
+           "            outputs: [metrics.h5, metrics.json]}\n"
+           "  report: {cmd: exo-report, config: [report], inputs: [metrics/metrics.json],\n"
+           "           outputs: [index.html, report.md, report.h5, metrics.json]}\n"
+           "model: {file: " << EXO_SOURCE_DIR << "/data/models/h0914v3.yaml}\n"
+           "metrics: {skip_initial: 0.5, table_alignment: gait_cycle}\n"
+           "report: {title: synthetic report}\n";
+    write_rollouts(dir_.file("rollouts.h5"), 0.55);
+  }
+  exo::testing::CommandResult run(const std::string& args = "") {
+    return exo::testing::run_command("cd " + dir_.path().string() + " && " + exo::testing::bin("exo-pipeline") +
+                                     " run --config pipeline.yaml " + args);
+  }
+  exo::testing::ScratchDir dir_;
+};
+
+TEST_F(ReportStage, MetricsAndReportEndToEnd) {
+  auto r = run();
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const Node m = io::load_yaml_file(dir_.file("data/runs/paper/metrics/metrics.json"));
+  for (const char* a : {"time", "gait_cycle", "dtw"}) {
+    const Node& c = *m.find_path(std::string("comparison.") + a);
+    const double healthy = c.find_path("healthy.mse.mean")->as_double();
+    const double patho = c.find_path("pathological.mse.mean")->as_double();
+    const double corrected = c.find_path("corrected.mse.mean")->as_double();
+    EXPECT_LT(corrected, patho) << a;
+    EXPECT_LE(healthy, corrected) << a;
+    EXPECT_EQ(c.find_path("pathological.mse.n")->as_int(), 3) << a;
+  }
+  EXPECT_NEAR(m.find_path("gait.healthy.walking_speed.mean")->as_double(), 1.21, 0.02);
+
+  const std::string html = io::read_file(dir_.file("reports/paper/index.html"));
+  EXPECT_NE(html.find("synthetic report"), std::string::npos);
+  EXPECT_NE(html.find("1.09 ± 0.012"), std::string::npos) << "paper values beside ours";
+  EXPECT_NE(html.find("change patho → corrected"), std::string::npos);
+  for (const char* external : {"http://", "https://", "<link", "<script", "src=\"/", "src=\"file:", "@import"}) {
+    EXPECT_EQ(html.find(external), std::string::npos) << "external reference " << external;
+  }
+  EXPECT_EQ(html.find("STALE"), std::string::npos);
+  EXPECT_TRUE(io::file_exists(dir_.file("reports/paper/report.md")));
+  EXPECT_TRUE(io::file_exists(dir_.file("reports/paper/metrics.json")));
+
+  /* report.h5 holds Table 1 equal to metrics.json, and opens in h5py */
+  const double patho_mse = m.find_path("comparison.gait_cycle.pathological.mse.mean")->as_double();
+  io::H5Reader h5(dir_.file("reports/paper/report.h5"));
+  EXPECT_DOUBLE_EQ(h5.read_double_attribute("/table1/pathological/mse", "mean"), patho_mse);
+  EXPECT_DOUBLE_EQ(h5.read_double_attribute("/table1/corrected/dissimilarity", "paper_mean"), 6.89);
+  EXPECT_EQ(h5.read_matrix("/metrics/comparison/time/corrected/mse").rows, 3u);
+  if (std::system("/usr/bin/python3 -c 'import h5py' 2>/dev/null") == 0) {
+    const std::string py = dir_.file("check.py");
+    std::ofstream(py) << "import sys, h5py\nf = h5py.File(sys.argv[1], 'r')\n"
+                         "t = f['table1/pathological/mse']\n"
+                         "assert abs(t.attrs['mean'] - float(sys.argv[2])) < 1e-12\n"
+                         "assert f['metrics/comparison/dtw/healthy/mse'].shape == (3,)\n"
+                         "assert isinstance(f.attrs['config_yaml'], str)\n";
+    EXPECT_EQ(std::system(("/usr/bin/python3 " + py + " " + dir_.file("reports/paper/report.h5") + " " +
+                           format_exact(patho_mse))
+                              .c_str()),
+              0);
+  }
+}
+
+TEST_F(ReportStage, ReportIsMarkedStaleWhenItsInputsChange) {
+  ASSERT_EQ(run().exit_code, 0);
+  /* new rollouts; only the metrics stage reruns (--only), so the published report is now older than its inputs */
+  write_rollouts(dir_.file("rollouts.h5"), 0.5);
+  auto r = run("--only metrics");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const std::string html = io::read_file(dir_.file("reports/paper/index.html"));
+  EXPECT_NE(html.find("STALE"), std::string::npos) << html.substr(0, 2000);
+  EXPECT_NE(html.find("report: input data/runs/paper/metrics/metrics.json changed"), std::string::npos);
+  EXPECT_TRUE(io::file_exists(dir_.file("reports/paper/STALE.txt")));
+  /* bringing it up to date removes the mark */
+  ASSERT_EQ(run().exit_code, 0);
+  EXPECT_EQ(io::read_file(dir_.file("reports/paper/index.html")).find("STALE"), std::string::npos);
+  EXPECT_FALSE(io::file_exists(dir_.file("reports/paper/STALE.txt")));
+}
+
+TEST(Report, Table1AndRelativeChange) {
+  const Node m = io::parse_yaml(
+      "{table_alignment: time, comparison: {time: {pathological: {mse: {mean: 2, sd: 0.1, n: 10}},"
+      " corrected: {mse: {mean: 1.5, sd: 0.2, n: 10}}}}}",
+      "m.json");
+  const auto rows = report::make_table1(m);
+  ASSERT_EQ(rows.size(), 2u);
+  EXPECT_DOUBLE_EQ(rows[0].ours[0].mean, 2);
+  EXPECT_DOUBLE_EQ(rows[1].ours[0].sd, 0.2);
+  EXPECT_TRUE(std::isnan(rows[1].ours[2].mean)) << "missing metrics stay NaN";
+  EXPECT_DOUBLE_EQ(report::relative_change(2, 1.5), -25);
+  EXPECT_DOUBLE_EQ(rows[0].paper[2].mean, 14.33);
+  EXPECT_EQ(report::format_summary({1.09, 0.012, 10}), "1.09 ± 0.012");
+  EXPECT_EQ(report::html_escape("<a & \"b\">"), "&lt;a &amp; &quot;b&quot;&gt;");
+}
+
+}  // namespace
+}  // namespace exo
