@@ -80,6 +80,8 @@ class H5Reader {
   std::vector<std::string> list(const std::string& group) const;
   /// The `columns` attribute of a dataset (empty if none).
   std::vector<std::string> read_columns(const std::string& path) const;
+  /// The file's path as opened.
+  const std::string& path() const { return path_; }
 
   struct Impl;  ///< private implementation.
 
