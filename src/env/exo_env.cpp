@@ -1,0 +1,176 @@
+#include "env/exo_env.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "core/error.h"
+#include "model/kinematics.h"
+
+namespace exo::env {
+namespace {
+
+constexpr int kTx = 1;
+const std::vector<std::string> kTermNames = {"velocity", "grf", "limit", "sim_failure"};
+
+bool multiple_of(double a, double b) {
+  const double r = a / b;
+  return r >= 1 - 1e-9 && std::abs(r - std::round(r)) < 1e-9;
+}
+
+}  // namespace
+
+std::optional<std::string> ExoEnvOptions::validate() const {
+  if (!(policy_period > 0)) return "policy_period must be > 0";
+  if (!(episode_duration > 0)) return "episode_duration must be > 0";
+  if (!multiple_of(episode_duration, policy_period)) return "episode_duration must be a multiple of policy_period";
+  if (!(action_scale > 0)) return "action_scale must be > 0";
+  if (!(offset_std >= 0)) return "offset_std must be >= 0";
+  if (!(fall_com_fraction >= 0 && fall_com_fraction < 1)) return "fall_com_fraction must be in [0, 1)";
+  if (!(torso_min_height >= 0)) return "torso_min_height must be >= 0";
+  if (!std::isfinite(target_velocity) || !std::isfinite(grf_threshold)) return "target_velocity/grf_threshold";
+  for (const auto& [k, w] : task_weights)
+    if (std::find(kTermNames.begin(), kTermNames.end(), k) == kTermNames.end())
+      return "task_weights: unknown term \"" + k + "\"";
+  return std::nullopt;
+}
+
+ExoEnvOptions make_env_options(const Node& node) {
+  ExoEnvOptions o;
+  if (node.is_null()) return o;
+  if (!node.is_map()) node.fail("expected a map of environment options, got " + node.describe());
+  for (const auto& e : node.entries()) {
+    const std::string& k = e.key;
+    const Node& v = e.value;
+    if (k == "policy_period") o.policy_period = v.as_double();
+    else if (k == "episode_duration") o.episode_duration = v.as_double();
+    else if (k == "action_scale") o.action_scale = v.as_double();
+    else if (k == "offset_std") o.offset_std = v.as_double();
+    else if (k == "fall_com_fraction") o.fall_com_fraction = v.as_double();
+    else if (k == "torso_min_height") o.torso_min_height = v.as_double();
+    else if (k == "target_velocity") o.target_velocity = v.as_double();
+    else if (k == "grf_threshold") o.grf_threshold = v.as_double();
+    else
+      throw InputError(e.key_mark, v.path(),
+                       "unknown key (expected one of: policy_period, episode_duration, action_scale, offset_std, "
+                       "fall_com_fraction, torso_min_height, target_velocity, grf_threshold)");
+  }
+  if (auto err = o.validate()) node.fail(*err);
+  return o;
+}
+
+std::vector<std::string> reward_term_names() { return kTermNames; }
+
+std::array<double, 3> task_reward_terms(const sim::StepOutputs& out, double body_weight,
+                                        const ExoEnvOptions& options) {
+  const double v = out.trunk_velocity[0];
+  const double dv = v - options.target_velocity;
+  const double r_v = v < options.target_velocity ? std::exp(-dv * dv) : 1.0;
+  double f2 = 0;
+  for (int i = 0; i < 3; ++i) f2 += (out.grf_r[i] + out.grf_l[i]) * (out.grf_r[i] + out.grf_l[i]);
+  const double r_grf = std::max(0.0, std::sqrt(f2) / body_weight - options.grf_threshold);
+  double lim = 0;
+  for (double t : out.limit_torque) lim += std::abs(t);
+  return {r_v, r_grf, lim / static_cast<double>(out.limit_torque.size())};
+}
+
+std::array<double, sim::kNumObs> make_observation(const sim::StepOutputs& out) {
+  std::array<double, sim::kNumObs> o = out.observation;
+  o[kTx] = 0.0;
+  return o;
+}
+
+std::array<double, sim::kNumObs> expert_observation(const double* q, const double* qdot) {
+  std::array<double, sim::kNumObs> o{};
+  for (int i = 0; i < sim::kNumCoords; ++i) {
+    o[i] = q[i];
+    o[sim::kNumCoords + i] = qdot[i];
+  }
+  o[kTx] = 0.0;
+  return o;
+}
+
+ExoEnv::ExoEnv(const sim::Model& model, const control::ControllerSpec& controller,
+               const control::ReflexGains& gains, const model::InitialState& init, const ExoEnvOptions& options)
+    : controller_(controller), gains_(gains), init_(init), options_(options), walker_(model) {
+  if (auto err = options_.validate()) throw InputError("env", *err);
+  if (!multiple_of(options_.policy_period, controller.control_step))
+    throw InputError("env.policy_period", "must be a multiple of the control step");
+  substeps_ = static_cast<int>(std::lround(options_.policy_period / controller.control_step));
+  max_steps_ = static_cast<int>(std::lround(options_.episode_duration / options_.policy_period));
+  const model::ModelSpec& spec = model.spec();
+  bool found = false;
+  for (std::size_t i = 0; i < spec.bodies.size(); ++i)
+    if (spec.bodies[i].name == "torso") {
+      torso_ = i;
+      torso_com_ = spec.bodies[i].com;
+      found = true;
+    }
+  if (!found) throw InputError(spec.name, "the exo environment needs a body \"torso\"");
+  for (const std::string& n : kTermNames) {
+    auto it = options_.task_weights.find(n);
+    weights_.push_back(it == options_.task_weights.end() ? 0.0 : it->second);
+  }
+}
+
+double ExoEnv::torso_height() const {
+  const model::ModelSpec& spec = walker_.model().spec();
+  const gait::SensorMap& map = walker_.sensor_map();
+  std::vector<double> q(map.spec_to_obs.size());
+  for (std::size_t i = 0; i < q.size(); ++i) q[i] = walker_.outputs().observation[map.spec_to_obs[i]];
+  const std::vector<model::BodyPose> poses = model::compute_body_poses(spec, q);
+  return model::to_ground(poses[torso_], torso_com_)[1];
+}
+
+std::vector<double> ExoEnv::reset(std::uint64_t seed) {
+  gait::WalkerStart start;
+  start.extra_offsets = gait::draw_offsets(seed, options_.offset_std);
+  const sim::SimStatus st = walker_.reset(controller_, gains_, init_, start);
+  if (st != sim::SimStatus::kOk)
+    throw std::runtime_error(std::string("exo env: the initial state fails (") + sim::to_string(st) + ")");
+  steps_ = 0;
+  fell_ = false;
+  done_ = false;
+  end_status_ = sim::SimStatus::kOk;
+  last_obs_ = make_observation(walker_.outputs());
+  return {last_obs_.begin(), last_obs_.end()};
+}
+
+rl::StepResult ExoEnv::step(std::span<const double> action) {
+  EXO_DEMAND(!done_, "ExoEnv::step after the episode ended (call reset)");
+  EXO_DEMAND(action.size() == static_cast<std::size_t>(sim::kNumExo), "4 actions");
+  std::array<double, sim::kNumExo> torque{};
+  for (int j = 0; j < sim::kNumExo; ++j) {
+    EXO_DEMAND(std::isfinite(action[j]), "finite actions");
+    const double a = std::clamp(action[j], -1.0, 1.0);
+    torque[j] = options_.action_scale * a;
+  }
+  sim::SimStatus st = sim::SimStatus::kOk;
+  for (int s = 0; s < substeps_ && st == sim::SimStatus::kOk; ++s) st = walker_.step(torque);
+  ++steps_;
+  rl::StepResult r;
+  r.info.reward_terms.assign(kTermNames.size(), 0.0);
+  const bool failed = st == sim::SimStatus::kNumericalFailure || st == sim::SimStatus::kIntegratorFailure;
+  if (failed) {
+    ++failures_;
+    end_status_ = st;
+    r.info.reward_terms[3] = 1.0;
+    r.terminated = true;
+  } else {
+    const sim::StepOutputs& out = walker_.outputs();
+    const std::array<double, 3> t = task_reward_terms(out, walker_.model().body_weight(), options_);
+    std::copy(t.begin(), t.end(), r.info.reward_terms.begin());
+    const bool com_fall = out.com_position[1] < options_.fall_com_fraction * walker_.initial_com_height();
+    const bool torso_fall = options_.torso_min_height > 0 && torso_height() < options_.torso_min_height;
+    fell_ = st == sim::SimStatus::kFell || com_fall || torso_fall;
+    if (fell_) end_status_ = sim::SimStatus::kFell;
+    r.terminated = fell_;
+    last_obs_ = make_observation(out);
+  }
+  r.truncated = !r.terminated && steps_ >= max_steps_;
+  done_ = r.terminated || r.truncated;
+  for (std::size_t i = 0; i < weights_.size(); ++i) r.reward += weights_[i] * r.info.reward_terms[i];
+  r.observation.assign(last_obs_.begin(), last_obs_.end());
+  return r;
+}
+
+}  // namespace exo::env

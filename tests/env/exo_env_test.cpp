@@ -1,0 +1,215 @@
+#include "env/exo_env.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <memory>
+
+#include "io/par.h"
+#include "io/yaml.h"
+#include "rl/env.h"
+
+namespace exo::env {
+namespace {
+
+struct Setup {
+  model::ModelSpec spec;
+  std::unique_ptr<sim::Model> model;
+  control::ControllerSpec ctrl;
+  control::ReflexGains gains;
+  model::InitialState init;
+
+  Setup() {
+    spec = model::make_model_spec(io::load_yaml_file(std::string(EXO_SOURCE_DIR) + "/data/models/h0914v3.yaml"));
+    model = std::make_unique<sim::Model>(spec);
+    ctrl = gait::make_controller(*model);
+    std::vector<control::ParamValue> v;
+    for (const io::ParEntry& e : io::load_par_file(std::string(EXO_SOURCE_DIR) + "/data/params/healthy_tuned.par"))
+      v.push_back({e.name, e.best, e.mark});
+    gains = control::make_gains(ctrl.layout, v, "healthy_tuned.par");
+    init = *model::find_initial_state(spec, "InitStateH0918Gait10ActA");
+  }
+  ExoEnv make(const ExoEnvOptions& o = {}) const { return ExoEnv(*model, ctrl, gains, init, o); }
+};
+
+const Setup& setup() {
+  static const Setup s;
+  return s;
+}
+
+TEST(ExoEnv, ObservationIsDesignOrderWithPelvisTxZeroed) {
+  ExoEnv env = setup().make();
+  EXPECT_EQ(env.observation_size(), 18);
+  EXPECT_EQ(env.action_size(), 4);
+  std::vector<double> obs = env.reset(1);
+  const std::array<double, 4> zero{};
+  for (int k = 0; k < 30; ++k) obs = env.step(zero).observation;
+  const sim::StepOutputs& out = env.walker().outputs();
+  EXPECT_GT(std::abs(out.observation[1]), 0.05);  // the model has walked forward ...
+  EXPECT_EQ(obs[1], 0.0);                         // ... but pelvis_tx's value is zeroed
+  for (int i = 0; i < 18; ++i)
+    if (i != 1) {
+      EXPECT_EQ(obs[i], out.observation[i]) << i;
+    }
+  EXPECT_GT(obs[10], 0.5);  // the forward pelvis speed is kept
+  /* expert observations get the same treatment */
+  const double q[9] = {1, 2, 3, 4, 5, 6, 7, 8, 9}, u[9] = {11, 12, 13, 14, 15, 16, 17, 18, 19};
+  const auto e = expert_observation(q, u);
+  EXPECT_EQ(e[0], 1);
+  EXPECT_EQ(e[1], 0);
+  EXPECT_EQ(e[8], 9);
+  EXPECT_EQ(e[9], 11);
+  EXPECT_EQ(e[17], 19);
+}
+
+TEST(ExoEnv, ActionsAreClippedAndScaledTo50Nm) {
+  ExoEnv env = setup().make();
+  env.reset(2);
+  const std::array<double, 4> a = {2.0, -0.5, 0.1, -7.0};
+  env.step(a);
+  const auto& tau = env.walker().outputs().exo_torque;
+  EXPECT_DOUBLE_EQ(tau[0], 50.0);
+  EXPECT_DOUBLE_EQ(tau[1], -25.0);
+  EXPECT_DOUBLE_EQ(tau[2], 5.0);
+  EXPECT_DOUBLE_EQ(tau[3], -50.0);
+  /* held over the two 5 ms control steps: 10 ms per policy step */
+  EXPECT_NEAR(env.walker().outputs().time, 0.01, 1e-12);
+}
+
+TEST(ExoEnv, RewardTermsOnHandCheckedStates) {
+  ExoEnvOptions o;
+  sim::StepOutputs out;
+  out.trunk_velocity = {1.0, 0.3, 0};
+  out.grf_r = {0, 1000, 0};
+  out.grf_l = {100, 500, 0};
+  out.limit_torque = {1, -2, 0, 0, 3, 0};
+  const double bw = 700;
+  auto t = task_reward_terms(out, bw, o);
+  EXPECT_NEAR(t[0], std::exp(-0.04), 1e-15);
+  EXPECT_NEAR(t[1], std::sqrt(100.0 * 100 + 1500.0 * 1500) / 700 - 1.2, 1e-12);
+  EXPECT_NEAR(t[2], 1.0, 1e-15);
+  out.trunk_velocity[0] = 1.5;  // above the target: plateau
+  out.grf_r = {0, 300, 0};      // below 1.2 BW: no penalty
+  out.grf_l = {0, 0, 0};
+  t = task_reward_terms(out, bw, o);
+  EXPECT_EQ(t[0], 1.0);
+  EXPECT_EQ(t[1], 0.0);
+  /* the env's own reward is Σ task_weights · terms and the terms reach StepInfo */
+  ExoEnvOptions w;
+  w.task_weights = {{"velocity", 2.0}, {"limit", -1.0}};
+  ExoEnv env = setup().make(w);
+  env.reset(3);
+  const rl::StepResult r = env.step(std::array<double, 4>{});
+  ASSERT_EQ(r.info.reward_terms.size(), 4u);
+  EXPECT_EQ(env.reward_term_names(), (std::vector<std::string>{"velocity", "grf", "limit", "sim_failure"}));
+  const auto h = task_reward_terms(env.walker().outputs(), setup().model->body_weight(), w);
+  EXPECT_EQ(r.info.reward_terms[0], h[0]);
+  EXPECT_EQ(r.info.reward_terms[1], h[1]);
+  EXPECT_EQ(r.info.reward_terms[2], h[2]);
+  EXPECT_EQ(r.info.reward_terms[3], 0.0);
+  EXPECT_NEAR(r.reward, 2 * h[0] - h[2], 1e-12);
+}
+
+TEST(ExoEnv, TorsoHeightMatchesHandKinematics) {
+  ExoEnv env = setup().make();
+  env.reset(4);
+  const auto& q = env.walker().outputs().observation;
+  /* torso COM = back joint (−0.1007, 0.0815) + torso COM (−0.03, 0.32) in the pelvis frame, rotated by the tilt */
+  const double x = -0.1307, y = 0.4015;
+  EXPECT_NEAR(env.torso_height(), q[2] + x * std::sin(q[0]) + y * std::cos(q[0]), 1e-12);
+}
+
+TEST(ExoEnv, TruncationAtTheTimeLimitIsNotATermination) {
+  ExoEnvOptions o;
+  o.episode_duration = 0.1;
+  ExoEnv env = setup().make(o);
+  EXPECT_EQ(env.max_steps(), 10);
+  env.reset(5);
+  for (int k = 1; k <= 10; ++k) {
+    const rl::StepResult r = env.step(std::array<double, 4>{});
+    EXPECT_FALSE(r.terminated) << k;
+    EXPECT_EQ(r.truncated, k == 10) << k;
+  }
+  EXPECT_FALSE(env.fell());
+  EXPECT_EQ(env.end_status(), sim::SimStatus::kOk);
+}
+
+TEST(ExoEnv, FallsTerminate) {
+  ExoEnvOptions torso;
+  torso.torso_min_height = 2.0;  // the torso COM is ~1.35 m high: "fallen" at once
+  ExoEnv a = setup().make(torso);
+  a.reset(6);
+  rl::StepResult r = a.step(std::array<double, 4>{});
+  EXPECT_TRUE(r.terminated);
+  EXPECT_FALSE(r.truncated);
+  EXPECT_TRUE(a.fell());
+  EXPECT_EQ(a.end_status(), sim::SimStatus::kFell);
+  /* the COM criterion: the COM bobs below 99.9 % of its initial height within the first steps of walking */
+  ExoEnvOptions com;
+  com.fall_com_fraction = 0.999;
+  com.torso_min_height = 0;
+  ExoEnv b = setup().make(com);
+  b.reset(6);
+  int k = 0;
+  do {
+    r = b.step(std::array<double, 4>{});
+    ++k;
+  } while (!r.terminated && !r.truncated);
+  EXPECT_TRUE(r.terminated);
+  EXPECT_LT(k, 1000);
+  EXPECT_LT(b.walker().outputs().com_position[1], 0.999 * b.walker().initial_com_height());
+  /* the default criteria do not fire on a normal walk */
+  ExoEnvOptions d;
+  d.episode_duration = 1.0;
+  ExoEnv c = setup().make(d);
+  c.reset(6);
+  for (int i = 0; i < 100; ++i) {
+    r = c.step(std::array<double, 4>{});
+    ASSERT_FALSE(r.terminated) << i;
+  }
+  EXPECT_TRUE(r.truncated);
+}
+
+TEST(ExoEnv, DeterministicForASeed) {
+  ExoEnv a = setup().make(), b = setup().make();
+  const std::vector<double> oa = a.reset(42), ob = b.reset(42);
+  EXPECT_EQ(oa, ob);
+  ExoEnv c = setup().make();
+  EXPECT_NE(c.reset(43), oa);  // initial offsets are drawn from the seed
+  for (int k = 0; k < 20; ++k) {
+    const std::array<double, 4> act = {0.3 * std::sin(k), -0.2, 0.1 * k / 20.0, 0.5};
+    const rl::StepResult ra = a.step(act), rb = b.step(act);
+    ASSERT_EQ(ra.observation, rb.observation) << k;
+    ASSERT_EQ(ra.info.reward_terms, rb.info.reward_terms) << k;
+  }
+  /* runs in a VecEnv on two threads: the same observations as one environment stepped alone */
+  std::vector<std::unique_ptr<rl::Env>> envs;
+  envs.push_back(std::make_unique<ExoEnv>(setup().make()));
+  envs.push_back(std::make_unique<ExoEnv>(setup().make()));
+  rl::VecEnv venv(std::move(envs), 9, 2);
+  venv.reset();
+  ExoEnv solo = setup().make();
+  std::vector<double> o = solo.reset(venv.episode_seed(1, 0));
+  Eigen::MatrixXd act = Eigen::MatrixXd::Constant(4, 2, 0.2);
+  for (int k = 0; k < 5; ++k) {
+    venv.step(act);
+    o = solo.step(std::array<double, 4>{0.2, 0.2, 0.2, 0.2}).observation;
+  }
+  for (int i = 0; i < 18; ++i) EXPECT_EQ(venv.observations()(i, 1), o[i]);
+}
+
+TEST(ExoEnv, OptionsFromConfigRejectUnknownKeys) {
+  const Node n = io::parse_yaml("policy_period: 0.02\nepisode_duration: 4\ntorso_min_height: 0.8\n", "t.yaml");
+  const ExoEnvOptions o = make_env_options(n);
+  EXPECT_EQ(o.policy_period, 0.02);
+  EXPECT_EQ(o.episode_duration, 4);
+  EXPECT_EQ(o.torso_min_height, 0.8);
+  EXPECT_THROW(make_env_options(io::parse_yaml("policy_perod: 0.02\n", "t.yaml")), InputError);
+  EXPECT_THROW(make_env_options(io::parse_yaml("episode_duration: -1\n", "t.yaml")), InputError);
+  ExoEnvOptions bad;
+  bad.policy_period = 0.0075;  // not a multiple of the 5 ms control step
+  EXPECT_THROW(setup().make(bad), InputError);
+}
+
+}  // namespace
+}  // namespace exo::env
