@@ -132,6 +132,41 @@ double compute_average_speed(const Trajectory& t, double start_time) {
   return dt > 0 ? (t.com_position.at(n - 1, 0) - t.com_position.at(first, 0)) / dt : 0.0;
 }
 
+std::vector<double> compute_mean_cycle(const Trajectory& t, const std::string& column, double body_weight,
+                                       double start_time, std::size_t points, double load_threshold) {
+  EXO_DEMAND(points >= 2 && body_weight > 0, "cycle profile options");
+  const std::size_t c = column_of(t.q, column);
+  std::vector<std::size_t> strikes;
+  for (std::size_t r = 1; r < t.rows(); ++r) {
+    const bool before = norm3(t.grf_r, r - 1) / body_weight >= load_threshold;
+    const bool now = norm3(t.grf_r, r) / body_weight >= load_threshold;
+    if (now && !before && t.time.at(r, 0) >= start_time) strikes.push_back(r);
+  }
+  std::vector<double> mean;
+  if (strikes.size() < 2) return mean;
+  mean.assign(points, 0.0);
+  for (std::size_t k = 0; k + 1 < strikes.size(); ++k) {
+    const double t0 = t.time.at(strikes[k], 0), t1 = t.time.at(strikes[k + 1], 0);
+    std::size_t r = strikes[k];
+    for (std::size_t i = 0; i < points; ++i) {
+      const double ti = t0 + (t1 - t0) * static_cast<double>(i) / static_cast<double>(points - 1);
+      while (r + 1 < strikes[k + 1] && t.time.at(r + 1, 0) <= ti) ++r;
+      const double ta = t.time.at(r, 0), tb = t.time.at(r + 1, 0);
+      const double w = tb > ta ? (ti - ta) / (tb - ta) : 0.0;
+      mean[i] += (1 - w) * t.q.at(r, c) + w * t.q.at(r + 1, c);
+    }
+  }
+  for (double& v : mean) v /= static_cast<double>(strikes.size() - 1);
+  return mean;
+}
+
+double compute_rmse(const std::vector<double>& a, const std::vector<double>& b) {
+  EXO_DEMAND(a.size() == b.size() && !a.empty(), "rmse of equally long profiles");
+  double s = 0;
+  for (std::size_t i = 0; i < a.size(); ++i) s += (a[i] - b[i]) * (a[i] - b[i]);
+  return std::sqrt(s / static_cast<double>(a.size()));
+}
+
 std::vector<double> ObjectiveTerms::residuals() const {
   return {std::sqrt(gait), std::sqrt(effort), std::sqrt(ankle), std::sqrt(knee), std::sqrt(grf), speed_residual};
 }

@@ -141,5 +141,27 @@ TEST(Measures, AverageSpeedAndObjectiveSum) {
   EXPECT_EQ(fast.gait, 0.0);
 }
 
+TEST(Measures, MeanCycleAndRmse) {
+  /* right heel strikes every 1 s (walking(): the right leg is loaded in odd half-second phases); hip = sin of the
+     cycle phase plus a per-cycle constant k, so the mean over cycles 2→3, 3→4 is sin + 0.5 */
+  Trajectory t = walking(1.0, 4.2);
+  for (std::size_t r = 0; r < t.rows(); ++r) {
+    const double time = t.time.values[r];
+    const double k = std::floor(time + 1e-9) - 2;  // 0 in [2, 3), 1 in [3, 4)
+    set(t.q, r, "hip_flexion_r", std::sin(2 * M_PI * (time - 0.5)) + k);
+  }
+  /* right strikes at 0.5, 1.5, 2.5, 3.5 s; from 2 s on: cycles 2.5→3.5 only, k = 0 until 3 then 1 */
+  const std::vector<double> m = compute_mean_cycle(t, "hip_flexion_r", 1000, 2.0, 11);
+  ASSERT_EQ(m.size(), 11u);
+  for (std::size_t i = 0; i < 11; ++i) {
+    const double ti = 2.5 + 0.1 * static_cast<double>(i);
+    const double expect = std::sin(2 * M_PI * (ti - 0.5)) + (ti < 3.0 - 1e-9 ? 0.0 : 1.0);
+    EXPECT_NEAR(m[i], expect, 0.02) << i;  // linear interpolation of 10 ms samples
+  }
+  EXPECT_TRUE(compute_mean_cycle(t, "hip_flexion_r", 1000, 3.6).empty());
+  EXPECT_NEAR(compute_rmse({0, 1, 2}, {0, 1, 2}), 0.0, kTol);
+  EXPECT_NEAR(compute_rmse({0, 0, 0, 0}, {1, -1, 1, -1}), 1.0, kTol);
+}
+
 }  // namespace
 }  // namespace exo::gait
