@@ -18,6 +18,20 @@ stages:
     config: [model, subjects, controller, expert.healthy]
     inputs: [tune_healthy/gains.par]
     outputs: [expert.h5, expert.sto, gains.par]
+  # The patient's own gains (tune_patient) are not built yet: until then the patient walks with the healthy gains
+  # (it falls after ~1.4 s without help; see src/env). Switch `gains`/`patient_gains` and the inputs when it exists.
+  train:
+    cmd: exo-train
+    desc: GAIL + PPO exo policy on the patient (src/env), resumable from its checkpoints; policy + SB3-style log.csv
+    config: [model, subjects, controller, training]
+    inputs: [tune_healthy/gains.par, expert/expert.h5]
+    outputs: [policy.ckpt, log.csv]
+  evaluate:
+    cmd: exo-evaluate
+    desc: 10 rollouts each of healthy, pathological and corrected (policy mean action), same seeds → rollouts.h5
+    config: [model, subjects, controller, training.env, evaluation]
+    inputs: [tune_healthy/gains.par, train/policy.ckpt]
+    outputs: [rollouts.h5]
 
 model:
   file: data/models/h0914v3.yaml
@@ -61,6 +75,51 @@ expert:
     offset_std: 0.005
     require_no_fall: true
 
+# GAIL + PPO on the exoskeleton environment (exo-train; `exo-pipeline schema` documents every key).
+training:
+  subject: patient
+  gains: tune_healthy/gains.par
+  expert: expert/expert.h5
+  reward: gail_task
+  reward_configs:
+    gail: {disc: 10}                                       # the paper's Table 1: discriminator only
+    gail_task: {velocity: 10, grf: -3, limit: -0.1, disc: 10}
+  envs: 8
+  env_threads: 0
+  checkpoint_every: 10
+  env:
+    policy_period: 0.01
+    episode_duration: 10
+    action_scale: 50
+    offset_std: 0.005
+    fall_com_fraction: 0.85
+    torso_min_height: 0.9
+    target_velocity: 1.2
+    grf_threshold: 1.2
+  trainer:
+    total_steps: 30000000
+    normalize_observations: true
+    policy: {actor_hidden: [512, 512], critic_hidden: [512, 512], activation: tanh, initial_std: 0.5}
+    ppo: {learning_rate: 0.0003, n_steps: 2048, n_epochs: 10, minibatch_size: 512, gamma: 0.99, gae_lambda: 0.95,
+          clip_range: 0.2, ent_coef: 0, vf_coef: 0.5, max_grad_norm: 0.5}
+    gail:
+      enabled: true
+      loop_order: discriminator_first
+      warmup_iterations: 10
+      warmup_updates: 20
+      discriminator: {hidden: [64, 64], penalty: wgan_gp, penalty_weight: 10, learning_rate: 0.0001, batch_size: 256,
+                      updates_per_iteration: 5}
+
+# The paper's comparison (exo-evaluate): the same seeds for every condition.
+evaluation:
+  episodes: 10
+  duration: 10
+  healthy_subject: healthy
+  healthy_gains: tune_healthy/gains.par
+  patient_subject: patient
+  patient_gains: tune_healthy/gains.par
+  policy: train/policy.ckpt
+
 profiles:
   paper: {}
   # CI: start from the committed tuned gains with tiny budgets (a few minutes on 2 cores).
@@ -77,3 +136,14 @@ profiles:
       healthy:
         episodes: 2
         duration: 5
+    training:
+      envs: 4
+      checkpoint_every: 2
+      trainer:
+        total_steps: 4096
+        policy: {actor_hidden: [64, 64], critic_hidden: [64, 64]}
+        ppo: {n_steps: 256, n_epochs: 4, minibatch_size: 256}
+        gail: {warmup_iterations: 1, warmup_updates: 5}
+    evaluation:
+      episodes: 2
+      duration: 2

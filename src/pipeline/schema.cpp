@@ -265,7 +265,10 @@ static Rule sections_rule() {
   r.add("controller", controller_section());
   r.add("tuning", tuning_section());
   r.add("expert", expert_section());
+  r.add("training", training_section());
+  r.add("evaluation", evaluation_section());
   r.add("metrics", metrics_section());
+  r.add("render", render_section());
   r.add("report", report_section());
   return r;
 }

@@ -75,7 +75,10 @@ Rule tuning_section();
 Rule expert_section();
 Rule subjects_section();
 Rule selftest_section();
+Rule training_section();
+Rule evaluation_section();
 Rule metrics_section();
 Rule report_section();
+Rule render_section();
 
 }  // namespace exo::pipeline
