@@ -79,6 +79,5 @@ Rule training_section();
 Rule evaluation_section();
 Rule metrics_section();
 Rule report_section();
-Rule render_section();
 
 }  // namespace exo::pipeline
