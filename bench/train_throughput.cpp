@@ -1,0 +1,162 @@
+// End-to-end environment steps/s of exo-train's loop (GAIL + PPO on ExoEnv, the patient with exo torques) split
+// into simulation (VecEnv::step: Walker + Simbody + reflex controller), inference (normaliser + actor mean +
+// critic value per step, as collect_rollout does) and updates (the rest of an iteration: discriminator fit,
+// relabelling, GAE, PPO epochs). The expert data is a healthy reflex rollout recorded at 100 Hz.
+//   bench_train_throughput [--envs N] [--threads T] [--n-steps S] [--iterations I] [--hidden H] [--epochs E]
+// Defaults: 8 envs on 2 threads, n_steps 256, 3 iterations, the paper's 512×512 networks, 10 epochs, minibatch
+// 512. Prints figures; not a test.
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <memory>
+#include <string>
+
+#include "env/exo_env.h"
+#include "gait/closed_loop.h"
+#include "io/par.h"
+#include "io/yaml.h"
+#include "rl/trainer.h"
+
+using namespace exo;
+using Clock = std::chrono::steady_clock;
+
+namespace {
+
+double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+struct Walking {
+  model::ModelSpec spec;
+  std::unique_ptr<sim::Model> model;
+  control::ControllerSpec ctrl;
+  control::ReflexGains gains;
+  model::InitialState init;
+};
+
+std::unique_ptr<Walking> load(bool patient) {
+  auto w = std::make_unique<Walking>();
+  const std::string dir = EXO_SOURCE_DIR;
+  model::ModelSpec spec = model::make_model_spec(io::load_yaml_file(dir + "/data/models/h0914v3.yaml"));
+  if (patient)
+    spec = model::apply_subject(
+        spec, model::make_subject_spec(io::parse_yaml("muscles: {hamstrings: {optimal_fiber_length: 0.8}}", "p")));
+  w->spec = spec;
+  w->model = std::make_unique<sim::Model>(w->spec);
+  w->ctrl = gait::make_controller(*w->model);
+  std::vector<control::ParamValue> v;
+  for (const io::ParEntry& e : io::load_par_file(dir + "/data/params/healthy_tuned.par"))
+    v.push_back({e.name, e.best, e.mark});
+  w->gains = control::make_gains(w->ctrl.layout, v, "healthy_tuned.par");
+  w->init = *model::find_initial_state(w->spec, "InitStateH0918Gait10ActA");
+  return w;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  int envs = 8, threads = 2, n_steps = 256, iterations = 3, hidden = 512, epochs = 10;
+  for (int i = 1; i + 1 < argc; i += 2) {
+    const std::string k = argv[i];
+    const int v = std::atoi(argv[i + 1]);
+    if (k == "--envs") envs = v;
+    else if (k == "--threads") threads = v;
+    else if (k == "--n-steps") n_steps = v;
+    else if (k == "--iterations") iterations = v;
+    else if (k == "--hidden") hidden = v;
+    else if (k == "--epochs") epochs = v;
+    else {
+      std::fprintf(stderr, "unknown option %s\n", argv[i]);
+      return 2;
+    }
+  }
+  const auto healthy = load(false), patient = load(true);
+  /* expert: 10 s of the healthy reflex gait at 100 Hz */
+  gait::RolloutOptions ro;
+  ro.duration = 10;
+  ro.record_every = 2;
+  const gait::RolloutResult ex = gait::rollout(*healthy->model, healthy->ctrl, healthy->gains, healthy->init, ro);
+  rl::ExpertData expert;
+  const long n = static_cast<long>(ex.trajectory.rows()) - 1;
+  expert.observations.resize(18, n);
+  expert.next_observations.resize(18, n);
+  for (long r = 0; r < n; ++r) {
+    const auto a = env::expert_observation(&ex.trajectory.q.values[r * 9], &ex.trajectory.qdot.values[r * 9]);
+    const auto b = env::expert_observation(&ex.trajectory.q.values[(r + 1) * 9], &ex.trajectory.qdot.values[(r + 1) * 9]);
+    for (int i = 0; i < 18; ++i) {
+      expert.observations(i, r) = a[i];
+      expert.next_observations(i, r) = b[i];
+    }
+  }
+  env::ExoEnvOptions eo;
+  auto make_venv = [&] {
+    std::vector<std::unique_ptr<rl::Env>> v;
+    for (int e = 0; e < envs; ++e)
+      v.push_back(std::make_unique<env::ExoEnv>(*patient->model, patient->ctrl, patient->gains, patient->init, eo));
+    return std::make_unique<rl::VecEnv>(std::move(v), 11, threads);
+  };
+
+  rl::TrainerOptions to;
+  to.seed = 5;
+  to.threads = threads;
+  to.total_steps = static_cast<std::int64_t>(iterations) * n_steps * envs;
+  to.policy.actor_hidden = {hidden, hidden};
+  to.policy.critic_hidden = {hidden, hidden};
+  to.ppo.n_steps = n_steps;
+  to.ppo.n_epochs = epochs;
+  to.ppo.minibatch_size = 512;
+  to.gail.enabled = true;
+  to.gail.discriminator.hidden = {64, 64};
+  to.gail.discriminator.batch_size = 256;
+  to.reward_weights = {{"velocity", 10}, {"grf", -3}, {"limit", -0.1}, {"disc", 10}};
+
+  /* simulation alone: the VecEnv stepped with the same Gaussian-sized random actions */
+  auto sim_env = make_venv();
+  sim_env->reset();
+  Rng rng(3);
+  Eigen::MatrixXd act(4, envs);
+  const int sim_steps = n_steps;
+  auto t0 = Clock::now();
+  for (int t = 0; t < sim_steps; ++t) {
+    for (int i = 0; i < act.size(); ++i) act.data()[i] = 0.5 * rng.normal();
+    sim_env->step(act);
+  }
+  const double sim_s = since(t0) / (static_cast<double>(sim_steps) * envs);
+
+  /* the whole loop */
+  auto venv = make_venv();
+  rl::Trainer tr(to, *venv, &expert);
+  /* inference alone: what collect_rollout evaluates per vector step (normalise, actor mean, critic value) */
+  {
+    Eigen::MatrixXd obs = venv->observations();
+    rl::ActorCritic<float>::Workspace ws;
+    rl::RunningNormalizer norm(18);
+    Eigen::MatrixXf x;
+    const int reps = 2000;
+    double sink = 0;
+    t0 = Clock::now();
+    for (int r = 0; r < reps; ++r) {
+      norm.update(obs);
+      norm.normalize<float>(obs, x);
+      sink += tr.policy().mean_action(tr.policy_params().data(), x, ws)(0, 0);
+      sink += tr.policy().value(tr.policy_params().data(), x, ws)(0, 0);
+    }
+    const double inf_s = since(t0) / (static_cast<double>(reps) * envs);
+    t0 = Clock::now();
+    tr.train([](const rl::Progress&, const rl::LogRow&) { return true; });
+    const double total = since(t0);
+    const double steps = static_cast<double>(tr.steps());
+    const double upd_s = std::max(0.0, total / steps - sim_s - inf_s);
+    std::printf("bench_train_throughput: %d envs on %d threads, n_steps %d, %d iterations, hidden %d×%d, %d epochs"
+                " (sink %.3g)\n", envs, threads, n_steps, iterations, hidden, hidden, epochs, sink);
+    std::printf("  end to end      %8.0f env steps/s  (%lld steps in %.2f s)\n", steps / total,
+                static_cast<long long>(tr.steps()), total);
+    std::printf("  simulation      %8.1f us/step  %5.1f %%  (VecEnv::step alone: %.0f steps/s)\n", 1e6 * sim_s,
+                100 * sim_s * steps / total, 1 / sim_s);
+    std::printf("  inference       %8.1f us/step  %5.1f %%  (normaliser + actor + critic, batch %d)\n", 1e6 * inf_s,
+                100 * inf_s * steps / total, envs);
+    std::printf("  updates (rest)  %8.1f us/step  %5.1f %%  (D fit, relabel, GAE, PPO epochs)\n", 1e6 * upd_s,
+                100 * upd_s * steps / total);
+    std::printf("  projected 3e7 steps: %.1f h\n", 3e7 / (steps / total) / 3600);
+  }
+  return 0;
+}
