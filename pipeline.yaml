@@ -122,6 +122,18 @@ evaluation:
 
 profiles:
   paper: {}
+  # Documented medium run (issue 6): 2e6 steps with the paper's networks, from the committed tuned gains.
+  # `exo-pipeline run --profile medium` (the train stage resumes from data/runs/medium/train/work/ if interrupted).
+  medium:
+    tuning:
+      healthy:
+        start: data/params/healthy_tuned.par
+        reuse: true
+    training:
+      checkpoint_every: 5
+      trainer:
+        total_steps: 2000000
+        ppo: {n_steps: 1024, n_epochs: 5, minibatch_size: 512}
   # CI: start from the committed tuned gains with tiny budgets (a few minutes on 2 cores).
   quick:
     tuning:
