@@ -268,6 +268,7 @@ static Rule sections_rule() {
   r.add("training", training_section());
   r.add("evaluation", evaluation_section());
   r.add("metrics", metrics_section());
+  r.add("render", render_section());
   r.add("report", report_section());
   return r;
 }

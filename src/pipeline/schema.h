@@ -79,5 +79,6 @@ Rule training_section();
 Rule evaluation_section();
 Rule metrics_section();
 Rule report_section();
+Rule render_section();
 
 }  // namespace exo::pipeline

@@ -59,10 +59,14 @@ class ReportStage : public ::testing::Test {
            "stages:\n"
            "  metrics: {cmd: exo-metrics, config: [model, metrics], inputs: [rollouts.h5],\n"
            "            outputs: [metrics.h5, metrics.json]}\n"
-           "  report: {cmd: exo-report, config: [report], inputs: [metrics/metrics.json],\n"
+           "  render: {cmd: exo-render, config: [model, render], inputs: [rollouts.h5],\n"
+           "           outputs: [figure1.png, figure2.png, figure2.svg]}\n"
+           "  report: {cmd: exo-report, config: [report],\n"
+           "           inputs: [metrics/metrics.json, render/figure1.png, render/figure2.png],\n"
            "           outputs: [index.html, report.md, report.h5, metrics.json]}\n"
            "model: {file: " << EXO_SOURCE_DIR << "/data/models/h0914v3.yaml}\n"
            "metrics: {skip_initial: 0.5, table_alignment: gait_cycle}\n"
+           "render: {skip_initial: 0.5, frames: 4}\n"
            "report: {title: synthetic report}\n";
     write_rollouts(dir_.file("rollouts.h5"), 0.55);
   }
@@ -96,7 +100,9 @@ TEST_F(ReportStage, MetricsAndReportEndToEnd) {
     EXPECT_EQ(html.find(external), std::string::npos) << "external reference " << external;
   }
   EXPECT_EQ(html.find("STALE"), std::string::npos);
+  EXPECT_NE(html.find("src=\"data:image/png;base64,iVBORw0KGgo"), std::string::npos) << "figures inlined";
   EXPECT_TRUE(io::file_exists(dir_.file("reports/paper/report.md")));
+  EXPECT_TRUE(io::file_exists(dir_.file("reports/paper/figure2.png"))) << "report.md's figures beside it";
   EXPECT_TRUE(io::file_exists(dir_.file("reports/paper/metrics.json")));
 
   /* report.h5 holds Table 1 equal to metrics.json, and opens in h5py */
@@ -105,6 +111,7 @@ TEST_F(ReportStage, MetricsAndReportEndToEnd) {
   EXPECT_DOUBLE_EQ(h5.read_double_attribute("/table1/pathological/mse", "mean"), patho_mse);
   EXPECT_DOUBLE_EQ(h5.read_double_attribute("/table1/corrected/dissimilarity", "paper_mean"), 6.89);
   EXPECT_EQ(h5.read_matrix("/metrics/comparison/time/corrected/mse").rows, 3u);
+  EXPECT_EQ(h5.read_bytes("/figures/figure1").substr(1, 3), "PNG");
   if (std::system("/usr/bin/python3 -c 'import h5py' 2>/dev/null") == 0) {
     const std::string py = dir_.file("check.py");
     std::ofstream(py) << "import sys, h5py\nf = h5py.File(sys.argv[1], 'r')\n"
