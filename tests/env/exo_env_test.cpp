@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <memory>
 
@@ -196,6 +197,39 @@ TEST(ExoEnv, DeterministicForASeed) {
     o = solo.step(std::array<double, 4>{0.2, 0.2, 0.2, 0.2}).observation;
   }
   for (int i = 0; i < 18; ++i) EXPECT_EQ(venv.observations()(i, 1), o[i]);
+}
+
+TEST(ExoEnv, SimulationFailureEndsTheEpisodeWithAFlag) {
+  /* a speed bound just above the initial speeds: the swinging leg soon exceeds it, a "blow-up"
+     (kNumericalFailure) for the simulator */
+  ExoEnv normal = setup().make();
+  const std::vector<double> o0 = normal.reset(8);
+  double u0 = 0;
+  for (int i = 9; i < 18; ++i) u0 = std::max(u0, std::abs(o0[i]));
+  sim::SimOptions so;
+  so.max_speed = 1.01 * u0;
+  const sim::Model strict(setup().spec, so);
+  ExoEnv env(strict, setup().ctrl, setup().gains, setup().init);
+  std::vector<double> last = env.reset(8);
+  rl::StepResult r;
+  int k = 0;
+  for (; k < 1000; ++k) {
+    r = env.step(std::array<double, 4>{});
+    if (r.terminated || r.truncated) break;
+    EXPECT_EQ(r.info.reward_terms[3], 0.0);
+    last = r.observation;
+  }
+  ASSERT_LT(k, 1000);
+  EXPECT_TRUE(r.terminated);
+  EXPECT_FALSE(r.truncated);
+  EXPECT_EQ(r.info.reward_terms[3], 1.0);
+  EXPECT_EQ(env.failures(), 1);
+  EXPECT_EQ(env.end_status(), sim::SimStatus::kNumericalFailure);
+  EXPECT_FALSE(env.fell());
+  EXPECT_EQ(r.observation, last);  // the last valid observation, finite
+  EXPECT_DEATH(env.step(std::array<double, 4>{}), "episode ended");  // no silent continuation
+  env.reset(8);  // a new episode starts cleanly
+  EXPECT_EQ(env.steps(), 0);
 }
 
 TEST(ExoEnv, OptionsFromConfigRejectUnknownKeys) {

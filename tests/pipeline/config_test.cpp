@@ -100,7 +100,7 @@ std::vector<Case> cases() {
       {"cycle", with_line(6, "    inputs: [b/b.txt]\n"), "", "pipeline.yaml:3:3: stages.a: the stage graph has a cycle"},
       {"misspelt_stage_key", with_line(6, "    outptus: [a.txt]"), "",
        "pipeline.yaml:6:5: stages.a.outptus: unknown key; did you mean \"outputs\""},
-      {"unknown_config_section", with_line(5, "    config: [training]"), "",
+      {"unknown_config_section", with_line(5, "    config: [trainnig]"), "",
        "pipeline.yaml:5:14: stages.a.config\\[0\\]: not a config section"},
       {"number_wrong_type", with_line(14, "  b: {value: y, sleep_s: fast}"), "",
        "pipeline.yaml:14:26: selftest.b.sleep_s: expected a number in \\[0, 3600\\], got \"fast\""},
