@@ -12,9 +12,14 @@
 // stages::write_episode — the writer exo-expert uses for the same gait::Trajectory — rather than
 // io::write_trajectories, which takes exo::Trajectory (core) and would need a conversion of every series; the files
 // read back with io::read_trajectories(reader, file, "/healthy").
+// Summary figures: per condition falls, mean speed and duration, and — read back from the published file — the
+// joint-angle MSE and the dissimilarity against the healthy rollouts (metrics/comparison.h, time alignment, all
+// rows), so that a run shows at once whether the corrected gait is closer to the healthy one than the
+// pathological gait (the metrics stage computes every alignment).
 #include <cstdio>
 
 #include "io/checkpoint.h"
+#include "metrics/comparison.h"
 #include "pipeline/progress.h"
 #include "pipeline/stage.h"
 #include "rl/trainer.h"
@@ -128,6 +133,18 @@ int main(int argc, char** argv) {
     w.set_attribute("/", "conditions", std::string_view("healthy pathological corrected"));
     w.commit();
     progress.finish();
+    metrics::ComparisonOptions mo;
+    mo.body_mass = healthy->model->total_mass();
+    const std::string file = ctx.output(h5);
+    const metrics::Reference ref = metrics::make_reference(io::load_trajectories(file, "/healthy"), mo);
+    for (const Condition& c : conditions) {
+      const metrics::ConditionComparison cc =
+          metrics::compare_condition(ref, io::load_trajectories(file, std::string("/") + c.name),
+                                     metrics::Alignment::kTime);
+      for (const metrics::NamedStat& s : cc.summary)
+        if (s.name == "mse" || s.name == "dissimilarity")
+          ctx.add_figure(std::string(c.name) + "_" + s.name + "_time", s.stat.mean);
+    }
     ctx.set_summary_line(summary);
   });
 }
