@@ -9,7 +9,7 @@
 // snapshot a Simbody state, so the episodes in progress at the checkpoint are restarted (rl::VecEnv::restore);
 // everything else — networks, optimisers, normalisers, RNG streams, step counts — continues exactly. SIGINT /
 // SIGTERM save a checkpoint before exiting. The declared outputs (policy .ckpt and log.csv) are published only at
-// the end, atomically.
+// the end, atomically; work/ is then removed, so a forced rerun of a finished stage trains afresh.
 #include <cstdio>
 #include <filesystem>
 
@@ -105,6 +105,8 @@ int main(int argc, char** argv) {
     rl::Snapshot s = trainer.snapshot();
     io::save_checkpoint(ctx.output(find_output(ctx.spec(), ".ckpt")), {s.arrays, s.texts});
     io::write_file_atomic(ctx.output(find_output(ctx.spec(), ".csv")), io::read_file(csv));
+    /* published: the resume point has served (a forced rerun trains afresh, deterministically) */
+    fs::remove_all(work);
     progress.finish();
     ctx.add_figure("steps", static_cast<double>(trainer.steps()));
     ctx.add_figure("iterations", static_cast<double>(trainer.iteration()));

@@ -81,6 +81,7 @@ TEST(TrainStage, ResumesAfterAnInterruptionAndEvaluates) {
   };
   for (std::size_t r = 1; r <= done_rows; ++r) EXPECT_EQ(strip_time(log[r]), strip_time(ref_log[r])) << r;
   EXPECT_TRUE(fs::exists(train_dir + "/policy.ckpt"));
+  EXPECT_FALSE(fs::exists(train_dir + "/work"));  // the resume point is dropped once the outputs are published
 
   /* evaluate on the trained policy: 3 conditions × 2 rollouts with the same seeds */
   const auto ev = run_command(bin("exo-evaluate") + common);
