@@ -5,6 +5,9 @@
 //   bench_train_throughput [--envs N] [--threads T] [--n-steps S] [--iterations I] [--hidden H] [--epochs E]
 // Defaults: 8 envs on 2 threads, n_steps 256, 3 iterations, the paper's 512×512 networks, 10 epochs, minibatch
 // 512. Prints figures; not a test.
+#include <time.h>
+
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -24,6 +27,14 @@ using Clock = std::chrono::steady_clock;
 namespace {
 
 double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+/* CPU time of the whole process (all threads) [s]: on a shared, loaded machine wall time says little, CPU time
+   per step is what the loop costs */
+double cpu_s() {
+  timespec ts;
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
 
 struct Walking {
   model::ModelSpec spec;
@@ -116,11 +127,13 @@ int main(int argc, char** argv) {
   Eigen::MatrixXd act(4, envs);
   const int sim_steps = n_steps;
   auto t0 = Clock::now();
+  double c0 = cpu_s();
   for (int t = 0; t < sim_steps; ++t) {
     for (int i = 0; i < act.size(); ++i) act.data()[i] = 0.5 * rng.normal();
     sim_env->step(act);
   }
   const double sim_s = since(t0) / (static_cast<double>(sim_steps) * envs);
+  const double sim_cpu = (cpu_s() - c0) / (static_cast<double>(sim_steps) * envs);
 
   /* the whole loop */
   auto venv = make_venv();
@@ -134,6 +147,7 @@ int main(int argc, char** argv) {
     const int reps = 2000;
     double sink = 0;
     t0 = Clock::now();
+    c0 = cpu_s();
     for (int r = 0; r < reps; ++r) {
       norm.update(obs);
       norm.normalize<float>(obs, x);
@@ -141,9 +155,11 @@ int main(int argc, char** argv) {
       sink += tr.policy().value(tr.policy_params().data(), x, ws)(0, 0);
     }
     const double inf_s = since(t0) / (static_cast<double>(reps) * envs);
+    const double inf_cpu = (cpu_s() - c0) / (static_cast<double>(reps) * envs);
     t0 = Clock::now();
+    c0 = cpu_s();
     tr.train([](const rl::Progress&, const rl::LogRow&) { return true; });
-    const double total = since(t0);
+    const double total = since(t0), total_cpu = cpu_s() - c0;
     const double steps = static_cast<double>(tr.steps());
     const double upd_s = std::max(0.0, total / steps - sim_s - inf_s);
     std::printf("bench_train_throughput: %d envs on %d threads, n_steps %d, %d iterations, hidden %d×%d, %d epochs"
@@ -156,7 +172,12 @@ int main(int argc, char** argv) {
                 100 * inf_s * steps / total, envs);
     std::printf("  updates (rest)  %8.1f us/step  %5.1f %%  (D fit, relabel, GAE, PPO epochs)\n", 1e6 * upd_s,
                 100 * upd_s * steps / total);
-    std::printf("  projected 3e7 steps: %.1f h\n", 3e7 / (steps / total) / 3600);
+    std::printf("  projected 3e7 steps: %.1f h (at this wall rate)\n", 3e7 / (steps / total) / 3600);
+    const double cpu_step = total_cpu / steps, upd_cpu = std::max(0.0, cpu_step - sim_cpu - inf_cpu);
+    std::printf("  CPU time per step (all threads): total %.1f us = simulation %.1f + inference %.1f + updates %.1f\n",
+                1e6 * cpu_step, 1e6 * sim_cpu, 1e6 * inf_cpu, 1e6 * upd_cpu);
+    std::printf("  => on %d otherwise idle cores at most %.0f env steps/s (CPU-bound, perfect scaling)\n", threads,
+                threads / cpu_step);
   }
   return 0;
 }
