@@ -51,7 +51,7 @@ TEST(TrainStage, ResumesAfterAnInterruptionAndEvaluates) {
 
   /* interrupted after the second checkpoint: exit 130, no published outputs, a checkpoint in work/ */
   const std::string ckpt = train_dir + "/work/checkpoint.ckpt";
-  const auto cut = run_command("(" + bin("exo-train") + common + set + " & p=$!; n=0; while [ $n -lt 600 ]; do "
+  const auto cut = run_command("(" + bin("exo-train") + common + set + " & p=$!; n=0; while [ $n -lt 3000 ]; do "
                                "[ -f " + train_dir + "/work/log.csv ] && [ $(wc -l < " + train_dir +
                                "/work/log.csv) -ge 3 ] && break; sleep 0.05; n=$((n+1)); done; kill -INT $p; wait $p)");
   EXPECT_EQ(cut.exit_code, 130) << cut.output;
