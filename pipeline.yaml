@@ -80,7 +80,7 @@ training:
   subject: patient
   gains: tune_healthy/gains.par
   expert: expert/expert.h5
-  reward: gail_task
+  reward: gail                                             # the paper's Table 1
   reward_configs:
     gail: {disc: 10}                                       # the paper's Table 1: discriminator only
     gail_task: {velocity: 10, grf: -3, limit: -0.1, disc: 10}
@@ -130,6 +130,7 @@ profiles:
         start: data/params/healthy_tuned.par
         reuse: true
     training:
+      reward: gail_task
       checkpoint_every: 5
       trainer:
         total_steps: 2000000
