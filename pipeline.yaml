@@ -18,6 +18,18 @@ stages:
     config: [model, subjects, controller, expert.healthy]
     inputs: [tune_healthy/gains.par]
     outputs: [expert.h5, expert.sto, gains.par]
+  tune_patient:
+    cmd: exo-tune
+    desc: GH2010 gains of the patient (hamstring l_opt × 0.8), warm-started from the healthy gains (Tutorial 5b objective)
+    config: [model, subjects, controller, tuning.patient]
+    inputs: [tune_healthy/gains.par]
+    outputs: [gains.par, tuning.h5]
+  patient:
+    cmd: exo-expert
+    desc: the patient's reflex gait without exoskeleton, N episodes at 100 Hz + .sto + gains
+    config: [model, subjects, controller, expert.patient]
+    inputs: [tune_patient/gains.par]
+    outputs: [patient.h5, patient.sto, gains.par]
   # The patient's own gains (tune_patient) are not built yet: until then the patient walks with the healthy gains
   # (it falls after ~1.4 s without help; see src/env). Switch `gains`/`patient_gains` and the inputs when it exists.
   train:
@@ -62,8 +74,19 @@ tuning:
     threads: 2
     cmaes_evaluations: 600
     cmaes_sigma_factor: 1.5
-    ceres_iterations: 2
+    ceres_iterations: 0     # paper = how data/params/healthy_tuned.par was made (CMA-ES only); Ceres: see README
     relative_step: 0.02
+  # Warm start from the healthy gains (the stage's input); `reuse: true` publishes them unchanged if they walk.
+  patient:
+    subject: patient
+    duration: 10
+    verify_duration: 10
+    target_speed: 0
+    min_velocity: 0.5
+    threads: 2
+    cmaes_evaluations: 700
+    cmaes_sigma_factor: 3
+    ceres_iterations: 0
 
 # Recorded reflex gaits (exo-expert).
 expert:
@@ -73,6 +96,14 @@ expert:
     duration: 20
     rate: 100
     offset_std: 0.005
+    require_no_fall: true
+  # The patient's reflex gait is fragile: 10 × 10 s at 0.5 mrad offset noise did not fall; at 1–2 mrad 3 of 10 fell.
+  patient:
+    subject: patient
+    episodes: 10
+    duration: 10
+    rate: 100
+    offset_std: 0.0005
     require_no_fall: true
 
 # GAIL + PPO on the exoskeleton environment (exo-train; `exo-pipeline schema` documents every key).
@@ -145,8 +176,14 @@ profiles:
         cmaes_evaluations: 0
         ceres_iterations: 1
         free: [S00111.soleus.KF, S00011.vasti.KF, stance_load_threshold]
+      patient:
+        start: data/params/patient_tuned.par
+        reuse: true
     expert:
       healthy:
+        episodes: 2
+        duration: 5
+      patient:
         episodes: 2
         duration: 5
     training:
