@@ -1,12 +1,12 @@
-// exo-tune: tunes the GH2010 reflex gains of one subject (a `tuning.<run>` section) with src/tune — CMA-ES seed,
-// then Ceres — from a .par start point, verifies the result with a longer rollout and publishes gains.par and
-// tuning.h5 (gains, objective terms, Ceres summary in the provenance) only when the solve is usable and the gait
-// walks (exit 1 otherwise, nothing published).
+// exo-tune: tunes the GH2010 reflex gains of one subject (a `tuning.<run>` section) with src/tune —
+// CMA-ES seed, then Ceres — from a .par start point, verifies the result with a longer rollout and
+// publishes gains.par and tuning.h5 (gains, objective terms, Ceres summary in the provenance) only
+// when the solve is usable and the gait walks (exit 1 otherwise, nothing published).
 #include <unistd.h>
 
 #include <cmath>
-#include <filesystem>
 #include <cstdio>
+#include <filesystem>
 #include <stdexcept>
 
 #include "core/node.h"
@@ -30,7 +30,8 @@ std::string fmt(const char* f, double a, double b = 0, double c = 0, double d = 
 std::string tuning_key(const pipeline::StageSpec& s) {
   for (const std::string& c : s.config)
     if (c.rfind("tuning.", 0) == 0) return c;
-  throw InputError(s.name + ".config", "exo-tune needs one tuning.<run> section, e.g. tuning.healthy");
+  throw InputError(s.name + ".config",
+                   "exo-tune needs one tuning.<run> section, e.g. tuning.healthy");
 }
 
 }  // namespace
@@ -44,21 +45,27 @@ int main(int argc, char** argv) {
     const std::string subject = t.get_string("subject", run);
     const Node* ctrl_cfg = root.find("controller");
     const std::string init_name =
-        ctrl_cfg ? ctrl_cfg->get_string("initial_state", "InitStateH0918Gait10ActA") : "InitStateH0918Gait10ActA";
+        ctrl_cfg ? ctrl_cfg->get_string("initial_state", "InitStateH0918Gait10ActA")
+                 : "InitStateH0918Gait10ActA";
 
     const model::ModelSpec spec = stages::load_subject_model(root, ctx.config().base_dir, subject);
     const sim::Model model(spec);
     const control::ControllerSpec ctrl = gait::make_controller(model);
-    const model::InitialState& init = stages::find_init(spec, init_name, "controller.initial_state");
+    const model::InitialState& init =
+        stages::find_init(spec, init_name, "controller.initial_state");
 
     /* the start: tuning.<run>.start, else the first declared .par input, else controller.params */
     std::string start;
-    if (const Node* s = t.find("start")) start = stages::config_path(ctx.config().base_dir, s->as_string());
+    if (const Node* s = t.find("start"))
+      start = stages::config_path(ctx.config().base_dir, s->as_string());
     for (const std::string& in : ctx.spec().inputs)
-      if (start.empty() && in.size() > 4 && in.substr(in.size() - 4) == ".par") start = ctx.input(in);
+      if (start.empty() && in.size() > 4 && in.substr(in.size() - 4) == ".par")
+        start = ctx.input(in);
     if (start.empty() && ctrl_cfg && ctrl_cfg->find("params"))
       start = stages::config_path(ctx.config().base_dir, ctrl_cfg->at("params").as_string());
-    if (start.empty()) throw InputError(key + ".start", "no start gains: set start, a .par input or controller.params");
+    if (start.empty())
+      throw InputError(key + ".start",
+                       "no start gains: set start, a .par input or controller.params");
     const control::ReflexGains start_gains = stages::load_gains(ctrl.layout, start);
 
     tune::TuneOptions o;
@@ -82,18 +89,21 @@ int main(int argc, char** argv) {
     pipeline::Progress progress("exo-tune " + run, planned, "rollouts");
     o.progress = [&](const tune::TuneProgress& p) {
       progress.update(std::min<double>(p.evaluations, planned),
-                      p.phase + " iteration " + std::to_string(p.iteration) + ", " + std::to_string(p.evaluations) +
-                          " rollouts, best cost " + fmt("%.4g", p.best_cost) + ", speed " +
-                          fmt("%.3f m/s", p.best_speed));
+                      p.phase + " iteration " + std::to_string(p.iteration) + ", " +
+                          std::to_string(p.evaluations) + " rollouts, best cost " +
+                          fmt("%.4g", p.best_cost) + ", speed " + fmt("%.3f m/s", p.best_speed));
     };
     o.stop = [&] { return ctx.stop_requested(); };
 
-    /* c-cmaes writes actparcmaes.par into the working directory (src/sim/cmaes.h): keep it in the run folder */
+    /* c-cmaes writes actparcmaes.par into the working directory (src/sim/cmaes.h): keep it in the
+     * run folder */
     const std::string dir = ctx.dir();
     std::filesystem::create_directories(dir);
-    if (o.cmaes_evaluations > 0 && chdir(dir.c_str()) != 0) throw std::runtime_error("cannot enter " + dir);
+    if (o.cmaes_evaluations > 0 && chdir(dir.c_str()) != 0)
+      throw std::runtime_error("cannot enter " + dir);
     const tune::TuneResult r = tune::tune_gains(model, ctrl, start_gains, init, o);
-    progress.finish("best cost " + fmt("%.4g", r.final.terms.total) + ", speed " + fmt("%.3f m/s", r.final.average_speed));
+    progress.finish("best cost " + fmt("%.4g", r.final.terms.total) + ", speed " +
+                    fmt("%.3f m/s", r.final.average_speed));
     ctx.throw_if_stopped();
 
     /* verification: the published gains must walk verify_duration without falling */
@@ -113,10 +123,12 @@ int main(int argc, char** argv) {
     ctx.add_figure("verify_fell", v.failed() ? "true" : "false");
     if (!r.ceres_usable) throw std::runtime_error("Ceres solution unusable: " + r.ceres_brief);
     if (v.failed())
-      throw std::runtime_error(std::string("tuned gains do not walk: ") + sim::to_string(v.status) + " at t = " +
-                               fmt("%.3f s", v.end_time) + " of " + fmt("%.1f s", vo.duration));
+      throw std::runtime_error(std::string("tuned gains do not walk: ") + sim::to_string(v.status) +
+                               " at t = " + fmt("%.3f s", v.end_time) + " of " +
+                               fmt("%.1f s", vo.duration));
     if (target > 0 && tol > 0 && std::abs(v_speed - target) > tol)
-      throw std::runtime_error("speed " + fmt("%.3f", v_speed) + " m/s outside " + fmt("%.2f ± %.2f", target, tol));
+      throw std::runtime_error("speed " + fmt("%.3f", v_speed) + " m/s outside " +
+                               fmt("%.2f ± %.2f", target, tol));
 
     stages::save_gains(ctrl.layout, r.gains, ctx.output("gains.par"));
     io::Provenance prov = ctx.provenance();
@@ -131,7 +143,8 @@ int main(int argc, char** argv) {
     const gait::ObjectiveTerms& m = r.final.terms;
     w.write_vector("/objective", {m.gait, m.effort, m.ankle, m.knee, m.grf, m.speed, m.total}, "1");
     w.set_attribute("/objective", "columns", "gait effort ankle knee grf speed total");
-    w.set_attribute("/", "ceres_summary", r.ceres_ran ? r.ceres_report : std::string("Ceres not run"));
+    w.set_attribute("/", "ceres_summary",
+                    r.ceres_ran ? r.ceres_report : std::string("Ceres not run"));
     w.set_attribute("/", "ceres_brief", r.ceres_brief);
     w.set_attribute("/", "start_gains", start);
     w.set_attribute("/", "reused_unchanged", static_cast<std::int64_t>(reuse ? 1 : 0));
@@ -139,7 +152,8 @@ int main(int argc, char** argv) {
     w.set_attribute("/", "verify_duration", v.end_time);
     stages::write_episode(w, "/verification", v.trajectory, 0, v.failed(), v.end_time);
     w.commit();
-    ctx.set_summary_line(run + ": cost " + fmt("%.4g → %.4g", r.initial.terms.total, r.final.terms.total) +
+    ctx.set_summary_line(run + ": cost " +
+                         fmt("%.4g → %.4g", r.initial.terms.total, r.final.terms.total) +
                          ", walks " + fmt("%.1f s at %.3f m/s", v.end_time, v_speed) + ", " +
                          std::to_string(r.evaluations) + " rollouts");
   });

@@ -1,20 +1,21 @@
-// Shared loading for the gait stage executables (exo-walk, exo-tune, exo-expert): the model of a named subject of
-// pipeline.yaml, the GH2010 gains of a .par file (io::ParEntry → control::ParamValue), and back.
+// Shared loading for the gait stage executables (exo-walk, exo-tune, exo-expert): the model of a
+// named subject of pipeline.yaml, the GH2010 gains of a .par file (io::ParEntry →
+// control::ParamValue), and back.
 #pragma once
 
 #include <string>
 #include <vector>
 
 #include "control/gh2010.h"
-#include "gait/trajectory.h"
-#include "io/hdf5.h"
-#include "io/sto.h"
-#include "sim/sim.h"
 #include "core/error.h"
 #include "core/node.h"
+#include "gait/trajectory.h"
+#include "io/hdf5.h"
 #include "io/par.h"
+#include "io/sto.h"
 #include "io/yaml.h"
 #include "model/model_spec.h"
+#include "sim/sim.h"
 
 namespace exo::stages {
 
@@ -28,14 +29,16 @@ inline model::ModelSpec load_subject_model(const Node& root, const std::string& 
   const Node* subjects = root.find("subjects");
   const Node* s = subjects ? subjects->find(subject) : nullptr;
   if (!s) throw InputError("subjects." + subject, "no such subject in the config");
-  /* the config's subject carries a `desc` the model's subject reader does not know: pass only the scalings */
+  /* the config's subject carries a `desc` the model's subject reader does not know: pass only the
+   * scalings */
   Node scalings = Node::make_map(s->mark(), s->path());
   if (const Node* m = s->find("muscles")) scalings.set("muscles", *m);
   return model::apply_subject(spec, model::make_subject_spec(scalings));
 }
 
 /// Gains from a .par file's `best` column (must cover the layout exactly).
-inline control::ReflexGains load_gains(const control::ParamLayout& layout, const std::string& path) {
+inline control::ReflexGains load_gains(const control::ParamLayout& layout,
+                                       const std::string& path) {
   std::vector<control::ParamValue> values;
   for (const io::ParEntry& e : io::load_par_file(path)) values.push_back({e.name, e.best, e.mark});
   return control::make_gains(layout, values, path);
@@ -47,26 +50,29 @@ inline void save_gains(const control::ParamLayout& layout, const control::Reflex
   std::vector<io::ParEntry> entries;
   const std::vector<control::ParamValue> named = control::named_values(layout, gains);
   for (std::size_t i = 0; i < named.size(); ++i)
-    entries.push_back({named[i].name, named[i].value, named[i].value, i < stds.size() ? stds[i] : 0.0, {}});
+    entries.push_back(
+        {named[i].name, named[i].value, named[i].value, i < stds.size() ? stds[i] : 0.0, {}});
   io::save_par_file(path, entries);
 }
 
-/// Writes one episode in DESIGN.md's trajectory layout: a group with every series as a 2-D dataset (units,
-/// columns) and the attributes seed, fell, duration.
-inline void write_episode(io::H5Writer& w, const std::string& group, const gait::Trajectory& t, std::uint64_t seed,
-                          bool fell, double duration) {
+/// Writes one episode in DESIGN.md's trajectory layout: a group with every series as a 2-D dataset
+/// (units, columns) and the attributes seed, fell, duration.
+inline void write_episode(io::H5Writer& w, const std::string& group, const gait::Trajectory& t,
+                          std::uint64_t seed, bool fell, double duration) {
   w.create_group(group);
   for (const gait::Series* s : t.all())
-    w.write_matrix(group + "/" + s->name, s->rows(), s->cols(), s->values.data(), s->unit, s->columns);
+    w.write_matrix(group + "/" + s->name, s->rows(), s->cols(), s->values.data(), s->unit,
+                   s->columns);
   w.set_attribute(group, "seed", static_cast<std::int64_t>(seed));
   w.set_attribute(group, "fell", static_cast<std::int64_t>(fell ? 1 : 0));
   w.set_attribute(group, "duration", duration);
 }
 
 /// An OpenSim .sto table of one episode: every coordinate's value and speed (radians,
-/// `/jointset/<joint>/<coord>/value|speed`) and every muscle's activation (`/forceset/<muscle>/activation`), so
-/// it opens in OpenSim or SCONE Studio.
-inline io::StoTable make_sto(const model::ModelSpec& spec, const gait::Trajectory& t, const std::string& name) {
+/// `/jointset/<joint>/<coord>/value|speed`) and every muscle's activation
+/// (`/forceset/<muscle>/activation`), so it opens in OpenSim or SCONE Studio.
+inline io::StoTable make_sto(const model::ModelSpec& spec, const gait::Trajectory& t,
+                             const std::string& name) {
   io::StoTable s;
   s.name = name;
   auto joint_of = [&](const std::string& c) {
@@ -74,9 +80,12 @@ inline io::StoTable make_sto(const model::ModelSpec& spec, const gait::Trajector
       if (k.name == c) return k.joint;
     return std::string("unknown");
   };
-  for (const char* c : sim::kCoordinateNames) s.columns.push_back("/jointset/" + joint_of(c) + "/" + c + "/value");
-  for (const char* c : sim::kCoordinateNames) s.columns.push_back("/jointset/" + joint_of(c) + "/" + c + "/speed");
-  for (const std::string& m : t.activation.columns) s.columns.push_back("/forceset/" + m + "/activation");
+  for (const char* c : sim::kCoordinateNames)
+    s.columns.push_back("/jointset/" + joint_of(c) + "/" + c + "/value");
+  for (const char* c : sim::kCoordinateNames)
+    s.columns.push_back("/jointset/" + joint_of(c) + "/" + c + "/speed");
+  for (const std::string& m : t.activation.columns)
+    s.columns.push_back("/forceset/" + m + "/activation");
   s.time = t.time.column(0);
   for (std::size_t r = 0; r < t.rows(); ++r) {
     for (std::size_t c = 0; c < t.q.cols(); ++c) s.values.push_back(t.q.at(r, c));

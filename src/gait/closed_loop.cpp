@@ -27,7 +27,9 @@ std::vector<double> spec_q(const SensorMap& map, const sim::StepOutputs& out) {
   return q;
 }
 
-double norm3(const std::array<double, 3>& v) { return std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]); }
+double norm3(const std::array<double, 3>& v) {
+  return std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+}
 
 }  // namespace
 
@@ -39,10 +41,12 @@ SensorMap make_sensor_map(const model::ModelSpec& spec, double body_weight) {
   m.pelvis_com = spec.bodies[m.pelvis].com;
   m.calcn_com = {spec.bodies[m.calcn[0]].com, spec.bodies[m.calcn[1]].com};
   if (spec.coordinates.size() != static_cast<std::size_t>(sim::kNumCoords))
-    throw InputError(spec.name, "expected 9 coordinates, got " + std::to_string(spec.coordinates.size()));
+    throw InputError(spec.name,
+                     "expected 9 coordinates, got " + std::to_string(spec.coordinates.size()));
   for (const model::Coordinate& c : spec.coordinates) {
     const int s = obs_slot(c.name);
-    if (s < 0) throw InputError(spec.name, "coordinate \"" + c.name + "\" is not one of the 9 of H0914");
+    if (s < 0)
+      throw InputError(spec.name, "coordinate \"" + c.name + "\" is not one of the 9 of H0914");
     m.spec_to_obs.push_back(static_cast<std::size_t>(s));
   }
   m.body_weight = body_weight;
@@ -58,31 +62,37 @@ std::array<double, 2> compute_foot_x(const model::ModelSpec& spec, const SensorM
   return x;
 }
 
-std::array<control::LegGaitInput, 2> compute_leg_inputs(const model::ModelSpec& spec, const SensorMap& map,
+std::array<control::LegGaitInput, 2> compute_leg_inputs(const model::ModelSpec& spec,
+                                                        const SensorMap& map,
                                                         const sim::StepOutputs& out) {
   const std::vector<model::BodyPose> poses = model::compute_body_poses(spec, spec_q(map, out));
   const double pelvis_x = model::to_ground(poses[map.pelvis], map.pelvis_com)[0];
   std::array<control::LegGaitInput, 2> legs{};
   for (int leg = 0; leg < 2; ++leg) {
     legs[leg].load = norm3(leg == 0 ? out.grf_r : out.grf_l) / map.body_weight;
-    legs[leg].sagittal_pos = model::to_ground(poses[map.calcn[leg]], map.calcn_com[leg])[0] - pelvis_x;
+    legs[leg].sagittal_pos =
+        model::to_ground(poses[map.calcn[leg]], map.calcn_com[leg])[0] - pelvis_x;
   }
   return legs;
 }
 
-void compute_controller_input(const model::ModelSpec& spec, const SensorMap& map, const sim::StepOutputs& out,
-                              std::vector<control::MuscleSensors>& muscles, control::ControllerInput& input) {
+void compute_controller_input(const model::ModelSpec& spec, const SensorMap& map,
+                              const sim::StepOutputs& out,
+                              std::vector<control::MuscleSensors>& muscles,
+                              control::ControllerInput& input) {
   const std::size_t n = out.force.size();
   EXO_DEMAND(out.norm_length.size() == n && out.norm_velocity.size() == n, "muscle sensor sizes");
   muscles.resize(n);
-  for (std::size_t i = 0; i < n; ++i) muscles[i] = {out.force[i], out.norm_length[i], out.norm_velocity[i]};
+  for (std::size_t i = 0; i < n; ++i)
+    muscles[i] = {out.force[i], out.norm_length[i], out.norm_velocity[i]};
   input.time = out.time;
   input.muscles = muscles;
   input.legs = compute_leg_inputs(spec, map, out);
   constexpr int kTilt = 0, kKneeR = 4, kKneeL = 7;
   input.pelvis_tilt = {out.observation[kTilt], out.observation[sim::kNumCoords + kTilt]};
-  input.knee_angle = {control::DofSensors{out.observation[kKneeR], out.observation[sim::kNumCoords + kKneeR]},
-                      control::DofSensors{out.observation[kKneeL], out.observation[sim::kNumCoords + kKneeL]}};
+  input.knee_angle = {
+      control::DofSensors{out.observation[kKneeR], out.observation[sim::kNumCoords + kKneeR]},
+      control::DofSensors{out.observation[kKneeL], out.observation[sim::kNumCoords + kKneeL]}};
 }
 
 control::ControllerSpec make_controller(const sim::Model& model) {
@@ -98,7 +108,8 @@ std::array<double, sim::kNumCoords> make_offsets(const control::ControllerSpec& 
                                                  const control::ReflexGains& gains,
                                                  const std::array<double, sim::kNumCoords>& extra) {
   std::array<double, sim::kNumCoords> off = extra;
-  for (const control::CoordinateOffset& o : control::initial_state_offsets(controller.layout, gains)) {
+  for (const control::CoordinateOffset& o :
+       control::initial_state_offsets(controller.layout, gains)) {
     const int s = obs_slot(o.coordinate);
     if (s < 0) throw InputError(o.coordinate + ".offset", "not a coordinate of the model");
     off[static_cast<std::size_t>(s)] += o.offset;
@@ -132,7 +143,8 @@ void record(Trajectory& t, const sim::StepOutputs& o, const std::array<double, 2
   t.norm_velocity.append(o.norm_velocity);
   t.limit_torque.append(o.limit_torque);
   t.exo_torque.append(o.exo_torque);
-  const std::array<double, 2> gs = {static_cast<double>(rs.legs[0]), static_cast<double>(rs.legs[1])};
+  const std::array<double, 2> gs = {static_cast<double>(rs.legs[0]),
+                                    static_cast<double>(rs.legs[1])};
   t.gait_state.append(gs);
 }
 
@@ -168,7 +180,8 @@ RolloutResult rollout(const sim::Model& model, const control::ControllerSpec& co
     compute_controller_input(spec, map, data.outputs(), sensors, in);
     control::compute_excitations(controller, gains, in, rs, u);
     if (options.activations_from_controller) {
-      /* SCONE: re-equilibrate with the controller's t = 0 excitations, then its t = 0 sample is replaced */
+      /* SCONE: re-equilibrate with the controller's t = 0 excitations, then its t = 0 sample is
+       * replaced */
       ro.activations = u;
       res.status = sim::reset(data, pose, ro);
       if (res.status == sim::SimStatus::kOk) {

@@ -1,6 +1,7 @@
-// The closed reflex loop of SCONE's gait scenarios: every control step the simulator's sensors are mapped onto
-// the GH2010 controller's inputs (model-spec §1.6, §2.3), the controller's excitations are held over the next
-// control step, and the whole episode is recorded (SCONE SimulationObjective with ControllerGH2010v12).
+// The closed reflex loop of SCONE's gait scenarios: every control step the simulator's sensors are
+// mapped onto the GH2010 controller's inputs (model-spec §1.6, §2.3), the controller's excitations
+// are held over the next control step, and the whole episode is recorded (SCONE SimulationObjective
+// with ControllerGH2010v12).
 #pragma once
 
 #include <array>
@@ -18,45 +19,56 @@ namespace exo::gait {
 
 /// What the sensor mapping needs of a model, resolved once (body indices and COMs of the spec).
 struct SensorMap {
-  std::size_t pelvis = 0;                     ///< index of "pelvis" in spec.bodies.
-  std::array<std::size_t, 2> calcn{};         ///< indices of calcn_r, calcn_l.
-  model::Vec3 pelvis_com{};                   ///< pelvis body COM in the pelvis frame [m] (pelvis alone, no torso).
-  std::array<model::Vec3, 2> calcn_com{};     ///< calcn COMs in their frames [m].
-  std::vector<std::size_t> spec_to_obs;       ///< per spec.coordinates entry, its slot in sim::kCoordinateNames.
-  double body_weight = 0;                     ///< M·|g| [N].
+  std::size_t pelvis = 0;              ///< index of "pelvis" in spec.bodies.
+  std::array<std::size_t, 2> calcn{};  ///< indices of calcn_r, calcn_l.
+  model::Vec3 pelvis_com{};  ///< pelvis body COM in the pelvis frame [m] (pelvis alone, no torso).
+  std::array<model::Vec3, 2> calcn_com{};  ///< calcn COMs in their frames [m].
+  std::vector<std::size_t>
+      spec_to_obs;         ///< per spec.coordinates entry, its slot in sim::kCoordinateNames.
+  double body_weight = 0;  ///< M·|g| [N].
 };
 
-/// The map for `spec` (throws InputError when pelvis, calcn_r, calcn_l or one of the 9 coordinates is missing).
+/// The map for `spec` (throws InputError when pelvis, calcn_r, calcn_l or one of the 9 coordinates
+/// is missing).
 SensorMap make_sensor_map(const model::ModelSpec& spec, double body_weight);
 
-/// Per leg (r, l): the controller's gait input — load = |GRF| / BW (magnitude, SCONE Leg::GetLoad) and
-/// sagittal_pos = x(calcn COM) − x(pelvis COM) in ground [m] from planar kinematics of the observed q.
-std::array<control::LegGaitInput, 2> compute_leg_inputs(const model::ModelSpec& spec, const SensorMap& map,
+/// Per leg (r, l): the controller's gait input — load = |GRF| / BW (magnitude, SCONE Leg::GetLoad)
+/// and sagittal_pos = x(calcn COM) − x(pelvis COM) in ground [m] from planar kinematics of the
+/// observed q.
+std::array<control::LegGaitInput, 2> compute_leg_inputs(const model::ModelSpec& spec,
+                                                        const SensorMap& map,
                                                         const sim::StepOutputs& out);
 
 /// x of each calcn COM in ground [m] (r, l) for the observed q.
 std::array<double, 2> compute_foot_x(const model::ModelSpec& spec, const SensorMap& map,
                                      const sim::StepOutputs& out);
 
-/// Fills the controller input at the current outputs: muscle F/L/V sensors (model muscle order), legs, pelvis tilt
-/// and knee angles with their speeds. `muscles` is resized and must outlive `input` (input.muscles views it).
-void compute_controller_input(const model::ModelSpec& spec, const SensorMap& map, const sim::StepOutputs& out,
-                              std::vector<control::MuscleSensors>& muscles, control::ControllerInput& input);
+/// Fills the controller input at the current outputs: muscle F/L/V sensors (model muscle order),
+/// legs, pelvis tilt and knee angles with their speeds. `muscles` is resized and must outlive
+/// `input` (input.muscles views it).
+void compute_controller_input(const model::ModelSpec& spec, const SensorMap& map,
+                              const sim::StepOutputs& out,
+                              std::vector<control::MuscleSensors>& muscles,
+                              control::ControllerInput& input);
 
 /// The GH2010v12 controller for the model's muscles (actuator order).
 control::ControllerSpec make_controller(const sim::Model& model);
 
-/// Options of one closed-loop episode (SCONE SimulationObjective + ModelOpenSim3 defaults of the gait scenarios).
+/// Options of one closed-loop episode (SCONE SimulationObjective + ModelOpenSim3 defaults of the
+/// gait scenarios).
 struct RolloutOptions {
-  double duration = 10;                      ///< max_duration [s].
-  int record_every = 1;                      ///< record every n-th control step (1: 200 Hz, 2: 100 Hz), t = 0 too.
-  std::array<double, sim::kNumCoords> extra_offsets{};  ///< added to the gains' initial-state offsets [rad | m]
-                                                        ///< (expert episodes perturb with these).
-  double initial_load = 0.2;                 ///< vertical GRF at placement [BW] (SCONE initial_load).
-  double equilibration_activation = 0.05;    ///< SCONE initial_equilibration_activation [1].
-  bool activations_from_controller = true;   ///< SCONE initialize_activations_from_controller: re-equilibrate the
-                                             ///< fibres with the controller's t = 0 excitations.
-  /// Optional exo command per control step (kNumExo torques [N·m]) from the current outputs; empty: no torque.
+  double duration = 10;  ///< max_duration [s].
+  int record_every = 1;  ///< record every n-th control step (1: 200 Hz, 2: 100 Hz), t = 0 too.
+  std::array<double, sim::kNumCoords>
+      extra_offsets{};                     ///< added to the gains' initial-state offsets [rad | m]
+                                           ///< (expert episodes perturb with these).
+  double initial_load = 0.2;               ///< vertical GRF at placement [BW] (SCONE initial_load).
+  double equilibration_activation = 0.05;  ///< SCONE initial_equilibration_activation [1].
+  bool activations_from_controller =
+      true;  ///< SCONE initialize_activations_from_controller: re-equilibrate the
+             ///< fibres with the controller's t = 0 excitations.
+  /// Optional exo command per control step (kNumExo torques [N·m]) from the current outputs; empty:
+  /// no torque.
   std::function<void(const sim::StepOutputs&, std::span<double>)> exo_command;
   /// Optional stop check, called once per control step (true: end the episode with status kOk).
   std::function<bool()> stop;
@@ -78,18 +90,19 @@ struct RolloutResult {
   double average_speed() const;
 };
 
-/// Runs one episode: builds a SimData, sets the initial state `init` + the gains' initial-state offsets +
-/// options.extra_offsets, equilibrates and places it (sim::reset), starts the controller at t = 0 as SCONE does,
-/// then alternates controller and sim::step every control step until `duration`, a fall (COM below the sim's
-/// fall fraction of its initial height) or a numerical failure (the status says which). Deterministic.
+/// Runs one episode: builds a SimData, sets the initial state `init` + the gains' initial-state
+/// offsets + options.extra_offsets, equilibrates and places it (sim::reset), starts the controller
+/// at t = 0 as SCONE does, then alternates controller and sim::step every control step until
+/// `duration`, a fall (COM below the sim's fall fraction of its initial height) or a numerical
+/// failure (the status says which). Deterministic.
 RolloutResult rollout(const sim::Model& model, const control::ControllerSpec& controller,
                       const control::ReflexGains& gains, const model::InitialState& init,
                       const RolloutOptions& options = {});
 
-/// The sim::ResetOptions::offsets for the gains' kInitialOffset parameters (+ `extra`), in kCoordinateNames order;
-/// throws InputError for an offset on an unknown coordinate.
-std::array<double, sim::kNumCoords> make_offsets(const control::ControllerSpec& controller,
-                                                 const control::ReflexGains& gains,
-                                                 const std::array<double, sim::kNumCoords>& extra = {});
+/// The sim::ResetOptions::offsets for the gains' kInitialOffset parameters (+ `extra`), in
+/// kCoordinateNames order; throws InputError for an offset on an unknown coordinate.
+std::array<double, sim::kNumCoords> make_offsets(
+    const control::ControllerSpec& controller, const control::ReflexGains& gains,
+    const std::array<double, sim::kNumCoords>& extra = {});
 
 }  // namespace exo::gait

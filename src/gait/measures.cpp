@@ -21,7 +21,8 @@ std::size_t column_of(const Series& s, const std::string& name) {
 
 /* SCONE GaitMeasure::GetGaitDist: the mean of the two smallest of COM x and the feet's x */
 double gait_distance(const Trajectory& t, std::size_t r) {
-  std::array<double, 3> x = {t.com_position.at(r, 0), t.foot_position.at(r, 0), t.foot_position.at(r, 1)};
+  std::array<double, 3> x = {t.com_position.at(r, 0), t.foot_position.at(r, 0),
+                             t.foot_position.at(r, 1)};
   std::sort(x.begin(), x.end());
   return 0.5 * (x[0] + x[1]);
 }
@@ -59,8 +60,10 @@ GaitMeasureResult compute_gait_measure(const Trajectory& t, double body_weight, 
       const double dt = time - prev_time;
       if (dt > 0) {
         const double v = (dist - prev_dist) / dt;
-        const double p = v < o.min_velocity ? v - o.min_velocity : (v > o.max_velocity ? v - o.max_velocity : 0.0);
-        const double norm = std::clamp(1.0 - std::abs(p) / std::max(o.min_velocity, 0.1), -1.0, 1.0);
+        const double p = v < o.min_velocity ? v - o.min_velocity
+                                            : (v > o.max_velocity ? v - o.max_velocity : 0.0);
+        const double norm =
+            std::clamp(1.0 - std::abs(p) / std::max(o.min_velocity, 0.1), -1.0, 1.0);
         weighted += dt * norm;
         sum_dt += dt;
       }
@@ -111,7 +114,8 @@ double compute_limit_torque_penalty(const Trajectory& t, const std::string& coor
   return sum / static_cast<double>(n);
 }
 
-double compute_grf_penalty(const Trajectory& t, double body_weight, double max_bw, double start_time) {
+double compute_grf_penalty(const Trajectory& t, double body_weight, double max_bw,
+                           double start_time) {
   EXO_DEMAND(body_weight > 0, "body weight > 0");
   double sum = 0;
   std::size_t count = 0;
@@ -132,8 +136,9 @@ double compute_average_speed(const Trajectory& t, double start_time) {
   return dt > 0 ? (t.com_position.at(n - 1, 0) - t.com_position.at(first, 0)) / dt : 0.0;
 }
 
-std::vector<double> compute_mean_cycle(const Trajectory& t, const std::string& column, double body_weight,
-                                       double start_time, std::size_t points, double load_threshold) {
+std::vector<double> compute_mean_cycle(const Trajectory& t, const std::string& column,
+                                       double body_weight, double start_time, std::size_t points,
+                                       double load_threshold) {
   EXO_DEMAND(points >= 2 && body_weight > 0, "cycle profile options");
   const std::size_t c = column_of(t.q, column);
   std::vector<std::size_t> strikes;
@@ -168,22 +173,27 @@ double compute_rmse(const std::vector<double>& a, const std::vector<double>& b) 
 }
 
 std::vector<double> ObjectiveTerms::residuals() const {
-  return {std::sqrt(gait), std::sqrt(effort), std::sqrt(ankle), std::sqrt(knee), std::sqrt(grf), speed_residual};
+  return {std::sqrt(gait), std::sqrt(effort), std::sqrt(ankle),
+          std::sqrt(knee), std::sqrt(grf),    speed_residual};
 }
 
-std::vector<std::string> objective_term_names() { return {"gait", "effort", "ankle", "knee", "grf", "speed"}; }
+std::vector<std::string> objective_term_names() {
+  return {"gait", "effort", "ankle", "knee", "grf", "speed"};
+}
 
-ObjectiveTerms compute_objective(const Trajectory& t, double mass, double body_weight, const ObjectiveOptions& o) {
+ObjectiveTerms compute_objective(const Trajectory& t, double mass, double body_weight,
+                                 const ObjectiveOptions& o) {
   ObjectiveTerms m;
   m.raw_gait = compute_gait_measure(t, body_weight, o.max_duration, o.gait).result;
   m.gait = o.gait_weight * apply_threshold(m.raw_gait, o.gait_threshold, 0.0);
   m.cost_of_transport = compute_cost_of_transport(t, mass);
   m.effort = o.effort_weight * m.cost_of_transport;
   for (const char* side : {"_r", "_l"}) {
-    m.ankle += o.ankle_weight *
-               compute_dof_range_penalty(t, std::string("ankle_angle") + side, o.ankle_min_deg, o.ankle_max_deg);
+    m.ankle += o.ankle_weight * compute_dof_range_penalty(t, std::string("ankle_angle") + side,
+                                                          o.ankle_min_deg, o.ankle_max_deg);
     m.knee += o.knee_weight *
-              apply_threshold(compute_limit_torque_penalty(t, std::string("knee_angle") + side), o.knee_threshold, 0.0);
+              apply_threshold(compute_limit_torque_penalty(t, std::string("knee_angle") + side),
+                              o.knee_threshold, 0.0);
   }
   m.grf = o.grf_weight * compute_grf_penalty(t, body_weight, o.grf_max_bw, o.grf_start_time);
   m.average_speed = compute_average_speed(t, o.speed_start_time);

@@ -29,16 +29,24 @@ std::vector<double> Series::column(std::size_t col) const {
 }
 
 std::vector<const Series*> Trajectory::all() const {
-  return {&time,        &q,           &qdot,          &grf_r,        &grf_l,      &trunk_velocity,
-          &com_position, &com_velocity, &foot_position, &metabolic_power, &excitation, &activation,
-          &force,       &norm_length, &norm_velocity, &limit_torque, &exo_torque, &gait_state};
+  return {&time,          &q,
+          &qdot,          &grf_r,
+          &grf_l,         &trunk_velocity,
+          &com_position,  &com_velocity,
+          &foot_position, &metabolic_power,
+          &excitation,    &activation,
+          &force,         &norm_length,
+          &norm_velocity, &limit_torque,
+          &exo_torque,    &gait_state};
 }
 
 Trajectory make_trajectory(const std::vector<std::string>& muscles) {
   const std::vector<std::string> xyz = {"x", "y", "z"};
   const std::vector<std::string> coords(sim::kCoordinateNames.begin(), sim::kCoordinateNames.end());
-  const std::vector<std::string> limits(sim::kLimitCoordinateNames.begin(), sim::kLimitCoordinateNames.end());
-  const std::vector<std::string> exo(sim::kExoCoordinateNames.begin(), sim::kExoCoordinateNames.end());
+  const std::vector<std::string> limits(sim::kLimitCoordinateNames.begin(),
+                                        sim::kLimitCoordinateNames.end());
+  const std::vector<std::string> exo(sim::kExoCoordinateNames.begin(),
+                                     sim::kExoCoordinateNames.end());
   Trajectory t;
   t.time = {"time", "s", {"time"}, {}};
   t.q = {"q", "rad|m", coords, {}};

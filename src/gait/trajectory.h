@@ -1,5 +1,6 @@
-// A recorded episode as named-column time series with units (STYLE.md `Trajectory`): one Series per quantity,
-// the DESIGN.md HDF5 dataset names, rows = samples. Plain data; io writes it, gait fills it, metrics read it.
+// A recorded episode as named-column time series with units (STYLE.md `Trajectory`): one Series per
+// quantity, the DESIGN.md HDF5 dataset names, rows = samples. Plain data; io writes it, gait fills
+// it, metrics read it.
 #pragma once
 
 #include <cstddef>
@@ -28,16 +29,17 @@ struct Series {
   std::vector<double> column(std::size_t col) const;
 };
 
-/// The per-sample record of a closed-loop rollout (legs: r then l; coordinates in sim::kCoordinateNames order).
+/// The per-sample record of a closed-loop rollout (legs: r then l; coordinates in
+/// sim::kCoordinateNames order).
 struct Trajectory {
-  Series time;             ///< [s] (1 column).
-  Series q;                ///< coordinate values [rad | m].
-  Series qdot;             ///< coordinate speeds [rad/s | m/s].
-  Series grf_r, grf_l;     ///< ground reaction force on each foot, ground frame x, y, z [N].
-  Series trunk_velocity;   ///< torso COM velocity x, y, z [m/s].
-  Series com_position;     ///< whole-body COM x, y, z [m].
-  Series com_velocity;     ///< whole-body COM velocity x, y, z [m/s].
-  Series foot_position;    ///< calcn COM x of the right and left foot [m] (GaitMeasure step length).
+  Series time;            ///< [s] (1 column).
+  Series q;               ///< coordinate values [rad | m].
+  Series qdot;            ///< coordinate speeds [rad/s | m/s].
+  Series grf_r, grf_l;    ///< ground reaction force on each foot, ground frame x, y, z [N].
+  Series trunk_velocity;  ///< torso COM velocity x, y, z [m/s].
+  Series com_position;    ///< whole-body COM x, y, z [m].
+  Series com_velocity;    ///< whole-body COM velocity x, y, z [m/s].
+  Series foot_position;   ///< calcn COM x of the right and left foot [m] (GaitMeasure step length).
   Series metabolic_power;  ///< Wang2012 total incl. basal 1.51·M [W] (1 column).
   Series excitation;       ///< per muscle [1].
   Series activation;       ///< per muscle [1].

@@ -9,7 +9,8 @@
 namespace exo::sim {
 namespace {
 
-/* the objective as a SimTK::OptimizerSystem; objectiveFunc is const and may run on several threads */
+/* the objective as a SimTK::OptimizerSystem; objectiveFunc is const and may run on several threads
+ */
 class Objective : public SimTK::OptimizerSystem {
  public:
   Objective(const std::function<double(std::span<const double>)>& f, int n)
@@ -46,7 +47,8 @@ CmaesResult minimize_cmaes(const std::function<double(std::span<const double>)>&
   for (std::size_t i = 0; i < n; ++i) {
     if (!(lower[i] <= x0[i] && x0[i] <= upper[i]))
       throw InputError("cmaes", "x0[" + std::to_string(i) + "] outside its bounds");
-    if (!(options.sigma[i] > 0)) throw InputError("cmaes", "sigma[" + std::to_string(i) + "] must be > 0");
+    if (!(options.sigma[i] > 0))
+      throw InputError("cmaes", "sigma[" + std::to_string(i) + "] must be > 0");
   }
   if (options.max_evaluations < 1 || options.threads < 1 || options.population < 0)
     throw InputError("cmaes", "max_evaluations and threads must be ≥ 1, population ≥ 0");
@@ -59,7 +61,8 @@ CmaesResult minimize_cmaes(const std::function<double(std::span<const double>)>&
   opt.setConvergenceTolerance(1e-12);
   const int seed = static_cast<int>(options.seed % 2147483647u);
   opt.setAdvancedIntOption("seed", seed == 0 ? 1 : seed);
-  /* with a fixed seed c-cmaes is reproducible only when it never skips an eigendecomposition for time */
+  /* with a fixed seed c-cmaes is reproducible only when it never skips an eigendecomposition for
+   * time */
   opt.setAdvancedRealOption("maxTimeFractionForEigendecomposition", 1.0);
   opt.setAdvancedVectorOption("init_stepsize", to_vector(options.sigma));
   opt.setAdvancedIntOption("stopMaxFunEvals", options.max_evaluations);

@@ -27,7 +27,8 @@ struct FreeSet {
 
   control::ReflexGains expand(const control::ReflexGains& base, const double* x) const {
     control::ReflexGains g = base;
-    for (std::size_t i = 0; i < index.size(); ++i) g.values[index[i]] = std::clamp(x[i], lower[i], upper[i]);
+    for (std::size_t i = 0; i < index.size(); ++i)
+      g.values[index[i]] = std::clamp(x[i], lower[i], upper[i]);
     return g;
   }
 };
@@ -68,19 +69,28 @@ struct Best {
   }
 };
 
-/* Ceres cost: residuals of one rollout; the Jacobian by central differences, all 2n + 1 rollouts in parallel */
+/* Ceres cost: residuals of one rollout; the Jacobian by central differences, all 2n + 1 rollouts in
+ * parallel */
 class RolloutCost final : public ceres::CostFunction {
  public:
-  RolloutCost(const sim::Model& model, const control::ControllerSpec& controller, const control::ReflexGains& base,
-              const model::InitialState& init, const TuneOptions& options, const FreeSet& free,
-              std::atomic<int>& evaluations, Best& best)
-      : model_(model), controller_(controller), base_(base), init_(init), options_(options), free_(free),
-        evaluations_(evaluations), best_(best) {
+  RolloutCost(const sim::Model& model, const control::ControllerSpec& controller,
+              const control::ReflexGains& base, const model::InitialState& init,
+              const TuneOptions& options, const FreeSet& free, std::atomic<int>& evaluations,
+              Best& best)
+      : model_(model),
+        controller_(controller),
+        base_(base),
+        init_(init),
+        options_(options),
+        free_(free),
+        evaluations_(evaluations),
+        best_(best) {
     set_num_residuals(static_cast<int>(gait::objective_term_names().size()));
     mutable_parameter_block_sizes()->push_back(static_cast<int>(free.index.size()));
   }
 
-  bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override {
+  bool Evaluate(double const* const* parameters, double* residuals,
+                double** jacobians) const override {
     const double* x = parameters[0];
     const std::size_t n = free_.index.size();
     const bool jac = jacobians != nullptr && jacobians[0] != nullptr;
@@ -108,7 +118,8 @@ class RolloutCost final : public ceres::CostFunction {
     std::copy(r0.begin(), r0.end(), residuals);
     if (jac) {
       for (std::size_t i = 0; i < n; ++i) {
-        const std::vector<double> rp = ev[1 + 2 * i].terms.residuals(), rm = ev[2 + 2 * i].terms.residuals();
+        const std::vector<double> rp = ev[1 + 2 * i].terms.residuals(),
+                                  rm = ev[2 + 2 * i].terms.residuals();
         const double dx = xp[i] - xm[i];
         for (std::size_t r = 0; r < m; ++r) {
           const double d = dx > 0 ? (rp[r] - rm[r]) / dx : 0.0;
@@ -192,15 +203,18 @@ Evaluation evaluate_gains(const sim::Model& model, const control::ControllerSpec
   e.status = r.status;
   e.end_time = r.end_time;
   e.average_speed = r.average_speed();
-  e.terms = gait::compute_objective(r.trajectory, model.total_mass(), model.body_weight(), o.objective);
-  if (r.status == sim::SimStatus::kNumericalFailure || r.status == sim::SimStatus::kIntegratorFailure) {
+  e.terms =
+      gait::compute_objective(r.trajectory, model.total_mass(), model.body_weight(), o.objective);
+  if (r.status == sim::SimStatus::kNumericalFailure ||
+      r.status == sim::SimStatus::kIntegratorFailure) {
     /* a blow-up is scored like a fall at its time (the trajectory up to there is valid) */
     e.terms.total = std::isfinite(e.terms.total) ? e.terms.total : 1e6;
   }
   return e;
 }
 
-std::vector<Evaluation> evaluate_many(const sim::Model& model, const control::ControllerSpec& controller,
+std::vector<Evaluation> evaluate_many(const sim::Model& model,
+                                      const control::ControllerSpec& controller,
                                       const std::vector<control::ReflexGains>& points,
                                       const model::InitialState& init, const TuneOptions& options) {
   std::vector<Evaluation> out(points.size());
@@ -247,8 +261,9 @@ TuneResult tune_gains(const sim::Model& model, const control::ControllerSpec& co
     co.population = o.cmaes_population;
     co.threads = o.threads;
     for (std::size_t i = 0; i < n; ++i) co.sigma.push_back(o.cmaes_sigma_factor * free.std[i]);
-    const int lambda = o.cmaes_population > 0 ? o.cmaes_population
-                                              : 4 + static_cast<int>(std::floor(3 * std::log(static_cast<double>(n))));
+    const int lambda = o.cmaes_population > 0
+                           ? o.cmaes_population
+                           : 4 + static_cast<int>(std::floor(3 * std::log(static_cast<double>(n))));
     std::atomic<int> cma_count{0};
     std::atomic<bool> stopped{false};
     std::mutex progress_mutex;
@@ -257,7 +272,8 @@ TuneResult tune_gains(const sim::Model& model, const control::ControllerSpec& co
         stopped = true;
         return 1e30;  // finish the remaining generation cheaply; the best point is kept below
       }
-      const Evaluation e = evaluate_gains(model, controller, free.expand(initial, y.data()), init, o);
+      const Evaluation e =
+          evaluate_gains(model, controller, free.expand(initial, y.data()), init, o);
       best.offer(e);
       const int k = ++cma_count;
       ++evaluations;
@@ -297,8 +313,9 @@ TuneResult tune_gains(const sim::Model& model, const control::ControllerSpec& co
     ceres::Problem::Options po;
     po.cost_function_ownership = ceres::TAKE_OWNERSHIP;
     ceres::Problem problem(po);
-    problem.AddResidualBlock(new RolloutCost(model, controller, base, init, o, free, evaluations, best), nullptr,
-                             x.data());
+    problem.AddResidualBlock(
+        new RolloutCost(model, controller, base, init, o, free, evaluations, best), nullptr,
+        x.data());
     for (std::size_t i = 0; i < n; ++i) {
       problem.SetParameterLowerBound(x.data(), static_cast<int>(i), free.lower[i]);
       problem.SetParameterUpperBound(x.data(), static_cast<int>(i), free.upper[i]);
@@ -313,7 +330,8 @@ TuneResult tune_gains(const sim::Model& model, const control::ControllerSpec& co
     so.function_tolerance = 1e-6;
     so.gradient_tolerance = 1e-10;
     so.parameter_tolerance = 1e-8;
-    ProgressCallback cb(o, evaluations, best, evaluations.load() + o.ceres_iterations * static_cast<int>(2 * n + 2));
+    ProgressCallback cb(o, evaluations, best,
+                        evaluations.load() + o.ceres_iterations * static_cast<int>(2 * n + 2));
     so.callbacks.push_back(&cb);
     ceres::Solver::Summary summary;
     ceres::Solve(so, &problem, &summary);

@@ -1,9 +1,10 @@
-// Reflex-gain tuning (issue 4): the GH2010 parameters are fit on closed-loop rollouts (src/gait) to SCONE's gait
-// measures plus a target-speed term. An optional derivative-free CMA-ES search (sim::minimize_cmaes) seeds a
-// bounded Ceres trust-region solve on the residuals, whose Jacobian comes from central differences with a
-// relative step (the simulation's cost is noisy at small steps). All candidate simulations of a Jacobian or a
-// CMA-ES generation run on `threads` threads, each a pure function of its parameters: the same options give
-// bit-identical results for a fixed thread count (and for any thread count).
+// Reflex-gain tuning (issue 4): the GH2010 parameters are fit on closed-loop rollouts (src/gait) to
+// SCONE's gait measures plus a target-speed term. An optional derivative-free CMA-ES search
+// (sim::minimize_cmaes) seeds a bounded Ceres trust-region solve on the residuals, whose Jacobian
+// comes from central differences with a relative step (the simulation's cost is noisy at small
+// steps). All candidate simulations of a Jacobian or a CMA-ES generation run on `threads` threads,
+// each a pure function of its parameters: the same options give bit-identical results for a fixed
+// thread count (and for any thread count).
 #pragma once
 
 #include <cstdint>
@@ -29,30 +30,32 @@ struct Evaluation {
 
 /// Progress of a tuning run (for callbacks: no printing in the library).
 struct TuneProgress {
-  std::string phase;          ///< "cmaes" or "ceres".
-  int evaluations = 0;        ///< rollouts so far (both phases).
-  int max_evaluations = 0;    ///< planned rollouts (an estimate for Ceres).
-  int iteration = 0;          ///< CMA-ES generation or Ceres iteration.
-  double best_cost = 0;       ///< best total objective so far.
-  double best_speed = 0;      ///< its average speed [m/s].
+  std::string phase;        ///< "cmaes" or "ceres".
+  int evaluations = 0;      ///< rollouts so far (both phases).
+  int max_evaluations = 0;  ///< planned rollouts (an estimate for Ceres).
+  int iteration = 0;        ///< CMA-ES generation or Ceres iteration.
+  double best_cost = 0;     ///< best total objective so far.
+  double best_speed = 0;    ///< its average speed [m/s].
 };
 
 /// Options of tune_gains (Drake-style config struct with in-class defaults).
 struct TuneOptions {
-  gait::ObjectiveOptions objective;     ///< measures, weights, target speed (objective.max_duration is set to
-                                        ///< rollout.duration).
-  gait::RolloutOptions rollout;         ///< episode settings (duration: SCONE max_duration).
-  std::vector<std::string> free;        ///< names of the parameters to tune; empty: all of the layout.
-  int threads = 1;                      ///< concurrent rollouts.
-  std::uint64_t seed = 1;               ///< CMA-ES seed.
-  int cmaes_evaluations = 0;            ///< CMA-ES budget in rollouts; 0: no CMA-ES seed.
-  int cmaes_population = 0;             ///< λ; 0: 4 + ⌊3 ln n⌋.
-  double cmaes_sigma_factor = 1.0;      ///< initial σ = this × each parameter's init_std (SCONE's std).
-  int ceres_iterations = 0;             ///< Ceres trust-region iterations; 0: no Ceres solve.
-  double relative_step = 0.02;          ///< central-difference step h = relative_step · max(|x|, min_scale).
-  double min_scale = 0.05;              ///< floor of the step scale for parameters near 0.
-  std::function<void(const TuneProgress&)> progress;  ///< called after each generation / iteration (may be empty).
-  std::function<bool()> stop;           ///< true: finish early with the best point so far.
+  gait::ObjectiveOptions objective;  ///< measures, weights, target speed (objective.max_duration is
+                                     ///< set to rollout.duration).
+  gait::RolloutOptions rollout;     ///< episode settings (duration: SCONE max_duration).
+  std::vector<std::string> free;    ///< names of the parameters to tune; empty: all of the layout.
+  int threads = 1;                  ///< concurrent rollouts.
+  std::uint64_t seed = 1;           ///< CMA-ES seed.
+  int cmaes_evaluations = 0;        ///< CMA-ES budget in rollouts; 0: no CMA-ES seed.
+  int cmaes_population = 0;         ///< λ; 0: 4 + ⌊3 ln n⌋.
+  double cmaes_sigma_factor = 1.0;  ///< initial σ = this × each parameter's init_std (SCONE's std).
+  int ceres_iterations = 0;         ///< Ceres trust-region iterations; 0: no Ceres solve.
+  double relative_step =
+      0.02;                 ///< central-difference step h = relative_step · max(|x|, min_scale).
+  double min_scale = 0.05;  ///< floor of the step scale for parameters near 0.
+  std::function<void(const TuneProgress&)>
+      progress;                ///< called after each generation / iteration (may be empty).
+  std::function<bool()> stop;  ///< true: finish early with the best point so far.
 
   /// The first problem with these options, or nullopt.
   std::optional<std::string> validate() const;
@@ -60,18 +63,18 @@ struct TuneOptions {
 
 /// The outcome of tune_gains.
 struct TuneResult {
-  control::ReflexGains gains;        ///< the best gains found (all parameters; fixed ones as given).
-  Evaluation initial;                ///< the starting point.
-  Evaluation after_cmaes;            ///< after the CMA-ES seed (= initial without one).
-  Evaluation final;                  ///< the returned gains.
-  int evaluations = 0;               ///< rollouts in total.
-  int cmaes_evaluations = 0;         ///< of which CMA-ES.
-  bool ceres_ran = false;            ///< whether a Ceres solve ran.
-  bool ceres_usable = false;         ///< Ceres Summary::IsSolutionUsable() (true when Ceres did not run).
-  int ceres_iterations = 0;          ///< iterations Ceres reports.
-  std::string ceres_report;          ///< Ceres Summary::FullReport() (empty when Ceres did not run).
-  std::string ceres_brief;           ///< Ceres Summary::BriefReport().
-  bool stopped = false;              ///< the stop callback ended the run early.
+  control::ReflexGains gains;  ///< the best gains found (all parameters; fixed ones as given).
+  Evaluation initial;          ///< the starting point.
+  Evaluation after_cmaes;      ///< after the CMA-ES seed (= initial without one).
+  Evaluation final;            ///< the returned gains.
+  int evaluations = 0;         ///< rollouts in total.
+  int cmaes_evaluations = 0;   ///< of which CMA-ES.
+  bool ceres_ran = false;      ///< whether a Ceres solve ran.
+  bool ceres_usable = false;   ///< Ceres Summary::IsSolutionUsable() (true when Ceres did not run).
+  int ceres_iterations = 0;    ///< iterations Ceres reports.
+  std::string ceres_report;    ///< Ceres Summary::FullReport() (empty when Ceres did not run).
+  std::string ceres_brief;     ///< Ceres Summary::BriefReport().
+  bool stopped = false;        ///< the stop callback ended the run early.
 };
 
 /// Evaluates one parameter vector: a rollout and its objective.
@@ -79,13 +82,16 @@ Evaluation evaluate_gains(const sim::Model& model, const control::ControllerSpec
                           const control::ReflexGains& gains, const model::InitialState& init,
                           const TuneOptions& options);
 
-/// Tunes `initial` (within the layout's bounds; throws InputError for an unknown free name or invalid options).
+/// Tunes `initial` (within the layout's bounds; throws InputError for an unknown free name or
+/// invalid options).
 TuneResult tune_gains(const sim::Model& model, const control::ControllerSpec& controller,
                       const control::ReflexGains& initial, const model::InitialState& init,
                       const TuneOptions& options);
 
-/// Evaluates `points` (each a full gains vector) on `threads` threads, results in input order (deterministic).
-std::vector<Evaluation> evaluate_many(const sim::Model& model, const control::ControllerSpec& controller,
+/// Evaluates `points` (each a full gains vector) on `threads` threads, results in input order
+/// (deterministic).
+std::vector<Evaluation> evaluate_many(const sim::Model& model,
+                                      const control::ControllerSpec& controller,
                                       const std::vector<control::ReflexGains>& points,
                                       const model::InitialState& init, const TuneOptions& options);
 

@@ -14,12 +14,14 @@ namespace {
 constexpr double kTol = 1e-12;
 
 model::ModelSpec load_spec() {
-  return model::make_model_spec(io::load_yaml_file(std::string(EXO_SOURCE_DIR) + "/data/models/h0914v3.yaml"));
+  return model::make_model_spec(
+      io::load_yaml_file(std::string(EXO_SOURCE_DIR) + "/data/models/h0914v3.yaml"));
 }
 
 control::ReflexGains init_gains(const control::ControllerSpec& c) {
   std::vector<control::ParamValue> v;
-  for (const io::ParEntry& e : io::load_par_file(std::string(EXO_SOURCE_DIR) + "/data/params/gh2010_init.par"))
+  for (const io::ParEntry& e :
+       io::load_par_file(std::string(EXO_SOURCE_DIR) + "/data/params/gh2010_init.par"))
     v.push_back({e.name, e.best, e.mark});
   return control::make_gains(c.layout, v, "gh2010_init.par");
 }
@@ -43,8 +45,9 @@ TEST(ClosedLoop, LegInputsMatchHandKinematics) {
   const auto legs = compute_leg_inputs(spec, map, out);
   EXPECT_NEAR(legs[0].load, 500.0 / bw, kTol);
   EXPECT_EQ(legs[1].load, 0.0);
-  /* pelvis COM (−0.0707, 0) and hip (−0.0707, −0.0661) in the pelvis frame: hip − COM = R(tilt)(0, −0.0661);
-     calcn COM from the hip at zero angles: (−0.04877 + 0.1, −0.396 − 0.43 − 0.04195 + 0.03) */
+  /* pelvis COM (−0.0707, 0) and hip (−0.0707, −0.0661) in the pelvis frame: hip − COM = R(tilt)(0,
+     −0.0661); calcn COM from the hip at zero angles: (−0.04877 + 0.1, −0.396 − 0.43 − 0.04195 +
+     0.03) */
   const double hip_dx = rx(tilt, 0, -0.0661);
   const double right = hip_dx + rx(tilt + hip_r, 0.05123, -0.83795);
   const double left = hip_dx + rx(tilt, 0, -0.396) + rx(tilt + knee_l, 0.05123, -0.44195);
@@ -101,8 +104,9 @@ TEST(ClosedLoop, PlacementLoadSeenByTheController) {
   const model::ModelSpec spec = load_spec();
   const sim::Model model(spec);
   sim::SimData data(model);
-  ASSERT_EQ(sim::reset(data, sim::make_pose(spec, *model::find_initial_state(spec, "InitStateGait10"))),
-            sim::SimStatus::kOk);
+  ASSERT_EQ(
+      sim::reset(data, sim::make_pose(spec, *model::find_initial_state(spec, "InitStateGait10"))),
+      sim::SimStatus::kOk);
   const SensorMap map = make_sensor_map(spec, model.body_weight());
   const auto legs = compute_leg_inputs(spec, map, data.outputs());
   /* placed at 0.2 BW vertical load (bisection to ~10 %); |GRF| ≥ the vertical part */
@@ -112,17 +116,20 @@ TEST(ClosedLoop, PlacementLoadSeenByTheController) {
 }
 
 TEST(ClosedLoop, SagittalPositionAgreesWithSimbodyComs) {
-  /* cross-check: planar kinematics of the observed q vs the sim's own pelvis and calcn COMs (Simbody) */
+  /* cross-check: planar kinematics of the observed q vs the sim's own pelvis and calcn COMs
+   * (Simbody) */
   const model::ModelSpec spec = load_spec();
   const sim::Model model(spec);
   sim::SimData data(model);
-  ASSERT_EQ(sim::reset(data, sim::make_pose(spec, *model::find_initial_state(spec, "InitStateH0918Gait10ActA"))),
+  ASSERT_EQ(sim::reset(data, sim::make_pose(spec, *model::find_initial_state(
+                                                      spec, "InitStateH0918Gait10ActA"))),
             sim::SimStatus::kOk);
   const sim::StepOutputs& o = data.outputs();
   const auto legs = compute_leg_inputs(spec, make_sensor_map(spec, model.body_weight()), o);
   EXPECT_NEAR(legs[0].sagittal_pos, o.foot_com_r[0] - o.pelvis_com[0], 1e-9);
   EXPECT_NEAR(legs[1].sagittal_pos, o.foot_com_l[0] - o.pelvis_com[0], 1e-9);
-  EXPECT_GT(std::abs(legs[0].sagittal_pos - legs[1].sagittal_pos), 0.05);  // the legs are apart in this state
+  EXPECT_GT(std::abs(legs[0].sagittal_pos - legs[1].sagittal_pos),
+            0.05);  // the legs are apart in this state
 }
 
 TEST(ClosedLoop, ShortRolloutIsBitIdenticalTwice) {
@@ -142,7 +149,9 @@ TEST(ClosedLoop, ShortRolloutIsBitIdenticalTwice) {
   ASSERT_EQ(sa.size(), sb.size());
   for (std::size_t i = 0; i < sa.size(); ++i) {
     ASSERT_EQ(sa[i]->values.size(), sb[i]->values.size()) << sa[i]->name;
-    EXPECT_EQ(std::memcmp(sa[i]->values.data(), sb[i]->values.data(), sa[i]->values.size() * sizeof(double)), 0)
+    EXPECT_EQ(std::memcmp(sa[i]->values.data(), sb[i]->values.data(),
+                          sa[i]->values.size() * sizeof(double)),
+              0)
         << sa[i]->name;
     EXPECT_EQ(sa[i]->values.size(), a.trajectory.rows() * sa[i]->cols()) << sa[i]->name;
   }
@@ -164,8 +173,8 @@ TEST(ClosedLoop, InitialGuessWalksTwoSeconds) {
   const control::ControllerSpec c = make_controller(model);
   RolloutOptions o;
   o.duration = 2.0;
-  const RolloutResult r =
-      rollout(model, c, init_gains(c), *model::find_initial_state(spec, "InitStateH0918Gait10ActA"), o);
+  const RolloutResult r = rollout(model, c, init_gains(c),
+                                  *model::find_initial_state(spec, "InitStateH0918Gait10ActA"), o);
   EXPECT_EQ(r.status, sim::SimStatus::kOk);
   EXPECT_GT(r.average_speed(), 0.5);
   /* both legs pass through stance (state 0) and swing (state 3) */
@@ -186,10 +195,12 @@ TEST(ClosedLoop, AFallEndsTheEpisodeWithItsStatus) {
   control::ReflexGains g = init_gains(c);
   for (std::size_t i = 0; i < g.values.size(); ++i)
     if (c.layout.params[i].role == control::ParamRole::kController && i != c.stance_load_threshold)
-      g.values[i] = std::clamp(0.0, c.layout.params[i].lower, c.layout.params[i].upper);  // limp: no reflexes
+      g.values[i] =
+          std::clamp(0.0, c.layout.params[i].lower, c.layout.params[i].upper);  // limp: no reflexes
   RolloutOptions o;
   o.duration = 5.0;
-  const RolloutResult r = rollout(model, c, g, *model::find_initial_state(spec, "InitStateH0918Gait10ActA"), o);
+  const RolloutResult r =
+      rollout(model, c, g, *model::find_initial_state(spec, "InitStateH0918Gait10ActA"), o);
   EXPECT_EQ(r.status, sim::SimStatus::kFell);
   EXPECT_TRUE(r.failed());
   EXPECT_LT(r.end_time, 5.0);

@@ -12,9 +12,10 @@ constexpr double kTol = 1e-12;
 /* n samples at spacing dt; everything 0 until filled in */
 Trajectory blank(std::size_t n, double dt) {
   Trajectory t = make_trajectory({"m_r", "m_l"});
-  for (auto* s : {&t.time, &t.q, &t.qdot, &t.grf_r, &t.grf_l, &t.trunk_velocity, &t.com_position, &t.com_velocity,
-                  &t.foot_position, &t.metabolic_power, &t.excitation, &t.activation, &t.force, &t.norm_length,
-                  &t.norm_velocity, &t.limit_torque, &t.exo_torque, &t.gait_state})
+  for (auto* s :
+       {&t.time, &t.q, &t.qdot, &t.grf_r, &t.grf_l, &t.trunk_velocity, &t.com_position,
+        &t.com_velocity, &t.foot_position, &t.metabolic_power, &t.excitation, &t.activation,
+        &t.force, &t.norm_length, &t.norm_velocity, &t.limit_torque, &t.exo_torque, &t.gait_state})
     s->values.assign(n * s->cols(), 0.0);
   for (std::size_t r = 0; r < n; ++r) t.time.values[r] = static_cast<double>(r) * dt;
   return t;
@@ -40,7 +41,8 @@ TEST(Measures, CostOfTransportIsEnergyPerMassAndDistance) {
     set(t.com_position, r, "x", 0.75 * static_cast<double>(r));  // 3 m in 2 s
   }
   EXPECT_NEAR(compute_cost_of_transport(t, 50), 200.0 / (50 * 3), kTol);
-  /* a ramp in power is integrated with trapezoids: ∫ over [0, 2] of 100 r = 0, 50, ..., 200 → 200 J */
+  /* a ramp in power is integrated with trapezoids: ∫ over [0, 2] of 100 r = 0, 50, ..., 200 → 200 J
+   */
   for (std::size_t r = 0; r < 5; ++r) t.metabolic_power.values[r] = 50.0 * static_cast<double>(r);
   EXPECT_NEAR(compute_cost_of_transport(t, 50), 200.0 / (50 * 3), kTol);
   /* less than 1 m travelled: divided by 1 m */
@@ -65,14 +67,14 @@ TEST(Measures, KneeLimitTorqueAndGrf) {
   const double bw = 100;
   set(t.grf_r, 0, "y", 300);  // before start_time: ignored
   set(t.grf_r, 1, "y", 120);
-  set(t.grf_l, 1, "y", 50);   // 1.7 BW → 0.2 over
+  set(t.grf_l, 1, "y", 50);  // 1.7 BW → 0.2 over
   set(t.grf_r, 2, "x", 30);
-  set(t.grf_r, 2, "y", 40);   // |F| = 50 N = 0.5 BW → 0
+  set(t.grf_r, 2, "y", 40);  // |F| = 50 N = 0.5 BW → 0
   EXPECT_NEAR(compute_grf_penalty(t, bw, 1.5, 1.0), 0.1, kTol);
 }
 
-/* COM at speed v, feet ahead/behind by constants; steps of alternating legs every 0.5 s (+ a bounce 50 ms after
-   the step at 2.0 s that the 0.1 s minimum step duration must ignore) */
+/* COM at speed v, feet ahead/behind by constants; steps of alternating legs every 0.5 s (+ a bounce
+   50 ms after the step at 2.0 s that the 0.1 s minimum step duration must ignore) */
 Trajectory walking(double v, double end) {
   const double dt = 0.01;
   const std::size_t n = static_cast<std::size_t>(std::lround(end / dt)) + 1;
@@ -94,7 +96,8 @@ Trajectory walking(double v, double end) {
 TEST(Measures, GaitMeasureOnSyntheticSteps) {
   GaitMeasureOptions o;
   o.min_velocity = 1.0;
-  /* steps at 0.5 (1st leg loaded), 1.0, ..., 4.0 s: 8 steps; 2 initiation steps; 6 measured of 0.5 s each */
+  /* steps at 0.5 (1st leg loaded), 1.0, ..., 4.0 s: 8 steps; 2 initiation steps; 6 measured of 0.5
+   * s each */
   const GaitMeasureResult slow = compute_gait_measure(walking(0.8, 4.0), 1000, 4.0, o);
   EXPECT_EQ(slow.steps, 8);
   EXPECT_NEAR(slow.measured_time, 3.0, 1e-9);
@@ -107,7 +110,8 @@ TEST(Measures, GaitMeasureOnSyntheticSteps) {
   EXPECT_NEAR(compute_gait_measure(walking(0.0, 4.0), 1000, 4.0, o).result, 1.0, 1e-9);
   /* below a min velocity of 0.5: the velocity is normalised by max(min_velocity, 0.1) */
   o.min_velocity = 0.5;
-  EXPECT_NEAR(compute_gait_measure(walking(0.3, 4.0), 1000, 4.0, o).result, 1 - (1 - 0.2 / 0.5), 1e-9);
+  EXPECT_NEAR(compute_gait_measure(walking(0.3, 4.0), 1000, 4.0, o).result, 1 - (1 - 0.2 / 0.5),
+              1e-9);
   /* going backwards fast: the norm is clamped at −1 → result 2 */
   o.min_velocity = 1.0;
   EXPECT_NEAR(compute_gait_measure(walking(-2.0, 4.0), 1000, 4.0, o).result, 2.0, 1e-9);
@@ -142,15 +146,17 @@ TEST(Measures, AverageSpeedAndObjectiveSum) {
 }
 
 TEST(Measures, MeanCycleAndRmse) {
-  /* right heel strikes every 1 s (walking(): the right leg is loaded in odd half-second phases); hip = sin of the
-     cycle phase plus a per-cycle constant k, so the mean over cycles 2→3, 3→4 is sin + 0.5 */
+  /* right heel strikes every 1 s (walking(): the right leg is loaded in odd half-second phases);
+     hip = sin of the cycle phase plus a per-cycle constant k, so the mean over cycles 2→3, 3→4 is
+     sin + 0.5 */
   Trajectory t = walking(1.0, 4.2);
   for (std::size_t r = 0; r < t.rows(); ++r) {
     const double time = t.time.values[r];
     const double k = std::floor(time + 1e-9) - 2;  // 0 in [2, 3), 1 in [3, 4)
     set(t.q, r, "hip_flexion_r", std::sin(2 * M_PI * (time - 0.5)) + k);
   }
-  /* right strikes at 0.5, 1.5, 2.5, 3.5 s; from 2 s on: cycles 2.5→3.5 only, k = 0 until 3 then 1 */
+  /* right strikes at 0.5, 1.5, 2.5, 3.5 s; from 2 s on: cycles 2.5→3.5 only, k = 0 until 3 then 1
+   */
   const std::vector<double> m = compute_mean_cycle(t, "hip_flexion_r", 1000, 2.0, 11);
   ASSERT_EQ(m.size(), 11u);
   for (std::size_t i = 0; i < 11; ++i) {

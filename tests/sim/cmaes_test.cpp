@@ -21,7 +21,8 @@ double rosenbrock(std::span<const double> x) {
 TEST(Cmaes, FindsTheSphereMinimumInsideTheBounds) {
   auto sphere = [](std::span<const double> x) {
     double f = 0;
-    for (std::size_t i = 0; i < x.size(); ++i) f += std::pow(x[i] - 0.3 * static_cast<double>(i), 2);
+    for (std::size_t i = 0; i < x.size(); ++i)
+      f += std::pow(x[i] - 0.3 * static_cast<double>(i), 2);
     return f;
   };
   CmaesOptions o;

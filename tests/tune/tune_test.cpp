@@ -19,7 +19,8 @@ struct Rig {
         controller(gait::make_controller(model)),
         init(*model::find_initial_state(spec, "InitStateH0918Gait10ActA")) {
     std::vector<control::ParamValue> v;
-    for (const io::ParEntry& e : io::load_par_file(std::string(EXO_SOURCE_DIR) + "/data/params/gh2010_init.par"))
+    for (const io::ParEntry& e :
+         io::load_par_file(std::string(EXO_SOURCE_DIR) + "/data/params/gh2010_init.par"))
       v.push_back({e.name, e.best, e.mark});
     gains = control::make_gains(controller.layout, v, "gh2010_init.par");
     options.rollout.duration = 0.4;
@@ -38,7 +39,9 @@ struct Rig {
 
 void expect_same(const TuneResult& a, const TuneResult& b) {
   ASSERT_EQ(a.gains.values.size(), b.gains.values.size());
-  EXPECT_EQ(std::memcmp(a.gains.values.data(), b.gains.values.data(), a.gains.values.size() * sizeof(double)), 0);
+  EXPECT_EQ(std::memcmp(a.gains.values.data(), b.gains.values.data(),
+                        a.gains.values.size() * sizeof(double)),
+            0);
   EXPECT_EQ(a.final.terms.total, b.final.terms.total);
   EXPECT_EQ(a.evaluations, b.evaluations);
 }
@@ -49,9 +52,11 @@ TEST(Tune, ParallelEvaluationKeepsOrderAndValues) {
   points[1].values[rig.controller.layout.index("S00111.soleus.KF")] *= 1.1;
   points[2].values[rig.controller.layout.index("S00011.vasti.KF")] *= 0.9;
   rig.options.threads = 3;
-  const std::vector<Evaluation> par = evaluate_many(rig.model, rig.controller, points, rig.init, rig.options);
+  const std::vector<Evaluation> par =
+      evaluate_many(rig.model, rig.controller, points, rig.init, rig.options);
   for (std::size_t i = 0; i < points.size(); ++i) {
-    const Evaluation one = evaluate_gains(rig.model, rig.controller, points[i], rig.init, rig.options);
+    const Evaluation one =
+        evaluate_gains(rig.model, rig.controller, points[i], rig.init, rig.options);
     EXPECT_EQ(par[i].terms.total, one.terms.total) << i;
     EXPECT_EQ(par[i].average_speed, one.average_speed) << i;
   }
