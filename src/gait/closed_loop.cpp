@@ -215,6 +215,12 @@ RolloutResult rollout(const sim::Model& model, const control::ControllerSpec& co
       res.status = st;
       break;
     }
+    if (options.max_integrator_steps_per_control_step > 0 &&
+        static_cast<double>(data.num_steps()) >
+            options.max_integrator_steps_per_control_step * static_cast<double>(n_steps)) {
+      res.status = sim::SimStatus::kIntegratorFailure;
+      break;
+    }
   }
   res.integrator_steps = data.num_steps();
   return res;

@@ -72,6 +72,10 @@ struct RolloutOptions {
   std::function<void(const sim::StepOutputs&, std::span<double>)> exo_command;
   /// Optional stop check, called once per control step (true: end the episode with status kOk).
   std::function<bool()> stop;
+  /// Integrator-work guard: the episode ends as kIntegratorFailure once the Simbody integrator has
+  /// taken more than this many steps per control step on average (a stiff, blown-up state can crawl
+  /// for minutes in an error-controlled integrator); 0 disables it.
+  double max_integrator_steps_per_control_step = 0;
 };
 
 /// One episode's result.

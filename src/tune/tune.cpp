@@ -198,6 +198,9 @@ Evaluation evaluate_gains(const sim::Model& model, const control::ControllerSpec
   const TuneOptions o = with_duration(options);
   gait::RolloutOptions ro = o.rollout;
   ro.stop = {};
+  /* a candidate that makes the integrator crawl is scored as a failure at that time, not waited for
+   */
+  if (ro.max_integrator_steps_per_control_step <= 0) ro.max_integrator_steps_per_control_step = 50;
   const gait::RolloutResult r = gait::rollout(model, controller, gains, init, ro);
   Evaluation e;
   e.status = r.status;

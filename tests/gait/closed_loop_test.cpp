@@ -188,6 +188,27 @@ TEST(ClosedLoop, InitialGuessWalksTwoSeconds) {
   }
 }
 
+TEST(ClosedLoop, IntegratorWorkGuardEndsTheEpisode) {
+  /* the healthy walk takes ~9 integrator steps per 5 ms control step: a budget of 2 per step is
+   * exhausted early */
+  const model::ModelSpec spec = load_spec();
+  const sim::Model model(spec);
+  const control::ControllerSpec c = make_controller(model);
+  RolloutOptions o;
+  o.duration = 1.0;
+  o.max_integrator_steps_per_control_step = 2;
+  const RolloutResult r = rollout(model, c, init_gains(c),
+                                  *model::find_initial_state(spec, "InitStateH0918Gait10ActA"), o);
+  EXPECT_EQ(r.status, sim::SimStatus::kIntegratorFailure);
+  EXPECT_LT(r.end_time, 1.0);
+  EXPECT_GT(r.integrator_steps, 2 * 200);
+  o.max_integrator_steps_per_control_step = 50;
+  EXPECT_EQ(rollout(model, c, init_gains(c),
+                    *model::find_initial_state(spec, "InitStateH0918Gait10ActA"), o)
+                .status,
+            sim::SimStatus::kOk);
+}
+
 TEST(ClosedLoop, AFallEndsTheEpisodeWithItsStatus) {
   const model::ModelSpec spec = load_spec();
   const sim::Model model(spec);
