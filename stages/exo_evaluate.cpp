@@ -13,9 +13,10 @@
 // io::write_trajectories, which takes exo::Trajectory (core) and would need a conversion of every series; the files
 // read back with io::read_trajectories(reader, file, "/healthy").
 // Summary figures: per condition falls, mean speed and duration, and — read back from the published file — the
-// joint-angle MSE and the dissimilarity against the healthy rollouts (metrics/comparison.h, time alignment, all
-// rows), so that a run shows at once whether the corrected gait is closer to the healthy one than the
+// joint-angle MSE and the dissimilarity against the healthy rollouts (metrics/comparison.h, all rows; time, gait
+// cycle and DTW alignments, left out where nothing could be paired), so that a run shows at once whether the corrected gait is closer to the healthy one than the
 // pathological gait (the metrics stage computes every alignment).
+#include <cmath>
 #include <cstdio>
 
 #include "io/checkpoint.h"
@@ -138,12 +139,14 @@ int main(int argc, char** argv) {
     const std::string file = ctx.output(h5);
     const metrics::Reference ref = metrics::make_reference(io::load_trajectories(file, "/healthy"), mo);
     for (const Condition& c : conditions) {
-      const metrics::ConditionComparison cc =
-          metrics::compare_condition(ref, io::load_trajectories(file, std::string("/") + c.name),
-                                     metrics::Alignment::kTime);
-      for (const metrics::NamedStat& s : cc.summary)
-        if (s.name == "mse" || s.name == "dissimilarity")
-          ctx.add_figure(std::string(c.name) + "_" + s.name + "_time", s.stat.mean);
+      const std::vector<Trajectory> eps = io::load_trajectories(file, std::string("/") + c.name);
+      for (const metrics::Alignment al :
+           {metrics::Alignment::kTime, metrics::Alignment::kGaitCycle, metrics::Alignment::kDtw}) {
+        const metrics::ConditionComparison cc = metrics::compare_condition(ref, eps, al);
+        for (const metrics::NamedStat& s : cc.summary)
+          if ((s.name == "mse" || s.name == "dissimilarity") && std::isfinite(s.stat.mean))
+            ctx.add_figure(std::string(c.name) + "_" + s.name + "_" + metrics::to_string(al), s.stat.mean);
+      }
     }
     ctx.set_summary_line(summary);
   });
