@@ -30,19 +30,17 @@ stages:
     config: [model, subjects, controller, expert.patient]
     inputs: [tune_patient/gains.par]
     outputs: [patient.h5, patient.sto, gains.par]
-  # The patient's own gains (tune_patient) are not built yet: until then the patient walks with the healthy gains
-  # (it falls after ~1.4 s without help; see src/env). Switch `gains`/`patient_gains` and the inputs when it exists.
   train:
     cmd: exo-train
     desc: GAIL + PPO exo policy on the patient (src/env), resumable from its checkpoints; policy + SB3-style log.csv
     config: [model, subjects, controller, training]
-    inputs: [tune_healthy/gains.par, expert/expert.h5]
+    inputs: [tune_patient/gains.par, expert/expert.h5]
     outputs: [policy.ckpt, log.csv]
   evaluate:
     cmd: exo-evaluate
     desc: 10 rollouts each of healthy, pathological and corrected (policy mean action), same seeds → rollouts.h5
     config: [model, subjects, controller, training.env, evaluation]
-    inputs: [tune_healthy/gains.par, train/policy.ckpt]
+    inputs: [tune_healthy/gains.par, tune_patient/gains.par, train/policy.ckpt]
     outputs: [rollouts.h5]
 
 model:
@@ -109,7 +107,7 @@ expert:
 # GAIL + PPO on the exoskeleton environment (exo-train; `exo-pipeline schema` documents every key).
 training:
   subject: patient
-  gains: tune_healthy/gains.par
+  gains: tune_patient/gains.par
   expert: expert/expert.h5
   reward: gail                                             # the paper's Table 1
   reward_configs:
@@ -148,12 +146,13 @@ evaluation:
   healthy_subject: healthy
   healthy_gains: tune_healthy/gains.par
   patient_subject: patient
-  patient_gains: tune_healthy/gains.par
+  patient_gains: tune_patient/gains.par
   policy: train/policy.ckpt
 
 profiles:
   paper: {}
-  # Documented medium run (issue 6): 2e6 steps with the paper's networks, from the committed tuned gains.
+  # Documented medium run (issue 6): 2e6 steps with the paper's networks, from the committed tuned gains. Its first
+  # numbers in README.md were measured before tune_patient existed (commit 4d82348: patient on the healthy gains).
   # `exo-pipeline run --profile medium` (the train stage resumes from data/runs/medium/train/work/ if interrupted).
   medium:
     tuning:
