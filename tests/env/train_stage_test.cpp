@@ -38,8 +38,11 @@ TEST(TrainStage, ResumesAfterAnInterruptionAndEvaluates) {
   const std::string config = alt ? alt : std::string(EXO_SOURCE_DIR) + "/pipeline.yaml";
   const std::string common =
       " --config " + config + " --profile quick --runs-dir " + runs + " --reports-dir " + runs + "/reports";
-  const auto prep = run_command(bin("exo-pipeline") + " run --until expert" + common);
-  ASSERT_EQ(prep.exit_code, 0) << prep.output;
+  /* the inputs of train: the expert data and the patient's gains (--until runs a stage's ancestors only) */
+  for (const char* until : {"expert", "tune_patient"}) {
+    const auto prep = run_command(bin("exo-pipeline") + " run --until " + until + common);
+    ASSERT_EQ(prep.exit_code, 0) << prep.output;
+  }
   /* 8 iterations of 1024 steps with a checkpoint after each */
   const std::string set = " --set training.trainer.total_steps=8192 --set training.checkpoint_every=1";
   const std::string train_dir = runs + "/quick/train";
