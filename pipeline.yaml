@@ -42,6 +42,24 @@ stages:
     config: [model, subjects, controller, training.env, evaluation]
     inputs: [tune_healthy/gains.par, tune_patient/gains.par, train/policy.ckpt]
     outputs: [rollouts.h5]
+  metrics:
+    cmd: exo-metrics
+    desc: MSE, MAE and dissimilarity of every condition vs healthy (time, gait-cycle, DTW) + gait measures
+    config: [model, metrics]
+    inputs: [evaluate/rollouts.h5]
+    outputs: [metrics.h5, metrics.json]
+  render:
+    cmd: exo-render
+    desc: Figure 1 (OSMesa filmstrips), Figure 2 (joint angles over the gait cycle), training curves
+    config: [model, render]
+    inputs: [evaluate/rollouts.h5, train/log.csv]
+    outputs: [figure1.png, figure2.png, figure2.svg, training_curves.png, training_curves.svg]
+  report:
+    cmd: exo-report
+    desc: reports/<profile>/{index.html, report.md, report.h5, metrics.json} with Table 1 beside the paper
+    config: [report]
+    inputs: [metrics/metrics.json, render/figure1.png, render/figure2.png, render/training_curves.png]
+    outputs: [index.html, report.md, report.h5, metrics.json]
 
 model:
   file: data/models/h0914v3.yaml
@@ -149,6 +167,21 @@ evaluation:
   patient_gains: tune_patient/gains.par
   policy: train/policy.ckpt
 
+# Comparison with the healthy reference (exo-metrics; definitions in README.md, "Metrics").
+metrics:
+  skip_initial: 2
+  table_alignment: time
+  grf_normalisation: body_weight
+  dtw_band: 0.1
+
+# Figures (exo-render).
+render:
+  skip_initial: 2
+  frames: 8
+
+report:
+  title: "exorehab: Active Gait Rehabilitation using Inverse Reinforcement Learning, reproduced"
+
 profiles:
   paper: {}
   # Documented medium run (issue 6): 2e6 steps with the paper's networks, from the committed tuned gains. Its first
@@ -195,4 +228,6 @@ profiles:
         gail: {warmup_iterations: 1, warmup_updates: 5}
     evaluation:
       episodes: 2
-      duration: 2
+      duration: 4
+    metrics: {skip_initial: 0.5}
+    render: {skip_initial: 0.5}

@@ -62,6 +62,7 @@ inline std::string make_figures(const exo::model::ModelSpec& spec, std::vector<F
   exo::io::make_dirs(out_dir);
   std::string json = "{\"out\": " + figures_json_string(out_dir) + ", \"conditions\": [";
 
+  std::string skipped;
   if (!conditions.empty()) {
     std::vector<exo::render::FilmstripRow> rows;
     std::vector<exo::render::JointCurve> curves;
@@ -76,9 +77,9 @@ inline std::string make_figures(const exo::model::ModelSpec& spec, std::vector<F
       const exo::metrics::GaitEvents events = exo::metrics::compute_gait_events(
           first, gait.body_mass * gait.gravity, gait.events, first.time[0] + skip_initial);
       if (events.strides_r.empty()) {
-        throw InputError(cond.file, "episode_000 has no right stride after " +
-                                        std::to_string(skip_initial) +
-                                        " s (see metrics::GaitEventOptions)");
+        /* a condition without a stride (a gait that falls early) is left out of both figures and reported */
+        skipped += std::string(skipped.empty() ? "" : ", ") + figures_json_string(cond.name);
+        continue;
       }
       const exo::metrics::Stride stride = events.strides_r.front();
       exo::render::FilmstripRow row;
@@ -93,8 +94,7 @@ inline std::string make_figures(const exo::model::ModelSpec& spec, std::vector<F
         for (const std::string& n : names) features.push_back({"q", n});
         const exo::metrics::CycleProfile prof =
             exo::metrics::compute_cycle_profile(cond.episodes, features, leg, gait);
-        if (prof.rollouts == 0)
-          throw InputError(cond.file, "no stride of leg " + leg + " in any episode");
+        if (prof.rollouts == 0) continue; /* no stride of this leg in any episode */
         rollouts = prof.rollouts;
         for (std::size_t f = 0; f < names.size(); ++f) {
           exo::render::JointCurve jc{cond.name, "", names[f], {}, {}, {}};
@@ -106,11 +106,16 @@ inline std::string make_figures(const exo::model::ModelSpec& spec, std::vector<F
           curves.push_back(std::move(jc));
         }
       }
-      json += std::string(c ? ", " : "") + "{\"name\": " + figures_json_string(cond.name) +
+      json += std::string(rows.size() > 1 ? ", " : "") + "{\"name\": " + figures_json_string(cond.name) +
               ", \"episodes\": " + std::to_string(cond.episodes.size()) +
               ", \"rollouts_with_strides\": " + std::to_string(rollouts) +
               ", \"filmstrip_stride\": [" + std::to_string(stride.start) + ", " +
               std::to_string(stride.end) + "]}";
+    }
+    if (rows.empty()) {
+      throw InputError(conditions.front().file, "no condition has a right stride after " +
+                                                    std::to_string(skip_initial) +
+                                                    " s (see metrics::GaitEventOptions)");
     }
     /* Panels ordered pelvis, right leg, left leg (first-seen order of the curves' joints). */
     exo::render::Renderer renderer;
@@ -124,7 +129,7 @@ inline std::string make_figures(const exo::model::ModelSpec& spec, std::vector<F
     fo.title = "Joint angles over the gait cycle (mean ± SD over rollouts)";
     exo::render::write_joint_angle_figure(curves, fo);
   }
-  json += "]";
+  json += "], \"skipped\": [" + skipped + "]";
   if (!log_path.empty()) {
     const exo::io::CsvTable log = exo::io::read_csv_log(log_path);
     const auto panels =
