@@ -23,6 +23,8 @@
 #include "core/error.h"
 #include "core/node.h"
 #include "gait/closed_loop.h"
+#include "gait/walker.h"
+#include "io/atomic_file.h"
 #include "io/hash.h"
 #include "io/hdf5.h"
 #include "io/par.h"
@@ -41,13 +43,13 @@ using exo::sim::kNumExo;
 constexpr const char* kUsage =
     "usage: exo-sim [--model FILE.yaml] [--seconds T] [--excitation E | NAME=E,...] [--exo "
     "COORD=TAU,...]\n"
-    "               [--initial-state NAME] [--initial-load BW] [--activation A] [--subject "
-    "FILE.yaml]\n"
+    "               [--initial-state NAME] [--initial-load BW] [--activation A]\n"
+    "               [--subject NAME (from --config pipeline.yaml's subjects) | --subject FILE.yaml]\n"
     "               [--integrator "
     "semi_explicit_euler2|semi_explicit_euler|runge_kutta_merson|runge_kutta3]\n"
     "               [--accuracy A] [--fixed-step H] [--control-step H] [--exo-limit NM] "
     "[--hip-ankle-limits]\n"
-    "               [--par GAINS.par (GH2010v12 reflex controller instead of constant "
+    "               [--par|--params GAINS.par (GH2010v12 reflex controller instead of constant "
     "excitations)]\n"
     "               [--out traj.h5] [--sto traj.sto]\n"
     "       exo-sim [--model FILE.yaml] --pose COORD=VALUE,... --muscles\n";
@@ -105,9 +107,11 @@ struct Args {
   std::string excitation = "0.05";
   std::string exo;
   std::string initial_state = "InitStateGait10";
+  bool initial_state_given = false;  ///< else, with --params, the config's controller.initial_state
   double initial_load = 0.2;
   double activation = 0.05;
   std::string subject;
+  std::string config = "pipeline.yaml";
   std::string par;
   std::string out, sto;
   std::string pose;
@@ -132,15 +136,17 @@ Args parse_args(int argc, char** argv) {
     else if (k == "--exo")
       a.exo = value(i);
     else if (k == "--initial-state")
-      a.initial_state = value(i);
+      a.initial_state = value(i), a.initial_state_given = true;
     else if (k == "--initial-load")
       a.initial_load = parse_number(k, value(i));
     else if (k == "--activation")
       a.activation = parse_number(k, value(i));
     else if (k == "--subject")
       a.subject = value(i);
-    else if (k == "--par")
+    else if (k == "--par" || k == "--params")
       a.par = value(i);
+    else if (k == "--config")
+      a.config = value(i);
     else if (k == "--out")
       a.out = value(i);
     else if (k == "--sto")
@@ -275,9 +281,6 @@ int simulate(const exo::model::ModelSpec& spec, const Args& a, const std::string
   /* Optional reflex controller. */
   std::optional<exo::control::ControllerSpec> cspec;
   exo::control::ReflexGains gains;
-  exo::control::ReflexState rstate;
-  std::vector<exo::control::MuscleSensors> sensors;
-  exo::control::ControllerInput cin;
   exo::sim::ResetOptions ro;
   ro.initial_load = a.initial_load;
   ro.equilibration_activation = a.activation;
@@ -289,38 +292,33 @@ int simulate(const exo::model::ModelSpec& spec, const Args& a, const std::string
     std::vector<exo::control::ParamValue> values;
     for (const auto& e : exo::io::load_par_file(a.par)) values.push_back({e.name, e.best, e.mark});
     gains = exo::control::make_gains(cspec->layout, values, a.par);
-    ro.offsets = exo::gait::make_offsets(*cspec, gains);
-    rstate = exo::control::make_reflex_state(*cspec);
   }
   const auto start_time = exo::io::utc_now_iso8601();
   const auto t0 = std::chrono::steady_clock::now();
   const std::clock_t c0 = std::clock();
   exo::sim::Model model(spec, a.sim);
-  exo::sim::SimData data(model);
-  const exo::sim::Pose pose = exo::sim::make_pose(spec, *init);
-  const exo::gait::SensorMap smap = exo::gait::make_sensor_map(spec, model.body_weight());
-  auto controller_input =
-      [&](const exo::sim::StepOutputs& o) -> const exo::control::ControllerInput& {
-    exo::gait::compute_controller_input(spec, smap, o, sensors,
-                                        cin);  // sensors per model-spec §1.6, §2.3
-    return cin;
-  };
-  exo::sim::SimStatus st = exo::sim::reset(data, pose, ro);
+  /* constant excitations drive SimData directly; with --params the reflex loop is gait::Walker, the same closed
+     loop as exo-walk, the tuner, the expert data and the exo environment */
+  std::optional<exo::sim::SimData> plain;
+  std::optional<exo::gait::Walker> walker;
+  exo::sim::SimStatus st;
   if (cspec) {
-    /* SCONE's start: the controller at t = 0, then the fibres re-equilibrated at its excitations.
-     */
-    exo::control::compute_excitations(*cspec, gains, controller_input(data.outputs()), rstate, u);
-    ro.activations = u;
-    st = exo::sim::reset(data, pose, ro);
+    walker.emplace(model);
+    exo::gait::WalkerStart ws;
+    ws.initial_load = a.initial_load;
+    ws.equilibration_activation = a.activation;
+    st = walker->reset(*cspec, gains, *init, ws);
+  } else {
+    plain.emplace(model);
+    st = exo::sim::reset(*plain, exo::sim::make_pose(spec, *init), ro);
   }
+  const exo::sim::SimData& data = walker ? walker->sim_data() : *plain;
   Trajectory tr;
   tr.add(data.outputs());
   const long n_steps = std::lround(a.seconds / a.sim.control_step);
   for (long k = 0; k < n_steps && st == exo::sim::SimStatus::kOk; ++k) {
-    st = exo::sim::step(data, u, cmd);
+    st = walker ? walker->step(cmd) : exo::sim::step(*plain, u, cmd);
     if (st == exo::sim::SimStatus::kOk || st == exo::sim::SimStatus::kFell) tr.add(data.outputs());
-    if (cspec && st == exo::sim::SimStatus::kOk)
-      exo::control::compute_excitations(*cspec, gains, controller_input(data.outputs()), rstate, u);
   }
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const double cpu = static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC;
@@ -410,6 +408,8 @@ int simulate(const exo::model::ModelSpec& spec, const Args& a, const std::string
                   ", \"real_time_factor\": " + json_number(sim_time / wall) +
                   ", \"cpu_time\": " + json_number(cpu) +
                   ", \"cpu_real_time_factor\": " + json_number(sim_time / cpu) +
+                  ", \"average_speed\": " +
+                  json_number(rows > 1 && sim_time > 0 ? (tr.com[3 * (rows - 1)] - tr.com[0]) / sim_time : 0.0) +
                   ", \"fell\": " + (fell ? "true" : "false") +
                   ", \"status\": " + exo::json_quote(exo::sim::to_string(st)) +
                   ", \"integrator\": " + exo::json_quote(exo::sim::to_string(a.sim.integrator)) +
@@ -442,12 +442,31 @@ int main(int argc, char** argv) {
     const exo::Node root = exo::io::load_yaml_file(a.model);
     exo::model::ModelSpec spec = exo::model::make_model_spec(root);
     if (!a.subject.empty()) {
-      const exo::Node sub = exo::io::load_yaml_file(a.subject);
+      /* a subject file, or the name of a subject in the pipeline config (its `muscles` scalings) */
+      const bool is_file = a.subject.find(".yaml") != std::string::npos ||
+                           a.subject.find(".yml") != std::string::npos;
+      exo::Node sub = exo::Node::make_null({}, "");
+      if (is_file) {
+        sub = exo::io::load_yaml_file(a.subject);
+      } else {
+        const exo::Node cfg = exo::io::load_yaml_file(a.config);
+        const exo::Node* s = cfg.find_path("subjects." + a.subject);
+        if (s == nullptr) {
+          throw InputError(a.config, "--subject " + a.subject + ": no such subject under `subjects`");
+        }
+        sub = exo::Node::make_map(s->mark(), s->path());
+        if (const exo::Node* m = s->find("muscles")) sub.set("muscles", *m);
+      }
       spec = exo::model::apply_subject(spec, exo::model::make_subject_spec(sub));
+    }
+    Args args = a;
+    if (!a.par.empty() && !a.initial_state_given && exo::io::file_exists(a.config)) {
+      const exo::Node cfg = exo::io::load_yaml_file(a.config);
+      if (const exo::Node* s = cfg.find_path("controller.initial_state")) args.initial_state = s->as_string();
     }
     if (a.muscles) return print_geometry(spec, a);
     if (!a.pose.empty()) throw InputError("--pose", "only used with --muscles");
-    return simulate(spec, a, exo::io::sha256_file(a.model));
+    return simulate(spec, args, exo::io::sha256_file(a.model));
   } catch (const InputError& e) {
     std::fprintf(stderr, "exo-sim: %s\n%s", e.what(), kUsage);
     return 2;

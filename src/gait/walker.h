@@ -62,6 +62,8 @@ class Walker {
   const SensorMap& sensor_map() const { return map_; }
   /// Simbody integrator steps since reset.
   long integrator_steps() const { return data_.num_steps(); }
+  /// The simulation data (integrator statistics, time).
+  const sim::SimData& sim_data() const { return data_; }
 
   /// Appends the current sample to `t` (made with make_trajectory for the model's muscles), the same row
   /// rollout() records.
