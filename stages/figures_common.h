@@ -113,7 +113,7 @@ inline std::string make_figures(const exo::model::ModelSpec& spec, std::vector<F
               std::to_string(stride.end) + "]}";
     }
     if (rows.empty()) {
-      throw InputError(conditions.front().file, "no condition has a right stride after " +
+      throw InputError(conditions.front().file, "no right stride in any condition after " +
                                                     std::to_string(skip_initial) +
                                                     " s (see metrics::GaitEventOptions)");
     }
