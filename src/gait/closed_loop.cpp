@@ -121,9 +121,7 @@ double RolloutResult::average_speed() const {
   return end_time > 0 ? (final_com_x - initial_com_x) / end_time : 0.0;
 }
 
-namespace {
-
-void record(Trajectory& t, const sim::StepOutputs& o, const std::array<double, 2>& foot_x,
+void record_sample(Trajectory& t, const sim::StepOutputs& o, const std::array<double, 2>& foot_x,
             std::span<const double> excitation, const control::ReflexState& rs) {
   const double time = o.time;
   t.time.append(std::span<const double>(&time, 1));
@@ -147,8 +145,6 @@ void record(Trajectory& t, const sim::StepOutputs& o, const std::array<double, 2
                                     static_cast<double>(rs.legs[1])};
   t.gait_state.append(gs);
 }
-
-}  // namespace
 
 RolloutResult rollout(const sim::Model& model, const control::ControllerSpec& controller,
                       const control::ReflexGains& gains, const model::InitialState& init,
@@ -194,7 +190,7 @@ RolloutResult rollout(const sim::Model& model, const control::ControllerSpec& co
   res.initial_com_x = data.outputs().com_position[0];
   res.final_com_x = res.initial_com_x;
   if (res.status != sim::SimStatus::kOk) return res;
-  record(res.trajectory, data.outputs(), compute_foot_x(spec, map, data.outputs()), u, rs);
+  record_sample(res.trajectory, data.outputs(), compute_foot_x(spec, map, data.outputs()), u, rs);
 
   const double h = controller.control_step;
   const long n_steps = std::lround(options.duration / h);
@@ -208,7 +204,7 @@ RolloutResult rollout(const sim::Model& model, const control::ControllerSpec& co
       control::compute_excitations(controller, gains, in, rs, u);
       res.final_com_x = data.outputs().com_position[0];
       if (k % options.record_every == 0 || st == sim::SimStatus::kFell)
-        record(res.trajectory, data.outputs(), compute_foot_x(spec, map, data.outputs()), u, rs);
+        record_sample(res.trajectory, data.outputs(), compute_foot_x(spec, map, data.outputs()), u, rs);
     }
     res.end_time = data.outputs().time;
     if (st != sim::SimStatus::kOk) {

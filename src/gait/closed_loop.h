@@ -94,6 +94,11 @@ struct RolloutResult {
   double average_speed() const;
 };
 
+/// Appends one sample to `t` (made with make_trajectory for the model's muscles): the outputs, the feet's x, the
+/// excitations held over the next step and the controller's gait states — the row rollout() and Walker record.
+void record_sample(Trajectory& t, const sim::StepOutputs& o, const std::array<double, 2>& foot_x,
+                   std::span<const double> excitation, const control::ReflexState& rs);
+
 /// Runs one episode: builds a SimData, sets the initial state `init` + the gains' initial-state
 /// offsets + options.extra_offsets, equilibrates and places it (sim::reset), starts the controller
 /// at t = 0 as SCONE does, then alternates controller and sim::step every control step until

@@ -64,26 +64,7 @@ sim::SimStatus Walker::step(std::span<const double> exo_command) {
 
 void Walker::record(Trajectory& t) const {
   const sim::StepOutputs& o = data_.outputs();
-  const double time = o.time;
-  t.time.append(std::span<const double>(&time, 1));
-  t.q.append(std::span<const double>(o.observation.data(), sim::kNumCoords));
-  t.qdot.append(std::span<const double>(o.observation.data() + sim::kNumCoords, sim::kNumCoords));
-  t.grf_r.append(o.grf_r);
-  t.grf_l.append(o.grf_l);
-  t.trunk_velocity.append(o.trunk_velocity);
-  t.com_position.append(o.com_position);
-  t.com_velocity.append(o.com_velocity);
-  t.foot_position.append(compute_foot_x(model_.spec(), map_, o));
-  t.metabolic_power.append(std::span<const double>(&o.metabolic_total, 1));
-  t.excitation.append(excitation_);
-  t.activation.append(o.activation);
-  t.force.append(o.force);
-  t.norm_length.append(o.norm_length);
-  t.norm_velocity.append(o.norm_velocity);
-  t.limit_torque.append(o.limit_torque);
-  t.exo_torque.append(o.exo_torque);
-  const std::array<double, 2> gs = {static_cast<double>(reflex_.legs[0]), static_cast<double>(reflex_.legs[1])};
-  t.gait_state.append(gs);
+  record_sample(t, o, compute_foot_x(model_.spec(), map_, o), excitation_, reflex_);
 }
 
 }  // namespace exo::gait
