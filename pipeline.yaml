@@ -184,13 +184,16 @@ report:
 
 profiles:
   paper: {}
-  # Documented medium run (issue 6): 2e6 steps with the paper's networks, from the committed tuned gains. Its first
-  # numbers in README.md were measured before tune_patient existed (commit 4d82348: patient on the healthy gains).
+  # Documented medium run (issue 6): 2e6 steps with the paper's networks, from the committed tuned gains (healthy and
+  # patient, both reused when they walk).
   # `exo-pipeline run --profile medium` (the train stage resumes from data/runs/medium/train/work/ if interrupted).
   medium:
     tuning:
       healthy:
         start: data/params/healthy_tuned.par
+        reuse: true
+      patient:
+        start: data/params/patient_tuned.par
         reuse: true
     training:
       reward: gail_task
