@@ -27,6 +27,7 @@ std::optional<std::string> ExoEnvOptions::validate() const {
   if (!(offset_std >= 0)) return "offset_std must be >= 0";
   if (!(fall_com_fraction >= 0 && fall_com_fraction < 1)) return "fall_com_fraction must be in [0, 1)";
   if (!(torso_min_height >= 0)) return "torso_min_height must be >= 0";
+  if (!(max_integrator_steps_per_control_step >= 0)) return "max_integrator_steps_per_control_step must be >= 0";
   if (!std::isfinite(target_velocity) || !std::isfinite(grf_threshold)) return "target_velocity/grf_threshold";
   for (const auto& [k, w] : task_weights)
     if (std::find(kTermNames.begin(), kTermNames.end(), k) == kTermNames.end())
@@ -124,6 +125,8 @@ double ExoEnv::torso_height() const {
 std::vector<double> ExoEnv::reset(std::uint64_t seed) {
   gait::WalkerStart start;
   start.extra_offsets = gait::draw_offsets(seed, options_.offset_std);
+  start.integrator_step_budget = std::lround(options_.max_integrator_steps_per_control_step *
+                                             static_cast<double>(max_steps_) * static_cast<double>(substeps_));
   const sim::SimStatus st = walker_.reset(controller_, gains_, init_, start);
   if (st != sim::SimStatus::kOk)
     throw std::runtime_error(std::string("exo env: the initial state fails (") + sim::to_string(st) + ")");

@@ -57,6 +57,9 @@ struct ExoEnvOptions {
   double target_velocity = 1.2;    ///< v* of r_v [m/s].
   double grf_threshold = 1.2;      ///< load above which r_grf counts [BW].
   std::map<std::string, double> task_weights{{"velocity", 10.0}};  ///< env's own scalar reward.
+  /// Integrator-work guard (gait::WalkerStart::integrator_step_budget = this × the episode's control steps): an
+  /// episode whose state makes the error-controlled integrator crawl ends as a simulation failure; 0 disables.
+  double max_integrator_steps_per_control_step = 50;
 
   std::optional<std::string> validate() const;
 };

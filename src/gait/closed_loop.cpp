@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "core/error.h"
+#include "gait/walker.h"
 #include "model/kinematics.h"
 
 namespace exo::gait {
@@ -150,75 +151,46 @@ RolloutResult rollout(const sim::Model& model, const control::ControllerSpec& co
                       const control::ReflexGains& gains, const model::InitialState& init,
                       const RolloutOptions& options) {
   EXO_DEMAND(options.duration >= 0 && options.record_every >= 1, "rollout options");
-  EXO_DEMAND(gains.values.size() == controller.layout.size(), "gains match the controller layout");
-  const model::ModelSpec& spec = model.spec();
-  const SensorMap map = make_sensor_map(spec, model.body_weight());
   std::vector<std::string> names;
-  for (const model::Muscle& m : spec.muscles) names.push_back(m.name);
+  for (const model::Muscle& m : model.spec().muscles) names.push_back(m.name);
+  const long n_steps = std::lround(options.duration / controller.control_step);
 
   RolloutResult res;
   res.trajectory = make_trajectory(names);
-  sim::SimData data(model);
-  sim::ResetOptions ro;
-  ro.offsets = make_offsets(controller, gains, options.extra_offsets);
-  ro.initial_load = options.initial_load;
-  ro.equilibration_activation = options.equilibration_activation;
-  const sim::Pose pose = sim::make_pose(spec, init);
-
-  control::ReflexState rs = control::make_reflex_state(controller);
-  std::vector<control::MuscleSensors> sensors;
-  control::ControllerInput in;
-  std::vector<double> u(names.size(), controller.min_excitation);
-  std::array<double, sim::kNumExo> exo{};
-
-  res.status = sim::reset(data, pose, ro);
-  if (res.status == sim::SimStatus::kOk) {
-    compute_controller_input(spec, map, data.outputs(), sensors, in);
-    control::compute_excitations(controller, gains, in, rs, u);
-    if (options.activations_from_controller) {
-      /* SCONE: re-equilibrate with the controller's t = 0 excitations, then its t = 0 sample is
-       * replaced */
-      ro.activations = u;
-      res.status = sim::reset(data, pose, ro);
-      if (res.status == sim::SimStatus::kOk) {
-        compute_controller_input(spec, map, data.outputs(), sensors, in);
-        control::compute_excitations(controller, gains, in, rs, u);
-      }
-    }
-  }
-  res.initial_com_height = data.outputs().com_position[1];
-  res.initial_com_x = data.outputs().com_position[0];
+  Walker walker(model);
+  WalkerStart start;
+  start.extra_offsets = options.extra_offsets;
+  start.initial_load = options.initial_load;
+  start.equilibration_activation = options.equilibration_activation;
+  start.activations_from_controller = options.activations_from_controller;
+  if (options.max_integrator_steps_per_control_step > 0)
+    start.integrator_step_budget = static_cast<long>(
+        options.max_integrator_steps_per_control_step * static_cast<double>(n_steps));
+  res.status = walker.reset(controller, gains, init, start);
+  res.initial_com_height = walker.initial_com_height();
+  res.initial_com_x = walker.initial_com_x();
   res.final_com_x = res.initial_com_x;
   if (res.status != sim::SimStatus::kOk) return res;
-  record_sample(res.trajectory, data.outputs(), compute_foot_x(spec, map, data.outputs()), u, rs);
+  walker.record(res.trajectory);
 
-  const double h = controller.control_step;
-  const long n_steps = std::lround(options.duration / h);
+  std::array<double, sim::kNumExo> exo{};
   for (long k = 1; k <= n_steps; ++k) {
     if (options.stop && options.stop()) break;
-    if (options.exo_command) options.exo_command(data.outputs(), exo);
-    const sim::SimStatus st = sim::step(data, u, exo);
-    const bool valid = st == sim::SimStatus::kOk || st == sim::SimStatus::kFell;
+    if (options.exo_command) options.exo_command(walker.outputs(), exo);
+    const sim::SimStatus st = walker.step(exo);
+    const bool valid =
+        st == sim::SimStatus::kOk || st == sim::SimStatus::kFell || walker.budget_exhausted();
     if (valid) {
-      compute_controller_input(spec, map, data.outputs(), sensors, in);
-      control::compute_excitations(controller, gains, in, rs, u);
-      res.final_com_x = data.outputs().com_position[0];
-      if (k % options.record_every == 0 || st == sim::SimStatus::kFell)
-        record_sample(res.trajectory, data.outputs(), compute_foot_x(spec, map, data.outputs()), u, rs);
+      res.final_com_x = walker.outputs().com_position[0];
+      if (k % options.record_every == 0 || st == sim::SimStatus::kFell) walker.record(res.trajectory);
     }
-    res.end_time = data.outputs().time;
+    res.end_time = walker.outputs().time;
     if (st != sim::SimStatus::kOk) {
       res.status = st;
       break;
     }
-    if (options.max_integrator_steps_per_control_step > 0 &&
-        static_cast<double>(data.num_steps()) >
-            options.max_integrator_steps_per_control_step * static_cast<double>(n_steps)) {
-      res.status = sim::SimStatus::kIntegratorFailure;
-      break;
-    }
   }
-  res.integrator_steps = data.num_steps();
+  res.integrator_steps = walker.integrator_steps();
   return res;
 }
 

@@ -99,7 +99,7 @@ struct RolloutResult {
 void record_sample(Trajectory& t, const sim::StepOutputs& o, const std::array<double, 2>& foot_x,
                    std::span<const double> excitation, const control::ReflexState& rs);
 
-/// Runs one episode: builds a SimData, sets the initial state `init` + the gains' initial-state
+/// Runs one episode on a gait::Walker: sets the initial state `init` + the gains' initial-state
 /// offsets + options.extra_offsets, equilibrates and places it (sim::reset), starts the controller
 /// at t = 0 as SCONE does, then alternates controller and sim::step every control step until
 /// `duration`, a fall (COM below the sim's fall fraction of its initial height) or a numerical

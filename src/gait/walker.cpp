@@ -30,6 +30,8 @@ sim::SimStatus Walker::reset(const control::ControllerSpec& controller, const co
   ro.equilibration_activation = start.equilibration_activation;
   const sim::Pose pose = sim::make_pose(spec, init);
   reflex_ = control::make_reflex_state(controller);
+  integrator_step_budget_ = start.integrator_step_budget;
+  budget_exhausted_ = false;
   excitation_.assign(spec.muscles.size(), controller.min_excitation);
 
   status_ = sim::reset(data_, pose, ro);
@@ -58,6 +60,11 @@ sim::SimStatus Walker::step(std::span<const double> exo_command) {
   if (status_ == sim::SimStatus::kOk || status_ == sim::SimStatus::kFell) {
     compute_controller_input(model_.spec(), map_, data_.outputs(), sensors_, input_);
     control::compute_excitations(*controller_, *gains_, input_, reflex_, excitation_);
+  }
+  if (status_ == sim::SimStatus::kOk && integrator_step_budget_ > 0 &&
+      data_.num_steps() > integrator_step_budget_) {
+    budget_exhausted_ = true;
+    status_ = sim::SimStatus::kIntegratorFailure;
   }
   return status_;
 }

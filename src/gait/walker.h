@@ -1,7 +1,7 @@
-// A steppable closed reflex loop: the same sequence as gait::rollout() (reset, SCONE's re-equilibration with the
-// controller's t = 0 excitations, then controller → sim::step every control step), but advanced one control step
-// at a time by the caller, who supplies the exo torques of each step. The exoskeleton environment (src/env) is built
-// on it; with zero exo torque it reproduces rollout()'s trajectory bit for bit (tests/gait/walker_test.cpp).
+// The steppable closed reflex loop (reset, SCONE's re-equilibration with the controller's t = 0 excitations, then
+// controller → sim::step every control step), advanced one control step at a time by the caller, who supplies the
+// exo torques of each step. gait::rollout() (whole episodes: tuning, expert data, evaluation) and the exoskeleton
+// environment (src/env) both step it, so there is one closed loop (tests/gait/walker_test.cpp).
 #pragma once
 
 #include <array>
@@ -23,6 +23,10 @@ struct WalkerStart {
   double initial_load = 0.2;                            ///< vertical GRF at placement [BW].
   double equilibration_activation = 0.05;               ///< [1].
   bool activations_from_controller = true;              ///< re-equilibrate with the t = 0 excitations (SCONE).
+  /// Integrator-work guard: once the Simbody integrator has taken more than this many steps in the episode, step()
+  /// ends it as kIntegratorFailure (a stiff, blown-up state can crawl for minutes in an error-controlled
+  /// integrator); 0 disables it. rollout() sets it to max_integrator_steps_per_control_step × its control steps.
+  long integrator_step_budget = 0;
 };
 
 /// Seed-drawn perturbations of the initial offsets: N(0, std²) on each coordinate except pelvis_tx and pelvis_ty
@@ -45,8 +49,12 @@ class Walker {
   /// Advances one control step (controller.control_step) holding the current excitations and `exo_command`
   /// (sim::kNumExo torques [N·m], kExoCoordinateNames order; clamped to ±exo_torque_limit by the sim), then lets
   /// the controller compute the next excitations when the state is valid (kOk or kFell). After a failure or a
-  /// fall, further calls return the same status without advancing.
+  /// fall, further calls return the same status without advancing. A step that advanced normally but spent the
+  /// start's integrator_step_budget returns kIntegratorFailure (budget_exhausted() then says so; the outputs and
+  /// the next excitations are still those of the valid state reached).
   sim::SimStatus step(std::span<const double> exo_command);
+  /// Whether the last step() ended the episode because the integrator-step budget was spent.
+  bool budget_exhausted() const { return budget_exhausted_; }
 
   /// Status of the last reset()/step().
   sim::SimStatus status() const { return status_; }
@@ -80,6 +88,8 @@ class Walker {
   control::ControllerInput input_;
   std::vector<double> excitation_;
   sim::SimStatus status_ = sim::SimStatus::kNumericalFailure;
+  long integrator_step_budget_ = 0;
+  bool budget_exhausted_ = false;
   double initial_com_height_ = 0, initial_com_x_ = 0;
 };
 
