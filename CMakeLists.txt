@@ -24,6 +24,23 @@ find_package(HDF5 REQUIRED COMPONENTS C CXX)
 find_package(OpenSSL REQUIRED COMPONENTS Crypto)
 find_package(Threads REQUIRED)
 find_package(GTest CONFIG REQUIRED)
+# Simbody: a Release rebuild of Debian's own source package (scripts/build-simbody-release, run by `make deps`) is
+# preferred when complete (its stamp is written last): 1.9-3x faster than Debian's no-NDEBUG build (toolchain.md
+# §2.6). EXO_SIMBODY=debian in the environment, or -DEXO_SIMBODY_RELEASE_PREFIX=, keeps Debian's package.
+if(DEFINED ENV{EXO_SIMBODY_PREFIX})
+  set(_exo_simbody_default "$ENV{EXO_SIMBODY_PREFIX}")
+else()
+  set(_exo_simbody_default "$ENV{HOME}/.cache/exorehab/simbody-3.7-release")
+endif()
+set(EXO_SIMBODY_RELEASE_PREFIX "${_exo_simbody_default}" CACHE PATH
+    "prefix of the Release-built Simbody (scripts/build-simbody-release); empty: Debian's package")
+set(_exo_simbody_release_dir "${EXO_SIMBODY_RELEASE_PREFIX}/lib/cmake/simbody")
+if(EXO_SIMBODY_RELEASE_PREFIX AND EXISTS "${EXO_SIMBODY_RELEASE_PREFIX}/.exorehab-stamp"
+   AND NOT "$ENV{EXO_SIMBODY}" STREQUAL "debian")
+  set(Simbody_DIR "${_exo_simbody_release_dir}" CACHE PATH "Simbody's CMake config" FORCE)
+elseif(Simbody_DIR STREQUAL _exo_simbody_release_dir)
+  unset(Simbody_DIR CACHE)
+endif()
 find_package(Simbody 3.7 CONFIG QUIET)
 find_package(Ceres 2.1 CONFIG QUIET)
 
@@ -46,6 +63,9 @@ foreach(v CMAKE_CXX_FLAGS_RELEASE CMAKE_CXX_FLAGS_RELWITHDEBINFO CMAKE_CXX_FLAGS
 endforeach()
 if(EXO_NDEBUG)
   add_compile_definitions(NDEBUG)
+endif()
+if(Simbody_FOUND)
+  message(STATUS "exorehab: Simbody from ${Simbody_DIR} (our code built with NDEBUG: ${EXO_NDEBUG})")
 endif()
 string(REPLACE "-O2" "-O3" CMAKE_CXX_FLAGS_RELEASE "${CMAKE_CXX_FLAGS_RELEASE}")
 

@@ -2,6 +2,7 @@
 #   make pipeline [PROFILE=quick]   all stages of pipeline.yaml (default profile: paper)
 #   make <stage>  [PROFILE=...]     that stage and what it needs
 #   make test                       build + every CTest test
+#   make deps                       Debian packages + a Release build of Debian's Simbody source (EXO_SIMBODY=debian: skip)
 #   make status / make dry-run      what would run, and why
 PROFILE ?=
 BUILD_DIR ?= build
@@ -16,6 +17,7 @@ all: build
 
 deps:
 	@scripts/install-deps
+	@scripts/build-simbody-release
 
 $(BUILD_DIR)/CMakeCache.txt: | deps
 	cmake -S . -B $(BUILD_DIR) -DCMAKE_BUILD_TYPE=Release -DEXO_STRICT=ON

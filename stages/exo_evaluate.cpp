@@ -9,9 +9,8 @@
 // DESIGN.md's episode groups (/healthy/episode_000, ...): every series of gait::Trajectory (q, qdot, grf_r/l,
 // trunk_velocity, metabolic_power, excitation, activation, exo_torque, limit_torque, and com_position, ...) with
 // units and columns, and the attributes seed, fell, duration (+ status, average_speed). It is written with
-// stages::write_episode — the writer exo-expert uses for the same gait::Trajectory — rather than
-// io::write_trajectories, which takes exo::Trajectory (core) and would need a conversion of every series; the files
-// read back with io::read_trajectories(reader, file, "/healthy").
+// stages::write_episode (io::write_trajectory, the one episode writer) and reads back with
+// io::read_trajectories(reader, file, "/healthy").
 // Summary figures: per condition falls, mean speed and duration, and — read back from the published file — the
 // joint-angle MSE and the dissimilarity against the healthy rollouts (metrics/comparison.h, all rows; time, gait
 // cycle and DTW alignments, left out where nothing could be paired), so that a run shows at once whether the corrected gait is closer to the healthy one than the

@@ -3,10 +3,10 @@
 // or, with --muscles, print each muscle's MTU length and moment arms at a pose. Bad input: a
 // message naming the file/key/value, exit 2.
 //
-//   exo-sim --model data/models/h0914v3.yaml --seconds 2 --excitation 0.05 --out traj.h5 --sto
-//   traj.sto exo-sim --excitation all=0.05,vasti=0.3 --exo knee_angle_r=20 --subject patient.yaml
-//   --initial-state NAME exo-sim --par data/params/gh2010_init.par --seconds 10 --out walk.h5
-//   (GH2010v12 reflex controller) exo-sim --pose hip_flexion_r=0.5,knee_angle_r=-0.5 --muscles
+//   exo-sim --model data/models/h0914v3.yaml --seconds 2 --excitation 0.05 --out t.h5 --sto t.sto
+//   exo-sim --excitation all=0.05,vasti=0.3 --exo knee_angle_r=20 --subject patient.yaml
+//   exo-sim --par data/params/gh2010_init.par --seconds 10 --out walk.h5   (reflex controller)
+//   exo-sim --pose hip_flexion_r=0.5,knee_angle_r=-0.5 --muscles
 #include <cctype>
 #include <charconv>
 #include <chrono>
@@ -30,6 +30,7 @@
 #include "io/par.h"
 #include "io/provenance.h"
 #include "io/sto.h"
+#include "io/trajectory.h"
 #include "io/yaml.h"
 #include "model/model_spec.h"
 #include "sim/sim.h"
@@ -44,7 +45,8 @@ constexpr const char* kUsage =
     "usage: exo-sim [--model FILE.yaml] [--seconds T] [--excitation E | NAME=E,...] [--exo "
     "COORD=TAU,...]\n"
     "               [--initial-state NAME] [--initial-load BW] [--activation A]\n"
-    "               [--subject NAME (from --config pipeline.yaml's subjects) | --subject FILE.yaml]\n"
+    "               [--subject NAME (from --config pipeline.yaml's subjects) | --subject "
+    "FILE.yaml]\n"
     "               [--integrator "
     "semi_explicit_euler2|semi_explicit_euler|runge_kutta_merson|runge_kutta3]\n"
     "               [--accuracy A] [--fixed-step H] [--control-step H] [--exo-limit NM] "
@@ -245,6 +247,11 @@ struct Trajectory {
   }
 };
 
+/* --subject names a YAML file (else: a subject of the pipeline config's `subjects`). */
+bool is_subject_file(const std::string& subject) {
+  return subject.find(".yaml") != std::string::npos || subject.find(".yml") != std::string::npos;
+}
+
 std::string joint_of(const exo::model::ModelSpec& spec, const std::string& coord) {
   for (const auto& c : spec.coordinates)
     if (c.name == coord) return c.joint;
@@ -297,8 +304,8 @@ int simulate(const exo::model::ModelSpec& spec, const Args& a, const std::string
   const auto t0 = std::chrono::steady_clock::now();
   const std::clock_t c0 = std::clock();
   exo::sim::Model model(spec, a.sim);
-  /* constant excitations drive SimData directly; with --params the reflex loop is gait::Walker, the same closed
-     loop as exo-walk, the tuner, the expert data and the exo environment */
+  /* constant excitations drive SimData directly; with --params the reflex loop is gait::Walker, the
+     same closed loop as exo-walk, the tuner, the expert data and the exo environment */
   std::optional<exo::sim::SimData> plain;
   std::optional<exo::gait::Walker> walker;
   exo::sim::SimStatus st;
@@ -348,41 +355,59 @@ int simulate(const exo::model::ModelSpec& spec, const Args& a, const std::string
     p.stage = "exo-sim";
     p.config_hash = exo::io::sha256_hex(config);
     p.input_hashes.emplace_back(a.model, model_text_hash);
-    if (!a.subject.empty()) p.input_hashes.emplace_back(a.subject, exo::io::sha256_file(a.subject));
+    if (!a.subject.empty()) {
+      /* a subject file is an input; a subject named from the pipeline config makes the config one */
+      if (is_subject_file(a.subject))
+        p.input_hashes.emplace_back(a.subject, exo::io::sha256_file(a.subject));
+      else
+        p.input_hashes.emplace_back(a.config, exo::io::sha256_file(a.config));
+    }
     if (!a.par.empty()) p.input_hashes.emplace_back(a.par, exo::io::sha256_file(a.par));
     p.git_revision = exo::io::git_revision(EXO_SOURCE_DIR);
     p.program_version = exo::io::program_version();
     p.start_time = start_time;
     p.config_yaml = config + "\n";  // JSON is valid YAML
     w.set_provenance(p);
-    const std::string g = "/episode_000/";
-    auto mat = [&](const std::string& name, const std::vector<double>& v, const char* units,
-                   const std::vector<std::string>& cols) {
-      w.write_matrix(g + name, rows, cols.size(), v.data(), units, cols);
+    /* One episode in DESIGN.md's layout through the project's one episode writer
+       (io::write_trajectory); cop_*, com_position, fiber_length and muscle_force ride along as
+       extra blocks. */
+    auto block = [&](const std::vector<double>& v, const char* units,
+                     std::vector<std::string> cols) {
+      exo::Block b;
+      b.units = units;
+      b.values = Eigen::Map<const exo::RowMatrix>(v.data(), static_cast<Eigen::Index>(rows),
+                                                  static_cast<Eigen::Index>(cols.size()));
+      b.columns = std::move(cols);
+      return b;
     };
-    mat("time", tr.time, "s", {"time"});
-    mat("q", tr.q, "rad|m", coords);
-    mat("qdot", tr.qdot, "rad/s|m/s", coords);
-    mat("grf_r", tr.grf_r, "N", {"x", "y", "z"});
-    mat("grf_l", tr.grf_l, "N", {"x", "y", "z"});
-    mat("cop_r", tr.cop_r, "m", {"x", "y", "z"});
-    mat("cop_l", tr.cop_l, "m", {"x", "y", "z"});
-    mat("trunk_velocity", tr.trunk, "m/s", {"x", "y", "z"});
-    mat("com_position", tr.com, "m", {"x", "y", "z"});
+    const std::vector<std::string> xyz = {"x", "y", "z"};
     std::vector<std::string> mcols = muscles;
     mcols.push_back("total");
-    mat("metabolic_power", tr.metab, "W", mcols);
-    mat("excitation", tr.exc, "-", muscles);
-    mat("activation", tr.act, "-", muscles);
-    mat("fiber_length", tr.fib, "m", muscles);
-    mat("muscle_force", tr.force, "- (F_T / F_max)", muscles);
-    mat("exo_torque", tr.exo, "N·m",
-        {exo::sim::kExoCoordinateNames.begin(), exo::sim::kExoCoordinateNames.end()});
-    mat("limit_torque", tr.lim, "N·m",
-        {exo::sim::kLimitCoordinateNames.begin(), exo::sim::kLimitCoordinateNames.end()});
-    w.set_attribute("/episode_000", "seed", static_cast<std::int64_t>(0));
-    w.set_attribute("/episode_000", "fell", static_cast<std::int64_t>(fell ? 1 : 0));
-    w.set_attribute("/episode_000", "duration", sim_time);
+    exo::Trajectory e;
+    e.time = Eigen::Map<const Eigen::VectorXd>(tr.time.data(), static_cast<Eigen::Index>(rows));
+    e.q = block(tr.q, "rad|m", coords);
+    e.qdot = block(tr.qdot, "rad/s|m/s", coords);
+    e.grf_r = block(tr.grf_r, "N", xyz);
+    e.grf_l = block(tr.grf_l, "N", xyz);
+    e.trunk_velocity = block(tr.trunk, "m/s", xyz);
+    e.metabolic_power = block(tr.metab, "W", mcols);
+    e.excitation = block(tr.exc, "1", muscles);
+    e.activation = block(tr.act, "1", muscles);
+    e.exo_torque =
+        block(tr.exo, "N*m",
+              {exo::sim::kExoCoordinateNames.begin(), exo::sim::kExoCoordinateNames.end()});
+    e.limit_torque =
+        block(tr.lim, "N*m",
+              {exo::sim::kLimitCoordinateNames.begin(), exo::sim::kLimitCoordinateNames.end()});
+    e.extra.emplace_back("cop_r", block(tr.cop_r, "m", xyz));
+    e.extra.emplace_back("cop_l", block(tr.cop_l, "m", xyz));
+    e.extra.emplace_back("com_position", block(tr.com, "m", xyz));
+    e.extra.emplace_back("fiber_length", block(tr.fib, "m", muscles));
+    e.extra.emplace_back("muscle_force", block(tr.force, "1", muscles));
+    e.seed = 0;
+    e.fell = fell;
+    e.duration = sim_time;
+    exo::io::write_trajectory(w, "/episode_000", e);
     w.set_attribute("/episode_000", "status", exo::sim::to_string(st));
     w.commit();
   }
@@ -403,19 +428,19 @@ int simulate(const exo::model::ModelSpec& spec, const Args& a, const std::string
     exo::io::save_sto(a.sto, t);
   }
   const auto& o = data.outputs();
-  std::string s = "{\"simulated_time\": " + json_number(sim_time) +
-                  ", \"wall_time\": " + json_number(wall) +
-                  ", \"real_time_factor\": " + json_number(sim_time / wall) +
-                  ", \"cpu_time\": " + json_number(cpu) +
-                  ", \"cpu_real_time_factor\": " + json_number(sim_time / cpu) +
-                  ", \"average_speed\": " +
-                  json_number(rows > 1 && sim_time > 0 ? (tr.com[3 * (rows - 1)] - tr.com[0]) / sim_time : 0.0) +
-                  ", \"fell\": " + (fell ? "true" : "false") +
-                  ", \"status\": " + exo::json_quote(exo::sim::to_string(st)) +
-                  ", \"integrator\": " + exo::json_quote(exo::sim::to_string(a.sim.integrator)) +
-                  ", \"integrator_steps\": " + std::to_string(data.num_steps()) +
-                  ", \"evaluations\": " + std::to_string(data.num_evaluations()) +
-                  ",\n \"final_state\": {\"q\": {";
+  std::string s =
+      "{\"simulated_time\": " + json_number(sim_time) + ", \"wall_time\": " + json_number(wall) +
+      ", \"real_time_factor\": " + json_number(sim_time / wall) +
+      ", \"cpu_time\": " + json_number(cpu) +
+      ", \"cpu_real_time_factor\": " + json_number(sim_time / cpu) + ", \"average_speed\": " +
+      json_number(rows > 1 && sim_time > 0 ? (tr.com[3 * (rows - 1)] - tr.com[0]) / sim_time
+                                           : 0.0) +
+      ", \"fell\": " + (fell ? "true" : "false") +
+      ", \"status\": " + exo::json_quote(exo::sim::to_string(st)) +
+      ", \"integrator\": " + exo::json_quote(exo::sim::to_string(a.sim.integrator)) +
+      ", \"integrator_steps\": " + std::to_string(data.num_steps()) +
+      ", \"evaluations\": " + std::to_string(data.num_evaluations()) +
+      ",\n \"final_state\": {\"q\": {";
   for (int i = 0; i < kNumCoords; ++i)
     s += std::string(i ? ", " : "") + exo::json_quote(coords[i]) + ": " +
          json_number(o.observation[i]);
@@ -443,16 +468,15 @@ int main(int argc, char** argv) {
     exo::model::ModelSpec spec = exo::model::make_model_spec(root);
     if (!a.subject.empty()) {
       /* a subject file, or the name of a subject in the pipeline config (its `muscles` scalings) */
-      const bool is_file = a.subject.find(".yaml") != std::string::npos ||
-                           a.subject.find(".yml") != std::string::npos;
       exo::Node sub = exo::Node::make_null({}, "");
-      if (is_file) {
+      if (is_subject_file(a.subject)) {
         sub = exo::io::load_yaml_file(a.subject);
       } else {
         const exo::Node cfg = exo::io::load_yaml_file(a.config);
         const exo::Node* s = cfg.find_path("subjects." + a.subject);
         if (s == nullptr) {
-          throw InputError(a.config, "--subject " + a.subject + ": no such subject under `subjects`");
+          throw InputError(a.config,
+                           "--subject " + a.subject + ": no such subject under `subjects`");
         }
         sub = exo::Node::make_map(s->mark(), s->path());
         if (const exo::Node* m = s->find("muscles")) sub.set("muscles", *m);
@@ -462,7 +486,8 @@ int main(int argc, char** argv) {
     Args args = a;
     if (!a.par.empty() && !a.initial_state_given && exo::io::file_exists(a.config)) {
       const exo::Node cfg = exo::io::load_yaml_file(a.config);
-      if (const exo::Node* s = cfg.find_path("controller.initial_state")) args.initial_state = s->as_string();
+      if (const exo::Node* s = cfg.find_path("controller.initial_state"))
+        args.initial_state = s->as_string();
     }
     if (a.muscles) return print_geometry(spec, a);
     if (!a.pose.empty()) throw InputError("--pose", "only used with --muscles");

@@ -13,6 +13,7 @@
 #include "io/hdf5.h"
 #include "io/par.h"
 #include "io/sto.h"
+#include "io/trajectory.h"
 #include "io/yaml.h"
 #include "model/model_spec.h"
 #include "sim/sim.h"
@@ -55,17 +56,12 @@ inline void save_gains(const control::ParamLayout& layout, const control::Reflex
   io::save_par_file(path, entries);
 }
 
-/// Writes one episode in DESIGN.md's trajectory layout: a group with every series as a 2-D dataset
-/// (units, columns) and the attributes seed, fell, duration.
+/// Writes one episode in DESIGN.md's trajectory layout (io::write_trajectory of gait::to_episode):
+/// a group with every series as a 2-D dataset (units, columns) and the attributes seed, fell,
+/// duration.
 inline void write_episode(io::H5Writer& w, const std::string& group, const gait::Trajectory& t,
                           std::uint64_t seed, bool fell, double duration) {
-  w.create_group(group);
-  for (const gait::Series* s : t.all())
-    w.write_matrix(group + "/" + s->name, s->rows(), s->cols(), s->values.data(), s->unit,
-                   s->columns);
-  w.set_attribute(group, "seed", static_cast<std::int64_t>(seed));
-  w.set_attribute(group, "fell", static_cast<std::int64_t>(fell ? 1 : 0));
-  w.set_attribute(group, "duration", duration);
+  io::write_trajectory(w, group, gait::to_episode(t, seed, fell, duration));
 }
 
 /// An OpenSim .sto table of one episode: every coordinate's value and speed (radians,

@@ -22,13 +22,17 @@ bool multiple_of(double a, double b) {
 std::optional<std::string> ExoEnvOptions::validate() const {
   if (!(policy_period > 0)) return "policy_period must be > 0";
   if (!(episode_duration > 0)) return "episode_duration must be > 0";
-  if (!multiple_of(episode_duration, policy_period)) return "episode_duration must be a multiple of policy_period";
+  if (!multiple_of(episode_duration, policy_period))
+    return "episode_duration must be a multiple of policy_period";
   if (!(action_scale > 0)) return "action_scale must be > 0";
   if (!(offset_std >= 0)) return "offset_std must be >= 0";
-  if (!(fall_com_fraction >= 0 && fall_com_fraction < 1)) return "fall_com_fraction must be in [0, 1)";
+  if (!(fall_com_fraction >= 0 && fall_com_fraction < 1))
+    return "fall_com_fraction must be in [0, 1)";
   if (!(torso_min_height >= 0)) return "torso_min_height must be >= 0";
-  if (!(max_integrator_steps_per_control_step >= 0)) return "max_integrator_steps_per_control_step must be >= 0";
-  if (!std::isfinite(target_velocity) || !std::isfinite(grf_threshold)) return "target_velocity/grf_threshold";
+  if (!(max_integrator_steps_per_control_step >= 0))
+    return "max_integrator_steps_per_control_step must be >= 0";
+  if (!std::isfinite(target_velocity) || !std::isfinite(grf_threshold))
+    return "target_velocity/grf_threshold";
   for (const auto& [k, w] : task_weights)
     if (std::find(kTermNames.begin(), kTermNames.end(), k) == kTermNames.end())
       return "task_weights: unknown term \"" + k + "\"";
@@ -42,17 +46,26 @@ ExoEnvOptions make_env_options(const Node& node) {
   for (const auto& e : node.entries()) {
     const std::string& k = e.key;
     const Node& v = e.value;
-    if (k == "policy_period") o.policy_period = v.as_double();
-    else if (k == "episode_duration") o.episode_duration = v.as_double();
-    else if (k == "action_scale") o.action_scale = v.as_double();
-    else if (k == "offset_std") o.offset_std = v.as_double();
-    else if (k == "fall_com_fraction") o.fall_com_fraction = v.as_double();
-    else if (k == "torso_min_height") o.torso_min_height = v.as_double();
-    else if (k == "target_velocity") o.target_velocity = v.as_double();
-    else if (k == "grf_threshold") o.grf_threshold = v.as_double();
+    if (k == "policy_period")
+      o.policy_period = v.as_double();
+    else if (k == "episode_duration")
+      o.episode_duration = v.as_double();
+    else if (k == "action_scale")
+      o.action_scale = v.as_double();
+    else if (k == "offset_std")
+      o.offset_std = v.as_double();
+    else if (k == "fall_com_fraction")
+      o.fall_com_fraction = v.as_double();
+    else if (k == "torso_min_height")
+      o.torso_min_height = v.as_double();
+    else if (k == "target_velocity")
+      o.target_velocity = v.as_double();
+    else if (k == "grf_threshold")
+      o.grf_threshold = v.as_double();
     else
       throw InputError(e.key_mark, v.path(),
-                       "unknown key (expected one of: policy_period, episode_duration, action_scale, offset_std, "
+                       "unknown key (expected one of: policy_period, episode_duration, "
+                       "action_scale, offset_std, "
                        "fall_com_fraction, torso_min_height, target_velocity, grf_threshold)");
   }
   if (auto err = o.validate()) node.fail(*err);
@@ -91,7 +104,8 @@ std::array<double, sim::kNumObs> expert_observation(const double* q, const doubl
 }
 
 ExoEnv::ExoEnv(const sim::Model& model, const control::ControllerSpec& controller,
-               const control::ReflexGains& gains, const model::InitialState& init, const ExoEnvOptions& options)
+               const control::ReflexGains& gains, const model::InitialState& init,
+               const ExoEnvOptions& options)
     : controller_(controller), gains_(gains), init_(init), options_(options), walker_(model) {
   if (auto err = options_.validate()) throw InputError("env", *err);
   if (!multiple_of(options_.policy_period, controller.control_step))
@@ -117,7 +131,8 @@ double ExoEnv::torso_height() const {
   const model::ModelSpec& spec = walker_.model().spec();
   const gait::SensorMap& map = walker_.sensor_map();
   std::vector<double> q(map.spec_to_obs.size());
-  for (std::size_t i = 0; i < q.size(); ++i) q[i] = walker_.outputs().observation[map.spec_to_obs[i]];
+  for (std::size_t i = 0; i < q.size(); ++i)
+    q[i] = walker_.outputs().observation[map.spec_to_obs[i]];
   const std::vector<model::BodyPose> poses = model::compute_body_poses(spec, q);
   return model::to_ground(poses[torso_], torso_com_)[1];
 }
@@ -125,11 +140,13 @@ double ExoEnv::torso_height() const {
 std::vector<double> ExoEnv::reset(std::uint64_t seed) {
   gait::WalkerStart start;
   start.extra_offsets = gait::draw_offsets(seed, options_.offset_std);
-  start.integrator_step_budget = std::lround(options_.max_integrator_steps_per_control_step *
-                                             static_cast<double>(max_steps_) * static_cast<double>(substeps_));
+  start.integrator_step_budget =
+      std::lround(options_.max_integrator_steps_per_control_step * static_cast<double>(max_steps_) *
+                  static_cast<double>(substeps_));
   const sim::SimStatus st = walker_.reset(controller_, gains_, init_, start);
   if (st != sim::SimStatus::kOk)
-    throw std::runtime_error(std::string("exo env: the initial state fails (") + sim::to_string(st) + ")");
+    throw std::runtime_error(std::string("exo env: the initial state fails (") +
+                             sim::to_string(st) + ")");
   steps_ = 0;
   fell_ = false;
   done_ = false;
@@ -152,7 +169,8 @@ rl::StepResult ExoEnv::step(std::span<const double> action) {
   ++steps_;
   rl::StepResult r;
   r.info.reward_terms.assign(kTermNames.size(), 0.0);
-  const bool failed = st == sim::SimStatus::kNumericalFailure || st == sim::SimStatus::kIntegratorFailure;
+  const bool failed =
+      st == sim::SimStatus::kNumericalFailure || st == sim::SimStatus::kIntegratorFailure;
   if (failed) {
     ++failures_;
     end_status_ = st;
@@ -162,8 +180,10 @@ rl::StepResult ExoEnv::step(std::span<const double> action) {
     const sim::StepOutputs& out = walker_.outputs();
     const std::array<double, 3> t = task_reward_terms(out, walker_.model().body_weight(), options_);
     std::copy(t.begin(), t.end(), r.info.reward_terms.begin());
-    const bool com_fall = out.com_position[1] < options_.fall_com_fraction * walker_.initial_com_height();
-    const bool torso_fall = options_.torso_min_height > 0 && torso_height() < options_.torso_min_height;
+    const bool com_fall =
+        out.com_position[1] < options_.fall_com_fraction * walker_.initial_com_height();
+    const bool torso_fall =
+        options_.torso_min_height > 0 && torso_height() < options_.torso_min_height;
     fell_ = st == sim::SimStatus::kFell || com_fall || torso_fall;
     if (fell_) end_status_ = sim::SimStatus::kFell;
     r.terminated = fell_;
@@ -171,7 +191,8 @@ rl::StepResult ExoEnv::step(std::span<const double> action) {
   }
   r.truncated = !r.terminated && steps_ >= max_steps_;
   done_ = r.terminated || r.truncated;
-  for (std::size_t i = 0; i < weights_.size(); ++i) r.reward += weights_[i] * r.info.reward_terms[i];
+  for (std::size_t i = 0; i < weights_.size(); ++i)
+    r.reward += weights_[i] * r.info.reward_terms[i];
   r.observation.assign(last_obs_.begin(), last_obs_.end());
   return r;
 }

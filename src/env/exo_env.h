@@ -1,33 +1,39 @@
-// The exoskeleton gait environment (rl::Env): a subject (the patient: hamstring l_opt × 0.8) walking under its
-// GH2010 reflex controller (gait::Walker, 5 ms control steps) plus four ideal exo torque motors driven by the
-// policy, as in the paper and sconegym.
+// The exoskeleton gait environment (rl::Env): a subject (the patient: hamstring l_opt × 0.8)
+// walking under its GH2010 reflex controller (gait::Walker, 5 ms control steps) plus four ideal exo
+// torque motors driven by the policy, as in the paper and sconegym.
 //
-// Timing: the policy acts every `policy_period` (10 ms); its torque is held over the policy_period / control_step
+// Timing: the policy acts every `policy_period` (10 ms); its torque is held over the policy_period
+// / control_step
 // (= 2) control steps. Action: 4 numbers in kExoCoordinateNames order (hip_flexion_r, knee_angle_r,
-// hip_flexion_l, knee_angle_l); the env clips each to [−1, 1] and multiplies by `action_scale` (50 N·m).
+// hip_flexion_l, knee_angle_l); the env clips each to [−1, 1] and multiplies by `action_scale` (50
+// N·m).
 //
-// Observation (18, DESIGN.md order): the 9 coordinate values pelvis_tilt, pelvis_tx, pelvis_ty, hip_flexion_r,
-// knee_angle_r, ankle_angle_r, hip_flexion_l, knee_angle_l, ankle_angle_l [rad | m], then their 9 speeds
-// [rad/s | m/s]. pelvis_tx's VALUE (slot 1) is always 0: it grows without bound while walking, so — like
-// sconegym's `dof_values[1] = 0` — it is zeroed and the dimension stays 18; its speed (slot 10, the forward
-// pelvis velocity) is kept. The same zeroing is applied to the expert observations (expert_observation()).
+// Observation (18, DESIGN.md order): the 9 coordinate values pelvis_tilt, pelvis_tx, pelvis_ty,
+// hip_flexion_r, knee_angle_r, ankle_angle_r, hip_flexion_l, knee_angle_l, ankle_angle_l [rad | m],
+// then their 9 speeds [rad/s | m/s]. pelvis_tx's VALUE (slot 1) is always 0: it grows without bound
+// while walking, so — like sconegym's `dof_values[1] = 0` — it is zeroed and the dimension stays
+// 18; its speed (slot 10, the forward pelvis velocity) is kept. The same zeroing is applied to the
+// expert observations (expert_observation()).
 //
-// Episodes: `episode_duration` (10 s = 1000 policy steps) from the initial state + the gains' offsets + offsets
-// drawn from the reset seed (gait::draw_offsets, N(0, offset_std²) on the 7 non-translational coordinates).
-// Termination (a fall): whole-body COM height < fall_com_fraction × its height after placement, or the torso COM
-// below torso_min_height [m]. Truncation: the time limit without a fall (not a termination; the learner
-// bootstraps). A simulation failure (NaN, blow-up, integrator failure) ends the episode as terminated with the
-// flag reward term "sim_failure" = 1 on that step and failures() counting it — never a silent reset; the
-// observation returned then is the last valid one.
+// Episodes: `episode_duration` (10 s = 1000 policy steps) from the initial state + the gains'
+// offsets + offsets drawn from the reset seed (gait::draw_offsets, N(0, offset_std²) on the 7
+// non-translational coordinates). Termination (a fall): whole-body COM height < fall_com_fraction ×
+// its height after placement, or the torso COM below torso_min_height [m]. Truncation: the time
+// limit without a fall (not a termination; the learner bootstraps). A simulation failure (NaN,
+// blow-up, integrator failure) ends the episode as terminated with the flag reward term
+// "sim_failure" = 1 on that step and failures() counting it — never a silent reset; the observation
+// returned then is the last valid one.
 //
 // Reward terms (StepInfo, in reward_term_names() order), evaluated at the end of each policy step:
-//   velocity    r_v = exp(−(v − v*)²) for v < v*, else 1 (sconegym gaussian_vel), v = torso COM x velocity,
+//   velocity    r_v = exp(−(v − v*)²) for v < v*, else 1 (sconegym gaussian_vel), v = torso COM x
+//   velocity,
 //               v* = target_velocity (1.2 m/s);
-//   grf         r_grf = max(0, |GRF_r + GRF_l| / BW − grf_threshold) (sconegym: total contact force / BW − 1.2);
-//   limit       r_limit = mean over the 6 limited leg coordinates of |joint-limit torque| [N·m];
-//   sim_failure 1 on the step that failed, else 0.
-// The discriminator term is the trainer's ("disc"); the weights come from config (training.reward). The env's
-// own scalar reward is Σ task_weights · terms (used only when the trainer has no weights).
+//   grf         r_grf = max(0, |GRF_r + GRF_l| / BW − grf_threshold) (sconegym: total contact force
+//   / BW − 1.2); limit       r_limit = mean over the 6 limited leg coordinates of |joint-limit
+//   torque| [N·m]; sim_failure 1 on the step that failed, else 0.
+// The discriminator term is the trainer's ("disc"); the weights come from config (training.reward).
+// The env's own scalar reward is Σ task_weights · terms (used only when the trainer has no
+// weights).
 #pragma once
 
 #include <array>
@@ -48,24 +54,27 @@ namespace exo::env {
 
 /// Environment options (the `training.env` config section).
 struct ExoEnvOptions {
-  double policy_period = 0.01;     ///< [s]; a multiple of the control step.
-  double episode_duration = 10;    ///< [s].
-  double action_scale = 50;        ///< exo torque per unit action [N·m].
-  double offset_std = 0.005;       ///< std of the seed-drawn initial offsets [rad].
-  double fall_com_fraction = 0.85; ///< fell when COM height < this × initial COM height [1].
-  double torso_min_height = 0.9;   ///< fell when the torso COM is below this [m] (sconegym: 0.9); 0 disables.
-  double target_velocity = 1.2;    ///< v* of r_v [m/s].
-  double grf_threshold = 1.2;      ///< load above which r_grf counts [BW].
+  double policy_period = 0.01;      ///< [s]; a multiple of the control step.
+  double episode_duration = 10;     ///< [s].
+  double action_scale = 50;         ///< exo torque per unit action [N·m].
+  double offset_std = 0.005;        ///< std of the seed-drawn initial offsets [rad].
+  double fall_com_fraction = 0.85;  ///< fell when COM height < this × initial COM height [1].
+  double torso_min_height =
+      0.9;  ///< fell when the torso COM is below this [m] (sconegym: 0.9); 0 disables.
+  double target_velocity = 1.2;  ///< v* of r_v [m/s].
+  double grf_threshold = 1.2;    ///< load above which r_grf counts [BW].
   std::map<std::string, double> task_weights{{"velocity", 10.0}};  ///< env's own scalar reward.
-  /// Integrator-work guard (gait::WalkerStart::integrator_step_budget = this × the episode's control steps): an
-  /// episode whose state makes the error-controlled integrator crawl ends as a simulation failure; 0 disables.
+  /// Integrator-work guard (gait::WalkerStart::integrator_step_budget = this × the episode's
+  /// control steps): an episode whose state makes the error-controlled integrator crawl ends as a
+  /// simulation failure; 0 disables.
   double max_integrator_steps_per_control_step = 50;
 
   std::optional<std::string> validate() const;
 };
 
-/// Options from a map {policy_period, episode_duration, action_scale, offset_std, fall_com_fraction,
-/// torso_min_height, target_velocity, grf_threshold}; missing keys keep the defaults; InputError on unknown keys.
+/// Options from a map {policy_period, episode_duration, action_scale, offset_std,
+/// fall_com_fraction, torso_min_height, target_velocity, grf_threshold}; missing keys keep the
+/// defaults; InputError on unknown keys.
 ExoEnvOptions make_env_options(const Node& node);
 
 /// Names of the env's reward terms: velocity, grf, limit, sim_failure.
@@ -80,12 +89,14 @@ std::array<double, sim::kNumObs> make_observation(const sim::StepOutputs& out);
 /// The same observation from recorded q and qdot rows (9 each), e.g. of expert trajectories.
 std::array<double, sim::kNumObs> expert_observation(const double* q, const double* qdot);
 
-/// The exoskeleton environment. The model, controller, gains and initial state are shared (not owned) and must
-/// outlive the environment; one Model may serve many environments on different threads.
+/// The exoskeleton environment. The model, controller, gains and initial state are shared (not
+/// owned) and must outlive the environment; one Model may serve many environments on different
+/// threads.
 class ExoEnv final : public rl::Env {
  public:
-  ExoEnv(const sim::Model& model, const control::ControllerSpec& controller, const control::ReflexGains& gains,
-         const model::InitialState& init, const ExoEnvOptions& options = {});
+  ExoEnv(const sim::Model& model, const control::ControllerSpec& controller,
+         const control::ReflexGains& gains, const model::InitialState& init,
+         const ExoEnvOptions& options = {});
 
   int observation_size() const override { return sim::kNumObs; }
   int action_size() const override { return sim::kNumExo; }

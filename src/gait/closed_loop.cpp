@@ -123,7 +123,7 @@ double RolloutResult::average_speed() const {
 }
 
 void record_sample(Trajectory& t, const sim::StepOutputs& o, const std::array<double, 2>& foot_x,
-            std::span<const double> excitation, const control::ReflexState& rs) {
+                   std::span<const double> excitation, const control::ReflexState& rs) {
   const double time = o.time;
   t.time.append(std::span<const double>(&time, 1));
   t.q.append(std::span<const double>(o.observation.data(), sim::kNumCoords));
@@ -164,8 +164,8 @@ RolloutResult rollout(const sim::Model& model, const control::ControllerSpec& co
   start.equilibration_activation = options.equilibration_activation;
   start.activations_from_controller = options.activations_from_controller;
   if (options.max_integrator_steps_per_control_step > 0)
-    start.integrator_step_budget = static_cast<long>(
-        options.max_integrator_steps_per_control_step * static_cast<double>(n_steps));
+    start.integrator_step_budget = static_cast<long>(options.max_integrator_steps_per_control_step *
+                                                     static_cast<double>(n_steps));
   res.status = walker.reset(controller, gains, init, start);
   res.initial_com_height = walker.initial_com_height();
   res.initial_com_x = walker.initial_com_x();
@@ -182,7 +182,8 @@ RolloutResult rollout(const sim::Model& model, const control::ControllerSpec& co
         st == sim::SimStatus::kOk || st == sim::SimStatus::kFell || walker.budget_exhausted();
     if (valid) {
       res.final_com_x = walker.outputs().com_position[0];
-      if (k % options.record_every == 0 || st == sim::SimStatus::kFell) walker.record(res.trajectory);
+      if (k % options.record_every == 0 || st == sim::SimStatus::kFell)
+        walker.record(res.trajectory);
     }
     res.end_time = walker.outputs().time;
     if (st != sim::SimStatus::kOk) {

@@ -69,4 +69,29 @@ Trajectory make_trajectory(const std::vector<std::string>& muscles) {
   return t;
 }
 
+exo::Trajectory to_episode(const Trajectory& t, std::uint64_t seed, bool fell, double duration) {
+  exo::Trajectory e;
+  const auto n = static_cast<Eigen::Index>(t.rows());
+  e.time = Eigen::Map<const Eigen::VectorXd>(t.time.values.data(), n);
+  for (const Series* s : t.all()) {
+    if (s == &t.time) continue;
+    Block b;
+    b.units = s->unit;
+    b.columns = s->columns;
+    b.values = Eigen::Map<const RowMatrix>(s->values.data(), static_cast<Eigen::Index>(s->rows()),
+                                           static_cast<Eigen::Index>(s->cols()));
+    Block* named = nullptr;
+    for (const auto& [name, member] : kTrajectoryBlocks)
+      if (s->name == name) named = &(e.*member);
+    if (named)
+      *named = std::move(b);
+    else
+      e.extra.emplace_back(s->name, std::move(b));
+  }
+  e.seed = static_cast<std::int64_t>(seed);
+  e.fell = fell;
+  e.duration = duration;
+  return e;
+}
+
 }  // namespace exo::gait

@@ -4,9 +4,12 @@
 #pragma once
 
 #include <cstddef>
+#include <cstdint>
 #include <span>
 #include <string>
 #include <vector>
+
+#include "core/trajectory.h"
 
 namespace exo::gait {
 
@@ -58,5 +61,12 @@ struct Trajectory {
 
 /// An empty trajectory with the columns named for `muscles` (model actuator order).
 Trajectory make_trajectory(const std::vector<std::string>& muscles);
+
+/// The episode as the core data type that io::write_trajectory publishes (DESIGN.md layout): time,
+/// the named blocks (q, qdot, grf_r, grf_l, trunk_velocity, metabolic_power, excitation,
+/// activation, exo_torque, limit_torque) and every other series (com_position, com_velocity,
+/// foot_position, force, norm_length, norm_velocity, gait_state) as extras, with the same units and
+/// columns; seed, fell and duration as given.
+exo::Trajectory to_episode(const Trajectory& t, std::uint64_t seed, bool fell, double duration);
 
 }  // namespace exo::gait

@@ -18,8 +18,9 @@ std::array<double, sim::kNumCoords> draw_offsets(std::uint64_t seed, double std)
 Walker::Walker(const sim::Model& model)
     : model_(model), map_(make_sensor_map(model.spec(), model.body_weight())), data_(model) {}
 
-sim::SimStatus Walker::reset(const control::ControllerSpec& controller, const control::ReflexGains& gains,
-                             const model::InitialState& init, const WalkerStart& start) {
+sim::SimStatus Walker::reset(const control::ControllerSpec& controller,
+                             const control::ReflexGains& gains, const model::InitialState& init,
+                             const WalkerStart& start) {
   EXO_DEMAND(gains.values.size() == controller.layout.size(), "gains match the controller layout");
   const model::ModelSpec& spec = model_.spec();
   controller_ = &controller;

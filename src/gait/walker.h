@@ -1,7 +1,8 @@
-// The steppable closed reflex loop (reset, SCONE's re-equilibration with the controller's t = 0 excitations, then
-// controller → sim::step every control step), advanced one control step at a time by the caller, who supplies the
-// exo torques of each step. gait::rollout() (whole episodes: tuning, expert data, evaluation) and the exoskeleton
-// environment (src/env) both step it, so there is one closed loop (tests/gait/walker_test.cpp).
+// The steppable closed reflex loop (reset, SCONE's re-equilibration with the controller's t = 0
+// excitations, then controller → sim::step every control step), advanced one control step at a time
+// by the caller, who supplies the exo torques of each step. gait::rollout() (whole episodes:
+// tuning, expert data, evaluation) and the exoskeleton environment (src/env) both step it, so there
+// is one closed loop (tests/gait/walker_test.cpp).
 #pragma once
 
 #include <array>
@@ -19,39 +20,44 @@ namespace exo::gait {
 
 /// How an episode starts (the start-related fields of RolloutOptions, same defaults).
 struct WalkerStart {
-  std::array<double, sim::kNumCoords> extra_offsets{};  ///< added to the gains' initial-state offsets [rad | m].
-  double initial_load = 0.2;                            ///< vertical GRF at placement [BW].
-  double equilibration_activation = 0.05;               ///< [1].
-  bool activations_from_controller = true;              ///< re-equilibrate with the t = 0 excitations (SCONE).
-  /// Integrator-work guard: once the Simbody integrator has taken more than this many steps in the episode, step()
-  /// ends it as kIntegratorFailure (a stiff, blown-up state can crawl for minutes in an error-controlled
-  /// integrator); 0 disables it. rollout() sets it to max_integrator_steps_per_control_step × its control steps.
+  std::array<double, sim::kNumCoords>
+      extra_offsets{};                     ///< added to the gains' initial-state offsets [rad | m].
+  double initial_load = 0.2;               ///< vertical GRF at placement [BW].
+  double equilibration_activation = 0.05;  ///< [1].
+  bool activations_from_controller = true;  ///< re-equilibrate with the t = 0 excitations (SCONE).
+  /// Integrator-work guard: once the Simbody integrator has taken more than this many steps in the
+  /// episode, step() ends it as kIntegratorFailure (a stiff, blown-up state can crawl for minutes
+  /// in an error-controlled integrator); 0 disables it. rollout() sets it to
+  /// max_integrator_steps_per_control_step × its control steps.
   long integrator_step_budget = 0;
 };
 
-/// Seed-drawn perturbations of the initial offsets: N(0, std²) on each coordinate except pelvis_tx and pelvis_ty
-/// (the scheme of exo-expert's episodes k > 0), from exo::Rng(seed). std = 0 gives zeros.
+/// Seed-drawn perturbations of the initial offsets: N(0, std²) on each coordinate except pelvis_tx
+/// and pelvis_ty (the scheme of exo-expert's episodes k > 0), from exo::Rng(seed). std = 0 gives
+/// zeros.
 std::array<double, sim::kNumCoords> draw_offsets(std::uint64_t seed, double std);
 
-/// One closed-loop episode in progress. Holds references to the model, controller and gains given to reset(),
-/// which must outlive the walker (or the next reset()). Not thread-safe; one walker per thread.
+/// One closed-loop episode in progress. Holds references to the model, controller and gains given
+/// to reset(), which must outlive the walker (or the next reset()). Not thread-safe; one walker per
+/// thread.
 class Walker {
  public:
   /// Builds the simulation data for `model` (which must outlive the walker).
   explicit Walker(const sim::Model& model);
 
-  /// Starts an episode at `init` + the gains' offsets + start.extra_offsets exactly as rollout() does; returns the
-  /// status (kOk, or a numerical failure of the placement). The controller has computed the excitations for the
-  /// first step.
+  /// Starts an episode at `init` + the gains' offsets + start.extra_offsets exactly as rollout()
+  /// does; returns the status (kOk, or a numerical failure of the placement). The controller has
+  /// computed the excitations for the first step.
   sim::SimStatus reset(const control::ControllerSpec& controller, const control::ReflexGains& gains,
                        const model::InitialState& init, const WalkerStart& start = {});
 
-  /// Advances one control step (controller.control_step) holding the current excitations and `exo_command`
-  /// (sim::kNumExo torques [N·m], kExoCoordinateNames order; clamped to ±exo_torque_limit by the sim), then lets
-  /// the controller compute the next excitations when the state is valid (kOk or kFell). After a failure or a
-  /// fall, further calls return the same status without advancing. A step that advanced normally but spent the
-  /// start's integrator_step_budget returns kIntegratorFailure (budget_exhausted() then says so; the outputs and
-  /// the next excitations are still those of the valid state reached).
+  /// Advances one control step (controller.control_step) holding the current excitations and
+  /// `exo_command` (sim::kNumExo torques [N·m], kExoCoordinateNames order; clamped to
+  /// ±exo_torque_limit by the sim), then lets the controller compute the next excitations when the
+  /// state is valid (kOk or kFell). After a failure or a fall, further calls return the same status
+  /// without advancing. A step that advanced normally but spent the start's integrator_step_budget
+  /// returns kIntegratorFailure (budget_exhausted() then says so; the outputs and the next
+  /// excitations are still those of the valid state reached).
   sim::SimStatus step(std::span<const double> exo_command);
   /// Whether the last step() ended the episode because the integrator-step budget was spent.
   bool budget_exhausted() const { return budget_exhausted_; }
@@ -73,8 +79,8 @@ class Walker {
   /// The simulation data (integrator statistics, time).
   const sim::SimData& sim_data() const { return data_; }
 
-  /// Appends the current sample to `t` (made with make_trajectory for the model's muscles), the same row
-  /// rollout() records.
+  /// Appends the current sample to `t` (made with make_trajectory for the model's muscles), the
+  /// same row rollout() records.
   void record(Trajectory& t) const;
 
  private:

@@ -89,26 +89,27 @@ std::string episode_group_name(int i) {
   return buf;
 }
 
+void write_trajectory(H5Writer& w, const std::string& g, const Trajectory& t) {
+  if (auto err = validate(t)) throw InputError(w.path(), g + ": " + *err);
+  if (t.samples() == 0)
+    throw InputError(w.path(), g + ": expected at least one time sample, got none");
+  w.create_group(g);
+  w.write_matrix(g + "/time", static_cast<std::size_t>(t.samples()), 1, t.time.data(), "s",
+                 {"time"});
+  for (const auto& [name, member] : kTrajectoryBlocks)
+    if (!(t.*member).empty()) write_block(w, g + "/" + name, t.*member);
+  for (const auto& [name, b] : t.extra)
+    if (!b.empty()) write_block(w, g + "/" + name, b);
+  w.set_attribute(g, "seed", t.seed);
+  w.set_attribute(g, "fell", static_cast<std::int64_t>(t.fell ? 1 : 0));
+  w.set_attribute(g, "duration", t.duration);
+}
+
 void write_trajectories(H5Writer& w, const std::vector<Trajectory>& episodes,
                         const std::string& parent) {
   if (!(parent.empty() || parent == "/")) w.create_group(parent);
-  for (std::size_t e = 0; e < episodes.size(); ++e) {
-    const Trajectory& t = episodes[e];
-    const std::string g = join(parent, episode_group_name(static_cast<int>(e)));
-    if (auto err = validate(t)) throw InputError(w.path(), g + ": " + *err);
-    if (t.samples() == 0)
-      throw InputError(w.path(), g + ": expected at least one time sample, got none");
-    w.create_group(g);
-    w.write_matrix(g + "/time", static_cast<std::size_t>(t.samples()), 1, t.time.data(), "s",
-                   {"time"});
-    for (const auto& [name, member] : kTrajectoryBlocks)
-      if (!(t.*member).empty()) write_block(w, g + "/" + name, t.*member);
-    for (const auto& [name, b] : t.extra)
-      if (!b.empty()) write_block(w, g + "/" + name, b);
-    w.set_attribute(g, "seed", t.seed);
-    w.set_attribute(g, "fell", static_cast<std::int64_t>(t.fell ? 1 : 0));
-    w.set_attribute(g, "duration", t.duration);
-  }
+  for (std::size_t e = 0; e < episodes.size(); ++e)
+    write_trajectory(w, join(parent, episode_group_name(static_cast<int>(e))), episodes[e]);
 }
 
 std::vector<Trajectory> read_trajectories(const H5Reader& r, const std::string& file,

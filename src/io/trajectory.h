@@ -17,6 +17,10 @@ namespace exo::io {
 /// The episode group name for index `i` ("episode_000"; more digits past 999).
 std::string episode_group_name(int i);
 
+/// Writes one episode as the group `group` (its parents must exist) into an open writer. Throws
+/// InputError naming the group when the episode fails exo::validate() or has no samples.
+void write_trajectory(H5Writer& writer, const std::string& group, const Trajectory& episode);
+
 /// Writes `episodes` as `<parent>/episode_000`, … into an open writer (parent "/" = the root; other
 /// parents are created). Throws InputError naming the episode when one fails exo::validate() or has
 /// no samples.

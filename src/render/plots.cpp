@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <map>
@@ -105,6 +106,23 @@ double nice_step(double range, int ticks) {
     if (m * p >= raw) return m * p;
   }
   return 10 * p;
+}
+
+/* A step count with an SI prefix and no rounding: 500000 → "500k", 1500000 → "1.5M", 2e7 → "20M".
+ */
+std::string si_label(double v) {
+  const double a = std::fabs(v);
+  const char* suffix = "";
+  double scaled = v;
+  if (a >= 1e9)
+    scaled = v / 1e9, suffix = "G";
+  else if (a >= 1e6)
+    scaled = v / 1e6, suffix = "M";
+  else if (a >= 1e3)
+    scaled = v / 1e3, suffix = "k";
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.6g%s", scaled, suffix);
+  return buf;
 }
 
 bool has_finite(const io::CsvTable& log, std::size_t column) {
@@ -273,14 +291,25 @@ std::string make_training_curves_script(const io::CsvTable& log, const std::stri
   std::string body = multiplot_line(static_cast<int>(panels.size()), o);
   body += "set xlabel " + gnuplot_quote(x_column) +
           "\nset grid\nset key top left font ',9'\n"
-          "set format x '%.0s%c'\nset autoscale xfix\n";
-  /* At most 5 x tick intervals: SI-prefixed step counts ("200k") stay readable in narrow panels. */
+          "set autoscale xfix\n";
+  /* At most 5 x tick intervals, labelled exactly with SI prefixes ("500k", "1.5M"): gnuplot's
+     '%.0s%c' rounds 1.5M to "2M", so the labels are written here. */
   double xmin = INFINITY, xmax = -INFINITY;
   for (const std::vector<double>& row : log.rows) {
     if (std::isfinite(row[used[0]]))
       xmin = std::min(xmin, row[used[0]]), xmax = std::max(xmax, row[used[0]]);
   }
-  if (xmax > xmin) body += "set xtics " + num(nice_step(xmax - xmin, 5)) + "\n";
+  if (xmax > xmin) {
+    const double step = nice_step(xmax - xmin, 5);
+    std::string tics;
+    for (double k = std::ceil(xmin / step); k * step <= xmax * (1 + 1e-12); k += 1) {
+      const double v = k * step;
+      char pos[32];
+      std::snprintf(pos, sizeof pos, "%.17g", v);
+      tics += std::string(tics.empty() ? "" : ", ") + gnuplot_quote(si_label(v)) + " " + pos;
+    }
+    body += "set xtics (" + tics + ")\n";
+  }
   static const char* kColours[] = {"#1f77b4", "#d62728", "#2ca02c",
                                    "#9467bd", "#8c564b", "#ff7f0e"};
   for (const CurvePanel& p : panels) {

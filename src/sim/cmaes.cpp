@@ -2,6 +2,8 @@
 
 #include <atomic>
 #include <cmath>
+#include <filesystem>
+#include <system_error>
 
 #include "core/error.h"
 #include "sim/simbody.h"
@@ -73,7 +75,14 @@ CmaesResult minimize_cmaes(const std::function<double(std::span<const double>)>&
   }
   SimTK::Vector x = to_vector(x0);
   CmaesResult res;
+  /* SimTKmath's c-cmaes writes its settings to ./actparcmaes.par whatever the options
+     (cmaes_init_final tests isNoneStr() on a file name that stays NULL): remove that file again
+     unless it was there before. */
+  const std::filesystem::path stray = "actparcmaes.par";
+  std::error_code ec;
+  const bool stray_existed = std::filesystem::exists(stray, ec);
   res.f = opt.optimize(x);
+  if (!stray_existed) std::filesystem::remove(stray, ec);
   res.x.assign(n, 0.0);
   for (std::size_t i = 0; i < n; ++i) res.x[i] = x[static_cast<int>(i)];
   res.evaluations = sys.evaluations();

@@ -11,12 +11,14 @@ namespace exo::gait {
 namespace {
 
 model::ModelSpec load_spec() {
-  return model::make_model_spec(io::load_yaml_file(std::string(EXO_SOURCE_DIR) + "/data/models/h0914v3.yaml"));
+  return model::make_model_spec(
+      io::load_yaml_file(std::string(EXO_SOURCE_DIR) + "/data/models/h0914v3.yaml"));
 }
 
 control::ReflexGains load_gains(const control::ControllerSpec& c, const std::string& file) {
   std::vector<control::ParamValue> v;
-  for (const io::ParEntry& e : io::load_par_file(std::string(EXO_SOURCE_DIR) + "/data/params/" + file))
+  for (const io::ParEntry& e :
+       io::load_par_file(std::string(EXO_SOURCE_DIR) + "/data/params/" + file))
     v.push_back({e.name, e.best, e.mark});
   return control::make_gains(c.layout, v, file);
 }
@@ -24,7 +26,8 @@ control::ReflexGains load_gains(const control::ControllerSpec& c, const std::str
 void expect_same_series(const Series& a, const Series& b) {
   ASSERT_EQ(a.columns, b.columns) << a.name;
   ASSERT_EQ(a.values.size(), b.values.size()) << a.name;
-  for (std::size_t i = 0; i < a.values.size(); ++i) ASSERT_EQ(a.values[i], b.values[i]) << a.name << " at " << i;
+  for (std::size_t i = 0; i < a.values.size(); ++i)
+    ASSERT_EQ(a.values[i], b.values[i]) << a.name << " at " << i;
 }
 
 TEST(Walker, ZeroExoReproducesRolloutBitForBit) {
@@ -82,6 +85,42 @@ TEST(Walker, ExoTorqueReachesTheSimAndChangesTheGait) {
   b.step(huge);
   EXPECT_EQ(b.outputs().exo_torque[0], model.options().exo_torque_limit);
   EXPECT_EQ(b.outputs().exo_torque[1], -model.options().exo_torque_limit);
+}
+
+TEST(Walker, IntegratorStepBudgetEndsTheEpisodeAfterAValidStep) {
+  const model::ModelSpec spec = load_spec();
+  const sim::Model model(spec);
+  const control::ControllerSpec ctrl = make_controller(model);
+  const control::ReflexGains gains = load_gains(ctrl, "healthy_tuned.par");
+  const model::InitialState& init = *model::find_initial_state(spec, "InitStateH0918Gait10ActA");
+  Walker w(model);
+  WalkerStart start;
+  start.integrator_step_budget = 3;  // far below the steps one 5 ms control step takes
+  ASSERT_EQ(w.reset(ctrl, gains, init, start), sim::SimStatus::kOk);
+  EXPECT_FALSE(w.budget_exhausted());
+  const std::array<double, sim::kNumExo> zero{};
+  EXPECT_EQ(w.step(zero), sim::SimStatus::kIntegratorFailure);
+  EXPECT_TRUE(w.budget_exhausted());
+  EXPECT_GT(w.integrator_steps(), 3);
+  EXPECT_NEAR(w.outputs().time, ctrl.control_step, 1e-12);  // the state reached is valid and kept
+  EXPECT_EQ(w.step(zero), sim::SimStatus::kIntegratorFailure);  // no further advance
+  EXPECT_NEAR(w.outputs().time, ctrl.control_step, 1e-12);
+  /* a new episode starts with a fresh budget; 0 = no guard */
+  ASSERT_EQ(w.reset(ctrl, gains, init), sim::SimStatus::kOk);
+  EXPECT_FALSE(w.budget_exhausted());
+  for (int k = 0; k < 10; ++k) ASSERT_EQ(w.step(zero), sim::SimStatus::kOk);
+
+  /* rollout() maps max_integrator_steps_per_control_step onto the budget and keeps the samples it
+   * reached */
+  RolloutOptions ro;
+  ro.duration = 1.0;
+  ro.max_integrator_steps_per_control_step = 0.05;  // budget 10 steps for the 200 control steps
+  const RolloutResult r = rollout(model, ctrl, gains, init, ro);
+  EXPECT_EQ(r.status, sim::SimStatus::kIntegratorFailure);
+  EXPECT_GT(r.end_time, 0.0);
+  EXPECT_LT(r.end_time, 0.1);
+  EXPECT_EQ(r.trajectory.rows(),
+            static_cast<std::size_t>(std::lround(r.end_time / ctrl.control_step)) + 1);
 }
 
 TEST(Walker, DrawOffsetsLeavesPelvisTranslationsAndIsSeeded) {

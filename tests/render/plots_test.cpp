@@ -188,6 +188,21 @@ TEST(TrainingCurves, FromACsvLog) {
   }
 }
 
+TEST(TrainingCurves, StepTicksAreLabelledExactly) {
+  /* 0 … 2e6 steps: ticks every 500k, labelled without rounding ("1.5M", not gnuplot's "%.0s%c" →
+   * "2M") */
+  io::CsvTable log;
+  log.columns = {"time/total_timesteps", "rollout/ep_len_mean"};
+  for (int i = 1; i <= 245; ++i) log.rows.push_back({8192.0 * i, 100.0 + i});
+  FigureOptions o;
+  const std::string s = make_training_curves_script(
+      log, "time/total_timesteps", {{"length", {"rollout/ep_len_mean"}, "steps"}}, o, "a.png", "");
+  EXPECT_NE(s.find("set xtics ('500k' 500000, '1M' 1000000, '1.5M' 1500000, '2M' 2000000)"),
+            std::string::npos)
+      << s.substr(s.find("set xtics"), 120);
+  EXPECT_EQ(s.find("%.0s%c"), std::string::npos);
+}
+
 TEST(TrainingCurves, AvailablePanelsDropMissingAndEmptyColumns) {
   io::CsvTable log;
   log.columns = {"time/total_timesteps", "rollout/ep_rew_mean", "disc/accuracy_expert"};

@@ -5,6 +5,7 @@
 #include <atomic>
 #include <cmath>
 #include <cstring>
+#include <filesystem>
 
 #include "core/error.h"
 
@@ -61,6 +62,18 @@ TEST(Cmaes, RosenbrockSameResultForAnyThreadCount) {
   EXPECT_EQ(std::memcmp(one.x.data(), three.x.data(), one.x.size() * sizeof(double)), 0);
   EXPECT_EQ(one.f, three.f);
   EXPECT_EQ(one.evaluations, three.evaluations);
+}
+
+TEST(Cmaes, LeavesNoSettingsFileInTheWorkingFolder) {
+  /* SimTKmath's c-cmaes writes ./actparcmaes.par on every run; minimize_cmaes removes it again */
+  std::filesystem::remove("actparcmaes.par");
+  auto f = [](std::span<const double> x) { return x[0] * x[0] + x[1] * x[1]; };
+  CmaesOptions o;
+  o.sigma.assign(2, 0.5);
+  o.seed = 3;
+  o.max_evaluations = 50;
+  minimize_cmaes(f, {1, 1}, {-2, -2}, {2, 2}, o);
+  EXPECT_FALSE(std::filesystem::exists("actparcmaes.par"));
 }
 
 TEST(Cmaes, RejectsBadInput) {
