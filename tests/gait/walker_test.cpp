@@ -30,12 +30,17 @@ void expect_same_series(const Series& a, const Series& b) {
     ASSERT_EQ(a.values[i], b.values[i]) << a.name << " at " << i;
 }
 
-TEST(Walker, ZeroExoReproducesRolloutBitForBit) {
+/* The healthy model under its tuned gains, from the committed files (shared by the tests below). */
+class WalkerTest : public ::testing::Test {
+ protected:
   const model::ModelSpec spec = load_spec();
-  const sim::Model model(spec);
+  const sim::Model model{spec};
   const control::ControllerSpec ctrl = make_controller(model);
   const control::ReflexGains gains = load_gains(ctrl, "healthy_tuned.par");
   const model::InitialState& init = *model::find_initial_state(spec, "InitStateH0918Gait10ActA");
+};
+
+TEST_F(WalkerTest, ZeroExoReproducesRolloutBitForBit) {
   RolloutOptions ro;
   ro.duration = 1.0;
   ro.extra_offsets = draw_offsets(7, 0.01);
@@ -65,12 +70,7 @@ TEST(Walker, ZeroExoReproducesRolloutBitForBit) {
   EXPECT_EQ(w.integrator_steps(), ref.integrator_steps);
 }
 
-TEST(Walker, ExoTorqueReachesTheSimAndChangesTheGait) {
-  const model::ModelSpec spec = load_spec();
-  const sim::Model model(spec);
-  const control::ControllerSpec ctrl = make_controller(model);
-  const control::ReflexGains gains = load_gains(ctrl, "healthy_tuned.par");
-  const model::InitialState& init = *model::find_initial_state(spec, "InitStateH0918Gait10ActA");
+TEST_F(WalkerTest, ExoTorqueReachesTheSimAndChangesTheGait) {
   Walker a(model), b(model);
   ASSERT_EQ(a.reset(ctrl, gains, init), sim::SimStatus::kOk);
   ASSERT_EQ(b.reset(ctrl, gains, init), sim::SimStatus::kOk);
@@ -87,12 +87,7 @@ TEST(Walker, ExoTorqueReachesTheSimAndChangesTheGait) {
   EXPECT_EQ(b.outputs().exo_torque[1], -model.options().exo_torque_limit);
 }
 
-TEST(Walker, IntegratorStepBudgetEndsTheEpisodeAfterAValidStep) {
-  const model::ModelSpec spec = load_spec();
-  const sim::Model model(spec);
-  const control::ControllerSpec ctrl = make_controller(model);
-  const control::ReflexGains gains = load_gains(ctrl, "healthy_tuned.par");
-  const model::InitialState& init = *model::find_initial_state(spec, "InitStateH0918Gait10ActA");
+TEST_F(WalkerTest, IntegratorStepBudgetEndsTheEpisodeAfterAValidStep) {
   Walker w(model);
   WalkerStart start;
   start.integrator_step_budget = 3;  // far below the steps one 5 ms control step takes
