@@ -244,12 +244,16 @@ int main(int argc, char** argv) {
       {"SemiExplicitEuler h 2.5e-4", IntegratorKind::kSemiExplicitEuler, 0, 2.5e-4},
       {"SemiExplicitEuler h 5e-4", IntegratorKind::kSemiExplicitEuler, 0, 5e-4},
       {"SemiExplicitEuler h 1e-3", IntegratorKind::kSemiExplicitEuler, 0, 1e-3},
+      {"SymplecticEuler h 2.5e-4", IntegratorKind::kSymplecticEuler, 0, 2.5e-4},
+      {"SymplecticEuler h 4.17e-4", IntegratorKind::kSymplecticEuler, 0, 0.005 / 12},
+      {"SymplecticEuler h 5e-4", IntegratorKind::kSymplecticEuler, 0, 5e-4},
       {"RungeKutta3 acc 1e-2", IntegratorKind::kRungeKutta3, 1e-2, 0},
       {"RungeKutta3 acc 1e-3", IntegratorKind::kRungeKutta3, 1e-3, 0},
       {"RungeKuttaMerson acc 1e-3", IntegratorKind::kRungeKuttaMerson, 1e-3, 0},
       {"RungeKuttaMerson acc 1e-5", IntegratorKind::kRungeKuttaMerson, 1e-5, 0},
   };
-  if (quick) configs = {configs[2], configs[5]};  // SemiExplicitEuler2 1e-3 and fixed 2.5e-4
+  if (quick)  // SemiExplicitEuler2 1e-3, Simbody's fixed 2.5e-4 and our own loop at 2.5e-4
+    configs = {configs[2], configs[5], configs[8]};
 
   std::printf(
       "bench_sim_speed: H0914v3, 14 muscles, 4 contact spheres, control step 5 ms, one thread;\n"

@@ -59,7 +59,7 @@ int main(int argc, char** argv) {
       throw InputError(ctx.spec().name + ".inputs", "exo-expert needs a gains .par input");
 
     const model::ModelSpec spec = stages::load_subject_model(root, ctx.config().base_dir, subject);
-    const sim::Model model(spec);
+    const sim::Model model(spec, stages::load_sim_options(root));
     const control::ControllerSpec ctrl = gait::make_controller(model);
     const control::ReflexGains gains = stages::load_gains(ctrl.layout, gains_file);
     const model::InitialState& init =

@@ -48,7 +48,7 @@ constexpr const char* kUsage =
     "               [--subject NAME (from --config pipeline.yaml's subjects) | --subject "
     "FILE.yaml]\n"
     "               [--integrator "
-    "semi_explicit_euler2|semi_explicit_euler|runge_kutta_merson|runge_kutta3]\n"
+    "semi_explicit_euler2|semi_explicit_euler|runge_kutta_merson|runge_kutta3|symplectic_euler]\n"
     "               [--accuracy A] [--fixed-step H] [--control-step H] [--exo-limit NM] "
     "[--hip-ankle-limits]\n"
     "               [--par|--params GAINS.par (GH2010v12 reflex controller instead of constant "

@@ -49,7 +49,7 @@ int main(int argc, char** argv) {
                  : "InitStateH0918Gait10ActA";
 
     const model::ModelSpec spec = stages::load_subject_model(root, ctx.config().base_dir, subject);
-    const sim::Model model(spec);
+    const sim::Model model(spec, stages::load_sim_options(root));
     const control::ControllerSpec ctrl = gait::make_controller(model);
     const model::InitialState& init =
         stages::find_init(spec, init_name, "controller.initial_state");

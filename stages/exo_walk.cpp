@@ -87,7 +87,7 @@ int main(int argc, char** argv) {
     lo.profile = profile;
     const pipeline::PipelineConfig cfg = pipeline::load_pipeline_config(lo);
     const model::ModelSpec spec = stages::load_subject_model(cfg.root, cfg.base_dir, subject);
-    const sim::Model model(spec);
+    const sim::Model model(spec, stages::load_sim_options(cfg.root));
     const control::ControllerSpec ctrl = gait::make_controller(model);
     const control::ReflexGains gains = stages::load_gains(ctrl.layout, params);
     gait::RolloutOptions ro;
@@ -113,7 +113,7 @@ int main(int argc, char** argv) {
         throw InputError("--compare-subject", "needs --compare-params too (and vice versa)");
       const model::ModelSpec cspec =
           stages::load_subject_model(cfg.root, cfg.base_dir, compare_subject);
-      const sim::Model cmodel(cspec);
+      const sim::Model cmodel(cspec, stages::load_sim_options(cfg.root));
       const control::ControllerSpec cctrl = gait::make_controller(cmodel);
       const gait::RolloutResult c =
           gait::rollout(cmodel, cctrl, stages::load_gains(cctrl.layout, compare_params),

@@ -45,6 +45,14 @@ inline control::ReflexGains load_gains(const control::ParamLayout& layout,
   return control::make_gains(layout, values, path);
 }
 
+/// The simulation options of the config's `model.simulation` (absent: SimOptions defaults); throws
+/// InputError naming the key.
+inline sim::SimOptions load_sim_options(const Node& root) {
+  const Node* model = root.find("model");
+  const Node* sim = model ? model->find("simulation") : nullptr;
+  return sim ? sim::make_sim_options(*sim) : sim::SimOptions{};
+}
+
 /// Writes gains as a .par (best = mean = the value; std given per parameter or 0).
 inline void save_gains(const control::ParamLayout& layout, const control::ReflexGains& gains,
                        const std::string& path, const std::vector<double>& stds = {}) {

@@ -249,13 +249,16 @@ const char* to_string(IntegratorKind k) {
       return "runge_kutta_merson";
     case IntegratorKind::kRungeKutta3:
       return "runge_kutta3";
+    case IntegratorKind::kSymplecticEuler:
+      return "symplectic_euler";
   }
   return "?";
 }
 
 std::optional<IntegratorKind> find_integrator_kind(const std::string& name) {
   for (IntegratorKind k : {IntegratorKind::kSemiExplicitEuler2, IntegratorKind::kSemiExplicitEuler,
-                           IntegratorKind::kRungeKuttaMerson, IntegratorKind::kRungeKutta3})
+                           IntegratorKind::kRungeKuttaMerson, IntegratorKind::kRungeKutta3,
+                           IntegratorKind::kSymplecticEuler})
     if (name == to_string(k)) return k;
   return std::nullopt;
 }
@@ -284,7 +287,8 @@ std::optional<std::string> SimOptions::validate() const {
   if (!(max_step > 0)) return bad("max_step", "> 0 s", max_step);
   if (!(fixed_step > 0 && fixed_step <= control_step))
     return bad("fixed_step", "a step in (0, control_step]", fixed_step);
-  if (integrator == IntegratorKind::kSemiExplicitEuler &&
+  if ((integrator == IntegratorKind::kSemiExplicitEuler ||
+       integrator == IntegratorKind::kSymplecticEuler) &&
       std::abs(control_step / fixed_step - std::round(control_step / fixed_step)) > 1e-9)
     return bad("fixed_step", "a whole fraction of control_step", fixed_step);
   if (!(exo_torque_limit >= 0)) return bad("exo_torque_limit", ">= 0 N·m", exo_torque_limit);
@@ -637,6 +641,8 @@ std::unique_ptr<SimTK::Integrator> make_integrator(const Model::Impl& m) {
     case IntegratorKind::kRungeKutta3:
       in = std::make_unique<SimTK::RungeKutta3Integrator>(m.system);
       break;
+    case IntegratorKind::kSymplecticEuler:
+      return nullptr;  // our own loop (advance_symplectic_euler)
   }
   if (o.integrator != IntegratorKind::kSemiExplicitEuler) {
     in->setAccuracy(o.accuracy);
@@ -752,6 +758,46 @@ void fill_outputs(const Model::Impl& m, const State& s, StepOutputs& o) {
   }
 }
 
+/* kSymplecticEuler: advances d.own to t_next in n equal steps of about fixed_step (the options
+   make control_step a whole multiple of it): u += h·u̇ and z += h·ż from one realization, then
+   q += h·N(q)·u with the new speeds — the scheme of Simbody's SemiExplicitEulerIntegrator, without
+   its per-step state copies, projections and event bookkeeping. False as soon as the state is not
+   sane. */
+bool advance_symplectic_euler(SimData::Impl& d, double t_next) {
+  const Model::Impl& m = *d.sys;
+  State& s = d.own;
+  const int nq = s.getNQ(), nu = s.getNU(), nz = s.getNZ();
+  constexpr int kMaxU = 32, kMaxZ = 64;
+  EXO_DEMAND(nu <= kMaxU && nz <= kMaxZ, "symplectic Euler: state larger than its buffers");
+  const double t0 = s.getTime();
+  const long n = std::max(1L, std::lround((t_next - t0) / m.options.fixed_step));
+  const double h = (t_next - t0) / static_cast<double>(n);
+  Vector qdot(nq);
+  double du[kMaxU], dz[kMaxZ];
+  for (long k = 1; k <= n; ++k) {
+    m.system.realize(s, Stage::Acceleration);
+    ++d.own_evaluations;
+    const double* ud = raw(s.getUDot());
+    const double* zd = raw(s.getZDot());
+    for (int i = 0; i < nu; ++i) du[i] = h * ud[i];
+    for (int i = 0; i < nz; ++i) dz[i] = h * zd[i];
+    double* u = raw(s.updU());  // invalidates Velocity and above; q-dependent kinematics stay
+    for (int i = 0; i < nu; ++i) u[i] += du[i];
+    if (nz > 0) {
+      double* z = raw(s.updZ());
+      for (int i = 0; i < nz; ++i) z[i] += dz[i];
+    }
+    m.matter.multiplyByN(s, false, s.getU(), qdot);  // N at the old q
+    double* q = raw(s.updQ());
+    const double* pqd = raw(qdot);
+    for (int i = 0; i < nq; ++i) q[i] += h * pqd[i];
+    s.setTime(k == n ? t_next : t0 + static_cast<double>(k) * h);
+    ++d.own_steps;
+    if (!state_is_sane(m, s)) return false;
+  }
+  return true;
+}
+
 /* Total vertical contact force [N] at state s (realized to Velocity inside). */
 double vertical_grf(const Model::Impl& m, const State& s) {
   m.system.realize(s, Stage::Velocity);
@@ -770,16 +816,19 @@ SimData::SimData(const Model& model) : impl_(std::make_unique<Impl>()) {
   impl_->sys = std::make_unique<Model::Impl>();
   build_system(*impl_->sys, model.spec(), model.options());
   impl_->integ = make_integrator(*impl_->sys);
-  State s = impl_->sys->default_state;
-  impl_->integ->initialize(s);
-  fill_outputs(*impl_->sys, impl_->integ->getState(), outputs_);
+  impl_->initialize(impl_->sys->default_state);
+  fill_outputs(*impl_->sys, impl_->state(), outputs_);
 }
 SimData::~SimData() = default;
 SimData::SimData(SimData&&) noexcept = default;
 const Model& SimData::model() const { return *impl_->model; }
-double SimData::time() const { return impl_->integ->getTime(); }
-long SimData::num_steps() const { return impl_->integ->getNumStepsTaken(); }
-long SimData::num_evaluations() const { return impl_->integ->getNumRealizations(); }
+double SimData::time() const { return impl_->state().getTime(); }
+long SimData::num_steps() const {
+  return impl_->integ ? impl_->integ->getNumStepsTaken() : impl_->own_steps;
+}
+long SimData::num_evaluations() const {
+  return impl_->integ ? impl_->integ->getNumRealizations() : impl_->own_evaluations;
+}
 
 SimStatus reset(SimData& data, const Pose& pose, const ResetOptions& options) {
   SimData::Impl& d = *data.impl_;
@@ -850,9 +899,8 @@ SimStatus reset(SimData& data, const Pose& pose, const ResetOptions& options) {
     data.status_ = SimStatus::kNumericalFailure;
     return data.status_;
   }
-  d.integ->initialize(s);
-  d.integ->resetAllStatistics();
-  fill_outputs(m, d.integ->getState(), data.outputs_);
+  d.initialize(s);
+  fill_outputs(m, d.state(), data.outputs_);
   d.initial_com_height = data.outputs_.com_position[1];
   return data.status_;
 }
@@ -869,28 +917,32 @@ SimStatus step(SimData& data, std::span<const double> excitations,
     if (!std::isfinite(v)) return data.status_ = SimStatus::kNumericalFailure;
   for (double v : exo_command)
     if (!std::isfinite(v)) return data.status_ = SimStatus::kNumericalFailure;
-  SimTK::Integrator& in = *d.integ;
   {
-    Vector& c = upd_controls(m, in.updAdvancedState());
+    Vector& c = upd_controls(m, d.upd_state());
     double* pc = raw(c);
     for (int i = 0; i < n; ++i) pc[i] = excitations[i];
     for (int e = 0; e < kNumExo; ++e) pc[n + e] = exo_command[e];
-    in.reinitialize(Stage::Dynamics, false);
+    d.reinitialize(Stage::Dynamics);
   }
   const double t_next = static_cast<double>(d.step_index + 1) * m.options.control_step;
-  try {
-    while (in.getTime() < t_next) {
-      const SimTK::Integrator::SuccessfulStepStatus st = in.stepTo(t_next, t_next);
-      if (st == SimTK::Integrator::EndOfSimulation)
-        return data.status_ = SimStatus::kIntegratorFailure;
-      if (!state_is_sane(m, in.getState())) return data.status_ = SimStatus::kNumericalFailure;
+  if (!d.integ) {
+    if (!advance_symplectic_euler(d, t_next)) return data.status_ = SimStatus::kNumericalFailure;
+  } else {
+    SimTK::Integrator& in = *d.integ;
+    try {
+      while (in.getTime() < t_next) {
+        const SimTK::Integrator::SuccessfulStepStatus st = in.stepTo(t_next, t_next);
+        if (st == SimTK::Integrator::EndOfSimulation)
+          return data.status_ = SimStatus::kIntegratorFailure;
+        if (!state_is_sane(m, in.getState())) return data.status_ = SimStatus::kNumericalFailure;
+      }
+    } catch (const std::exception&) {
+      return data.status_ = state_is_sane(m, in.getState()) ? SimStatus::kIntegratorFailure
+                                                            : SimStatus::kNumericalFailure;
     }
-  } catch (const std::exception&) {
-    return data.status_ = state_is_sane(m, in.getState()) ? SimStatus::kIntegratorFailure
-                                                          : SimStatus::kNumericalFailure;
   }
   ++d.step_index;
-  fill_outputs(m, in.getState(), data.outputs_);
+  fill_outputs(m, d.state(), data.outputs_);
   if (m.options.fall_com_fraction > 0 &&
       data.outputs_.com_position[1] < m.options.fall_com_fraction * d.initial_com_height)
     data.status_ = SimStatus::kFell;
@@ -935,7 +987,7 @@ MuscleGeometry muscle_geometry(const Model& model, const std::array<double, kNum
 
 double mechanical_energy(const SimData& data) {
   const Model::Impl& m = *data.impl().sys;
-  const State& s = data.impl().integ->getState();
+  const State& s = data.impl().state();
   m.system.realize(s, Stage::Dynamics);
   return m.system.calcEnergy(s);
 }
@@ -944,7 +996,7 @@ std::array<double, 6> applied_force(const SimData& data, const std::string& body
   const Model::Impl& m = *data.impl().sys;
   auto it = m.body_index.find(body);
   if (it == m.body_index.end()) throw InputError("applied_force", "unknown body " + body);
-  const State& s = data.impl().integ->getState();
+  const State& s = data.impl().state();
   m.system.realize(s, Stage::Dynamics);
   const SpatialVec& f = m.system.getRigidBodyForces(s, Stage::Dynamics)[it->second];
   return {f[0][0], f[0][1], f[0][2], f[1][0], f[1][1], f[1][2]};
@@ -953,7 +1005,7 @@ std::array<double, 6> applied_force(const SimData& data, const std::string& body
 double evaluate_derivatives(SimData& data) {
   const Model::Impl& m = *data.impl().sys;
   State& s = data.impl().scratch;
-  if (s.getNumSubsystems() == 0) s = data.impl().integ->getState();
+  if (s.getNumSubsystems() == 0) s = data.impl().state();
   s.updQ();  // invalidates Stage::Position, as an integrator stage does
   m.system.realize(s, Stage::Acceleration);
   double sum = 0;
@@ -964,10 +1016,9 @@ double evaluate_derivatives(SimData& data) {
 
 void set_speeds(SimData& data, const std::array<double, kNumCoords>& u) {
   const Model::Impl& m = *data.impl().sys;
-  SimTK::Integrator& in = *data.impl().integ;
-  State& s = in.updAdvancedState();
+  State& s = data.impl().upd_state();
   for (int i = 0; i < kNumCoords; ++i) s.updU()[m.u_index[i]] = u[i];
-  in.reinitialize(Stage::Velocity, false);
+  data.impl().reinitialize(Stage::Velocity);
 }
 
 }  // namespace exo::sim

@@ -55,9 +55,13 @@ enum class IntegratorKind {
   kRungeKuttaMerson,   ///< Simbody RungeKuttaMersonIntegrator, error-controlled (used as the tight
                        ///< reference).
   kRungeKutta3,        ///< Simbody RungeKutta3Integrator, error-controlled.
+  kSymplecticEuler,    ///< our own fixed-step loop on the Simbody State, step `fixed_step`: the
+                       ///< same scheme as kSemiExplicitEuler (u += h·u̇, z += h·ż, then
+                       ///< q += h·N(q)·u) without the Integrator's per-step bookkeeping.
 };
 
-/// "semi_explicit_euler2", "semi_explicit_euler", "runge_kutta_merson", "runge_kutta3".
+/// "semi_explicit_euler2", "semi_explicit_euler", "runge_kutta_merson", "runge_kutta3",
+/// "symplectic_euler".
 const char* to_string(IntegratorKind k);
 /// The kind for a name above, or nullopt.
 std::optional<IntegratorKind> find_integrator_kind(const std::string& name);
@@ -80,8 +84,8 @@ struct SimOptions {
   IntegratorKind integrator = IntegratorKind::kSemiExplicitEuler2;
   double accuracy = 1e-3;  ///< relative accuracy of error-controlled integrators [-].
   double max_step = 5e-3;  ///< largest step of error-controlled integrators [s] (≤ control_step).
-  double fixed_step =
-      2e-4;  ///< step of kSemiExplicitEuler [s] (stability edge ≈ 5e-4, toolchain.md §2.4).
+  double fixed_step = 2e-4;  ///< step of kSemiExplicitEuler and kSymplecticEuler [s] (stability
+                             ///< edge ≈ 5e-4, toolchain.md §2.4).
   double control_step =
       0.005;  ///< controls are held for this long per step() [s] (SCONE fixed_control_step_size).
   bool muscles =

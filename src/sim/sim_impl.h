@@ -115,12 +115,34 @@ struct Model::Impl {
 };
 
 struct SimData::Impl {
-  std::unique_ptr<Model::Impl> sys;  ///< this SimData's own System (declared first: destroyed last).
+  std::unique_ptr<Model::Impl>
+      sys;  ///< this SimData's own System (declared first: destroyed last).
   const Model* model = nullptr;
-  std::unique_ptr<SimTK::Integrator> integ;
+  std::unique_ptr<SimTK::Integrator> integ;  ///< a Simbody integrator; null for kSymplecticEuler.
+  SimTK::State own;                          ///< the state our own fixed-step loop advances.
+  long own_steps = 0, own_evaluations = 0;   ///< its statistics since reset.
   long step_index = 0;
   double initial_com_height = 0;
   SimTK::State scratch;  ///< evaluate_derivatives() only.
+
+  /// The current state, whichever scheme advances it.
+  const SimTK::State& state() const { return integ ? integ->getState() : own; }
+  /// The current state for a change; call reinitialize() after changing it.
+  SimTK::State& upd_state() { return integ ? integ->updAdvancedState() : own; }
+  /// After a change of the state at `stage` and above (Simbody integrators must be told).
+  void reinitialize(SimTK::Stage stage) {
+    if (integ) integ->reinitialize(stage, false);
+  }
+  /// Starts integrating from s (statistics reset).
+  void initialize(const SimTK::State& s) {
+    if (integ) {
+      integ->initialize(s);
+      integ->resetAllStatistics();
+    } else {
+      own = s;
+      own_steps = own_evaluations = 0;
+    }
+  }
 };
 
 }  // namespace exo::sim

@@ -33,7 +33,8 @@ const char* kValid =
     "  paper: {}\n"                            // 16
     "  quick: {selftest: {a: {value: q}}}\n";  // 17
 
-/* kValid with line `line` (1-based) replaced by `text` ("" deletes it; a text ending in \n inserts before) */
+/* kValid with line `line` (1-based) replaced by `text` ("" deletes it; a text ending in \n inserts
+ * before) */
 std::string with_line(int line, const std::string& text) {
   std::string out;
   std::istringstream in(kValid);
@@ -68,25 +69,30 @@ TEST_P(MalformedConfig, ExitsTwoNamingLineAndKey) {
   exo::testing::ScratchDir dir;
   std::ofstream(dir.file("pipeline.yaml")) << c.yaml;
   const auto r = exo::testing::run_command("cd " + dir.path().string() + " && " +
-                                           exo::testing::bin("exo-pipeline") + " validate --config pipeline.yaml " +
-                                           c.args);
+                                           exo::testing::bin("exo-pipeline") +
+                                           " validate --config pipeline.yaml " + c.args);
   EXPECT_EQ(r.exit_code, 2) << r.output;
-  EXPECT_TRUE(std::regex_search(r.output, std::regex(c.expected))) << "output: " << r.output
-                                                                   << "\nexpected: " << c.expected;
+  EXPECT_TRUE(std::regex_search(r.output, std::regex(c.expected)))
+      << "output: " << r.output << "\nexpected: " << c.expected;
   /* nothing ran: no run folder was created */
   EXPECT_FALSE(std::filesystem::exists(dir.path() / "data"));
 }
 
 std::vector<Case> cases() {
   return {
-      {"misspelt_top_key", with_line(1, "seeed: 1"), "", "pipeline.yaml:1:1: seeed: unknown key; did you mean \"seed\""},
+      {"misspelt_top_key", with_line(1, "seeed: 1"), "",
+       "pipeline.yaml:1:1: seeed: unknown key; did you mean \"seed\""},
       {"seed_not_integer", with_line(1, "seed: 3e7x"), "",
        "pipeline.yaml:1:7: seed: expected an integer in \\[0, .*\\], got \"3e7x\""},
-      {"seed_negative", with_line(1, "seed: -1"), "", "pipeline.yaml:1:7: seed: expected an integer"},
-      {"seed_fraction", with_line(1, "seed: 1.5"), "", "pipeline.yaml:1:7: seed: expected an integer"},
-      {"seed_quoted", with_line(1, "seed: \"12\""), "", "pipeline.yaml:1:7: seed: .*got the string \"12\""},
+      {"seed_negative", with_line(1, "seed: -1"), "",
+       "pipeline.yaml:1:7: seed: expected an integer"},
+      {"seed_fraction", with_line(1, "seed: 1.5"), "",
+       "pipeline.yaml:1:7: seed: expected an integer"},
+      {"seed_quoted", with_line(1, "seed: \"12\""), "",
+       "pipeline.yaml:1:7: seed: .*got the string \"12\""},
       {"stage_without_cmd", with_line(4, ""), "", "pipeline.yaml:4:5: stages.a.cmd: missing key"},
-      {"cmd_with_path", with_line(4, "    cmd: /bin/sh"), "", "pipeline.yaml:4:10: stages.a.cmd: expected an executable"},
+      {"cmd_with_path", with_line(4, "    cmd: /bin/sh"), "",
+       "pipeline.yaml:4:10: stages.a.cmd: expected an executable"},
       {"outputs_not_list", with_line(6, "    outputs: a.txt"), "",
        "pipeline.yaml:6:14: stages.a.outputs: expected a list of strings"},
       {"duplicate_output", with_line(6, "    outputs: [a.txt, a.txt]"), "",
@@ -97,7 +103,8 @@ std::vector<Case> cases() {
        "pipeline.yaml:10:14: stages.b.inputs\\[0\\]: stage \"a\" does not write \"zzz.txt\""},
       {"input_missing_file", with_line(10, "    inputs: [nosuch/file.txt]"), "",
        "pipeline.yaml:10:14: stages.b.inputs\\[0\\]: no stage writes \"nosuch/file.txt\""},
-      {"cycle", with_line(6, "    inputs: [b/b.txt]\n"), "", "pipeline.yaml:3:3: stages.a: the stage graph has a cycle"},
+      {"cycle", with_line(6, "    inputs: [b/b.txt]\n"), "",
+       "pipeline.yaml:3:3: stages.a: the stage graph has a cycle"},
       {"misspelt_stage_key", with_line(6, "    outptus: [a.txt]"), "",
        "pipeline.yaml:6:5: stages.a.outptus: unknown key; did you mean \"outputs\""},
       {"unknown_config_section", with_line(5, "    config: [trainnig]"), "",
@@ -112,23 +119,31 @@ std::vector<Case> cases() {
        "pipeline.yaml:13:7: selftest.a.valeu: unknown key; did you mean \"value\""},
       {"profile_unknown_key", with_line(17, "  quick: {selftest: {a: {vale: q}}}"), "",
        "pipeline.yaml:17:26: profiles.quick.selftest.a.vale: unknown key"},
-      {"profile_wrong_type", with_line(17, "  quick: {seed: x}"), "", "pipeline.yaml:17:17: profiles.quick.seed: expected an integer"},
-      {"yaml_syntax", with_line(2, "stages: [\n"), "", "pipeline.yaml:[0-9]+:[0-9]+: malformed YAML"},
+      {"profile_wrong_type", with_line(17, "  quick: {seed: x}"), "",
+       "pipeline.yaml:17:17: profiles.quick.seed: expected an integer"},
+      {"yaml_syntax", with_line(2, "stages: [\n"), "",
+       "pipeline.yaml:[0-9]+:[0-9]+: malformed YAML"},
       {"duplicate_key", with_line(2, "seed: 2\n"), "", "pipeline.yaml:2:1: seed: duplicate key"},
-      {"unknown_profile", kValid, "--profile nope", "profiles: profile \"nope\" is not defined \\(defined: paper, quick\\)"},
-      {"set_wrong_type", kValid, "--set selftest.a.sleep_s=3e7x", "selftest.a.sleep_s: expected a number"},
+      {"unknown_profile", kValid, "--profile nope",
+       "profiles: profile \"nope\" is not defined \\(defined: paper, quick\\)"},
+      {"set_wrong_type", kValid, "--set selftest.a.sleep_s=3e7x",
+       "selftest.a.sleep_s: expected a number"},
       {"set_unknown_key", kValid, "--set selftest.a.nope=1", "selftest.a.nope: unknown key"},
       {"set_stage_graph", kValid, "--set stages.a.cmd=x", "--set overrides config sections"},
       {"top_level_not_map", "- a\n- b\n", "", "pipeline.yaml:1:1: expected a map at the top level"},
       {"missing_model_file", std::string(kValid) + "model: {file: nope.yaml}\n", "",
        "pipeline.yaml:18:15: model.file: no such file"},
-      {"misspelt_stages", with_line(2, "stagez:"), "", "pipeline.yaml:2:1: stagez: unknown key; did you mean \"stages\""},
-      {"anchor", with_line(13, "  a: &x {value: x}"), "", "pipeline.yaml:13:6: YAML anchors and aliases are not supported"},
+      {"misspelt_stages", with_line(2, "stagez:"), "",
+       "pipeline.yaml:2:1: stagez: unknown key; did you mean \"stages\""},
+      {"anchor", with_line(13, "  a: &x {value: x}"), "",
+       "pipeline.yaml:13:6: YAML anchors and aliases are not supported"},
   };
 }
 
 INSTANTIATE_TEST_SUITE_P(Validation, MalformedConfig, ::testing::ValuesIn(cases()),
-                         [](const ::testing::TestParamInfo<Case>& i) { return std::string(i.param.name); });
+                         [](const ::testing::TestParamInfo<Case>& i) {
+                           return std::string(i.param.name);
+                         });
 
 TEST(Config, ValidLoadsWithProfileAndSet) {
   exo::testing::ScratchDir dir;
@@ -152,9 +167,10 @@ TEST(Config, ValidLoadsWithProfileAndSet) {
 
 TEST(Config, RunOrderFollowsDependenciesNotFileOrder) {
   exo::testing::ScratchDir dir;
-  std::ofstream(dir.file("pipeline.yaml")) << "seed: 1\nstages:\n"
-                                              "  late: {cmd: exo-selftest, inputs: [early/e.txt], outputs: [l.txt]}\n"
-                                              "  early: {cmd: exo-selftest, outputs: [e.txt]}\n";
+  std::ofstream(dir.file("pipeline.yaml"))
+      << "seed: 1\nstages:\n"
+         "  late: {cmd: exo-selftest, inputs: [early/e.txt], outputs: [l.txt]}\n"
+         "  early: {cmd: exo-selftest, outputs: [e.txt]}\n";
   LoadOptions o;
   o.config_file = dir.file("pipeline.yaml");
   const PipelineConfig c = load_pipeline_config(o);
@@ -166,9 +182,23 @@ TEST(Config, RunOrderFollowsDependenciesNotFileOrder) {
 TEST(Config, TheProjectPipelineIsValid) {
   LoadOptions o;
   o.config_file = std::string(EXO_SOURCE_DIR) + "/pipeline.yaml";
-  for (const char* profile : {"paper", "quick"}) {
+  for (const char* profile : {"paper", "quick", "medium"}) {
     o.profile = profile;
     EXPECT_NO_THROW(load_pipeline_config(o)) << profile;
+  }
+  /* the simulation scheme is chosen in the config and checked there */
+  o.profile = "quick";
+  o.sets = {"model.simulation.integrator=symplectic_euler", "model.simulation.fixed_step=2.5e-4"};
+  EXPECT_EQ(load_pipeline_config(o).root.find_path("model.simulation.integrator")->as_string(),
+            "symplectic_euler");
+  o.sets = {"model.simulation.integrator=euler"};
+  try {
+    load_pipeline_config(o);
+    ADD_FAILURE() << "an unknown integrator was accepted";
+  } catch (const exo::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("model.simulation.integrator: expected one of"),
+              std::string::npos)
+        << e.what();
   }
 }
 
@@ -183,11 +213,13 @@ TEST(Schema, EveryLeafHasDocAndNumbersHaveUnits) {
     /* cells: "", key, type, unit, doc, "" */
     std::vector<std::string> cells;
     std::size_t start = 0, bar;
-    while ((bar = line.find(" | ", start)) != std::string::npos) cells.push_back(line.substr(start, bar - start)), start = bar + 3;
+    while ((bar = line.find(" | ", start)) != std::string::npos)
+      cells.push_back(line.substr(start, bar - start)), start = bar + 3;
     cells.push_back(line.substr(start));
     ASSERT_EQ(cells.size(), 4u) << line;
     EXPECT_GT(cells[3].size(), 3u) << "no doc: " << line;
-    if (cells[1].find("a number") != std::string::npos || cells[1].find("an integer") != std::string::npos) {
+    if (cells[1].find("a number") != std::string::npos ||
+        cells[1].find("an integer") != std::string::npos) {
       EXPECT_FALSE(cells[2].empty()) << "no unit: " << line;
     }
   }

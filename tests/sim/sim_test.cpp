@@ -8,6 +8,7 @@
 #include <cstring>
 #include <limits>
 #include <thread>
+#include <tuple>
 
 #include "contact/hunt_crossley.h"
 #include "io/yaml.h"
@@ -179,7 +180,48 @@ TEST(SimOptions, FromConfigWithErrorsNamingTheKey) {
       << error("accuracy: abc\n");
   EXPECT_NE(error("acuracy: 1e-3\n").find("acuracy"), std::string::npos);
   EXPECT_NE(error("integrator: euler\n").find("euler"), std::string::npos);
+  EXPECT_EQ(exo::sim::make_sim_options(exo::io::parse_yaml("integrator: symplectic_euler\n", "c"))
+                .integrator,
+            exo::sim::IntegratorKind::kSymplecticEuler);
   EXPECT_NE(error("control_step: -1\n").find("control_step"), std::string::npos);
+}
+
+TEST(SimIntegration, OwnSymplecticEulerFollowsSimbodysSemiExplicitEuler) {
+  /* the same scheme without Simbody's Integrator: the same trajectory (up to rounding in the step
+     times), one realization per step */
+  const exo::model::ModelSpec spec = load_spec();
+  const exo::sim::Pose pose =
+      exo::sim::make_pose(spec, *exo::model::find_initial_state(spec, "InitStateGait10"));
+  auto run = [&](exo::sim::IntegratorKind kind) {
+    exo::sim::SimOptions o;
+    o.integrator = kind;
+    o.fixed_step = 2.5e-4;
+    o.fall_com_fraction = 0;
+    exo::sim::Model m(spec, o);
+    exo::sim::SimData d(m);
+    EXPECT_EQ(exo::sim::reset(d, pose), exo::sim::SimStatus::kOk);
+    const std::vector<double> u(m.num_muscles(), 0.1);
+    const std::array<double, exo::sim::kNumExo> exo = {5, -5, 0, 0};
+    std::vector<std::array<double, exo::sim::kNumObs>> obs;
+    for (int k = 0; k < 80; ++k) {  // 0.4 s: touch-down, contact, muscles, exo torque
+      EXPECT_EQ(exo::sim::step(d, u, exo), exo::sim::SimStatus::kOk);
+      obs.push_back(d.outputs().observation);
+    }
+    EXPECT_NEAR(d.time(), 0.4, 1e-12);
+    return std::make_tuple(obs, d.num_steps(), d.num_evaluations());
+  };
+  const auto [a, a_steps, a_evals] = run(exo::sim::IntegratorKind::kSemiExplicitEuler);
+  const auto [b, b_steps, b_evals] = run(exo::sim::IntegratorKind::kSymplecticEuler);
+  EXPECT_EQ(b_steps, 1600);
+  EXPECT_EQ(b_evals, 1600);
+  EXPECT_EQ(a_steps, b_steps);
+  double worst = 0;
+  for (std::size_t k = 0; k < a.size(); ++k)
+    for (int i = 0; i < exo::sim::kNumObs; ++i)
+      worst = std::max(worst, std::abs(a[k][i] - b[k][i]));
+  EXPECT_LT(worst, 1e-7);  // measured 2.4e-9 (rounding of the step times, grown by contact); the
+                           // scheme's own error is ~3e-3 over 1 s (bench_sim_speed)
+  EXPECT_GT(std::abs(b.back()[4] - b.front()[4]), 1e-3);  // the knee moved: not a trivial run
 }
 
 TEST(SimDynamics, EnergyIsConservedWithoutMusclesContactAndDamping) {
