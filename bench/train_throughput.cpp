@@ -1,10 +1,14 @@
-// End-to-end environment steps/s of exo-train's loop (GAIL + PPO on ExoEnv, the patient with exo torques) split
-// into simulation (VecEnv::step: Walker + Simbody + reflex controller), inference (normaliser + actor mean +
-// critic value per step, as collect_rollout does) and updates (the rest of an iteration: discriminator fit,
-// relabelling, GAE, PPO epochs). The expert data is a healthy reflex rollout recorded at 100 Hz.
-//   bench_train_throughput [--envs N] [--threads T] [--n-steps S] [--iterations I] [--hidden H] [--epochs E]
-// Defaults: 8 envs on 2 threads, n_steps 256, 3 iterations, the paper's 512×512 networks, 10 epochs, minibatch
-// 512. Prints figures; not a test.
+// End-to-end environment steps/s of exo-train's loop (GAIL + PPO on ExoEnv, the patient with exo
+// torques) split into simulation (VecEnv::step: Walker + Simbody + reflex controller), inference
+// (normaliser + actor mean + critic value per step, as collect_rollout does) and updates (the rest
+// of an iteration: discriminator fit, relabelling, GAE, PPO epochs). The expert data is a healthy
+// reflex rollout recorded at 100 Hz.
+//   bench_train_throughput [--envs N] [--threads T] [--n-steps S] [--iterations I] [--hidden H]
+//   [--epochs E]
+//                          [--integrator NAME] [--fixed-step H]   (pipeline.yaml model.simulation;
+//                          default: its default)
+// Defaults: 8 envs on 2 threads, n_steps 256, 3 iterations, the paper's 512×512 networks, 10
+// epochs, minibatch 512. Prints figures; not a test.
 #include <time.h>
 
 #include <algorithm>
@@ -26,10 +30,12 @@ using Clock = std::chrono::steady_clock;
 
 namespace {
 
-double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+double since(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
 
-/* CPU time of the whole process (all threads) [s]: on a shared, loaded machine wall time says little, CPU time
-   per step is what the loop costs */
+/* CPU time of the whole process (all threads) [s]: on a shared, loaded machine wall time says
+   little, CPU time per step is what the loop costs */
 double cpu_s() {
   timespec ts;
   clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
@@ -44,20 +50,24 @@ struct Walking {
   model::InitialState init;
 };
 
-std::unique_ptr<Walking> load(bool patient) {
+std::unique_ptr<Walking> load(bool patient, const sim::SimOptions& sim_options) {
   auto w = std::make_unique<Walking>();
   const std::string dir = EXO_SOURCE_DIR;
-  model::ModelSpec spec = model::make_model_spec(io::load_yaml_file(dir + "/data/models/h0914v3.yaml"));
+  model::ModelSpec spec =
+      model::make_model_spec(io::load_yaml_file(dir + "/data/models/h0914v3.yaml"));
   if (patient)
-    spec = model::apply_subject(
-        spec, model::make_subject_spec(io::parse_yaml("muscles: {hamstrings: {optimal_fiber_length: 0.8}}", "p")));
+    spec =
+        model::apply_subject(spec, model::make_subject_spec(io::parse_yaml(
+                                       "muscles: {hamstrings: {optimal_fiber_length: 0.8}}", "p")));
   w->spec = spec;
-  w->model = std::make_unique<sim::Model>(w->spec);
+  w->model = std::make_unique<sim::Model>(w->spec, sim_options);
   w->ctrl = gait::make_controller(*w->model);
   std::vector<control::ParamValue> v;
-  for (const io::ParEntry& e : io::load_par_file(dir + "/data/params/healthy_tuned.par"))
+  /* each subject under its own committed gains, as the pipeline's train stage runs the patient */
+  const std::string par = patient ? "patient_tuned.par" : "healthy_tuned.par";
+  for (const io::ParEntry& e : io::load_par_file(dir + "/data/params/" + par))
     v.push_back({e.name, e.best, e.mark});
-  w->gains = control::make_gains(w->ctrl.layout, v, "healthy_tuned.par");
+  w->gains = control::make_gains(w->ctrl.layout, v, par);
   w->init = *model::find_initial_state(w->spec, "InitStateH0918Gait10ActA");
   return w;
 }
@@ -66,33 +76,56 @@ std::unique_ptr<Walking> load(bool patient) {
 
 int main(int argc, char** argv) {
   int envs = 8, threads = 2, n_steps = 256, iterations = 3, hidden = 512, epochs = 10;
+  sim::SimOptions sim_options;
   for (int i = 1; i + 1 < argc; i += 2) {
     const std::string k = argv[i];
     const int v = std::atoi(argv[i + 1]);
-    if (k == "--envs") envs = v;
-    else if (k == "--threads") threads = v;
-    else if (k == "--n-steps") n_steps = v;
-    else if (k == "--iterations") iterations = v;
-    else if (k == "--hidden") hidden = v;
-    else if (k == "--epochs") epochs = v;
+    if (k == "--integrator") {
+      const auto kind = sim::find_integrator_kind(argv[i + 1]);
+      if (!kind) {
+        std::fprintf(stderr, "--integrator: unknown integrator %s\n", argv[i + 1]);
+        return 2;
+      }
+      sim_options.integrator = *kind;
+    } else if (k == "--fixed-step")
+      sim_options.fixed_step = std::atof(argv[i + 1]);
+    else if (k == "--envs")
+      envs = v;
+    else if (k == "--threads")
+      threads = v;
+    else if (k == "--n-steps")
+      n_steps = v;
+    else if (k == "--iterations")
+      iterations = v;
+    else if (k == "--hidden")
+      hidden = v;
+    else if (k == "--epochs")
+      epochs = v;
     else {
       std::fprintf(stderr, "unknown option %s\n", argv[i]);
       return 2;
     }
   }
-  const auto healthy = load(false), patient = load(true);
+  if (const auto e = sim_options.validate()) {
+    std::fprintf(stderr, "%s\n", e->c_str());
+    return 2;
+  }
+  const auto healthy = load(false, sim_options), patient = load(true, sim_options);
   /* expert: 10 s of the healthy reflex gait at 100 Hz */
   gait::RolloutOptions ro;
   ro.duration = 10;
   ro.record_every = 2;
-  const gait::RolloutResult ex = gait::rollout(*healthy->model, healthy->ctrl, healthy->gains, healthy->init, ro);
+  const gait::RolloutResult ex =
+      gait::rollout(*healthy->model, healthy->ctrl, healthy->gains, healthy->init, ro);
   rl::ExpertData expert;
   const long n = static_cast<long>(ex.trajectory.rows()) - 1;
   expert.observations.resize(18, n);
   expert.next_observations.resize(18, n);
   for (long r = 0; r < n; ++r) {
-    const auto a = env::expert_observation(&ex.trajectory.q.values[r * 9], &ex.trajectory.qdot.values[r * 9]);
-    const auto b = env::expert_observation(&ex.trajectory.q.values[(r + 1) * 9], &ex.trajectory.qdot.values[(r + 1) * 9]);
+    const auto a =
+        env::expert_observation(&ex.trajectory.q.values[r * 9], &ex.trajectory.qdot.values[r * 9]);
+    const auto b = env::expert_observation(&ex.trajectory.q.values[(r + 1) * 9],
+                                           &ex.trajectory.qdot.values[(r + 1) * 9]);
     for (int i = 0; i < 18; ++i) {
       expert.observations(i, r) = a[i];
       expert.next_observations(i, r) = b[i];
@@ -102,7 +135,8 @@ int main(int argc, char** argv) {
   auto make_venv = [&] {
     std::vector<std::unique_ptr<rl::Env>> v;
     for (int e = 0; e < envs; ++e)
-      v.push_back(std::make_unique<env::ExoEnv>(*patient->model, patient->ctrl, patient->gains, patient->init, eo));
+      v.push_back(std::make_unique<env::ExoEnv>(*patient->model, patient->ctrl, patient->gains,
+                                                patient->init, eo));
     return std::make_unique<rl::VecEnv>(std::move(v), 11, threads);
   };
 
@@ -138,7 +172,8 @@ int main(int argc, char** argv) {
   /* the whole loop */
   auto venv = make_venv();
   rl::Trainer tr(to, *venv, &expert);
-  /* inference alone: what collect_rollout evaluates per vector step (normalise, actor mean, critic value) */
+  /* inference alone: what collect_rollout evaluates per vector step (normalise, actor mean, critic
+   * value) */
   {
     Eigen::MatrixXd obs = venv->observations();
     rl::ActorCritic<float>::Workspace ws;
@@ -162,22 +197,32 @@ int main(int argc, char** argv) {
     const double total = since(t0), total_cpu = cpu_s() - c0;
     const double steps = static_cast<double>(tr.steps());
     const double upd_s = std::max(0.0, total / steps - sim_s - inf_s);
-    std::printf("bench_train_throughput: %d envs on %d threads, n_steps %d, %d iterations, hidden %d×%d, %d epochs"
-                " (sink %.3g)\n", envs, threads, n_steps, iterations, hidden, hidden, epochs, sink);
+    std::printf(
+        "bench_train_throughput: %d envs on %d threads, n_steps %d, %d iterations, hidden %d×%d, "
+        "%d epochs,"
+        " integrator %s (sink %.3g)\n",
+        envs, threads, n_steps, iterations, hidden, hidden, epochs,
+        sim::to_string(sim_options.integrator), sink);
     std::printf("  end to end      %8.0f env steps/s  (%lld steps in %.2f s)\n", steps / total,
                 static_cast<long long>(tr.steps()), total);
-    std::printf("  simulation      %8.1f us/step  %5.1f %%  (VecEnv::step alone: %.0f steps/s)\n", 1e6 * sim_s,
-                100 * sim_s * steps / total, 1 / sim_s);
-    std::printf("  inference       %8.1f us/step  %5.1f %%  (normaliser + actor + critic, batch %d)\n", 1e6 * inf_s,
-                100 * inf_s * steps / total, envs);
-    std::printf("  updates (rest)  %8.1f us/step  %5.1f %%  (D fit, relabel, GAE, PPO epochs)\n", 1e6 * upd_s,
-                100 * upd_s * steps / total);
-    std::printf("  projected 3e7 steps: %.1f h (at this wall rate)\n", 3e7 / (steps / total) / 3600);
-    const double cpu_step = total_cpu / steps, upd_cpu = std::max(0.0, cpu_step - sim_cpu - inf_cpu);
-    std::printf("  CPU time per step (all threads): total %.1f us = simulation %.1f + inference %.1f + updates %.1f\n",
-                1e6 * cpu_step, 1e6 * sim_cpu, 1e6 * inf_cpu, 1e6 * upd_cpu);
-    std::printf("  => on %d otherwise idle cores at most %.0f env steps/s (CPU-bound, perfect scaling)\n", threads,
-                threads / cpu_step);
+    std::printf("  simulation      %8.1f us/step  %5.1f %%  (VecEnv::step alone: %.0f steps/s)\n",
+                1e6 * sim_s, 100 * sim_s * steps / total, 1 / sim_s);
+    std::printf(
+        "  inference       %8.1f us/step  %5.1f %%  (normaliser + actor + critic, batch %d)\n",
+        1e6 * inf_s, 100 * inf_s * steps / total, envs);
+    std::printf("  updates (rest)  %8.1f us/step  %5.1f %%  (D fit, relabel, GAE, PPO epochs)\n",
+                1e6 * upd_s, 100 * upd_s * steps / total);
+    std::printf("  projected 3e7 steps: %.1f h (at this wall rate)\n",
+                3e7 / (steps / total) / 3600);
+    const double cpu_step = total_cpu / steps,
+                 upd_cpu = std::max(0.0, cpu_step - sim_cpu - inf_cpu);
+    std::printf(
+        "  CPU time per step (all threads): total %.1f us = simulation %.1f + inference %.1f + "
+        "updates %.1f\n",
+        1e6 * cpu_step, 1e6 * sim_cpu, 1e6 * inf_cpu, 1e6 * upd_cpu);
+    std::printf(
+        "  => on %d otherwise idle cores at most %.0f env steps/s (CPU-bound, perfect scaling)\n",
+        threads, threads / cpu_step);
   }
   return 0;
 }
