@@ -13,7 +13,7 @@ Rule model_section() {
   sim.add(
       "integrator",
       Rule::one_of("semi_explicit_euler2 (default: error-controlled, accurate), symplectic_euler "
-                   "(our fixed-step loop, about 2x faster at 2.5e-4 s, walks the same gains), "
+                   "(our fixed-step loop, about 2x faster at 2.5e-4 s; tune the gains under it), "
                    "semi_explicit_euler (Simbody's fixed step), runge_kutta3, runge_kutta_merson",
                    {"semi_explicit_euler2", "symplectic_euler", "semi_explicit_euler",
                     "runge_kutta3", "runge_kutta_merson"}));
