@@ -1,8 +1,9 @@
-// Small command-line helpers shared by the stand-alone tool mains (exo-render-pose, exo-figures):
-// numbers and "name=value,..." lists with InputError messages naming the option, and the
-// exit-2-on-InputError wrapper.
+// Small command-line helpers shared by the stand-alone tool mains (exo-sim, exo-render-pose,
+// exo-figures): numbers and "name=value,..." lists with InputError messages naming the option,
+// and the exit-2-on-InputError wrapper.
 #pragma once
 
+#include <cctype>
 #include <charconv>
 #include <cmath>
 #include <cstdio>
@@ -34,7 +35,8 @@ inline int parse_int(const std::string& key, const std::string& text) {
   return v;
 }
 
-/// "a=1,b=2" as (name, value) pairs in order; a bare number means ("all", value).
+/// "a=1,b=2" as (name, value) pairs in order; a bare number item ("0.05", starting with a digit or
+/// '.') means ("all", value). Anything else without a name is an InputError naming `key`.
 inline std::vector<std::pair<std::string, double>> parse_assignments(const std::string& key,
                                                                      const std::string& text) {
   std::vector<std::pair<std::string, double>> out;
@@ -44,9 +46,12 @@ inline std::vector<std::pair<std::string, double>> parse_assignments(const std::
     if (end == std::string::npos) end = text.size();
     const std::string item = text.substr(start, end - start);
     const std::size_t eq = item.find('=');
-    if (eq == std::string::npos) {
+    if (eq == std::string::npos && !item.empty() &&
+        (std::isdigit(static_cast<unsigned char>(item[0])) || item[0] == '.')) {
       out.emplace_back("all", parse_number(key, item));
     } else {
+      if (eq == std::string::npos || eq == 0)
+        throw InputError(key, "expected NAME=VALUE, got \"" + item + "\"");
       out.emplace_back(item.substr(0, eq),
                        parse_number(key + " " + item.substr(0, eq), item.substr(eq + 1)));
     }

@@ -18,6 +18,7 @@
 #include <string>
 #include <vector>
 
+#include "cli.h"
 #include "control/gh2010.h"
 #include "control/parameters.h"
 #include "core/error.h"
@@ -56,39 +57,8 @@ constexpr const char* kUsage =
     "               [--out traj.h5] [--sto traj.sto]\n"
     "       exo-sim [--model FILE.yaml] --pose COORD=VALUE,... --muscles\n";
 
-double parse_number(const std::string& key, const std::string& text) {
-  double v = 0;
-  const char* b = text.data();
-  const char* e = b + text.size();
-  auto r = std::from_chars(b, e, v);
-  if (text.empty() || r.ec != std::errc() || r.ptr != e || !std::isfinite(v))
-    throw InputError(key, "expected a number, got \"" + text + "\"");
-  return v;
-}
-
-/* "a=1,b=2" → pairs, applied in order; a bare number item "0.05" means ("all", 0.05). */
-std::vector<std::pair<std::string, double>> parse_assignments(const std::string& key,
-                                                              const std::string& text) {
-  std::vector<std::pair<std::string, double>> out;
-  std::size_t start = 0;
-  while (start <= text.size()) {
-    std::size_t end = text.find(',', start);
-    if (end == std::string::npos) end = text.size();
-    const std::string item = text.substr(start, end - start);
-    const std::size_t eq = item.find('=');
-    if (eq == std::string::npos && !item.empty() && (std::isdigit(item[0]) || item[0] == '.')) {
-      out.emplace_back("all", parse_number(key, item));
-      start = end + 1;
-      continue;
-    }
-    if (eq == std::string::npos || eq == 0)
-      throw InputError(key, "expected NAME=VALUE, got \"" + item + "\"");
-    out.emplace_back(item.substr(0, eq),
-                     parse_number(key + " " + item.substr(0, eq), item.substr(eq + 1)));
-    start = end + 1;
-  }
-  return out;
-}
+using exo::cli::parse_assignments;
+using exo::cli::parse_number;
 
 int coordinate_slot(const std::string& key, const std::string& name) {
   for (int i = 0; i < kNumCoords; ++i)
