@@ -41,10 +41,7 @@ inline std::unique_ptr<Walking> load_walking(const Node& root, const std::string
   w->model = std::make_unique<sim::Model>(w->spec, load_sim_options(root));
   w->controller = gait::make_controller(*w->model);
   w->gains = load_gains(w->controller.layout, gains_file);
-  const Node* ctrl = root.find("controller");
-  const std::string init = ctrl ? ctrl->get_string("initial_state", "InitStateH0918Gait10ActA")
-                                : std::string("InitStateH0918Gait10ActA");
-  w->init = find_init(w->spec, init, "controller.initial_state");
+  w->init = find_init(w->spec, controller_initial_state(root), "controller.initial_state");
   return w;
 }
 

@@ -48,10 +48,7 @@ int main(int argc, char** argv) {
     const Node& root = ctx.config().root;
     const std::string run = key.substr(7);
     const std::string subject = e.get_string("subject", run);
-    const Node* ctrl_cfg = root.find("controller");
-    const std::string init_name =
-        ctrl_cfg ? ctrl_cfg->get_string("initial_state", "InitStateH0918Gait10ActA")
-                 : "InitStateH0918Gait10ActA";
+    const std::string init_name = stages::controller_initial_state(root);
     std::string gains_file;
     for (const std::string& in : ctx.spec().inputs)
       if (ends_with(in, ".par")) gains_file = ctx.input(in);

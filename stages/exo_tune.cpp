@@ -43,10 +43,7 @@ int main(int argc, char** argv) {
     const Node& root = ctx.config().root;
     const std::string run = key.substr(7);
     const std::string subject = t.get_string("subject", run);
-    const Node* ctrl_cfg = root.find("controller");
-    const std::string init_name =
-        ctrl_cfg ? ctrl_cfg->get_string("initial_state", "InitStateH0918Gait10ActA")
-                 : "InitStateH0918Gait10ActA";
+    const std::string init_name = stages::controller_initial_state(root);
 
     const model::ModelSpec spec = stages::load_subject_model(root, ctx.config().base_dir, subject);
     const sim::Model model(spec, stages::load_sim_options(root));
@@ -61,6 +58,7 @@ int main(int argc, char** argv) {
     for (const std::string& in : ctx.spec().inputs)
       if (start.empty() && in.size() > 4 && in.substr(in.size() - 4) == ".par")
         start = ctx.input(in);
+    const Node* ctrl_cfg = root.find("controller");
     if (start.empty() && ctrl_cfg && ctrl_cfg->find("params"))
       start = stages::config_path(ctx.config().base_dir, ctrl_cfg->at("params").as_string());
     if (start.empty())

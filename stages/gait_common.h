@@ -45,6 +45,14 @@ inline control::ReflexGains load_gains(const control::ParamLayout& layout,
   return control::make_gains(layout, values, path);
 }
 
+/// The initial state every gait episode starts from: the config's `controller.initial_state`, or
+/// InitStateH0918Gait10ActA (the state the GH2010 initial guess was optimised with).
+inline std::string controller_initial_state(const Node& root) {
+  const Node* ctrl = root.find("controller");
+  return ctrl ? ctrl->get_string("initial_state", "InitStateH0918Gait10ActA")
+              : std::string("InitStateH0918Gait10ActA");
+}
+
 /// The simulation options of the config's `model.simulation` (absent: SimOptions defaults); throws
 /// InputError naming the key.
 inline sim::SimOptions load_sim_options(const Node& root) {
