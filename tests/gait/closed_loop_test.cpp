@@ -200,8 +200,12 @@ TEST(ClosedLoop, IntegratorWorkGuardEndsTheEpisode) {
   const RolloutResult r = rollout(model, c, init_gains(c),
                                   *model::find_initial_state(spec, "InitStateH0918Gait10ActA"), o);
   EXPECT_EQ(r.status, sim::SimStatus::kIntegratorFailure);
+  EXPECT_GT(r.end_time, 0.0);
   EXPECT_LT(r.end_time, 1.0);
   EXPECT_GT(r.integrator_steps, 2 * 200);
+  /* every control step reached is recorded, the last (valid) one included */
+  EXPECT_EQ(r.trajectory.rows(),
+            static_cast<std::size_t>(std::lround(r.end_time / c.control_step)) + 1);
   o.max_integrator_steps_per_control_step = 50;
   EXPECT_EQ(rollout(model, c, init_gains(c),
                     *model::find_initial_state(spec, "InitStateH0918Gait10ActA"), o)

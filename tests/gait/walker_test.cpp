@@ -104,18 +104,6 @@ TEST_F(WalkerTest, IntegratorStepBudgetEndsTheEpisodeAfterAValidStep) {
   ASSERT_EQ(w.reset(ctrl, gains, init), sim::SimStatus::kOk);
   EXPECT_FALSE(w.budget_exhausted());
   for (int k = 0; k < 10; ++k) ASSERT_EQ(w.step(zero), sim::SimStatus::kOk);
-
-  /* rollout() maps max_integrator_steps_per_control_step onto the budget and keeps the samples it
-   * reached */
-  RolloutOptions ro;
-  ro.duration = 1.0;
-  ro.max_integrator_steps_per_control_step = 0.05;  // budget 10 steps for the 200 control steps
-  const RolloutResult r = rollout(model, ctrl, gains, init, ro);
-  EXPECT_EQ(r.status, sim::SimStatus::kIntegratorFailure);
-  EXPECT_GT(r.end_time, 0.0);
-  EXPECT_LT(r.end_time, 0.1);
-  EXPECT_EQ(r.trajectory.rows(),
-            static_cast<std::size_t>(std::lround(r.end_time / ctrl.control_step)) + 1);
 }
 
 TEST(Walker, DrawOffsetsLeavesPelvisTranslationsAndIsSeeded) {
