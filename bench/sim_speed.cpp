@@ -15,11 +15,13 @@
 // 1 BW initial load, 2.5 s (it sways but stays up). Accuracy = RMS over control steps and the 9
 // coordinates [rad | m] of q − q_ref over the part both runs have, plus the difference in the time
 // at which the run fell.
+#include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <ctime>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -75,7 +77,8 @@ double now() {
   return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
 }
 
-Run run_once(const exo::sim::Model& model, const Scenario& sc) {
+Run run_once(const exo::sim::Model& model, const Scenario& sc,
+             const std::function<void(const exo::sim::SimData&)>& each_step = {}) {
   exo::sim::SimData d(model);
   exo::sim::ResetOptions ro;
   ro.initial_load = sc.initial_load;
@@ -116,6 +119,7 @@ Run run_once(const exo::sim::Model& model, const Scenario& sc) {
     if (sc.walker && r.status == exo::sim::SimStatus::kOk)
       exo::control::compute_excitations(sc.walker->spec, sc.walker->gains, make_input(o), rs, u);
     if (k >= n_steps - 40) grf_sum += o.grf_r[1] + o.grf_l[1], ++grf_n;
+    if (each_step) each_step(d);
     if (r.status == exo::sim::SimStatus::kFell) break;
   }
   r.wall = now() - t0;
@@ -247,13 +251,17 @@ int main(int argc, char** argv) {
       {"SymplecticEuler h 2.5e-4", IntegratorKind::kSymplecticEuler, 0, 2.5e-4},
       {"SymplecticEuler h 4.17e-4", IntegratorKind::kSymplecticEuler, 0, 0.005 / 12},
       {"SymplecticEuler h 5e-4", IntegratorKind::kSymplecticEuler, 0, 5e-4},
+      {"SemiImplicitEuler h 5e-4", IntegratorKind::kSemiImplicitEuler, 0, 5e-4},
+      {"SemiImplicitEuler h 1e-3", IntegratorKind::kSemiImplicitEuler, 0, 1e-3},
+      {"SemiImplicitEuler h 1.25e-3", IntegratorKind::kSemiImplicitEuler, 0, 1.25e-3},
+      {"SemiImplicitEuler h 2.5e-3", IntegratorKind::kSemiImplicitEuler, 0, 2.5e-3},
       {"RungeKutta3 acc 1e-2", IntegratorKind::kRungeKutta3, 1e-2, 0},
       {"RungeKutta3 acc 1e-3", IntegratorKind::kRungeKutta3, 1e-3, 0},
       {"RungeKuttaMerson acc 1e-3", IntegratorKind::kRungeKuttaMerson, 1e-3, 0},
       {"RungeKuttaMerson acc 1e-5", IntegratorKind::kRungeKuttaMerson, 1e-5, 0},
   };
-  if (quick)  // SemiExplicitEuler2 1e-3, Simbody's fixed 2.5e-4 and our own loop at 2.5e-4
-    configs = {configs[2], configs[5], configs[8]};
+  if (quick)  // SemiExplicitEuler2 1e-3, Simbody's fixed 2.5e-4, our loops at 2.5e-4 and 1e-3
+    configs = {configs[2], configs[5], configs[8], configs[12]};
 
   std::printf(
       "bench_sim_speed: H0914v3, 14 muscles, 4 contact spheres, control step 5 ms, one thread;\n"
@@ -295,6 +303,35 @@ int main(int argc, char** argv) {
                   rms_error(r, ref, 1.0), dt_fall, dist, exo::sim::to_string(r.status));
     }
     std::printf("\n");
+  }
+
+  /* What bounds the explicit step: the eigenvalues of M⁻¹·D (the contact and limit damping) along
+     the reference walk; explicit (symplectic) Euler needs h < 2/|λ| for a real λ < 0. */
+  for (const Scenario& sc : scs) {
+    if (sc.name != "walk") continue;
+    exo::sim::SimOptions o;
+    o.integrator = IntegratorKind::kRungeKuttaMerson;
+    o.accuracy = 1e-6;
+    exo::sim::Model m(spec, o);
+    double stiffest = 0, sum = 0;
+    int count = 0, k = 0;
+    run_once(m, sc, [&](const exo::sim::SimData& d) {
+      if (++k % 10) return;  // every 50 ms
+      const exo::sim::Linearization l = exo::sim::linearize(d);
+      using Mat = Eigen::Matrix<double, kNumCoords, kNumCoords, Eigen::RowMajor>;
+      const Mat M = Eigen::Map<const Mat>(l.mass_matrix.data());
+      const Mat D = Eigen::Map<const Mat>(l.damping.data());
+      const Mat A = M.ldlt().solve(D);
+      const double lam = A.eigenvalues().cwiseAbs().maxCoeff();
+      stiffest = std::max(stiffest, lam);
+      sum += lam;
+      ++count;
+    });
+    std::printf(
+        "walk, what bounds the explicit step: |λ| of M⁻¹·(∂f/∂u of contact + limits) every 50 ms "
+        "of the RKM 1e-6 walk: mean %.0f /s, max %.0f /s → explicit Euler stable below h = 2/|λ| "
+        "= %.2e s (taken implicitly by SemiImplicitEuler)\n\n",
+        count ? sum / count : 0.0, stiffest, stiffest > 0 ? 2 / stiffest : 0.0);
   }
 
   /* Cost of one derivative evaluation with parts switched off. */

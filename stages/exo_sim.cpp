@@ -49,7 +49,8 @@ constexpr const char* kUsage =
     "               [--subject NAME (from --config pipeline.yaml's subjects) | --subject "
     "FILE.yaml]\n"
     "               [--integrator "
-    "semi_explicit_euler2|semi_explicit_euler|runge_kutta_merson|runge_kutta3|symplectic_euler]\n"
+    "semi_explicit_euler2|semi_explicit_euler|runge_kutta_merson|runge_kutta3|symplectic_euler|"
+    "semi_implicit_euler]\n"
     "               [--accuracy A] [--fixed-step H] [--control-step H] [--exo-limit NM] "
     "[--hip-ankle-limits]\n"
     "               [--par|--params GAINS.par (GH2010v12 reflex controller instead of constant "
@@ -141,11 +142,8 @@ Args parse_args(int argc, char** argv) {
       const std::string v = value(i);
       const auto kind = exo::sim::find_integrator_kind(v);
       if (!kind)
-        throw InputError(
-            k,
-            "expected semi_explicit_euler2, semi_explicit_euler, runge_kutta_merson or "
-            "runge_kutta3, got \"" +
-                v + "\"");
+        throw InputError(k,
+                         "expected " + exo::sim::integrator_kind_names() + ", got \"" + v + "\"");
       a.sim.integrator = *kind;
     } else if (k == "--help" || k == "-h") {
       std::fputs(kUsage, stdout);
@@ -326,7 +324,8 @@ int simulate(const exo::model::ModelSpec& spec, const Args& a, const std::string
     p.config_hash = exo::io::sha256_hex(config);
     p.input_hashes.emplace_back(a.model, model_text_hash);
     if (!a.subject.empty()) {
-      /* a subject file is an input; a subject named from the pipeline config makes the config one */
+      /* a subject file is an input; a subject named from the pipeline config makes the config one
+       */
       if (is_subject_file(a.subject))
         p.input_hashes.emplace_back(a.subject, exo::io::sha256_file(a.subject));
       else

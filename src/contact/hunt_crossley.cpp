@@ -19,6 +19,15 @@ double friction_coefficient(const HuntCrossleyParams& p, double slip_speed) {
          p.viscous_friction * slip_speed;
 }
 
+double friction_coefficient_slope(const HuntCrossleyParams& p, double slip_speed) {
+  const double vt = p.transition_velocity;
+  const double r = slip_speed / vt, dmu = p.static_friction - p.dynamic_friction;
+  const double q = 1 + r * r;
+  if (r < 1)  // d/dv [r (μ_d + 2Δ/q)] = (1/v_t)(μ_d + 2Δ/q − 4Δ r²/q²)
+    return (p.dynamic_friction + 2 * dmu / q - 4 * dmu * r * r / (q * q)) / vt + p.viscous_friction;
+  return -4 * dmu * r / (vt * q * q) + p.viscous_friction;
+}
+
 ContactForce compute_sphere_plane_force(const HuntCrossleyParams& p, double radius,
                                         const SphereState& s) {
   ContactForce f;
@@ -48,6 +57,43 @@ ContactForce compute_sphere_plane_force(const HuntCrossleyParams& p, double radi
     f.force[2] = -f.friction_force * vz / slip;
   }
   return f;
+}
+
+std::array<Vec3, 3> compute_sphere_plane_force_velocity_jacobian(const HuntCrossleyParams& p,
+                                                                 double radius,
+                                                                 const SphereState& s) {
+  std::array<Vec3, 3> J{};
+  const ContactForce f = compute_sphere_plane_force(p, radius, s);
+  if (!f.in_contact) return J;
+  /* f_n = f_h (1 − 3/2 c v_y) with ẋ = −v_y: ∂f_n/∂v_y = −3/2 c f_h. */
+  const double depth = f.penetration;
+  const double fh = hertz_coefficient(p.stiffness, radius) * depth * std::sqrt(depth);
+  const double dfn_dvy = -1.5 * p.dissipation * fh;
+  J[1][1] = dfn_dvy;
+  /* f_t = −f_n g(v_t), g = μ(|v_t|) v_t/|v_t| on the tangential slip (x, z):
+     ∂g/∂v_t = μ' t̂t̂ᵀ + (μ/s)(I − t̂t̂ᵀ), → μ'(0) I as s → 0; ∂f_t/∂v_y = −g ∂f_n/∂v_y. */
+  const double vx = f.point_velocity[0], vz = f.point_velocity[2];
+  const double slip = std::sqrt(vx * vx + vz * vz);
+  const double slope = friction_coefficient_slope(p, slip);
+  double gx = 0, gz = 0, tx = 1, tz = 0, secant = slope;
+  if (slip > 1e-12) {
+    const double mu = friction_coefficient(p, slip);
+    tx = vx / slip;
+    tz = vz / slip;
+    gx = mu * tx;
+    gz = mu * tz;
+    secant = mu / slip;
+  }
+  const double fn = f.normal_force;
+  const int t[2] = {0, 2};
+  const double th[2] = {tx, tz};
+  for (int a = 0; a < 2; ++a)
+    for (int b = 0; b < 2; ++b)
+      J[t[a]][t[b]] =
+          -fn * (slope * th[a] * th[b] + secant * ((a == b ? 1.0 : 0.0) - th[a] * th[b]));
+  J[0][1] = -gx * dfn_dvy;
+  J[2][1] = -gz * dfn_dvy;
+  return J;
 }
 
 }  // namespace exo::contact

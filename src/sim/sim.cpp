@@ -1,5 +1,6 @@
 #include "sim/sim.h"
 
+#include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
 #include <map>
@@ -195,7 +196,7 @@ MuscleEval Model::Impl::eval_muscle(const State& s, int i) const {
   return eval_muscle(X, raw(s.getZ(idx.forces_subsystem)) + idx.z0, controls(s), i, pts);
 }
 
-contact::ContactForce Model::Impl::eval_sphere(const State& s, int k) const {
+contact::SphereState Model::Impl::sphere_state(const State& s, int k) const {
   const SphereData& sd = spheres[k];
   const MobilizedBody& mb = matter.getMobilizedBody(sd.center.body);
   const Transform& X = mb.getBodyTransform(s);
@@ -206,18 +207,31 @@ contact::ContactForce Model::Impl::eval_sphere(const State& s, int k) const {
   ss.center = {c[0], c[1], c[2]};
   ss.velocity = {v[0], v[1], v[2]};
   ss.angular_velocity = {V[0][0], V[0][1], V[0][2]};
-  return contact::compute_sphere_plane_force(contact, sd.radius, ss);
+  return ss;
 }
 
-double Model::Impl::eval_limit(const State& s, int j) const {
+contact::ContactForce Model::Impl::eval_sphere(const State& s, int k) const {
+  return contact::compute_sphere_plane_force(contact, spheres[k].radius, sphere_state(s, k));
+}
+
+double Model::Impl::eval_limit(const State& s, int j, double* dtau_du) const {
   const LimitData& l = limits[j];
   const double q = raw(s.getQ())[q_index[l.coord]];
   const double u = raw(s.getU())[u_index[l.coord]];
   const model::CoordinateLimit& p = l.spec;
+  double unused = 0;
+  double& slope = dtau_du ? *dtau_du : unused;
+  slope = 0;
   if (p.model == model::LimitModel::kHyfydy) {
     /* Hyfydy planar_joint_force_pnld: τ = −k θ (1 + d ω), θ beyond the limit. */
-    if (q > p.upper) return -p.upper_stiffness * (q - p.upper) * std::max(0.0, 1 + p.damping * u);
-    if (q < p.lower) return -p.lower_stiffness * (q - p.lower) * std::max(0.0, 1 - p.damping * u);
+    if (q > p.upper) {
+      if (1 + p.damping * u > 0) slope = -p.upper_stiffness * (q - p.upper) * p.damping;
+      return -p.upper_stiffness * (q - p.upper) * std::max(0.0, 1 + p.damping * u);
+    }
+    if (q < p.lower) {
+      if (1 - p.damping * u > 0) slope = p.lower_stiffness * (q - p.lower) * p.damping;
+      return -p.lower_stiffness * (q - p.lower) * std::max(0.0, 1 - p.damping * u);
+    }
     return 0;
   }
   /* OpenSim3 CoordinateLimitForce (model-spec §1.3). */
@@ -229,6 +243,7 @@ double Model::Impl::eval_limit(const State& s, int j) const {
   if (p.upper_stiffness > 0) dscale += k_up / p.upper_stiffness;
   if (p.lower_stiffness > 0) dscale += k_low / p.lower_stiffness;
   tau -= p.damping * dscale * u;
+  slope = -p.damping * dscale;
   return tau;
 }
 
@@ -251,16 +266,34 @@ const char* to_string(IntegratorKind k) {
       return "runge_kutta3";
     case IntegratorKind::kSymplecticEuler:
       return "symplectic_euler";
+    case IntegratorKind::kSemiImplicitEuler:
+      return "semi_implicit_euler";
   }
   return "?";
 }
 
+namespace {
+constexpr IntegratorKind kAllIntegratorKinds[] = {
+    IntegratorKind::kSemiExplicitEuler2, IntegratorKind::kSemiExplicitEuler,
+    IntegratorKind::kRungeKuttaMerson,   IntegratorKind::kRungeKutta3,
+    IntegratorKind::kSymplecticEuler,    IntegratorKind::kSemiImplicitEuler};
+}  // namespace
+
 std::optional<IntegratorKind> find_integrator_kind(const std::string& name) {
-  for (IntegratorKind k : {IntegratorKind::kSemiExplicitEuler2, IntegratorKind::kSemiExplicitEuler,
-                           IntegratorKind::kRungeKuttaMerson, IntegratorKind::kRungeKutta3,
-                           IntegratorKind::kSymplecticEuler})
+  for (IntegratorKind k : kAllIntegratorKinds)
     if (name == to_string(k)) return k;
   return std::nullopt;
+}
+
+std::string integrator_kind_names() {
+  std::string out;
+  const std::size_t n = std::size(kAllIntegratorKinds);
+  for (std::size_t i = 0; i < n; ++i)
+    out += (i == 0       ? ""
+            : i + 1 == n ? " or "
+                         : ", ") +
+           std::string(to_string(kAllIntegratorKinds[i]));
+  return out;
 }
 
 const char* to_string(SimStatus s) {
@@ -288,7 +321,8 @@ std::optional<std::string> SimOptions::validate() const {
   if (!(fixed_step > 0 && fixed_step <= control_step))
     return bad("fixed_step", "a step in (0, control_step]", fixed_step);
   if ((integrator == IntegratorKind::kSemiExplicitEuler ||
-       integrator == IntegratorKind::kSymplecticEuler) &&
+       integrator == IntegratorKind::kSymplecticEuler ||
+       integrator == IntegratorKind::kSemiImplicitEuler) &&
       std::abs(control_step / fixed_step - std::round(control_step / fixed_step)) > 1e-9)
     return bad("fixed_step", "a whole fraction of control_step", fixed_step);
   if (!(exo_torque_limit >= 0)) return bad("exo_torque_limit", ">= 0 N·m", exo_torque_limit);
@@ -308,11 +342,7 @@ SimOptions make_sim_options(const Node& node) {
     const std::string& k = e.key;
     if (k == "integrator") {
       const auto kind = find_integrator_kind(v.as_string());
-      if (!kind)
-        v.fail(
-            "expected semi_explicit_euler2, semi_explicit_euler, runge_kutta_merson or "
-            "runge_kutta3, got " +
-            v.describe());
+      if (!kind) v.fail("expected " + integrator_kind_names() + ", got " + v.describe());
       o.integrator = *kind;
     } else if (k == "accuracy")
       o.accuracy = v.as_double();
@@ -642,7 +672,8 @@ std::unique_ptr<SimTK::Integrator> make_integrator(const Model::Impl& m) {
       in = std::make_unique<SimTK::RungeKutta3Integrator>(m.system);
       break;
     case IntegratorKind::kSymplecticEuler:
-      return nullptr;  // our own loop (advance_symplectic_euler)
+    case IntegratorKind::kSemiImplicitEuler:
+      return nullptr;  // our own loop (advance_fixed_step)
   }
   if (o.integrator != IntegratorKind::kSemiExplicitEuler) {
     in->setAccuracy(o.accuracy);
@@ -758,17 +789,98 @@ void fill_outputs(const Model::Impl& m, const State& s, StepOutputs& o) {
   }
 }
 
-/* kSymplecticEuler: advances d.own to t_next in n equal steps of about fixed_step (the options
-   make control_step a whole multiple of it): u += h·u̇ and z += h·ż from one realization, then
+constexpr int kMaxU = 32;  // most mobilities our fixed-step loops handle
+using DenseMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxU, kMaxU>;
+using DenseVector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxU, 1>;
+
+/* D = ∂f/∂u (nu × nu, Simbody's u order) of the velocity-dependent forces at s (realized to
+   Velocity): Σ Jᵀ·(∂F/∂v)·J over the spheres in contact (J: the Jacobian of the contact point's
+   velocity, from the carrying body's frame Jacobian in `frames`, computed there when missing) and
+   the limit torques' ∂τ/∂u on the diagonal. False when nothing damps (D = 0: flight, no limit). */
+bool damping_matrix(const Model::Impl& m, const State& s,
+                    std::map<int, SimData::Impl::FrameJacobian>& frames, DenseMatrix& D) {
+  const int nu = s.getNU();
+  D.setZero(nu, nu);
+  bool damped = false;
+  for (std::size_t k = 0; k < m.spheres.size(); ++k) {
+    const contact::SphereState ss = m.sphere_state(s, static_cast<int>(k));
+    const contact::ContactForce c =
+        contact::compute_sphere_plane_force(m.contact, m.spheres[k].radius, ss);
+    if (!c.in_contact) continue;
+    const auto C =
+        contact::compute_sphere_plane_force_velocity_jacobian(m.contact, m.spheres[k].radius, ss);
+    /* The body's frame Jacobian at its origin (rows ω then v, ground axes); the contact point's
+       velocity rows are v − [r×]·ω, r = point − origin. */
+    const MobilizedBodyIndex b = m.spheres[k].center.body;
+    auto it = frames.find(int(b));
+    if (it == frames.end()) {
+      it = frames.emplace(int(b), SimData::Impl::FrameJacobian{}).first;
+      m.matter.calcFrameJacobian(s, b, Vec3(0), it->second.J);
+      it->second.origin = m.matter.getMobilizedBody(b).getBodyTransform(s).p();
+    }
+    const SimTK::Matrix& JF = it->second.J;  // 6 × nu
+    const Vec3 r = Vec3(c.point[0], c.point[1], c.point[2]) - it->second.origin;
+    double Jp[3][kMaxU], CJ[3][kMaxU];
+    for (int j = 0; j < nu; ++j) {
+      const double wx = JF(0, j), wy = JF(1, j), wz = JF(2, j);
+      Jp[0][j] = JF(3, j) - (r[1] * wz - r[2] * wy);
+      Jp[1][j] = JF(4, j) - (r[2] * wx - r[0] * wz);
+      Jp[2][j] = JF(5, j) - (r[0] * wy - r[1] * wx);
+    }
+    for (int a = 0; a < 3; ++a)
+      for (int j = 0; j < nu; ++j)
+        CJ[a][j] = C[a][0] * Jp[0][j] + C[a][1] * Jp[1][j] + C[a][2] * Jp[2][j];
+    for (int i = 0; i < nu; ++i)
+      for (int j = 0; j < nu; ++j)
+        D(i, j) += Jp[0][i] * CJ[0][j] + Jp[1][i] * CJ[1][j] + Jp[2][i] * CJ[2][j];
+    damped = true;
+  }
+  for (std::size_t j = 0; j < m.limits.size(); ++j) {
+    double slope = 0;
+    m.eval_limit(s, static_cast<int>(j), &slope);
+    if (slope == 0) continue;
+    const int ui = m.u_index[m.limits[j].coord];
+    D(ui, ui) += slope;
+    damped = true;
+  }
+  return damped;
+}
+
+/* kSemiImplicitEuler's velocity step: replaces du = h·u̇ (explicit) by the solution of
+   (M − h·D)·du = h·M·u̇ (one linearization, no iteration: linearly implicit Euler in u). M and the
+   frame Jacobians are refreshed when `refresh` (the first step of a control step) and reused for
+   the others: any approximation of them keeps the step consistent (du → h·u̇ as h → 0; a
+   W-method), and they change slowly with q. No-op when nothing damps (flight). */
+void implicit_velocity_step(const Model::Impl& m, SimData::Impl& d, const State& s, double h,
+                            bool refresh, double* du) {
+  const int nu = s.getNU();
+  if (refresh || d.mass_matrix.nrow() != nu) {
+    m.matter.calcM(s, d.mass_matrix);
+    d.frame_jacobians.clear();
+  }
+  DenseMatrix D;
+  if (!damping_matrix(m, s, d.frame_jacobians, D)) return;
+  DenseMatrix A(nu, nu);
+  for (int i = 0; i < nu; ++i)
+    for (int j = 0; j < nu; ++j) A(i, j) = d.mass_matrix(i, j);
+  const DenseVector rhs = A * Eigen::Map<const DenseVector>(du, nu);
+  A -= h * D;
+  Eigen::Map<DenseVector>(du, nu) = A.partialPivLu().solve(rhs);
+}
+
+/* Our fixed-step loops (kSymplecticEuler, kSemiImplicitEuler): advance d.own to t_next in n equal
+   steps of about fixed_step (the options make control_step a whole multiple of it): u += du and
+   z += h·ż from one realization (du = h·u̇, or its semi-implicit correction), then
    q += h·N(q)·u with the new speeds — the scheme of Simbody's SemiExplicitEulerIntegrator, without
    its per-step state copies, projections and event bookkeeping. False as soon as the state is not
    sane. */
-bool advance_symplectic_euler(SimData::Impl& d, double t_next) {
+bool advance_fixed_step(SimData::Impl& d, double t_next) {
   const Model::Impl& m = *d.sys;
+  const bool implicit = m.options.integrator == IntegratorKind::kSemiImplicitEuler;
   State& s = d.own;
   const int nq = s.getNQ(), nu = s.getNU(), nz = s.getNZ();
-  constexpr int kMaxU = 32, kMaxZ = 64;
-  EXO_DEMAND(nu <= kMaxU && nz <= kMaxZ, "symplectic Euler: state larger than its buffers");
+  constexpr int kMaxZ = 64;
+  EXO_DEMAND(nu <= kMaxU && nz <= kMaxZ, "fixed-step loop: state larger than its buffers");
   const double t0 = s.getTime();
   const long n = std::max(1L, std::lround((t_next - t0) / m.options.fixed_step));
   const double h = (t_next - t0) / static_cast<double>(n);
@@ -781,6 +893,7 @@ bool advance_symplectic_euler(SimData::Impl& d, double t_next) {
     const double* zd = raw(s.getZDot());
     for (int i = 0; i < nu; ++i) du[i] = h * ud[i];
     for (int i = 0; i < nz; ++i) dz[i] = h * zd[i];
+    if (implicit) implicit_velocity_step(m, d, s, h, k == 1, du);
     double* u = raw(s.updU());  // invalidates Velocity and above; q-dependent kinematics stay
     for (int i = 0; i < nu; ++i) u[i] += du[i];
     if (nz > 0) {
@@ -926,7 +1039,7 @@ SimStatus step(SimData& data, std::span<const double> excitations,
   }
   const double t_next = static_cast<double>(d.step_index + 1) * m.options.control_step;
   if (!d.integ) {
-    if (!advance_symplectic_euler(d, t_next)) return data.status_ = SimStatus::kNumericalFailure;
+    if (!advance_fixed_step(d, t_next)) return data.status_ = SimStatus::kNumericalFailure;
   } else {
     SimTK::Integrator& in = *d.integ;
     try {
@@ -1000,6 +1113,27 @@ std::array<double, 6> applied_force(const SimData& data, const std::string& body
   m.system.realize(s, Stage::Dynamics);
   const SpatialVec& f = m.system.getRigidBodyForces(s, Stage::Dynamics)[it->second];
   return {f[0][0], f[0][1], f[0][2], f[1][0], f[1][1], f[1][2]};
+}
+
+Linearization linearize(const SimData& data) {
+  const Model::Impl& m = *data.impl().sys;
+  const State& s = data.impl().state();
+  m.system.realize(s, Stage::Acceleration);
+  std::map<int, SimData::Impl::FrameJacobian> frames;
+  DenseMatrix D;
+  damping_matrix(m, s, frames, D);
+  SimTK::Matrix M;
+  m.matter.calcM(s, M);
+  Linearization l;
+  const double* ud = raw(s.getUDot());
+  for (int i = 0; i < kNumCoords; ++i) {
+    l.accelerations[i] = ud[m.u_index[i]];
+    for (int j = 0; j < kNumCoords; ++j) {
+      l.mass_matrix[i * kNumCoords + j] = M(m.u_index[i], m.u_index[j]);
+      l.damping[i * kNumCoords + j] = D(int(m.u_index[i]), int(m.u_index[j]));
+    }
+  }
+  return l;
 }
 
 double evaluate_derivatives(SimData& data) {

@@ -58,13 +58,19 @@ enum class IntegratorKind {
   kSymplecticEuler,    ///< our own fixed-step loop on the Simbody State, step `fixed_step`: the
                        ///< same scheme as kSemiExplicitEuler (u += h·u̇, z += h·ż, then
                        ///< q += h·N(q)·u) without the Integrator's per-step bookkeeping.
+  kSemiImplicitEuler,  ///< kSymplecticEuler with the velocity step linearly implicit in the
+                       ///< damping of the contact forces and limit torques, (M − h·∂f/∂u)·Δu =
+                       ///< h·M·u̇ (MuJoCo's "implicitfast" idea): removes the friction mode of
+                       ///< the stance foot (λ ≈ −9000/s) that bounds the explicit step.
 };
 
 /// "semi_explicit_euler2", "semi_explicit_euler", "runge_kutta_merson", "runge_kutta3",
-/// "symplectic_euler".
+/// "symplectic_euler", "semi_implicit_euler".
 const char* to_string(IntegratorKind k);
 /// The kind for a name above, or nullopt.
 std::optional<IntegratorKind> find_integrator_kind(const std::string& name);
+/// All names above as "a, b, ... or z" (for error messages).
+std::string integrator_kind_names();
 
 /// Metabolic power model of the outputs (SCONE EffortMeasure measure_type; model-spec §2.4).
 enum class MetabolicModel {
@@ -74,18 +80,21 @@ enum class MetabolicModel {
 
 /// Build and integration options (Drake-style config struct with in-class defaults).
 struct SimOptions {
-  /// Integration scheme, chosen by measurement (bench/sim_speed, one core, CPU time, loaded 2-core
-  /// VM) against a RungeKuttaMerson 1e-8 reference. SemiExplicitEuler2 at accuracy 1e-3 (SCONE's
-  /// OpenSim default): 10 s GH2010 reflex walk 9.5x real time, walks 9.08 m vs 9.24 m, RMS q error
-  /// over the first 1 s 3e-3 rad|m; passive fall 10.7x (3e-4); 2.5 s stand 25x (1.7e-3). Rejected:
-  /// accuracy 1e-2 (11x) falls at 9.8 s of the walk; fixed-step SemiExplicitEuler h = 5e-4 (19x)
-  /// falls at 4.7 s, h = 2.5e-4 is no faster (9.5x) and h >= 1e-3 is inaccurate or unstable
-  /// (contact stiffness); RungeKutta3 1e-3 is exact (7e-6 over 1 s) but 2.4x slower (3.9x).
+  /// Integration scheme, chosen by measurement (bench/sim_speed, one core, thread CPU time, 2-core
+  /// VM, Release Simbody) against a RungeKuttaMerson 1e-8 reference on the 10 s reflex walk with
+  /// data/params/healthy_tuned.par: SemiExplicitEuler2 at accuracy 1e-3 (SCONE's OpenSim default,
+  /// the default here because the committed gains were tuned under it) 14–20x real time, RMS q
+  /// error over the first 1 s 6.8e-4, 11.43 m walked vs 11.49 m; kSemiImplicitEuler at h = 1e-3
+  /// 96–102x, 2.6e-3, 11.43 m (h = 2.5e-3: 193x, 6.9e-3, 11.50 m); kSymplecticEuler at
+  /// h = 2.5e-4 36x, 3.4e-3 (falls at h >= 4.17e-4: the stance foot's friction mode,
+  /// |λ| up to 9,600/s, bounds the explicit step at 2/|λ| ≈ 2e-4 s); RungeKutta3 1e-3 is exact
+  /// (5e-6) but 12x.
   IntegratorKind integrator = IntegratorKind::kSemiExplicitEuler2;
   double accuracy = 1e-3;  ///< relative accuracy of error-controlled integrators [-].
   double max_step = 5e-3;  ///< largest step of error-controlled integrators [s] (≤ control_step).
-  double fixed_step = 2e-4;  ///< step of kSemiExplicitEuler and kSymplecticEuler [s] (stability
-                             ///< edge ≈ 5e-4, toolchain.md §2.4).
+  double fixed_step = 2e-4;  ///< step of the fixed-step schemes (kSemiExplicitEuler,
+                             ///< kSymplecticEuler, kSemiImplicitEuler) [s]; a whole fraction of
+                             ///< control_step.
   double control_step =
       0.005;  ///< controls are held for this long per step() [s] (SCONE fixed_control_step_size).
   bool muscles =
@@ -278,6 +287,18 @@ double mechanical_energy(const SimData& data);
 /// the current state: (moment about the body origin, force), both in ground [N·m, N] (gravity
 /// included). Throws InputError for an unknown body.
 std::array<double, 6> applied_force(const SimData& data, const std::string& body);
+
+/// The linearization kSemiImplicitEuler takes at the current state, all in kCoordinateNames order
+/// (row-major kNumCoords × kNumCoords): the mass matrix M, the velocity Jacobian D = ∂f/∂u of the
+/// contact forces and limit torques (the damping taken implicitly; Coriolis terms excluded, as in
+/// MuJoCo's implicitfast), and the generalized accelerations u̇ of the current controls. For tests
+/// and profiling (the eigenvalues of M⁻¹D bound the explicit step); does not change the trajectory.
+struct Linearization {
+  std::array<double, kNumCoords * kNumCoords> mass_matrix{};
+  std::array<double, kNumCoords * kNumCoords> damping{};
+  std::array<double, kNumCoords> accelerations{};
+};
+Linearization linearize(const SimData& data);
 
 /// One full derivative evaluation (realize Position → Acceleration) at the current state, as the
 /// integrator does per RHS evaluation; returns the sum of the generalized accelerations (so the

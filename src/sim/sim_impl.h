@@ -104,10 +104,12 @@ struct Model::Impl {
   void body_transforms(const SimTK::State& s, SimTK::Transform* X) const;
   /// The held controls: n excitations then kNumExo exo commands.
   const double* controls(const SimTK::State& s) const;
+  /// Kinematics of sphere k (s realized to Velocity).
+  contact::SphereState sphere_state(const SimTK::State& s, int k) const;
   /// Contact force of sphere k (s realized to Velocity).
   contact::ContactForce eval_sphere(const SimTK::State& s, int k) const;
-  /// Limit torque of limit j (s realized to Position; uses speeds).
-  double eval_limit(const SimTK::State& s, int j) const;
+  /// Limit torque of limit j (s realized to Position; uses speeds); also ∂τ/∂u into dtau_du.
+  double eval_limit(const SimTK::State& s, int j, double* dtau_du = nullptr) const;
   /// Clamped exo torque m from the held controls.
   double eval_exo(const SimTK::State& s, int m) const;
   /// Ground positions of a muscle's path points from the body transforms.
@@ -118,9 +120,17 @@ struct SimData::Impl {
   std::unique_ptr<Model::Impl>
       sys;  ///< this SimData's own System (declared first: destroyed last).
   const Model* model = nullptr;
-  std::unique_ptr<SimTK::Integrator> integ;  ///< a Simbody integrator; null for kSymplecticEuler.
+  std::unique_ptr<SimTK::Integrator> integ;  ///< a Simbody integrator; null for our own loops.
   SimTK::State own;                          ///< the state our own fixed-step loop advances.
-  long own_steps = 0, own_evaluations = 0;   ///< its statistics since reset.
+  /// kSemiImplicitEuler's work space, refreshed once per control step: M and the frame Jacobians
+  /// (6 × nu, at the body origin) of the bodies carrying contact spheres.
+  struct FrameJacobian {
+    SimTK::Matrix J;
+    SimTK::Vec3 origin;
+  };
+  SimTK::Matrix mass_matrix;
+  std::map<int, FrameJacobian> frame_jacobians;
+  long own_steps = 0, own_evaluations = 0;  ///< its statistics since reset.
   long step_index = 0;
   double initial_com_height = 0;
   SimTK::State scratch;  ///< evaluate_derivatives() only.

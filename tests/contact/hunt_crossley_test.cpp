@@ -103,5 +103,52 @@ TEST(HuntCrossley, RollingWithoutSlipHasNoFriction) {
   EXPECT_LT(g.force[0], 0);
 }
 
+TEST(HuntCrossley, FrictionSlopeMatchesFiniteDifferences) {
+  const HuntCrossleyParams p;
+  EXPECT_NEAR(friction_coefficient_slope(p, 0), (0.6 + 2 * 0.3) / 0.15 + 0.6, 1e-12);
+  for (double v : {0.01, 0.1, 0.149, 0.151, 0.3, 2.0}) {
+    const double e = 1e-7;
+    const double fd = (friction_coefficient(p, v + e) - friction_coefficient(p, v - e)) / (2 * e);
+    EXPECT_NEAR(friction_coefficient_slope(p, v), fd, 1e-6 * std::max(1.0, std::abs(fd))) << v;
+  }
+}
+
+/* The analytic ∂force/∂velocity against central differences of the force law, in the stick
+   region, while sliding in x and z, at zero slip, pressing in and lifting off. */
+TEST(HuntCrossley, VelocityJacobianMatchesFiniteDifferences) {
+  const HuntCrossleyParams p;
+  const double x = 2e-3;
+  const Vec3 velocities[] = {{0.05, 0, 0},     {0.5, 0.1, 0.3}, {0, -0.2, 0},
+                             {-0.02, 0.05, 0}, {1.5, 0, -0.4},  {0.12, -0.3, 0.02}};
+  for (const Vec3& v : velocities) {
+    const SphereState s0 = at_height(kRadius - x, v, {0, 0, 0.7});
+    const auto J = compute_sphere_plane_force_velocity_jacobian(p, kRadius, s0);
+    for (int c = 0; c < 3; ++c) {
+      const double e = 1e-7;
+      SphereState sp = s0, sm = s0;
+      sp.velocity[c] += e;  // ω fixed: the contact point's velocity moves by the same amount
+      sm.velocity[c] -= e;
+      const ContactForce fp = compute_sphere_plane_force(p, kRadius, sp);
+      const ContactForce fm = compute_sphere_plane_force(p, kRadius, sm);
+      for (int r = 0; r < 3; ++r) {
+        const double fd = (fp.force[r] - fm.force[r]) / (2 * e);
+        EXPECT_NEAR(J[r][c], fd, 1e-5 * std::max(1.0, std::abs(fd)))
+            << "row " << r << " col " << c << " v = " << v[0] << "," << v[1] << "," << v[2];
+      }
+    }
+  }
+  /* Stick region: the friction damping f_n μ'(0) dominates the normal damping 3/2 c f_h. */
+  const SphereState still = at_height(kRadius - x, {0, 0, 0});
+  const auto J = compute_sphere_plane_force_velocity_jacobian(p, kRadius, still);
+  const double fn = compute_sphere_plane_force(p, kRadius, still).normal_force;
+  EXPECT_NEAR(J[0][0], -fn * friction_coefficient_slope(p, 0), 1e-9 * fn);
+  EXPECT_NEAR(J[1][1], -1.5 * p.dissipation * fn, 1e-9 * fn);
+  /* Out of contact: no force, no derivative. */
+  const auto J0 = compute_sphere_plane_force_velocity_jacobian(
+      p, kRadius, at_height(kRadius + 1e-3, {0.3, -0.1, 0}));
+  for (const auto& row : J0)
+    for (double d : row) EXPECT_EQ(d, 0);
+}
+
 }  // namespace
 }  // namespace exo::contact

@@ -180,6 +180,12 @@ TEST(SimOptions, FromConfigWithErrorsNamingTheKey) {
       << error("accuracy: abc\n");
   EXPECT_NE(error("acuracy: 1e-3\n").find("acuracy"), std::string::npos);
   EXPECT_NE(error("integrator: euler\n").find("euler"), std::string::npos);
+  EXPECT_NE(error("integrator: euler\n").find("semi_implicit_euler"), std::string::npos)
+      << "the error lists every scheme";
+  EXPECT_EQ(
+      exo::sim::make_sim_options(exo::io::parse_yaml("integrator: semi_implicit_euler\n", "c"))
+          .integrator,
+      exo::sim::IntegratorKind::kSemiImplicitEuler);
   EXPECT_EQ(exo::sim::make_sim_options(exo::io::parse_yaml("integrator: symplectic_euler\n", "c"))
                 .integrator,
             exo::sim::IntegratorKind::kSymplecticEuler);
@@ -222,6 +228,140 @@ TEST(SimIntegration, OwnSymplecticEulerFollowsSimbodysSemiExplicitEuler) {
   EXPECT_LT(worst, 1e-7);  // measured 2.4e-9 (rounding of the step times, grown by contact); the
                            // scheme's own error is ~3e-3 over 1 s (bench_sim_speed)
   EXPECT_GT(std::abs(b.back()[4] - b.front()[4]), 1e-3);  // the knee moved: not a trivial run
+}
+
+/* The standing posture and per-muscle activations of SimStanding (found by a random search; see
+   there). */
+exo::sim::Pose standing_pose() {
+  exo::sim::Pose p;
+  p.q[coord("pelvis_tilt")] = -0.134;
+  p.q[coord("pelvis_ty")] = 1.0;
+  p.q[coord("hip_flexion_r")] = p.q[coord("hip_flexion_l")] = 0.1545;
+  p.q[coord("knee_angle_r")] = p.q[coord("knee_angle_l")] = -0.0962;
+  p.q[coord("ankle_angle_r")] = p.q[coord("ankle_angle_l")] = -0.0049;
+  return p;
+}
+std::vector<double> standing_activations() {
+  const double per_leg[7] = {0.0573, 0.1522, 0.2359, 0.1730,
+                             0.0669, 0.0251, 0.1570};  // ham glu ilio vas gas sol ta
+  std::vector<double> a(14);
+  for (int i = 0; i < 14; ++i) a[i] = per_leg[i % 7];
+  return a;
+}
+
+/* kSemiImplicitEuler's D = ∂f/∂u against central differences of M·u̇ in each speed, at rest on
+   both feet with the left knee inside its limit band: at u = 0 the Coriolis terms (quadratic in u)
+   drop out of the difference, muscle forces do not depend on u at fixed fibre states, so the
+   difference is exactly the contact and limit damping. */
+TEST(SimSemiImplicit, DampingIsTheVelocityDerivativeOfContactAndLimitForces) {
+  const auto spec = load_spec();
+  exo::sim::Model m(spec);
+  exo::sim::SimData d(m);
+  exo::sim::Pose p = standing_pose();
+  p.q[coord("knee_angle_l")] = -0.03;  // beyond −5°: the knee limit's damping acts
+  exo::sim::ResetOptions ro;
+  ro.activations = standing_activations();
+  ro.initial_load = 1.0;
+  ASSERT_EQ(exo::sim::reset(d, p, ro), exo::sim::SimStatus::kOk);
+  const exo::sim::Linearization l = exo::sim::linearize(d);
+  double largest = 0;
+  for (double v : l.damping) largest = std::max(largest, std::abs(v));
+  EXPECT_GT(largest, 100.0);  // stance friction: f_n μ'(0) ≈ 8.6 f_n [N·s/m] times lever arms²
+  const int kl = coord("knee_angle_l");
+  EXPECT_LT(l.damping[kl * kNumCoords + kl], 0.0);
+  const double e = 1e-6;
+  double worst = 0;
+  for (int j = 0; j < kNumCoords; ++j) {
+    std::array<double, kNumCoords> u{};
+    u[j] = e;
+    exo::sim::set_speeds(d, u);
+    const auto ap = exo::sim::linearize(d).accelerations;
+    u[j] = -e;
+    exo::sim::set_speeds(d, u);
+    const auto am = exo::sim::linearize(d).accelerations;
+    for (int i = 0; i < kNumCoords; ++i) {
+      double fd = 0;
+      for (int k = 0; k < kNumCoords; ++k)
+        fd += l.mass_matrix[i * kNumCoords + k] * (ap[k] - am[k]) / (2 * e);
+      worst = std::max(worst, std::abs(fd - l.damping[i * kNumCoords + j]));
+    }
+  }
+  EXPECT_LT(worst, 1e-5 * largest) << "largest |D| " << largest;
+}
+
+/* Without contact and limits nothing is taken implicitly: the same bits as kSymplecticEuler. */
+TEST(SimSemiImplicit, WithoutContactAndLimitsItIsTheSymplecticStep) {
+  const exo::model::ModelSpec spec = load_spec();
+  exo::sim::Pose pose;
+  pose.q = leg_pose(0.4, -0.6, 0.2);
+  auto run = [&](exo::sim::IntegratorKind kind) {
+    exo::sim::SimOptions o;
+    o.integrator = kind;
+    o.fixed_step = 1e-3;
+    o.contact = false;
+    o.knee_limits = false;
+    o.fall_com_fraction = 0;
+    exo::sim::Model m(spec, o);
+    exo::sim::SimData d(m);
+    EXPECT_EQ(exo::sim::reset(d, pose), exo::sim::SimStatus::kOk);
+    const std::vector<double> u(m.num_muscles(), 0.2);
+    std::vector<std::array<double, exo::sim::kNumObs>> obs;
+    for (int k = 0; k < 60; ++k) {
+      EXPECT_EQ(exo::sim::step(d, u, std::array<double, kNumExo>{10, -5, 0, 0}),
+                exo::sim::SimStatus::kOk);
+      obs.push_back(d.outputs().observation);
+    }
+    return obs;
+  };
+  const auto a = run(exo::sim::IntegratorKind::kSymplecticEuler);
+  const auto b = run(exo::sim::IntegratorKind::kSemiImplicitEuler);
+  EXPECT_EQ(a, b);
+  EXPECT_GT(std::abs(a.back()[coord("knee_angle_r")] - a.front()[coord("knee_angle_r")]), 1e-2);
+}
+
+/* The point of kSemiImplicitEuler: the stance foot's friction mode (λ ≈ −9000/s) makes the explicit
+   step blow up at 2.5 ms, the semi-implicit one stands there with vertical GRF = BW; at 1 ms it
+   follows a RungeKuttaMerson 1e-8 reference (measured RMS 4.8e-4 rad|m over 1 s,
+   bench_sim_speed). */
+TEST(SimSemiImplicit, StandsWhereTheExplicitStepBlowsUpAndFollowsTheReference) {
+  const auto spec = load_spec();
+  const std::vector<double> a = standing_activations();
+  auto stand = [&](exo::sim::IntegratorKind kind, double h, double accuracy,
+                   std::vector<std::array<double, exo::sim::kNumObs>>* obs, double* mean_fy) {
+    exo::sim::SimOptions o;
+    o.integrator = kind;
+    o.fixed_step = h;
+    o.accuracy = accuracy;
+    exo::sim::Model m(spec, o);
+    exo::sim::SimData d(m);
+    exo::sim::ResetOptions ro;
+    ro.activations = a;
+    ro.initial_load = 1.0;
+    EXPECT_EQ(exo::sim::reset(d, standing_pose(), ro), exo::sim::SimStatus::kOk);
+    double sum = 0;
+    int count = 0;
+    exo::sim::SimStatus st = exo::sim::SimStatus::kOk;
+    for (int k = 1; k <= 400 && st == exo::sim::SimStatus::kOk; ++k) {  // 2 s
+      st = exo::sim::step(d, a, std::array<double, kNumExo>{});
+      if (obs) obs->push_back(d.outputs().observation);
+      if (k > 100) sum += d.outputs().grf_r[1] + d.outputs().grf_l[1], ++count;
+    }
+    if (mean_fy) *mean_fy = count ? sum / count / m.body_weight() : 0;
+    return st;
+  };
+  using K = exo::sim::IntegratorKind;
+  EXPECT_EQ(stand(K::kSymplecticEuler, 2.5e-3, 1e-3, nullptr, nullptr),
+            exo::sim::SimStatus::kNumericalFailure);
+  double fy = 0;
+  EXPECT_EQ(stand(K::kSemiImplicitEuler, 2.5e-3, 1e-3, nullptr, &fy), exo::sim::SimStatus::kOk);
+  EXPECT_NEAR(fy, 1.0, 0.02);
+  std::vector<std::array<double, exo::sim::kNumObs>> ref, si;
+  ASSERT_EQ(stand(K::kRungeKuttaMerson, 1e-3, 1e-8, &ref, nullptr), exo::sim::SimStatus::kOk);
+  ASSERT_EQ(stand(K::kSemiImplicitEuler, 1e-3, 1e-3, &si, nullptr), exo::sim::SimStatus::kOk);
+  double sq = 0;
+  for (int k = 0; k < 200; ++k)  // the first 1 s
+    for (int i = 0; i < kNumCoords; ++i) sq += std::pow(si[k][i] - ref[k][i], 2);
+  EXPECT_LT(std::sqrt(sq / (200 * kNumCoords)), 2e-3);
 }
 
 TEST(SimDynamics, EnergyIsConservedWithoutMusclesContactAndDamping) {
@@ -306,16 +446,8 @@ TEST(SimStanding, ConstantActivationStandsWithVerticalGrfEqualToBodyWeight) {
   const auto spec = load_spec();
   exo::sim::Model m(spec);
   exo::sim::SimData d(m);
-  const double per_leg[7] = {0.0573, 0.1522, 0.2359, 0.1730,
-                             0.0669, 0.0251, 0.1570};  // ham glu ilio vas gas sol ta
-  std::vector<double> a(14);
-  for (int i = 0; i < 14; ++i) a[i] = per_leg[i % 7];
-  exo::sim::Pose p;
-  p.q[coord("pelvis_tilt")] = -0.134;
-  p.q[coord("pelvis_ty")] = 1.0;
-  p.q[coord("hip_flexion_r")] = p.q[coord("hip_flexion_l")] = 0.1545;
-  p.q[coord("knee_angle_r")] = p.q[coord("knee_angle_l")] = -0.0962;
-  p.q[coord("ankle_angle_r")] = p.q[coord("ankle_angle_l")] = -0.0049;
+  const std::vector<double> a = standing_activations();
+  const exo::sim::Pose p = standing_pose();
   exo::sim::ResetOptions ro;
   ro.activations = a;
   ro.initial_load = 1.0;

@@ -12,11 +12,14 @@ Rule model_section() {
       "measured in bench/sim_speed). Reflex gains are tuned under one scheme: change it, retune");
   sim.add(
       "integrator",
-      Rule::one_of("semi_explicit_euler2 (default: error-controlled, accurate), symplectic_euler "
-                   "(our fixed-step loop, about 2x faster at 2.5e-4 s; tune the gains under it), "
-                   "semi_explicit_euler (Simbody's fixed step), runge_kutta3, runge_kutta_merson",
-                   {"semi_explicit_euler2", "symplectic_euler", "semi_explicit_euler",
-                    "runge_kutta3", "runge_kutta_merson"}));
+      Rule::one_of("semi_explicit_euler2 (default: error-controlled, accurate), "
+                   "semi_implicit_euler (our fixed-step loop, implicit in the contact and limit "
+                   "damping: about 100x real time at 1e-3 s with the committed gains), "
+                   "symplectic_euler (our explicit fixed-step loop, stable below about 4e-4 s; "
+                   "tune the gains under it), semi_explicit_euler (Simbody's fixed step), "
+                   "runge_kutta3, runge_kutta_merson",
+                   {"semi_explicit_euler2", "semi_implicit_euler", "symplectic_euler",
+                    "semi_explicit_euler", "runge_kutta3", "runge_kutta_merson"}));
   sim.add("accuracy",
           Rule::number("relative accuracy of the error-controlled integrators", "1", 1e-12, 0.5));
   sim.add("max_step",
