@@ -10,6 +10,7 @@
 #include "core/rng.h"
 #include "gait/closed_loop.h"
 #include "gait/measures.h"
+#include "gait/walker.h"
 #include "pipeline/progress.h"
 #include "pipeline/stage.h"
 #include "stages/gait_common.h"
@@ -92,12 +93,7 @@ int main(int argc, char** argv) {
       ro.duration = duration;
       ro.record_every = record_every;
       ro.stop = [&] { return ctx.stop_requested(); };
-      if (k > 0 && offset_std > 0) {
-        Rng rng(seed);
-        for (std::size_t c = 0; c < ro.extra_offsets.size(); ++c)
-          if (c != 1 && c != 2)
-            ro.extra_offsets[c] = offset_std * rng.normal();  // not pelvis_tx / pelvis_ty
-      }
+      if (k > 0) ro.extra_offsets = gait::draw_offsets(seed, offset_std);
       const gait::RolloutResult r = gait::rollout(model, ctrl, gains, init, ro);
       ctx.throw_if_stopped();
       const bool fell = r.failed();

@@ -10,7 +10,9 @@
 #include <stdexcept>
 
 #include "core/node.h"
+#include "core/rng.h"
 #include "gait/closed_loop.h"
+#include "gait/walker.h"
 #include "pipeline/progress.h"
 #include "pipeline/stage.h"
 #include "stages/gait_common.h"
@@ -72,6 +74,9 @@ int main(int argc, char** argv) {
     o.objective.target_speed = t.get_double("target_speed", 0);
     o.objective.speed_weight = t.get_double("speed_weight", o.objective.speed_weight);
     if (const Node* f = t.find("free")) o.free = f->as_string_vector();
+    o.episodes = static_cast<int>(t.get_int("episodes", 1));
+    o.offset_std = t.get_double("offset_std", 0.0);
+    o.offset_seed = derive_seed(ctx.seed(), "tuning_offsets");
     o.threads = static_cast<int>(t.get_int("threads", 2));
     o.seed = ctx.seed();
     const bool reuse = t.get_bool("reuse", false);
@@ -104,10 +109,18 @@ int main(int argc, char** argv) {
                     fmt("%.3f m/s", r.final.average_speed));
     ctx.throw_if_stopped();
 
-    /* verification: the published gains must walk verify_duration without falling */
+    /* verification: the published gains must walk verify_duration without falling, from the
+       start and from each perturbed start of the objective (the first failure is reported) */
     gait::RolloutOptions vo;
     vo.duration = t.get_double("verify_duration", 20);
-    const gait::RolloutResult v = gait::rollout(model, ctrl, r.gains, init, vo);
+    gait::RolloutResult v = gait::rollout(model, ctrl, r.gains, init, vo);
+    int v_episode = 0;
+    for (int k = 1; k < o.episodes && !v.failed(); ++k) {
+      gait::RolloutOptions vk = vo;
+      vk.extra_offsets = gait::draw_offsets(o.offset_seed + k, o.offset_std);
+      gait::RolloutResult rk = gait::rollout(model, ctrl, r.gains, init, vk);
+      if (rk.failed()) v = std::move(rk), v_episode = k;
+    }
     const double v_speed = gait::compute_average_speed(v.trajectory, 2.0);
     const double target = o.objective.target_speed, tol = t.get_double("speed_tolerance", 0);
     ctx.add_figure("initial_cost", r.initial.terms.total);
@@ -121,9 +134,10 @@ int main(int argc, char** argv) {
     ctx.add_figure("verify_fell", v.failed() ? "true" : "false");
     if (!r.ceres_usable) throw std::runtime_error("Ceres solution unusable: " + r.ceres_brief);
     if (v.failed())
-      throw std::runtime_error(std::string("tuned gains do not walk: ") + sim::to_string(v.status) +
-                               " at t = " + fmt("%.3f s", v.end_time) + " of " +
-                               fmt("%.1f s", vo.duration));
+      throw std::runtime_error(
+          std::string("tuned gains do not walk: ") + sim::to_string(v.status) +
+          " at t = " + fmt("%.3f s", v.end_time) + " of " + fmt("%.1f s", vo.duration) +
+          (v_episode > 0 ? " from perturbed start " + std::to_string(v_episode) : std::string()));
     if (target > 0 && tol > 0 && std::abs(v_speed - target) > tol)
       throw std::runtime_error("speed " + fmt("%.3f", v_speed) + " m/s outside " +
                                fmt("%.2f ± %.2f", target, tol));

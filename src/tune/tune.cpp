@@ -9,6 +9,7 @@
 #include <thread>
 
 #include "core/error.h"
+#include "gait/walker.h"
 #include "sim/cmaes.h"
 
 namespace exo::tune {
@@ -189,15 +190,21 @@ std::optional<std::string> TuneOptions::validate() const {
   if (!(cmaes_sigma_factor > 0)) return "cmaes_sigma_factor must be > 0";
   if (!(relative_step > 0 && relative_step < 1)) return "relative_step must be in (0, 1)";
   if (!(min_scale > 0)) return "min_scale must be > 0";
+  if (episodes < 1) return "episodes must be ≥ 1";
+  if (!(offset_std >= 0)) return "offset_std must be ≥ 0";
   return std::nullopt;
 }
 
-Evaluation evaluate_gains(const sim::Model& model, const control::ControllerSpec& controller,
-                          const control::ReflexGains& gains, const model::InitialState& init,
-                          const TuneOptions& options) {
-  const TuneOptions o = with_duration(options);
+namespace {
+
+/* One rollout from the start + extra offsets, scored. */
+Evaluation evaluate_episode(const sim::Model& model, const control::ControllerSpec& controller,
+                            const control::ReflexGains& gains, const model::InitialState& init,
+                            const TuneOptions& o,
+                            const std::array<double, sim::kNumCoords>& extra) {
   gait::RolloutOptions ro = o.rollout;
   ro.stop = {};
+  for (int i = 0; i < sim::kNumCoords; ++i) ro.extra_offsets[i] += extra[i];
   /* a candidate that makes the integrator crawl is scored as a failure at that time, not waited for
    */
   if (ro.max_integrator_steps_per_control_step <= 0) ro.max_integrator_steps_per_control_step = 50;
@@ -213,6 +220,46 @@ Evaluation evaluate_gains(const sim::Model& model, const control::ControllerSpec
     /* a blow-up is scored like a fall at its time (the trajectory up to there is valid) */
     e.terms.total = std::isfinite(e.terms.total) ? e.terms.total : 1e6;
   }
+  return e;
+}
+
+}  // namespace
+
+Evaluation evaluate_gains(const sim::Model& model, const control::ControllerSpec& controller,
+                          const control::ReflexGains& gains, const model::InitialState& init,
+                          const TuneOptions& options) {
+  const TuneOptions o = with_duration(options);
+  Evaluation e = evaluate_episode(model, controller, gains, init, o, {});
+  if (o.episodes <= 1) return e;
+  /* Mean over episodes of every additive term; the signed speed residual keeps the squares summing
+     to the total (√ of the mean speed term, with the mean residual's sign). */
+  gait::ObjectiveTerms sum = e.terms;
+  double speed_sum = e.average_speed, residual_sum = e.terms.speed_residual;
+  for (int k = 1; k < o.episodes; ++k) {
+    const Evaluation ek = evaluate_episode(model, controller, gains, init, o,
+                                           gait::draw_offsets(o.offset_seed + k, o.offset_std));
+    for (auto [a, b] : {std::pair{&sum.gait, ek.terms.gait},
+                        {&sum.effort, ek.terms.effort},
+                        {&sum.ankle, ek.terms.ankle},
+                        {&sum.knee, ek.terms.knee},
+                        {&sum.grf, ek.terms.grf},
+                        {&sum.speed, ek.terms.speed},
+                        {&sum.total, ek.terms.total},
+                        {&sum.raw_gait, ek.terms.raw_gait},
+                        {&sum.cost_of_transport, ek.terms.cost_of_transport},
+                        {&sum.average_speed, ek.terms.average_speed}})
+      *a += b;
+    speed_sum += ek.average_speed;
+    residual_sum += ek.terms.speed_residual;
+    if (ek.end_time < e.end_time) e.status = ek.status, e.end_time = ek.end_time;
+  }
+  const double n = o.episodes;
+  for (double* a : {&sum.gait, &sum.effort, &sum.ankle, &sum.knee, &sum.grf, &sum.speed, &sum.total,
+                    &sum.raw_gait, &sum.cost_of_transport, &sum.average_speed})
+    *a /= n;
+  sum.speed_residual = std::copysign(std::sqrt(sum.speed), residual_sum);
+  e.terms = sum;
+  e.average_speed = speed_sum / n;
   return e;
 }
 

@@ -42,8 +42,15 @@ struct TuneProgress {
 struct TuneOptions {
   gait::ObjectiveOptions objective;  ///< measures, weights, target speed (objective.max_duration is
                                      ///< set to rollout.duration).
-  gait::RolloutOptions rollout;     ///< episode settings (duration: SCONE max_duration).
-  std::vector<std::string> free;    ///< names of the parameters to tune; empty: all of the layout.
+  gait::RolloutOptions rollout;      ///< episode settings (duration: SCONE max_duration).
+  std::vector<std::string> free;     ///< names of the parameters to tune; empty: all of the layout.
+  /// Rollouts per evaluation: the start as given, then episodes − 1 starts perturbed by
+  /// gait::draw_offsets(offset_seed + k, offset_std), k = 1..episodes − 1 — the same perturbations
+  /// for every candidate (common random numbers). The objective is the mean over episodes, so
+  /// gains are tuned to walk from perturbed starts too (the expert stages' offsets).
+  int episodes = 1;
+  double offset_std = 0;            ///< [rad | m]; 0 with episodes > 1 repeats the same start.
+  std::uint64_t offset_seed = 0;    ///< see episodes.
   int threads = 1;                  ///< concurrent rollouts.
   std::uint64_t seed = 1;           ///< CMA-ES seed.
   int cmaes_evaluations = 0;        ///< CMA-ES budget in rollouts; 0: no CMA-ES seed.
@@ -77,7 +84,8 @@ struct TuneResult {
   bool stopped = false;        ///< the stop callback ended the run early.
 };
 
-/// Evaluates one parameter vector: a rollout and its objective.
+/// Evaluates one parameter vector: options.episodes rollouts and their objective (terms averaged
+/// over episodes; status, end time: of the first episode that ends earliest, or the first).
 Evaluation evaluate_gains(const sim::Model& model, const control::ControllerSpec& controller,
                           const control::ReflexGains& gains, const model::InitialState& init,
                           const TuneOptions& options);

@@ -5,6 +5,7 @@
 #include <cstring>
 
 #include "core/error.h"
+#include "gait/walker.h"
 #include "io/par.h"
 #include "io/yaml.h"
 
@@ -61,6 +62,41 @@ TEST(Tune, ParallelEvaluationKeepsOrderAndValues) {
     EXPECT_EQ(par[i].average_speed, one.average_speed) << i;
   }
   EXPECT_NE(par[0].terms.total, par[1].terms.total);
+}
+
+/* Perturbed-start episodes: the objective is the mean over the start and its perturbed copies, the
+   perturbations are the same for every call (common random numbers), and with zero spread the
+   mean of identical rollouts is the single rollout. */
+TEST(Tune, EpisodesAverageTheObjectiveOverPerturbedStarts) {
+  Rig rig;
+  const Evaluation one =
+      evaluate_gains(rig.model, rig.controller, rig.gains, rig.init, rig.options);
+  rig.options.episodes = 3;
+  const Evaluation same =
+      evaluate_gains(rig.model, rig.controller, rig.gains, rig.init, rig.options);
+  EXPECT_NEAR(same.terms.total, one.terms.total, 1e-12 * std::abs(one.terms.total));
+  EXPECT_NEAR(same.average_speed, one.average_speed, 1e-12);
+  rig.options.offset_std = 0.02;
+  rig.options.offset_seed = 5;
+  const Evaluation a = evaluate_gains(rig.model, rig.controller, rig.gains, rig.init, rig.options);
+  const Evaluation b = evaluate_gains(rig.model, rig.controller, rig.gains, rig.init, rig.options);
+  EXPECT_EQ(a.terms.total, b.terms.total);
+  EXPECT_NE(a.terms.total, one.terms.total);
+  /* The mean, episode by episode: the first episode is the unperturbed one. */
+  double sum = one.terms.total;
+  for (int k = 1; k < 3; ++k) {
+    TuneOptions ok = rig.options;
+    ok.episodes = 1;
+    ok.rollout.extra_offsets = gait::draw_offsets(5 + k, 0.02);
+    sum += evaluate_gains(rig.model, rig.controller, rig.gains, rig.init, ok).terms.total;
+  }
+  EXPECT_NEAR(a.terms.total, sum / 3, 1e-9 * std::abs(sum));
+  /* The residuals still square-sum to the total (what Ceres minimises). */
+  double sq = 0;
+  for (double r : a.terms.residuals()) sq += r * r;
+  EXPECT_NEAR(sq, a.terms.total, 1e-9 * a.terms.total);
+  rig.options.episodes = 0;
+  EXPECT_TRUE(rig.options.validate().has_value());
 }
 
 TEST(Tune, FixedSeedAndThreadsGiveIdenticalResultsAndNeverWorsen) {

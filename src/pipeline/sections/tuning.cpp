@@ -27,8 +27,19 @@ Rule tuning_section() {
         Rule::number("GaitMeasure min_velocity (MeasureGait10: 1.0, Gait05/Tutorial 5b: 0.5)",
                      "m/s", 0, 5));
   t.add("free", Rule::string_list("parameters to tune (SCONE names); absent: all 35"));
+  t.add(
+      "episodes",
+      Rule::integer("rollouts per evaluation: the start itself, then episodes − 1 starts perturbed "
+                    "by N(0, offset_std²) (the same for every candidate); the objective is their "
+                    "mean and the verification walks each of them",
+                    1, 100));
+  t.add("offset_std",
+        Rule::number("std of the perturbed starts' coordinate offsets (as expert.*.offset_std)",
+                     "rad", 0, 0.5));
   t.add("threads", Rule::integer("concurrent rollouts (results do not depend on it)", 1, 1024));
-  t.add("cmaes_evaluations", Rule::integer("CMA-ES seed budget in rollouts; 0: no CMA-ES", 0, 1e7));
+  t.add("cmaes_evaluations",
+        Rule::integer("CMA-ES seed budget in evaluations (each `episodes` rollouts); 0: no CMA-ES",
+                      0, 1e7));
   t.add("cmaes_population", Rule::integer("CMA-ES λ; 0: 4 + floor(3 ln n)", 0, 10000));
   t.add("cmaes_sigma_factor",
         Rule::number("initial CMA-ES σ = this × each parameter's SCONE std", "1", 0, 1e3, true));
