@@ -234,3 +234,19 @@ profiles:
       duration: 4
     metrics: {skip_initial: 0.5}
     render: {skip_initial: 0.5}
+  # Fast physics (issue 3): semi_implicit_euler at 1 ms, about 100x real time for the reflex walk and 2.5x the
+  # training throughput of the default scheme (README, "Speed"). Gains are tied to the scheme they were tuned under,
+  # so both subjects are retuned under it (CMA-ES warm-started from the committed gains, every candidate scored
+  # over its start and two perturbed starts), then trained as the medium run.
+  fast:
+    model:
+      simulation: {integrator: semi_implicit_euler, fixed_step: 0.001}
+    tuning:
+      healthy: {start: data/params/healthy_tuned.par, duration: 20, episodes: 3, offset_std: 0.005}
+      patient: {start: data/params/patient_tuned.par, episodes: 3, offset_std: 0.002, cmaes_sigma_factor: 1.5}
+    training:
+      reward: gail_task
+      checkpoint_every: 5
+      trainer:
+        total_steps: 2000000
+        ppo: {n_steps: 1024, n_epochs: 5, minibatch_size: 512}
