@@ -333,6 +333,7 @@ int simulate(const exo::model::ModelSpec& spec, const Args& a, const std::string
     }
     if (!a.par.empty()) p.input_hashes.emplace_back(a.par, exo::io::sha256_file(a.par));
     p.git_revision = exo::io::git_revision(EXO_SOURCE_DIR);
+    p.executable_hash = exo::io::executable_hash();
     p.program_version = exo::io::program_version();
     p.start_time = start_time;
     p.config_yaml = config + "\n";  // JSON is valid YAML

@@ -207,6 +207,7 @@ void H5Writer::commit() {
     set_attribute("/", "input_hashes", inputs);
     set_attribute("/", "seed", std::to_string(p.seed));
     set_attribute("/", "git_revision", p.git_revision);
+    set_attribute("/", "executable_hash", p.executable_hash);
     set_attribute("/", "program_version", p.program_version);
     set_attribute("/", "start_time", p.start_time);
     set_attribute("/", "end_time", p.end_time);

@@ -4,6 +4,7 @@
 #include <ctime>
 
 #include "core/node.h"
+#include "io/hash.h"
 
 #ifndef EXO_VERSION
 #define EXO_VERSION "unknown"
@@ -48,6 +49,14 @@ std::string git_revision(const std::string& source_dir) {
 
 std::string program_version() { return EXO_VERSION; }
 
+std::string executable_hash() {
+  try {
+    return sha256_file("/proc/self/exe");
+  } catch (const std::exception&) {
+    return "unknown";
+  }
+}
+
 std::string provenance_json(const Provenance& p) {
   std::string s = "{\"stage\":" + json_quote(p.stage) + ",\"config_hash\":" + json_quote(p.config_hash) +
                   ",\"input_hashes\":{";
@@ -56,6 +65,7 @@ std::string provenance_json(const Provenance& p) {
     s += json_quote(p.input_hashes[i].first) + ":" + json_quote(p.input_hashes[i].second);
   }
   s += "},\"seed\":" + std::to_string(p.seed) + ",\"git_revision\":" + json_quote(p.git_revision) +
+       ",\"executable_hash\":" + json_quote(p.executable_hash) +
        ",\"program_version\":" + json_quote(p.program_version) + ",\"start_time\":" + json_quote(p.start_time) +
        ",\"end_time\":" + json_quote(p.end_time) + "}";
   return s;

@@ -15,7 +15,10 @@ struct Provenance {
   std::string config_hash;           ///< SHA-256 of the stage's resolved config (canonical JSON).
   std::vector<std::pair<std::string, std::string>> input_hashes;  ///< (path, SHA-256) of every input file.
   std::uint64_t seed = 0;            ///< the seed the stage derived for itself.
-  std::string git_revision;          ///< `git rev-parse HEAD` of the source tree, "+dirty" if modified.
+  std::string git_revision;          ///< `git rev-parse HEAD` of the source tree, "+dirty" if modified
+                                     ///< (read when the stage runs, not when its binary was built).
+  std::string executable_hash;       ///< SHA-256 of the running executable: the binary that wrote the
+                                     ///< file (equals the runner's lock entry for the stage).
   std::string program_version;       ///< exorehab's version (CMake project version).
   std::string start_time;            ///< UTC, ISO 8601.
   std::string end_time;              ///< UTC, ISO 8601 (set when the file is published).
@@ -28,6 +31,9 @@ std::string utc_now_iso8601();
 /// The git revision of the tree at `source_dir` ("<sha>" or "<sha>+dirty"); "unknown" when git or the repository
 /// is unavailable. Runs `git` (read-only).
 std::string git_revision(const std::string& source_dir);
+
+/// SHA-256 of the running executable (/proc/self/exe); "unknown" when it cannot be read.
+std::string executable_hash();
 
 /// exorehab's program version.
 std::string program_version();

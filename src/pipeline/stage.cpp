@@ -50,6 +50,7 @@ StageContext::StageContext(PipelineConfig config, const StageSpec& spec)
   }
   provenance_.seed = seed_;
   provenance_.git_revision = io::git_revision(config_.base_dir);
+  provenance_.executable_hash = io::executable_hash();
   provenance_.program_version = io::program_version();
   provenance_.start_time = io::utc_now_iso8601();
   provenance_.config_yaml = io::to_yaml(sc);

@@ -22,6 +22,7 @@ Provenance sample_provenance() {
   p.input_hashes = {{"data/models/h0914v3.yaml", "ff00"}};
   p.seed = 42;
   p.git_revision = "deadbeef";
+  p.executable_hash = executable_hash();
   p.program_version = program_version();
   p.start_time = utc_now_iso8601();
   p.config_yaml = "expert:\n  episodes: 3  # ünïcode ✓\n";
@@ -110,7 +111,7 @@ TEST(H5, OpensInH5py) {
                            "assert list(q.attrs['columns']) == ['a', 'b', 'c']\n"
                            "assert q[10, 2] == 64.0\n"
                            "assert isinstance(f.attrs['config_yaml'], str) and '\\u2713' in f.attrs['config_yaml']\n"
-                           "for k in ['config_hash','input_hashes','seed','git_revision','program_version',"
+                           "for k in ['config_hash','input_hashes','seed','git_revision','executable_hash','program_version',"
                            "'start_time','end_time']: assert k in f.attrs, k\n";
   EXPECT_EQ(std::system(("/usr/bin/python3 " + script + " " + p).c_str()), 0);
 }

@@ -15,6 +15,7 @@
 #include <thread>
 
 #include "io/atomic_file.h"
+#include "io/hash.h"
 #include "io/hdf5.h"
 #include "testing/run_command.h"
 #include "testing/scratch_dir.h"
@@ -267,6 +268,10 @@ TEST_F(Runner, StageExecutableRunsOnItsOwn) {
   const std::string summary = io::read_file(out_file("a", "summary.json"));
   EXPECT_NE(summary.find("\"bytes\": "), std::string::npos) << summary;
   EXPECT_NE(summary.find("\"git_revision\""), std::string::npos) << summary;
+  /* the binary that wrote it, as the runner's lock hashes it */
+  EXPECT_NE(summary.find("\"executable_hash\":\"" + io::sha256_file(exo::testing::bin("exo-selftest")) + "\""),
+            std::string::npos)
+      << summary;
   /* b needs a's output: present now */
   EXPECT_EQ(exo::testing::run_command(base + " --stage b --profile paper").exit_code, 0);
   /* several stages share the executable: --stage is required; bad names and inputs are input errors (2) */
