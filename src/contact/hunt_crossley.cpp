@@ -61,9 +61,8 @@ ContactForce compute_sphere_plane_force(const HuntCrossleyParams& p, double radi
 
 std::array<Vec3, 3> compute_sphere_plane_force_velocity_jacobian(const HuntCrossleyParams& p,
                                                                  double radius,
-                                                                 const SphereState& s) {
+                                                                 const ContactForce& f) {
   std::array<Vec3, 3> J{};
-  const ContactForce f = compute_sphere_plane_force(p, radius, s);
   if (!f.in_contact) return J;
   /* f_n = f_h (1 − 3/2 c v_y) with ẋ = −v_y: ∂f_n/∂v_y = −3/2 c f_h. */
   const double depth = f.penetration;

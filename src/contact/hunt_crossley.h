@@ -67,13 +67,14 @@ double friction_coefficient(const HuntCrossleyParams& p, double slip_speed);
 /// of the regularised stick region).
 double friction_coefficient_slope(const HuntCrossleyParams& p, double slip_speed);
 
-/// ∂force/∂point_velocity of compute_sphere_plane_force [N·s/m], row = force component, column =
-/// velocity component (ground axes), at fixed position: the damping of the normal law (f_n through
-/// ẋ) and of friction. All zero out of contact. The semi-implicit integrator (src/sim) takes this
+/// ∂force/∂point_velocity of compute_sphere_plane_force [N·s/m] at the force `f` it returned for a
+/// sphere of radius `radius`, row = force component, column = velocity component (ground axes), at
+/// fixed position: the damping of the normal law (f_n through ẋ) and of friction. All zero out of
+/// contact. The semi-implicit integrator (src/sim) takes this
 /// damping implicitly: on a light foot the friction slope f_n·μ'(0) ≈ 8.6 f_n [N·s/m] is the
 /// stiffest term of the walking model.
 std::array<Vec3, 3> compute_sphere_plane_force_velocity_jacobian(const HuntCrossleyParams& p,
                                                                  double radius,
-                                                                 const SphereState& s);
+                                                                 const ContactForce& f);
 
 }  // namespace exo::contact

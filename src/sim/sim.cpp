@@ -196,7 +196,7 @@ MuscleEval Model::Impl::eval_muscle(const State& s, int i) const {
   return eval_muscle(X, raw(s.getZ(idx.forces_subsystem)) + idx.z0, controls(s), i, pts);
 }
 
-contact::SphereState Model::Impl::sphere_state(const State& s, int k) const {
+contact::ContactForce Model::Impl::eval_sphere(const State& s, int k) const {
   const SphereData& sd = spheres[k];
   const MobilizedBody& mb = matter.getMobilizedBody(sd.center.body);
   const Transform& X = mb.getBodyTransform(s);
@@ -207,11 +207,7 @@ contact::SphereState Model::Impl::sphere_state(const State& s, int k) const {
   ss.center = {c[0], c[1], c[2]};
   ss.velocity = {v[0], v[1], v[2]};
   ss.angular_velocity = {V[0][0], V[0][1], V[0][2]};
-  return ss;
-}
-
-contact::ContactForce Model::Impl::eval_sphere(const State& s, int k) const {
-  return contact::compute_sphere_plane_force(contact, spheres[k].radius, sphere_state(s, k));
+  return contact::compute_sphere_plane_force(contact, sd.radius, ss);
 }
 
 double Model::Impl::eval_limit(const State& s, int j, double* dtau_du) const {
@@ -797,29 +793,27 @@ using DenseVector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxU, 1>;
    Velocity): Σ Jᵀ·(∂F/∂v)·J over the spheres in contact (J: the Jacobian of the contact point's
    velocity, from the carrying body's frame Jacobian in `frames`, computed there when missing) and
    the limit torques' ∂τ/∂u on the diagonal. False when nothing damps (D = 0: flight, no limit). */
-bool damping_matrix(const Model::Impl& m, const State& s,
-                    std::map<int, SimData::Impl::FrameJacobian>& frames, DenseMatrix& D) {
+bool damping_matrix(const Model::Impl& m, const State& s, SimData::Impl::FrameJacobians& frames,
+                    DenseMatrix& D) {
   const int nu = s.getNU();
   D.setZero(nu, nu);
   bool damped = false;
   for (std::size_t k = 0; k < m.spheres.size(); ++k) {
-    const contact::SphereState ss = m.sphere_state(s, static_cast<int>(k));
-    const contact::ContactForce c =
-        contact::compute_sphere_plane_force(m.contact, m.spheres[k].radius, ss);
+    const contact::ContactForce c = m.eval_sphere(s, static_cast<int>(k));
     if (!c.in_contact) continue;
     const auto C =
-        contact::compute_sphere_plane_force_velocity_jacobian(m.contact, m.spheres[k].radius, ss);
+        contact::compute_sphere_plane_force_velocity_jacobian(m.contact, m.spheres[k].radius, c);
     /* The body's frame Jacobian at its origin (rows ω then v, ground axes); the contact point's
        velocity rows are v − [r×]·ω, r = point − origin. */
     const MobilizedBodyIndex b = m.spheres[k].center.body;
-    auto it = frames.find(int(b));
-    if (it == frames.end()) {
-      it = frames.emplace(int(b), SimData::Impl::FrameJacobian{}).first;
-      m.matter.calcFrameJacobian(s, b, Vec3(0), it->second.J);
-      it->second.origin = m.matter.getMobilizedBody(b).getBodyTransform(s).p();
+    SimData::Impl::FrameJacobian& F = frames[b];
+    if (!F.valid) {
+      m.matter.calcFrameJacobian(s, b, Vec3(0), F.J);
+      F.origin = m.matter.getMobilizedBody(b).getBodyTransform(s).p();
+      F.valid = true;
     }
-    const SimTK::Matrix& JF = it->second.J;  // 6 × nu
-    const Vec3 r = Vec3(c.point[0], c.point[1], c.point[2]) - it->second.origin;
+    const SimTK::Matrix& JF = F.J;  // 6 × nu
+    const Vec3 r = Vec3(c.point[0], c.point[1], c.point[2]) - F.origin;
     double Jp[3][kMaxU], CJ[3][kMaxU];
     for (int j = 0; j < nu; ++j) {
       const double wx = JF(0, j), wy = JF(1, j), wz = JF(2, j);
@@ -856,7 +850,7 @@ void implicit_velocity_step(const Model::Impl& m, SimData::Impl& d, const State&
   const int nu = s.getNU();
   if (refresh || d.mass_matrix.nrow() != nu) {
     m.matter.calcM(s, d.mass_matrix);
-    d.frame_jacobians.clear();
+    for (auto& f : d.frame_jacobians) f.valid = false;
   }
   DenseMatrix D;
   if (!damping_matrix(m, s, d.frame_jacobians, D)) return;
@@ -1119,7 +1113,7 @@ Linearization linearize(const SimData& data) {
   const Model::Impl& m = *data.impl().sys;
   const State& s = data.impl().state();
   m.system.realize(s, Stage::Acceleration);
-  std::map<int, SimData::Impl::FrameJacobian> frames;
+  SimData::Impl::FrameJacobians frames;
   DenseMatrix D;
   damping_matrix(m, s, frames, D);
   SimTK::Matrix M;

@@ -104,8 +104,6 @@ struct Model::Impl {
   void body_transforms(const SimTK::State& s, SimTK::Transform* X) const;
   /// The held controls: n excitations then kNumExo exo commands.
   const double* controls(const SimTK::State& s) const;
-  /// Kinematics of sphere k (s realized to Velocity).
-  contact::SphereState sphere_state(const SimTK::State& s, int k) const;
   /// Contact force of sphere k (s realized to Velocity).
   contact::ContactForce eval_sphere(const SimTK::State& s, int k) const;
   /// Limit torque of limit j (s realized to Position; uses speeds); also ∂τ/∂u into dtau_du.
@@ -127,9 +125,11 @@ struct SimData::Impl {
   struct FrameJacobian {
     SimTK::Matrix J;
     SimTK::Vec3 origin;
+    bool valid = false;  ///< computed since the last refresh.
   };
+  using FrameJacobians = std::array<FrameJacobian, kMaxBodies>;  ///< by MobilizedBodyIndex.
   SimTK::Matrix mass_matrix;
-  std::map<int, FrameJacobian> frame_jacobians;
+  FrameJacobians frame_jacobians;
   long own_steps = 0, own_evaluations = 0;  ///< its statistics since reset.
   long step_index = 0;
   double initial_com_height = 0;

@@ -3,6 +3,7 @@
 #include <ceres/ceres.h>
 
 #include <algorithm>
+#include <array>
 #include <atomic>
 #include <cmath>
 #include <mutex>
@@ -197,6 +198,14 @@ std::optional<std::string> TuneOptions::validate() const {
 
 namespace {
 
+/* The fields of ObjectiveTerms that add up over episodes (all but the signed speed residual). */
+std::array<double*, 10> additive_terms(gait::ObjectiveTerms& t) {
+  return {&t.gait,         &t.effort,   &t.ankle,
+          &t.knee,         &t.grf,      &t.speed,
+          &t.total,        &t.raw_gait, &t.cost_of_transport,
+          &t.average_speed};
+}
+
 /* One rollout from the start + extra offsets, scored. */
 Evaluation evaluate_episode(const sim::Model& model, const control::ControllerSpec& controller,
                             const control::ReflexGains& gains, const model::InitialState& init,
@@ -234,29 +243,19 @@ Evaluation evaluate_gains(const sim::Model& model, const control::ControllerSpec
   /* Mean over episodes of every additive term; the signed speed residual keeps the squares summing
      to the total (√ of the mean speed term, with the mean residual's sign). */
   gait::ObjectiveTerms sum = e.terms;
+  const auto sum_terms = additive_terms(sum);
   double speed_sum = e.average_speed, residual_sum = e.terms.speed_residual;
   for (int k = 1; k < o.episodes; ++k) {
-    const Evaluation ek = evaluate_episode(model, controller, gains, init, o,
-                                           gait::draw_offsets(o.offset_seed + k, o.offset_std));
-    for (auto [a, b] : {std::pair{&sum.gait, ek.terms.gait},
-                        {&sum.effort, ek.terms.effort},
-                        {&sum.ankle, ek.terms.ankle},
-                        {&sum.knee, ek.terms.knee},
-                        {&sum.grf, ek.terms.grf},
-                        {&sum.speed, ek.terms.speed},
-                        {&sum.total, ek.terms.total},
-                        {&sum.raw_gait, ek.terms.raw_gait},
-                        {&sum.cost_of_transport, ek.terms.cost_of_transport},
-                        {&sum.average_speed, ek.terms.average_speed}})
-      *a += b;
+    Evaluation ek = evaluate_episode(model, controller, gains, init, o,
+                                     gait::draw_offsets(o.offset_seed + k, o.offset_std));
+    const auto terms = additive_terms(ek.terms);
+    for (std::size_t i = 0; i < terms.size(); ++i) *sum_terms[i] += *terms[i];
     speed_sum += ek.average_speed;
     residual_sum += ek.terms.speed_residual;
     if (ek.end_time < e.end_time) e.status = ek.status, e.end_time = ek.end_time;
   }
   const double n = o.episodes;
-  for (double* a : {&sum.gait, &sum.effort, &sum.ankle, &sum.knee, &sum.grf, &sum.speed, &sum.total,
-                    &sum.raw_gait, &sum.cost_of_transport, &sum.average_speed})
-    *a /= n;
+  for (double* a : sum_terms) *a /= n;
   sum.speed_residual = std::copysign(std::sqrt(sum.speed), residual_sum);
   e.terms = sum;
   e.average_speed = speed_sum / n;

@@ -122,7 +122,8 @@ TEST(HuntCrossley, VelocityJacobianMatchesFiniteDifferences) {
                              {-0.02, 0.05, 0}, {1.5, 0, -0.4},  {0.12, -0.3, 0.02}};
   for (const Vec3& v : velocities) {
     const SphereState s0 = at_height(kRadius - x, v, {0, 0, 0.7});
-    const auto J = compute_sphere_plane_force_velocity_jacobian(p, kRadius, s0);
+    const auto J = compute_sphere_plane_force_velocity_jacobian(
+        p, kRadius, compute_sphere_plane_force(p, kRadius, s0));
     for (int c = 0; c < 3; ++c) {
       const double e = 1e-7;
       SphereState sp = s0, sm = s0;
@@ -139,13 +140,15 @@ TEST(HuntCrossley, VelocityJacobianMatchesFiniteDifferences) {
   }
   /* Stick region: the friction damping f_n μ'(0) dominates the normal damping 3/2 c f_h. */
   const SphereState still = at_height(kRadius - x, {0, 0, 0});
-  const auto J = compute_sphere_plane_force_velocity_jacobian(p, kRadius, still);
+  const auto J = compute_sphere_plane_force_velocity_jacobian(
+      p, kRadius, compute_sphere_plane_force(p, kRadius, still));
   const double fn = compute_sphere_plane_force(p, kRadius, still).normal_force;
   EXPECT_NEAR(J[0][0], -fn * friction_coefficient_slope(p, 0), 1e-9 * fn);
   EXPECT_NEAR(J[1][1], -1.5 * p.dissipation * fn, 1e-9 * fn);
   /* Out of contact: no force, no derivative. */
   const auto J0 = compute_sphere_plane_force_velocity_jacobian(
-      p, kRadius, at_height(kRadius + 1e-3, {0.3, -0.1, 0}));
+      p, kRadius,
+      compute_sphere_plane_force(p, kRadius, at_height(kRadius + 1e-3, {0.3, -0.1, 0})));
   for (const auto& row : J0)
     for (double d : row) EXPECT_EQ(d, 0);
 }
