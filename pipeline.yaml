@@ -63,6 +63,9 @@ stages:
 
 model:
   file: data/models/h0914v3.yaml
+  # Every stage integrates with this scheme (the default; README "Speed"). The committed gains are tuned under it:
+  # change it, retune (semi_explicit_euler2, symplectic_euler ... stay selectable).
+  simulation: {integrator: semi_implicit_euler, fixed_step: 0.001}
 
 subjects:
   healthy:
@@ -80,9 +83,13 @@ controller:
 # Reflex-gain tuning per subject (exo-tune). Objective: SCONE MeasureGait10Grf15 (healthy) / Tutorial 5b's
 # MeasureGait05 (patient) + 100·(v − target)²; published only if the verification walk does not fall.
 tuning:
+  # Robust tuning (issue 12): every candidate is scored over its start and 5 starts perturbed by 7.5 mrad (more than
+  # the 5 mrad the expert and evaluation stages draw, on other seeds), 20 s each; the verification walks all six.
   healthy:
     subject: healthy
-    duration: 10
+    duration: 20
+    episodes: 6
+    offset_std: 0.0075
     verify_duration: 20
     target_speed: 1.2
     speed_tolerance: 0.05
@@ -95,8 +102,10 @@ tuning:
   # Warm start from the healthy gains (the stage's input); `reuse: true` publishes them unchanged if they walk.
   patient:
     subject: patient
-    duration: 10
-    verify_duration: 10
+    duration: 20
+    episodes: 6
+    offset_std: 0.0075
+    verify_duration: 20
     target_speed: 0
     min_velocity: 0.5
     threads: 2
@@ -113,13 +122,13 @@ expert:
     rate: 100
     offset_std: 0.005
     require_no_fall: true
-  # The patient's reflex gait is fragile: 10 × 10 s at 0.5 mrad offset noise did not fall; at 1–2 mrad 3 of 10 fell.
+  # The same 10 × 20 s at 5 mrad as the healthy gait (issue 12: the patient's gains are tuned over perturbed starts).
   patient:
     subject: patient
     episodes: 10
-    duration: 10
+    duration: 20
     rate: 100
-    offset_std: 0.0005
+    offset_std: 0.005
     require_no_fall: true
 
 # GAIL + PPO on the exoskeleton environment (exo-train; `exo-pipeline schema` documents every key).
@@ -184,6 +193,13 @@ report:
 
 profiles:
   paper: {}
+  # How data/params/{healthy,patient}_tuned.par were made (issue 12): both subjects retuned under the default scheme
+  # from the previous committed gains with the robust objective above (`exo-pipeline run --profile retune --until
+  # tune_patient`, then copy data/runs/retune/tune_*/gains.par).
+  retune:
+    tuning:
+      healthy: {start: data/params/healthy_tuned.par, cmaes_evaluations: 400, cmaes_sigma_factor: 1.0}
+      patient: {start: data/params/patient_tuned.par, cmaes_evaluations: 500, cmaes_sigma_factor: 1.5}
   # Documented medium run (issue 6): 2e6 steps with the paper's networks, from the committed tuned gains (healthy and
   # patient, both reused when they walk).
   # `exo-pipeline run --profile medium` (the train stage resumes from data/runs/medium/train/work/ if interrupted).
@@ -214,13 +230,6 @@ profiles:
       patient:
         start: data/params/patient_tuned.par
         reuse: true
-    expert:
-      healthy:
-        episodes: 2
-        duration: 5
-      patient:
-        episodes: 2
-        duration: 5
     training:
       envs: 4
       checkpoint_every: 2
@@ -234,19 +243,20 @@ profiles:
       duration: 4
     metrics: {skip_initial: 0.5}
     render: {skip_initial: 0.5}
-  # Fast physics (issue 3): semi_implicit_euler at 1 ms, about 100x real time for the reflex walk and 2.5x the
-  # training throughput of the default scheme (README, "Speed"). Gains are tied to the scheme they were tuned under,
-  # so both subjects are retuned under it (CMA-ES warm-started from the committed gains, every candidate scored
-  # over its start and two perturbed starts), then trained as the medium run.
-  fast:
-    model:
-      simulation: {integrator: semi_implicit_euler, fixed_step: 0.001}
+  # Issue 12: the paper's Table 1 configuration (gail: discriminator only) and the paper's best weights (gail_task),
+  # 3 training seeds each at the medium budget, every run evaluated on the same evaluation seeds; one command:
+  # `exo-pipeline run --profile seeds` (each variant in data/runs/seeds/variants/<variant>/; the summary over seeds
+  # in reports/seeds/study.md). Resumes where it stopped.
+  seeds:
     tuning:
-      healthy: {start: data/params/healthy_tuned.par, duration: 20, episodes: 3, offset_std: 0.005}
-      patient: {start: data/params/patient_tuned.par, episodes: 3, offset_std: 0.002, cmaes_sigma_factor: 1.5}
+      healthy: {start: data/params/healthy_tuned.par, reuse: true}
+      patient: {start: data/params/patient_tuned.par, reuse: true}
     training:
-      reward: gail_task
       checkpoint_every: 5
       trainer:
         total_steps: 2000000
         ppo: {n_steps: 1024, n_epochs: 5, minibatch_size: 512}
+    study:
+      grid:
+        training.reward: [gail, gail_task]
+        training.seed: [1, 2, 3]

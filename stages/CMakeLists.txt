@@ -1,6 +1,6 @@
 # One thin main per stage executable (bin/exo-<name>); the runner is bin/exo-pipeline.
 if(TARGET exo_pipeline)
-  exo_add_stage(pipeline SOURCE exo_pipeline.cpp LIBS exo_pipeline)
+  exo_add_stage(pipeline SOURCE exo_pipeline.cpp LIBS exo_pipeline exo_report exo_io)
 endif()
 if(TARGET exo_sim AND TARGET exo_io AND TARGET exo_gait)
   exo_add_stage(sim SOURCE exo_sim.cpp LIBS exo_sim exo_gait exo_control exo_io)

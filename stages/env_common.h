@@ -12,6 +12,7 @@
 
 #include "core/error.h"
 #include "core/node.h"
+#include "core/rng.h"
 #include "env/exo_env.h"
 #include "gait/closed_loop.h"
 #include "io/trajectory.h"
@@ -100,6 +101,7 @@ struct TrainingConfig {
   int envs = 8;
   int env_threads = 0;        ///< resolved: hardware threads when 0 in the config.
   int checkpoint_every = 10;  ///< iterations.
+  std::uint64_t seed = 0;     ///< the training seed (trainer.seed; environments: derive_seed(seed, "envs")).
 };
 
 inline int hardware_threads() {
@@ -117,7 +119,15 @@ inline TrainingConfig make_training_config(const Node& t, std::uint64_t seed) {
       t.find("trainer") ? t.at("trainer") : Node::make_map(t.mark(), t.path() + ".trainer");
   trainer.set("reward_weights", *w);
   c.trainer = rl::make_trainer_options(trainer);
-  c.trainer.seed = seed;
+  /* training.seed: N picks training seed N (networks, actions, minibatches, discriminator, environments), drawn
+   * apart from every evaluation seed; absent: the stage's own seed */
+  c.seed = seed;
+  if (const Node* n = t.find("seed")) {
+    const std::int64_t k = n->as_int();
+    if (k < 0) n->fail("expected a training seed >= 0, got " + n->describe());
+    c.seed = derive_seed(seed, "training_seed_" + std::to_string(k));
+  }
+  c.trainer.seed = c.seed;
   if (!t.find("trainer") || !t.at("trainer").find("threads"))
     c.trainer.threads = hardware_threads();
   if (const Node* n = t.find("env")) c.env = env::make_env_options(*n);

@@ -11,15 +11,14 @@
 // units and columns, and the attributes seed, fell, duration (+ status, average_speed). It is written with
 // stages::write_episode (io::write_trajectory, the one episode writer) and reads back with
 // io::read_trajectories(reader, file, "/healthy").
-// Summary figures: per condition falls, mean speed and duration, and — read back from the published file — the
-// joint-angle MSE and the dissimilarity against the healthy rollouts (metrics/comparison.h, all rows; time, gait
-// cycle and DTW alignments, left out where nothing could be paired), so that a run shows at once whether the corrected gait is closer to the healthy one than the
-// pathological gait (the metrics stage computes every alignment).
+// rollouts.h5's root attribute `duration` is the evaluation's episode duration: the metrics stage compares every
+// rollout over that same window (a fall held to its end). Summary figures: per condition falls, mean speed and
+// duration. The distances from the healthy gait are the metrics stage's job alone (one definition of every number).
 #include <cmath>
 #include <cstdio>
 
 #include "io/checkpoint.h"
-#include "metrics/comparison.h"
+#include "gait/walker.h"
 #include "pipeline/progress.h"
 #include "pipeline/stage.h"
 #include "rl/trainer.h"
@@ -110,7 +109,7 @@ int main(int argc, char** argv) {
       double speed = 0, time = 0;
       for (int k = 0; k < episodes; ++k) {
         ctx.throw_if_stopped();
-        const std::uint64_t seed = derive_seed(ctx.seed(), "episode_" + std::to_string(k));
+        const std::uint64_t seed = gait::episode_seed(ctx.seed(), k);
         const Outcome r = run_episode(*c.walking, eo, seed, c.policy);
         const std::string group = std::string("/") + c.name + "/" + io::episode_group_name(k);
         stages::write_episode(w, group, r.trajectory, seed, r.fell, r.duration);
@@ -130,23 +129,10 @@ int main(int argc, char** argv) {
       summary += buf;
     }
     w.set_attribute("/", "episodes", static_cast<std::int64_t>(episodes));
+    w.set_attribute("/", "duration", eo.episode_duration);
     w.set_attribute("/", "conditions", std::string_view("healthy pathological corrected"));
     w.commit();
     progress.finish();
-    metrics::ComparisonOptions mo;
-    mo.body_mass = healthy->model->total_mass();
-    const std::string file = ctx.output(h5);
-    const metrics::Reference ref = metrics::make_reference(io::load_trajectories(file, "/healthy"), mo);
-    for (const Condition& c : conditions) {
-      const std::vector<Trajectory> eps = io::load_trajectories(file, std::string("/") + c.name);
-      for (const metrics::Alignment al :
-           {metrics::Alignment::kTime, metrics::Alignment::kGaitCycle, metrics::Alignment::kDtw}) {
-        const metrics::ConditionComparison cc = metrics::compare_condition(ref, eps, al);
-        for (const metrics::NamedStat& s : cc.summary)
-          if ((s.name == "mse" || s.name == "dissimilarity") && std::isfinite(s.stat.mean))
-            ctx.add_figure(std::string(c.name) + "_" + s.name + "_" + metrics::to_string(al), s.stat.mean);
-      }
-    }
     ctx.set_summary_line(summary);
   });
 }

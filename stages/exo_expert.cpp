@@ -88,12 +88,12 @@ int main(int argc, char** argv) {
     gait::Trajectory first;
     for (int k = 0; k < episodes; ++k) {
       ctx.throw_if_stopped();
-      const std::uint64_t seed = derive_seed(ctx.seed(), "episode_" + std::to_string(k));
+      const std::uint64_t seed = gait::episode_seed(ctx.seed(), k);
       gait::RolloutOptions ro;
       ro.duration = duration;
       ro.record_every = record_every;
       ro.stop = [&] { return ctx.stop_requested(); };
-      if (k > 0) ro.extra_offsets = gait::draw_offsets(seed, offset_std);
+      ro.extra_offsets = gait::episode_offsets(ctx.seed(), k, offset_std);
       const gait::RolloutResult r = gait::rollout(model, ctrl, gains, init, ro);
       ctx.throw_if_stopped();
       const bool fell = r.failed();

@@ -2,7 +2,10 @@
 // healthy reference — MSE, MAE and the dissimilarity under the time, gait-cycle and DTW alignments (definitions in
 // src/metrics/comparison.h and the README), plus gait measures per condition — into metrics.h5 (per rollout and
 // mean ± SD) and metrics.json.
+#include <algorithm>
+#include <cstdio>
 #include <filesystem>
+#include <stdexcept>
 
 #include "io/atomic_file.h"
 #include "io/hdf5.h"
@@ -94,7 +97,36 @@ int main(int argc, char** argv) {
     if (conditions.empty() || conditions.front().first != "healthy") {
       throw InputError(rollouts_path, "expected a /healthy group of episodes (the reference)");
     }
-    const metrics::Reference reference = metrics::make_reference(conditions.front().second, copt);
+    /* the fixed comparison window: metrics.window, else the evaluation's episode duration (rollouts.h5 /duration),
+     * else the longest episode; a rollout that fell is held to it (metrics/comparison.h, "Falls") */
+    double window = cfg.get_double("window", 0.0);
+    if (!(window > 0) && reader.has_attribute("/", "duration")) window = reader.read_double_attribute("/", "duration");
+    if (!(window > 0))
+      for (const auto& [name, episodes] : conditions)
+        for (const Trajectory& t : episodes)
+          if (t.samples() > 0) window = std::max(window, t.time[t.samples() - 1] - t.time[0]);
+    copt.window = window;
+    /* the reference: the healthy rollouts that walked the whole window (a healthy fall is reported loudly) */
+    std::vector<Trajectory> walked;
+    Node excluded = Node::make_sequence({}, "");
+    for (std::size_t k = 0; k < conditions.front().second.size(); ++k) {
+      const Trajectory& t = conditions.front().second[k];
+      if (t.fell)
+        excluded.push_back(stages::json_number(static_cast<double>(k)));
+      else
+        walked.push_back(t);
+    }
+    const std::size_t healthy_n = conditions.front().second.size();
+    std::string reference_warning;
+    if (walked.size() < healthy_n) {
+      reference_warning = std::to_string(healthy_n - walked.size()) + " of " + std::to_string(healthy_n) +
+                          " healthy rollouts FELL; the reference is the " + std::to_string(walked.size()) +
+                          " that walked (the healthy gait must not fall: retune it)";
+      std::fprintf(stderr, "exo-metrics: WARNING: %s\n", reference_warning.c_str());
+    }
+    if (walked.empty())
+      throw std::runtime_error(rollouts_path + ": every healthy rollout fell; no reference to compare with");
+    const metrics::Reference reference = metrics::make_reference(walked, copt);
 
     io::H5Writer w(ctx.output("metrics.h5"));
     w.set_provenance(ctx.provenance());
@@ -105,6 +137,31 @@ int main(int argc, char** argv) {
     json.set("table_alignment", stages::json_string(metrics::to_string(table_alignment)));
     json.set("body_mass", stages::json_number(mass));
     json.set("skip_initial", stages::json_number(copt.skip_initial));
+    json.set("window", stages::json_number(copt.window));
+    json.set("fall_treatment", stages::json_string(
+        "every rollout is compared over [skip_initial, window]; a rollout that fell has its last state held to the "
+        "end of the window (gait cycle: held rows tiled on the healthy mean cycle)"));
+    Node ref_json = Node::make_map({}, "");
+    ref_json.set("rollouts", stages::json_number(static_cast<double>(walked.size())));
+    ref_json.set("excluded_fallen", excluded);
+    if (!reference_warning.empty()) ref_json.set("warning", stages::json_string(reference_warning));
+    json.set("reference", ref_json);
+    w.set_attribute("/", "window", copt.window);
+    w.set_attribute("/", "reference_rollouts", static_cast<std::int64_t>(walked.size()));
+    Node falls = Node::make_map({}, "");
+    for (const auto& [name, episodes] : conditions) {
+      Node f = Node::make_map({}, "");
+      Node which = Node::make_sequence({}, "");
+      int k = 0;
+      for (std::size_t e = 0; e < episodes.size(); ++e)
+        if (episodes[e].fell) ++k, which.push_back(stages::json_number(static_cast<double>(e)));
+      f.set("falls", stages::json_number(k));
+      f.set("rollouts", stages::json_number(static_cast<double>(episodes.size())));
+      f.set("episodes", which);
+      falls.set(name, f);
+      w.set_attribute("/", name + "_falls", static_cast<std::int64_t>(k));
+    }
+    json.set("falls", falls);
     Node comparison = Node::make_map({}, "");
     pipeline::Progress progress("metrics", 3.0 * static_cast<double>(conditions.size()), "comparisons");
     double done = 0;

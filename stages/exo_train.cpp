@@ -54,7 +54,7 @@ int main(int argc, char** argv) {
     const rl::ExpertData expert =
         stages::make_expert_data(io::load_trajectories(expert_file), cfg.env.policy_period, expert_file);
 
-    rl::VecEnv venv(stages::make_envs(*walking, cfg.env, cfg.envs), derive_seed(ctx.seed(), "envs"),
+    rl::VecEnv venv(stages::make_envs(*walking, cfg.env, cfg.envs), derive_seed(cfg.seed, "envs"),
                     cfg.env_threads);
     rl::Trainer trainer(cfg.trainer, venv, &expert);
 

@@ -1,5 +1,7 @@
 #include "gait/walker.h"
 
+#include <string>
+
 #include "core/error.h"
 #include "core/rng.h"
 
@@ -13,6 +15,15 @@ std::array<double, sim::kNumCoords> draw_offsets(std::uint64_t seed, double std)
   for (std::size_t c = 0; c < off.size(); ++c)
     if (c != 1 && c != 2) off[c] = std * rng.normal();  // not pelvis_tx / pelvis_ty
   return off;
+}
+
+std::uint64_t episode_seed(std::uint64_t stage_seed, int k) {
+  return derive_seed(stage_seed, "episode_" + std::to_string(k));
+}
+
+std::array<double, sim::kNumCoords> episode_offsets(std::uint64_t stage_seed, int k, double std) {
+  if (k == 0) return {};
+  return draw_offsets(episode_seed(stage_seed, k), std);
 }
 
 Walker::Walker(const sim::Model& model)

@@ -37,6 +37,13 @@ struct WalkerStart {
 /// zeros.
 std::array<double, sim::kNumCoords> draw_offsets(std::uint64_t seed, double std);
 
+/// The seed of recorded episode k of a stage whose seed is `stage_seed`: derive_seed(stage_seed, "episode_<k>")
+/// (exo-expert's episodes, exo-evaluate's rollouts, exo-walk --episodes).
+std::uint64_t episode_seed(std::uint64_t stage_seed, int k);
+/// The extra start offsets of recorded episode k: zeros for k = 0 (the gains' own start), else
+/// draw_offsets(episode_seed(stage_seed, k), std).
+std::array<double, sim::kNumCoords> episode_offsets(std::uint64_t stage_seed, int k, double std);
+
 /// One closed-loop episode in progress. Holds references to the model, controller and gains given
 /// to reset(), which must outlive the walker (or the next reset()). Not thread-safe; one walker per
 /// thread.

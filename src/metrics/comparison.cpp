@@ -12,32 +12,71 @@ namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-/* feature groups of one episode from row `first` on; contact left in newtons */
+/* rows [first, first + n) of a matrix, every row of which is `src`'s row min(i, last) for i ≥ rows */
+RowMatrix extend_held(const RowMatrix& m, Eigen::Index total) {
+  RowMatrix out(total, m.cols());
+  const Eigen::Index n = m.rows();
+  out.topRows(n) = m;
+  for (Eigen::Index i = n; i < total; ++i) out.row(i) = m.row(n - 1);
+  return out;
+}
+
+/* feature groups of one episode over [skip_initial, window] (the last sample held to the window's
+ * end, rows past it cut; window 0: as recorded); contact left in newtons */
 EpisodeFeatures extract_episode(const Trajectory& t, const ComparisonOptions& o,
                                 const std::string& where) {
   if (auto e = validate(t)) throw InputError(where, *e);
   EpisodeFeatures f;
   if (t.samples() == 0) return f;
   const double t0 = t.time[0];
-  Eigen::Index first = 0;
-  while (first < t.samples() && t.time[first] - t0 < o.skip_initial) ++first;
-  const Eigen::Index n = t.samples() - first;
-  f.time = t.time.tail(n).array() - t0;
-  f.joint = extract_features(t, o.joint_features).bottomRows(n);
-  f.full = extract_features(t, o.full_features).bottomRows(n);
-  f.trunk = extract_features(t, o.trunk_features).bottomRows(n);
-  f.contact = extract_features(t, o.contact_features).bottomRows(n);
-  const Eigen::VectorXd power = total_metabolic_power(t, o.metabolic_total_column).tail(n);
+  const Eigen::Index recorded = t.samples();
+  Eigen::VectorXd time = t.time.array() - t0;
+  RowMatrix joint = extract_features(t, o.joint_features), full = extract_features(t, o.full_features),
+            trunk = extract_features(t, o.trunk_features), contact = extract_features(t, o.contact_features);
+  Eigen::VectorXd power = total_metabolic_power(t, o.metabolic_total_column);
+  const double last = time[recorded - 1];
+  f.sample_interval = recorded > 1 ? last / static_cast<double>(recorded - 1) : 0.01;
+  constexpr double kTol = 1e-9;
+  if (o.window > 0 && last < o.window - kTol) {
+    /* the fallen state held: rows every sample_interval after the last, the final one at the window's end */
+    const double dt = f.sample_interval;
+    const auto extra = static_cast<Eigen::Index>(std::ceil((o.window - last) / dt - 1e-6));
+    const Eigen::Index total = recorded + extra;
+    Eigen::VectorXd held_time(total);
+    held_time.head(recorded) = time;
+    for (Eigen::Index i = 1; i <= extra; ++i)
+      held_time[recorded + i - 1] = std::min(o.window, last + static_cast<double>(i) * dt);
+    time = held_time;
+    joint = extend_held(joint, total), full = extend_held(full, total), trunk = extend_held(trunk, total);
+    contact = extend_held(contact, total);
+    Eigen::VectorXd p(total);
+    p.head(recorded) = power;
+    p.tail(extra).setConstant(power[recorded - 1]);
+    power = p;
+    f.held_from = last;
+  }
+  Eigen::Index first = 0, end = time.size();
+  while (first < end && time[first] < o.skip_initial) ++first;
+  if (o.window > 0)
+    while (end > first && time[end - 1] > o.window + kTol) --end;
+  const Eigen::Index n = end - first;
+  f.time = time.segment(first, n);
+  f.joint = joint.middleRows(first, n);
+  f.full = full.middleRows(first, n);
+  f.trunk = trunk.middleRows(first, n);
+  f.contact = contact.middleRows(first, n);
+  const Eigen::VectorXd kept = power.segment(first, n);
   if (n == 1) {
-    f.metabolic_cost = power[0] / o.body_mass;
+    f.metabolic_cost = kept[0] / o.body_mass;
   } else if (n > 1) {
-    f.metabolic_cost = integrate_linear(f.time, power, f.time[0], f.time[n - 1]) /
+    f.metabolic_cost = integrate_linear(f.time, kept, f.time[0], f.time[n - 1]) /
                        (f.time[n - 1] - f.time[0]) / o.body_mass;
   }
   const GaitEvents ev =
       compute_gait_events(t, o.body_mass * o.gravity, o.events, t0 + o.skip_initial);
   for (Stride s : ev.strides_r) {
     s.start -= t0, s.end -= t0, s.toe_off -= t0;
+    if (o.window > 0 && s.end > o.window + kTol) continue;
     f.strides.push_back(s);
   }
   return f;
@@ -96,13 +135,36 @@ struct Sums {
 };
 
 void add_rows(Sums& s, const EpisodeFeatures& x, const EpisodeFeatures& y,
-              const Eigen::RowVectorXd& sd) {
-  s.se_joint += (x.joint - y.joint).squaredNorm();
-  s.ae_joint += (x.joint - y.joint).cwiseAbs().sum();
-  s.se_trunk += (x.trunk - y.trunk).squaredNorm();
-  s.se_contact += (x.contact - y.contact).squaredNorm();
-  s.se_z += ((x.full - y.full).array().rowwise() / sd.array()).square().sum();
-  s.rows += static_cast<double>(x.joint.rows());
+              const Eigen::RowVectorXd& sd, double weight = 1.0) {
+  s.se_joint += weight * (x.joint - y.joint).squaredNorm();
+  s.ae_joint += weight * (x.joint - y.joint).cwiseAbs().sum();
+  s.se_trunk += weight * (x.trunk - y.trunk).squaredNorm();
+  s.se_contact += weight * (x.contact - y.contact).squaredNorm();
+  s.se_z += weight * ((x.full - y.full).array().rowwise() / sd.array()).square().sum();
+  s.rows += weight * static_cast<double>(x.joint.rows());
+}
+
+/* rows [first, first + n) of every group of `e` */
+EpisodeFeatures rows_of(const EpisodeFeatures& e, Eigen::Index first, Eigen::Index n) {
+  EpisodeFeatures r;
+  r.time = e.time.segment(first, n);
+  r.joint = e.joint.middleRows(first, n), r.full = e.full.middleRows(first, n);
+  r.trunk = e.trunk.middleRows(first, n), r.contact = e.contact.middleRows(first, n);
+  return r;
+}
+
+/* kGaitCycle for rows without strides: each row against the reference's mean cycle at phase
+ * frac((τ − τ_start) / T_ref), weighted so that one T_ref of rows weighs as one stride */
+void add_tiled(Sums& s, const EpisodeFeatures& x, double start, const Reference& r, double dt,
+               const Eigen::RowVectorXd& sd) {
+  if (x.time.size() == 0) return;
+  Eigen::VectorXd phase(x.time.size());
+  for (Eigen::Index i = 0; i < phase.size(); ++i) {
+    const double c = (x.time[i] - start) / r.stride_duration;
+    phase[i] = c - std::floor(c);
+  }
+  const EpisodeFeatures y = sample_at(r.mean_cycle, phase);
+  add_rows(s, x, y, sd, r.options.cycle_points * dt / r.stride_duration);
 }
 
 void add_pair(Sums& s, const EpisodeFeatures& x, Eigen::Index i, const EpisodeFeatures& y,
@@ -212,6 +274,8 @@ Reference make_reference(const std::vector<Trajectory>& healthy, const Compariso
       ++r.cycle_strides;
     }
   if (r.cycle_strides > 0) {
+    for (const auto& e : r.episodes)
+      for (const Stride& s : e.strides) r.stride_duration += s.duration() / r.cycle_strides;
     scale(r.mean_cycle, 1.0 / r.cycle_strides);
     r.mean_cycle.time = Eigen::VectorXd::LinSpaced(o.cycle_points, 0.0, 1.0);
   }
@@ -230,6 +294,8 @@ Comparison compare_to_reference(const Reference& r, const Trajectory& rollout,
                                                                          : "N2";
   c.metabolic_difference = x.time.size() > 0 ? std::abs(x.metabolic_cost - r.metabolic_cost) : kNaN;
   const Eigen::RowVectorXd& sd = r.full_stats.sd;
+  if (x.time.size() > 0 && std::isfinite(x.held_from))
+    c.held_time = x.time[x.time.size() - 1] - std::max(x.held_from, x.time[0]);
   Sums sums;
   if (x.time.size() == 0) {
     finish(c, sums);
@@ -257,6 +323,14 @@ Comparison compare_to_reference(const Reference& r, const Trajectory& rollout,
         add_rows(sums, sample_at(x, cycle_instants(s, o.cycle_points)), r.mean_cycle, sd);
         ++c.strides;
       }
+      /* the held rows (a fall), or every row of an episode without a stride, tiled on the mean cycle */
+      Eigen::Index from = 0;
+      if (!x.strides.empty()) {
+        from = x.time.size();
+        while (from > 0 && x.time[from - 1] >= x.held_from) --from;
+      }
+      if (from < x.time.size())
+        add_tiled(sums, rows_of(x, from, x.time.size() - from), x.time[from], r, x.sample_interval, sd);
       break;
     }
     case Alignment::kDtw: {

@@ -29,10 +29,22 @@
 //     joint trajectories; averages run over the path's cells; the result is the mean over the
 //     y_k. (Without the cut, the fixed path end would pair the whole surplus of the longer
 //     episode with the last sample of the shorter.)
+// Falls (ComparisonOptions::window > 0, as the metrics stage sets it: the evaluation's duration):
+//   every episode is compared over the same fixed window [skip_initial, window] of relative time. An
+//   episode that ends before the window's end (a fall, or a numerical failure) has its last recorded
+//   sample held to the end of the window at its own sampling interval: the fallen state held, in
+//   every feature group and in the metabolic power. Time alignment and DTW pair the held rows like
+//   any other; under kGaitCycle the held rows, and the rows of an episode without a complete stride,
+//   are compared with the healthy mean cycle tiled at the healthy stride duration (row at τ against
+//   the mean cycle at phase frac((τ − τ_start) / T_healthy)), each row weighted cycle_points·dt /
+//   T_healthy, so one held stride duration weighs as one stride. So a fall always counts: an episode
+//   that falls before skip_initial is compared as its held fallen state, never left out. An episode
+//   longer than the window is cut at it. window = 0: each episode is compared up to its own end.
 // An invalid result (nothing to pair) has NaN in every alignment-dependent value; summaries leave
 // NaN out and count it as missing.
 #pragma once
 
+#include <limits>
 #include <optional>
 #include <string>
 #include <vector>
@@ -68,6 +80,9 @@ struct ComparisonOptions {
   double body_mass = 0;      ///< subject mass [kg]; required (> 0), for W/kg and BW.
   double gravity = 9.80665;  ///< [m/s²]
   double skip_initial = 0;   ///< rows with relative time < this are dropped from every episode [s].
+  /// The fixed comparison window's end [s of relative time]: shorter episodes are held to it, longer
+  /// ones cut (see "Falls" above); 0: none.
+  double window = 0;
   std::vector<Feature> joint_features = joint_angle_features();     ///< J.
   std::vector<Feature> full_features = full_joint_features();       ///< Z.
   std::vector<Feature> trunk_features = trunk_velocity_features();  ///< V.
@@ -92,6 +107,10 @@ struct EpisodeFeatures {
   RowMatrix contact;            ///< G, normalised per ComparisonOptions::grf_normalisation.
   double metabolic_cost = 0;    ///< C [W/kg].
   std::vector<Stride> strides;  ///< right-leg strides (relative time).
+  double sample_interval = 0;   ///< mean interval of the recorded samples [s].
+  /// Relative time of the first held row (the recorded end, before the window's end), or +inf when
+  /// nothing was held.
+  double held_from = std::numeric_limits<double>::infinity();
 };
 
 /// The healthy reference, prepared once and compared against many rollouts.
@@ -105,6 +124,7 @@ struct Reference {
   /// Mean gait cycle: cycle_points rows; `time` = 0…1, the fraction of the cycle.
   EpisodeFeatures mean_cycle;
   int cycle_strides = 0;  ///< strides averaged into mean_cycle (0: no cycle alignment possible).
+  double stride_duration = 0;  ///< mean duration of those strides [s] (tiles held rows, kGaitCycle).
 };
 
 /// Prepares the reference from the healthy episodes (≥ 1). Throws InputError for invalid options or
@@ -118,6 +138,7 @@ struct Comparison {
   /// Paired rows: time samples, cycle points × strides, or the mean DTW path length.
   double pairs = 0;
   int strides = 0;                  ///< strides used (kGaitCycle).
+  double held_time = 0;             ///< seconds of the window filled by the held last state [s].
   double mse = 0;                   ///< joint angles [rad²].
   double mae = 0;                   ///< joint angles [rad].
   double metabolic_difference = 0;  ///< |C_x − C_ref| [W/kg].

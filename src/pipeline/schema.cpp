@@ -270,6 +270,7 @@ static Rule sections_rule() {
   r.add("metrics", metrics_section());
   r.add("render", render_section());
   r.add("report", report_section());
+  r.add("study", study_section());
   return r;
 }
 

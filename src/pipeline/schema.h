@@ -80,5 +80,6 @@ Rule evaluation_section();
 Rule metrics_section();
 Rule report_section();
 Rule render_section();
+Rule study_section();
 
 }  // namespace exo::pipeline

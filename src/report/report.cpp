@@ -55,12 +55,20 @@ struct Table {
   std::vector<std::vector<std::string>> rows;
 };
 
+/* "k/n" falls of a condition (metrics.json falls.<condition>), or "n/a" */
+std::string falls_of(const Node& metrics, const std::string& condition) {
+  const double k = number_at(&metrics, "falls." + condition + ".falls");
+  const double n = number_at(&metrics, "falls." + condition + ".rollouts");
+  if (!std::isfinite(k) || !std::isfinite(n)) return "n/a";
+  return std::to_string(static_cast<int>(k)) + "/" + std::to_string(static_cast<int>(n));
+}
+
 Table table1(const ReportInputs& in) {
   Table t;
-  t.header = {"condition", "MSE (ours)", "MSE (paper)", "MAE (ours)", "MAE (paper)", "dissimilarity (ours)",
-              "dissimilarity (paper)"};
+  t.header = {"condition", "falls",          "MSE (ours)",           "MSE (paper)", "MAE (ours)",
+              "MAE (paper)", "dissimilarity (ours)", "dissimilarity (paper)"};
   for (const Table1Row& r : make_table1(in.metrics)) {
-    std::vector<std::string> row{r.condition};
+    std::vector<std::string> row{r.condition, falls_of(in.metrics, r.condition)};
     for (std::size_t m = 0; m < 3; ++m) {
       row.push_back(format_summary(r.ours[m]) + (r.ours[m].n ? " (n=" + std::to_string(r.ours[m].n) + ")" : ""));
       row.push_back(format_summary(r.paper[m]));
@@ -69,7 +77,7 @@ Table table1(const ReportInputs& in) {
   }
   const auto rows = make_table1(in.metrics);
   if (rows.size() == 2) {
-    std::vector<std::string> row{"change patho → corrected"};
+    std::vector<std::string> row{"change patho → corrected", ""};
     for (std::size_t m = 0; m < 3; ++m) {
       row.push_back(fmt(relative_change(rows[0].ours[m].mean, rows[1].ours[m].mean), "%+.1f %%"));
       row.push_back(fmt(relative_change(rows[0].paper[m].mean, rows[1].paper[m].mean), "%+.1f %%"));
@@ -106,6 +114,12 @@ Table gait_table(const ReportInputs& in) {
   if (gait == nullptr || !gait->is_map()) return t;
   for (const char* c : kConditions) {
     if (gait->find(c)) t.header.push_back(c);
+  }
+  {
+    std::vector<std::string> row{"falls"};
+    for (const char* c : kConditions)
+      if (gait->find(c)) row.push_back(falls_of(in.metrics, c));
+    t.rows.push_back(row);
   }
   for (const auto& [label, key] : kGaitRows) {
     std::string units;
@@ -157,6 +171,22 @@ const char* kDefinitions =
     "dissimilarity = |metabolic cost difference| [W/kg] + trunk-velocity MSE [(m/s)²] + GRF MSE [BW²] + "
     "standardised MSE of the full joint trajectories (z-scored with the healthy data); mean ± sample SD over "
     "rollouts. Exact definitions: README.md, \"Metrics\", and src/metrics/comparison.h.";
+
+const char* kFallTreatment =
+    "Falls count: every rollout is compared over the same window; one that fell has its fallen state held to the "
+    "window's end (under gait-cycle alignment those rows are compared with the healthy mean cycle), so no rollout "
+    "is left out and a fall scores worse than walking on.";
+
+const char* kCadenceNote =
+    "Time alignment, the paper's, pairs samples taken at the same time since the start: a gait at another cadence "
+    "drifts out of phase with the healthy one within a few strides, so it loses under time alignment even where its "
+    "strides match the healthy ones; the gait-cycle and DTW rows below compare the strides themselves.";
+
+/* the reference's warning (a healthy rollout fell), or empty */
+std::string reference_warning(const Node& metrics) {
+  const Node* w = metrics.find_path("reference.warning");
+  return w && w->is_scalar() ? w->text() : "";
+}
 
 }  // namespace
 
@@ -220,8 +250,11 @@ std::string render_html(const ReportInputs& in) {
     for (const auto& r : in.stale) h += "<li>" + html_escape(r) + "</li>";
     h += "</ul>Rerun <code>make pipeline</code> to bring it up to date.</div>\n";
   }
+  if (const std::string w = reference_warning(in.metrics); !w.empty())
+    h += "<div class=\"stale\" id=\"reference-warning\">HEALTHY REFERENCE: " + html_escape(w) + "</div>\n";
   h += "<h2>Table 1</h2>\n<p>Alignment: <b>" + html_escape(alignment_of(in.metrics)) + "</b>. " +
-       html_escape(kDefinitions) + "</p>\n" + html_table(table1(in));
+       html_escape(kDefinitions) + "</p>\n<p>" + html_escape(kFallTreatment) + " " + html_escape(kCadenceNote) +
+       "</p>\n" + html_table(table1(in));
   h += "<h2>All alignments and dissimilarity terms</h2>\n" + html_table(alignments_table(in));
   h += "<h2>Gait measures</h2>\n" + html_table(gait_table(in));
   h += "<h2>Figures</h2>\n";
@@ -255,7 +288,9 @@ std::string render_markdown(const ReportInputs& in) {
     for (const auto& r : in.stale) m += "> - " + r + "\n";
     m += "\n";
   }
-  m += "## Table 1\n\nAlignment: **" + alignment_of(in.metrics) + "**. " + kDefinitions + "\n\n" + md_table(table1(in));
+  if (const std::string w = reference_warning(in.metrics); !w.empty()) m += "> **HEALTHY REFERENCE**: " + w + "\n\n";
+  m += "## Table 1\n\nAlignment: **" + alignment_of(in.metrics) + "**. " + kDefinitions + "\n\n" +
+       kFallTreatment + " " + kCadenceNote + "\n\n" + md_table(table1(in));
   m += "\n## All alignments and dissimilarity terms\n\n" + md_table(alignments_table(in));
   m += "\n## Gait measures\n\n" + md_table(gait_table(in));
   m += "\n## Figures\n\n";
@@ -264,6 +299,196 @@ std::string render_markdown(const ReportInputs& in) {
   for (const auto& [k, v] : in.input_hashes) m += "| " + k + " | `" + v + "` |\n";
   m += "\n```yaml\n" + in.config_yaml + "```\n";
   return m;
+}
+
+}  // namespace exo::report
+
+namespace exo::report {
+
+namespace {
+
+Node num_node(double v) {
+  if (!std::isfinite(v)) return Node::make_null({}, "");
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%.10g", v);
+  return Node::make_scalar(buf, false, {}, "");
+}
+
+Node str_node(const std::string& s) { return Node::make_scalar(s, true, {}, ""); }
+
+/* mean ± sample SD of the finite values */
+Node stat_node(const std::vector<double>& v) {
+  double sum = 0;
+  int n = 0;
+  for (double x : v)
+    if (std::isfinite(x)) sum += x, ++n;
+  const double mean = n ? sum / n : NAN;
+  double ss = 0;
+  for (double x : v)
+    if (std::isfinite(x)) ss += (x - mean) * (x - mean);
+  Node s = Node::make_map({}, "");
+  s.set("mean", num_node(mean));
+  s.set("sd", num_node(n > 1 ? std::sqrt(ss / (n - 1)) : (n == 1 ? 0.0 : NAN)));
+  s.set("n", num_node(n));
+  return s;
+}
+
+Summary summary_of(const Node* n) {
+  return {number_at(n, "mean"), number_at(n, "sd"), static_cast<int>(std::isfinite(number_at(n, "n")) ? number_at(n, "n") : 0)};
+}
+
+const char* kStudyAlignments[] = {"time", "gait_cycle", "dtw"};
+
+}  // namespace
+
+Node summarise_study(const std::vector<StudyRun>& runs, const std::string& seed_key) {
+  /* configurations in first-seen order */
+  std::vector<std::string> names;
+  std::vector<std::vector<const StudyRun*>> members;
+  for (const StudyRun& r : runs) {
+    std::string name;
+    for (const auto& [k, v] : r.values)
+      if (k != seed_key) name += (name.empty() ? "" : ", ") + k + "=" + v;
+    if (name.empty()) name = "all";
+    std::size_t i = 0;
+    while (i < names.size() && names[i] != name) ++i;
+    if (i == names.size()) names.push_back(name), members.emplace_back();
+    members[i].push_back(&r);
+  }
+  Node out = Node::make_map({}, "");
+  out.set("seed_key", str_node(seed_key));
+  Node configs = Node::make_sequence({}, "");
+  for (std::size_t i = 0; i < names.size(); ++i) {
+    Node c = Node::make_map({}, "");
+    c.set("name", str_node(names[i]));
+    Node values = Node::make_map({}, ""), seeds = Node::make_sequence({}, ""), run_names = Node::make_sequence({}, "");
+    for (const auto& [k, v] : members[i].front()->values)
+      if (k != seed_key) values.set(k, str_node(v));
+    for (const StudyRun* r : members[i]) {
+      for (const auto& [k, v] : r->values)
+        if (k == seed_key) seeds.push_back(str_node(v));
+      run_names.push_back(str_node(r->name));
+    }
+    c.set("values", values);
+    c.set("seeds", seeds);
+    c.set("runs", run_names);
+    Node conds = Node::make_map({}, "");
+    for (const char* cond : kConditions) {
+      Node e = Node::make_map({}, "");
+      double falls = 0, rollouts = 0;
+      Node per_seed = Node::make_sequence({}, "");
+      std::vector<double> speed, cadence;
+      bool any = false;
+      for (const StudyRun* r : members[i]) {
+        const double k = number_at(&r->metrics, std::string("falls.") + cond + ".falls");
+        const double n = number_at(&r->metrics, std::string("falls.") + cond + ".rollouts");
+        if (std::isfinite(n)) any = true, falls += k, rollouts += n;
+        per_seed.push_back(num_node(k));
+        speed.push_back(number_at(&r->metrics, std::string("gait.") + cond + ".walking_speed.mean"));
+        cadence.push_back(number_at(&r->metrics, std::string("gait.") + cond + ".cadence.mean"));
+      }
+      if (!any) continue;
+      e.set("falls", num_node(falls));
+      e.set("rollouts", num_node(rollouts));
+      e.set("falls_per_seed", per_seed);
+      e.set("walking_speed", stat_node(speed));
+      e.set("cadence", stat_node(cadence));
+      for (const char* a : kStudyAlignments) {
+        Node al = Node::make_map({}, "");
+        for (const char* m : kTable1Metrics) {
+          std::vector<double> v;
+          for (const StudyRun* r : members[i])
+            v.push_back(number_at(&r->metrics, std::string("comparison.") + a + "." + cond + "." + m + ".mean"));
+          al.set(m, stat_node(v));
+        }
+        e.set(a, al);
+      }
+      conds.set(cond, e);
+    }
+    c.set("conditions", conds);
+    configs.push_back(c);
+  }
+  out.set("configurations", configs);
+  return out;
+}
+
+namespace {
+
+std::vector<Table> study_tables(const Node& summary, std::vector<std::string>& titles) {
+  std::vector<Table> tables;
+  const Node* configs = summary.find("configurations");
+  if (!configs || !configs->is_sequence()) return tables;
+  const PaperTable1 paper;
+  for (const Node& c : configs->items()) {
+    const std::string name = c.get_string("name", "");
+    const Node* conds = c.find("conditions");
+    const double seeds = c.find("seeds") ? static_cast<double>(c.at("seeds").items().size()) : 0;
+    /* Table 1 (time alignment, the paper's) with falls, speed and cadence */
+    Table t;
+    t.header = {"condition", "falls", "MSE (ours)", "MSE (paper)", "MAE (ours)", "MAE (paper)",
+                "dissimilarity (ours)", "dissimilarity (paper)", "speed [m/s]", "cadence [steps/min]"};
+    for (const char* cond : kConditions) {
+      const Node* e = conds ? conds->find(cond) : nullptr;
+      if (!e) continue;
+      std::vector<std::string> row{cond, fmt(number_at(e, "falls"), "%.0f") + "/" + fmt(number_at(e, "rollouts"), "%.0f")};
+      for (std::size_t m = 0; m < 3; ++m) {
+        row.push_back(format_summary(summary_of(e->find_path(std::string("time.") + kTable1Metrics[m]))));
+        const std::string c_name = cond;
+        row.push_back(c_name == "pathological" ? format_summary(paper.pathological[m])
+                      : c_name == "corrected"  ? format_summary(paper.corrected[m])
+                                               : "");
+      }
+      row.push_back(format_summary(summary_of(e->find("walking_speed"))));
+      row.push_back(format_summary(summary_of(e->find("cadence"))));
+      t.rows.push_back(row);
+    }
+    titles.push_back(name + ": Table 1 (time alignment), mean ± SD over " + fmt(seeds, "%.0f") + " training seeds");
+    tables.push_back(t);
+    /* every alignment */
+    Table a;
+    a.header = {"alignment", "condition", "MSE [rad²]", "MAE [rad]", "dissimilarity"};
+    for (const char* al : kStudyAlignments)
+      for (const char* cond : {"pathological", "corrected"}) {
+        const Node* e = conds ? conds->find(cond) : nullptr;
+        if (!e) continue;
+        std::vector<std::string> row{al, cond};
+        for (const char* m : kTable1Metrics)
+          row.push_back(format_summary(summary_of(e->find_path(std::string(al) + "." + m))));
+        a.rows.push_back(row);
+      }
+    titles.push_back(name + ": every alignment (mean ± SD over training seeds)");
+    tables.push_back(a);
+  }
+  return tables;
+}
+
+const char* kStudyNote =
+    "Each training seed's value is its mean over the evaluation rollouts (the same evaluation seeds for every "
+    "training seed and condition; healthy and pathological rollouts do not depend on the policy, so their SD over "
+    "training seeds is 0). Falls are summed over seeds. Nothing was selected on these seeds.";
+
+}  // namespace
+
+std::string render_study_markdown(const Node& summary, const std::string& title) {
+  std::vector<std::string> titles;
+  const std::vector<Table> tables = study_tables(summary, titles);
+  std::string m = "# " + title + "\n\n" + kStudyNote + " " + kFallTreatment + " " + kCadenceNote + "\n";
+  for (std::size_t i = 0; i < tables.size(); ++i) m += "\n## " + titles[i] + "\n\n" + md_table(tables[i]);
+  return m;
+}
+
+std::string render_study_html(const Node& summary, const std::string& title) {
+  std::vector<std::string> titles;
+  const std::vector<Table> tables = study_tables(summary, titles);
+  std::string h = "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">\n<title>" + html_escape(title) +
+                  "</title>\n<style>body{font-family:sans-serif;max-width:1200px;margin:2em auto;padding:0 1em}"
+                  "table{border-collapse:collapse;margin:1em 0}td,th{border:1px solid #bbb;padding:4px 8px;"
+                  "text-align:right}th{background:#eee}td:first-child,th:first-child{text-align:left}</style>"
+                  "</head><body>\n<h1>" +
+                  html_escape(title) + "</h1>\n<p>" + html_escape(kStudyNote) + " " + html_escape(kFallTreatment) +
+                  " " + html_escape(kCadenceNote) + "</p>\n";
+  for (std::size_t i = 0; i < tables.size(); ++i) h += "<h2>" + html_escape(titles[i]) + "</h2>\n" + html_table(tables[i]);
+  return h + "</body></html>\n";
 }
 
 }  // namespace exo::report

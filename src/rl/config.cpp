@@ -132,10 +132,20 @@ TrainerOptions make_trainer_options(const Node& node) {
     read(*g, "warmup_iterations", o.gail.warmup_iterations);
     read(*g, "warmup_updates", o.gail.warmup_updates);
     if (const Node* d = g->find("discriminator")) {
-      only_keys(*d, {"use_next_observation", "hidden", "activation", "penalty", "penalty_weight", "learning_rate",
+      only_keys(*d, {"input", "hidden", "activation", "penalty", "penalty_weight", "learning_rate",
                      "batch_size", "updates_per_iteration", "reward_epsilon"});
       DiscriminatorOptions& q = o.gail.discriminator;
-      read(*d, "use_next_observation", q.use_next_observation);
+      if (const Node* c = d->find("input")) {
+        const std::string& s = c->as_string();
+        if (s == "next_state")
+          q.input = DiscriminatorInput::kNextState;
+        else if (s == "state")
+          q.input = DiscriminatorInput::kState;
+        else if (s == "transition")
+          q.input = DiscriminatorInput::kTransition;
+        else
+          c->fail("expected next_state, state or transition, got " + c->describe());
+      }
       read(*d, "hidden", q.hidden);
       read(*d, "activation", q.activation);
       if (const Node* c = d->find("penalty")) {

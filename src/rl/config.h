@@ -13,7 +13,7 @@ namespace exo::rl {
 ///   ppo: {learning_rate, anneal_lr, n_steps, n_epochs, minibatch_size, gamma, gae_lambda, clip_range,
 ///         clip_range_vf, ent_coef, vf_coef, target_kl, normalize_advantage, max_grad_norm, adam_eps},
 ///   gail: {enabled, loop_order: discriminator_first | policy_first, warmup_iterations, warmup_updates,
-///          discriminator: {use_next_observation, hidden, activation, penalty: wgan_gp | r1 | none,
+///          discriminator: {input: next_state | state | transition, hidden, activation, penalty: wgan_gp | r1 | none,
 ///                          penalty_weight, learning_rate, batch_size, updates_per_iteration, reward_epsilon}},
 ///   reward_weights: {velocity: 10, grf: -3, limit: -0.1, disc: 10}.
 /// Missing keys keep the in-class defaults. Throws InputError naming file:line:col and key for unknown keys,

@@ -40,7 +40,7 @@ template <typename T>
 Discriminator<T>::Discriminator(int observation_size, const DiscriminatorOptions& options)
     : options_(options),
       observation_size_(observation_size),
-      net_(disc_net_options(observation_size * (options.use_next_observation ? 2 : 1), options)) {
+      net_(disc_net_options(observation_size * (options.input == DiscriminatorInput::kTransition ? 2 : 1), options)) {
   const auto err = options.validate();
   EXO_DEMAND(!err, err.value_or(""));
   EXO_DEMAND(observation_size >= 1, "discriminator: observation_size must be ≥ 1");
@@ -52,12 +52,17 @@ void Discriminator<T>::make_input(const RunningNormalizer& normalizer, const Eig
   const int n = observation_size_;
   EXO_DEMAND(obs.rows() == n, "discriminator: observation rows differ");
   Matrix part;
+  if (options_.input != DiscriminatorInput::kState)
+    EXO_DEMAND(next_obs.rows() == n && next_obs.cols() == obs.cols(), "discriminator: next observations differ");
+  if (options_.input == DiscriminatorInput::kNextState) {
+    normalizer.normalize<T>(next_obs, out);
+    return;
+  }
   normalizer.normalize<T>(obs, part);
-  if (!options_.use_next_observation) {
+  if (options_.input == DiscriminatorInput::kState) {
     out = part;
     return;
   }
-  EXO_DEMAND(next_obs.rows() == n && next_obs.cols() == obs.cols(), "discriminator: next observations differ");
   out.resize(2 * n, obs.cols());
   out.topRows(n) = part;
   normalizer.normalize<T>(next_obs, part);
@@ -137,6 +142,18 @@ Eigen::VectorXd Discriminator<T>::reward(const T* params, const Matrix& input, W
   return r;
 }
 
+const char* to_string(DiscriminatorInput input) {
+  switch (input) {
+    case DiscriminatorInput::kState:
+      return "state";
+    case DiscriminatorInput::kNextState:
+      return "next_state";
+    case DiscriminatorInput::kTransition:
+      return "transition";
+  }
+  return "unknown";
+}
+
 template class Discriminator<float>;
 template class Discriminator<double>;
 
@@ -150,7 +167,7 @@ DiscriminatorStats update_discriminator(const Discriminator<float>& disc, Eigen:
   const int m_expert = static_cast<int>(expert.observations.cols());
   const int m_policy = static_cast<int>(policy_obs.cols());
   EXO_DEMAND(m_expert > 0 && m_policy > 0, "discriminator update: no samples");
-  const bool next = o.use_next_observation;
+  const bool next = o.input != DiscriminatorInput::kState;
   if (next)
     EXO_DEMAND(expert.next_observations.cols() == m_expert && policy_next_obs.cols() == m_policy,
                "discriminator update: next observations missing");
@@ -170,7 +187,11 @@ DiscriminatorStats update_discriminator(const Discriminator<float>& disc, Eigen:
       }
       alpha[b] = static_cast<float>(rng.uniform());
     }
-    both << eo, po;
+    /* the normaliser sees the observations D scores */
+    if (o.input == DiscriminatorInput::kNextState)
+      both << en, pn;
+    else
+      both << eo, po;
     normalizer.update(both);
     disc.make_input(normalizer, eo, next ? en : eo, xe);
     disc.make_input(normalizer, po, next ? pn : po, xp);

@@ -22,9 +22,20 @@ enum class GradientPenalty {
   kR1,      ///< λ·E_E[‖∇D(x)‖²] (zero-centred, on expert samples).
 };
 
+/// What the discriminator scores of a transition (s, a, s′).
+///  kNextState (default): D(s′), the observation the action led to. Observation-only, as the paper describes its
+///    discriminator (18-D input, no action), but the reward r_t = −log(1 − D(s_{t+1})) depends on a_t; with
+///    D(s_t) the reward of step t is fixed before the action is drawn, so it only reaches the policy through the
+///    value of later states (one control step later, every step).
+///  kState: D(s_t), the literal reading of the paper (kept for comparison).
+///  kTransition: D(s_t, s_{t+1}) on [s; s′] (state-only AIRL/GAIfO style; 36-D input).
+enum class DiscriminatorInput { kState, kNextState, kTransition };
+/// "state", "next_state", "transition".
+const char* to_string(DiscriminatorInput input);
+
 /// Discriminator architecture, loss and optimiser (defaults: paper's 2×64 + GP, rl-notes §7).
 struct DiscriminatorOptions {
-  bool use_next_observation = false;          ///< D(s, s′) on [s; s′] instead of D(s).
+  DiscriminatorInput input = DiscriminatorInput::kNextState;  ///< what D scores (see DiscriminatorInput).
   std::vector<int> hidden{64, 64};            ///< hidden widths.
   Activation activation = Activation::kTanh;  ///< hidden nonlinearity (tanh: smooth, so the penalty has f″).
   GradientPenalty penalty = GradientPenalty::kWganGp;

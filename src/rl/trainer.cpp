@@ -9,7 +9,7 @@ namespace exo::rl {
 
 namespace {
 
-constexpr const char* kFormat = "exorehab.rl.trainer/1";
+constexpr const char* kFormat = "exorehab.rl.trainer/2";  // /2: optimised-return episode windows
 
 PolicyOptions resolved_policy(const TrainerOptions& o, const VecEnv& env) {
   PolicyOptions p = o.policy;
@@ -160,9 +160,9 @@ Trainer::Trainer(const TrainerOptions& options, VecEnv& env, const ExpertData* e
   if (options.gail.enabled) {
     if (!expert || expert->observations.cols() == 0 || expert->observations.rows() != env.observation_size())
       throw InputError("trainer", "GAIL needs expert observations of the environment's observation size");
-    if (options.gail.discriminator.use_next_observation &&
+    if (options.gail.discriminator.input != DiscriminatorInput::kState &&
         expert->next_observations.cols() != expert->observations.cols())
-      throw InputError("trainer", "D(s, s') needs expert next_observations matching the observations");
+      throw InputError("trainer", "D(s') and D(s, s') need expert next_observations matching the observations");
     disc_.emplace(env.observation_size(), options.gail.discriminator);
     Rng disc_init(derive_seed(options.seed, "discriminator_init"));
     disc_params_.resize(disc_->num_params());
@@ -183,13 +183,14 @@ Trainer::Trainer(const TrainerOptions& options, VecEnv& env, const ExpertData* e
     term_weight_.push_back(w);
   }
   ep_return_.assign(env.size(), 0.0);
+  ep_opt_return_.assign(env.size(), 0.0);
   running_returns_.setZero(env.size());
   ep_length_.assign(env.size(), 0);
   buf_.resize(options.ppo.n_steps, env.size(), env.observation_size(), env.action_size());
   /* fixed log columns */
   auto& c = row_.names;
   c = {"time/iterations", "time/total_timesteps", "time/fps", "time/elapsed_s", "rollout/ep_rew_mean",
-       "rollout/ep_len_mean", "rollout/episodes", "rollout/reward_mean"};
+       "rollout/ep_env_rew_mean", "rollout/ep_len_mean", "rollout/episodes", "rollout/reward_mean"};
   if (options.normalize_rewards) c.push_back("rollout/reward_scale");
   for (const auto& n : names) c.push_back("rollout/r_" + n);
   if (disc_) c.push_back("rollout/r_disc");
@@ -347,6 +348,18 @@ void Trainer::relabel_rewards() {
     }
   }
   mixed_reward_mean_ = buf_.rewards.mean();
+  /* episode returns of the reward optimised (before any normalisation), completed in the order collect_rollout()
+   * completes them, so window_opt_returns_ pairs with window_lengths_ */
+  const int N = env_.size();
+  for (int i = 0; i < m; ++i) {
+    const int e = i % N;
+    ep_opt_return_[e] += buf_.rewards[i];
+    if (buf_.terminated[i] || buf_.truncated[i]) {
+      window_opt_returns_.push_back(ep_opt_return_[e]);
+      while (static_cast<int>(window_opt_returns_.size()) > options_.episode_window) window_opt_returns_.pop_front();
+      ep_opt_return_[e] = 0;
+    }
+  }
   if (options_.normalize_rewards)
     scale_rewards(options_.ppo.gamma, options_.reward_clip, buf_, running_returns_, return_norm_);
 }
@@ -384,7 +397,8 @@ void Trainer::fill_row(const PpoStats& ps, const DiscriminatorStats* ds, double)
   std::vector<double>& v = row_.values;
   v.clear();
   v.insert(v.end(), {static_cast<double>(iteration_), static_cast<double>(steps_), last_steps_per_s_, elapsed_s_,
-                     mean(window_returns_), mean(window_lengths_), static_cast<double>(episodes_done_),
+                     mean(window_opt_returns_), mean(window_returns_), mean(window_lengths_),
+                     static_cast<double>(episodes_done_),
                      mixed_reward_mean_});
   if (options_.normalize_rewards) v.push_back(1.0 / std::sqrt(return_norm_.var[0] + 1e-8));
   for (int k = 0; k < terms_.rows(); ++k) v.push_back(terms_.row(k).mean());
@@ -445,8 +459,11 @@ Snapshot Trainer::snapshot() const {
   A["counters"] = {static_cast<double>(iteration_), static_cast<double>(steps_),
                    static_cast<double>(gradient_steps_), static_cast<double>(episodes_done_), elapsed_s_};
   A["episodes/current_return"] = ep_return_;
+  A["episodes/current_optimised_return"] = ep_opt_return_;
   A["episodes/current_length"] = to_doubles(ep_length_);
   A["episodes/window_returns"] = std::vector<double>(window_returns_.begin(), window_returns_.end());
+  A["episodes/window_optimised_returns"] =
+      std::vector<double>(window_opt_returns_.begin(), window_opt_returns_.end());
   A["episodes/window_lengths"] = std::vector<double>(window_lengths_.begin(), window_lengths_.end());
   const VecEnvState vs = env_.snapshot();
   A["venv/observations"] = std::vector<double>(vs.observations.data(), vs.observations.data() + vs.observations.size());
@@ -516,12 +533,15 @@ void Trainer::restore(const Snapshot& s) {
   episodes_done_ = static_cast<std::int64_t>(c[3]);
   elapsed_s_ = c[4];
   ep_return_ = arr("episodes/current_return", N);
+  ep_opt_return_ = arr("episodes/current_optimised_return", N);
   const auto& len = arr("episodes/current_length", N);
   for (int e = 0; e < N; ++e) ep_length_[e] = static_cast<std::int64_t>(len[e]);
   const auto& wr = arr("episodes/window_returns", -1);
   const auto& wl = arr("episodes/window_lengths", static_cast<long>(wr.size()));
   window_returns_.assign(wr.begin(), wr.end());
   window_lengths_.assign(wl.begin(), wl.end());
+  const auto& wo = arr("episodes/window_optimised_returns", static_cast<long>(wr.size()));
+  window_opt_returns_.assign(wo.begin(), wo.end());
   VecEnvState vs;
   vs.observations = Eigen::Map<const Eigen::MatrixXd>(arr("venv/observations", static_cast<long>(n) * N).data(), n, N);
   for (double v : arr("venv/episodes", N)) vs.episodes.push_back(static_cast<std::int64_t>(v));
@@ -534,6 +554,7 @@ void Trainer::restore(const Snapshot& s) {
   for (int e = 0; e < N; ++e)
     if (vs.env_states[e].empty() || !env_.env(e).snapshot_state()) {
       ep_return_[e] = 0.0;
+      ep_opt_return_[e] = 0.0;
       ep_length_[e] = 0;
     }
   action_rng_.load_state(text("rng/actions"));

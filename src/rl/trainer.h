@@ -1,6 +1,8 @@
 // The GAIL-PPO training loop: rollouts on a VecEnv, reward mixing r = Σ w_i r_i (task terms from the environment,
 // "disc" from the discriminator), discriminator updates before or after relabelling, PPO updates, an SB3-style log
-// row per iteration, progress through a callback, and a complete snapshot for checkpoint/resume. File-free: io/
+// row per iteration (rollout/ep_rew_mean: the episode return of the reward optimised, Σ w_i r_i before any
+// normalisation; rollout/ep_env_rew_mean: of the environment's own reward; rollout/r_<term>, rollout/r_disc: each
+// term's mean per step), progress through a callback, and a complete snapshot for checkpoint/resume. File-free: io/
 // writes the snapshot and the log. A training stage is, in outline:
 //   rl::TrainerOptions opt = rl::make_trainer_options(config.at("training"));        // rl/config.h
 //   rl::VecEnv venv(make_envs(n), derive_seed(seed, "envs"), 2);                       // env/ implements rl::Env
@@ -183,9 +185,10 @@ class Trainer {
 
   std::int64_t iteration_ = 0, steps_ = 0, gradient_steps_ = 0, episodes_done_ = 0;
   double elapsed_s_ = 0, last_steps_per_s_ = 0, mixed_reward_mean_ = 0;
-  std::vector<double> ep_return_;
+  std::vector<double> ep_return_;      // the environment's own reward, per env (rollout/ep_env_rew_mean)
+  std::vector<double> ep_opt_return_;  // the reward optimised (the mixed, unnormalised r), per env
   std::vector<std::int64_t> ep_length_;
-  std::deque<double> window_returns_, window_lengths_;
+  std::deque<double> window_returns_, window_lengths_, window_opt_returns_;
   LogRow row_;
 };
 

@@ -88,13 +88,14 @@ struct SimOptions {
   /// 96–102x, 2.6e-3, 11.43 m (h = 2.5e-3: 193x, 6.9e-3, 11.50 m); kSymplecticEuler at
   /// h = 2.5e-4 36x, 3.4e-3 (falls at h >= 4.17e-4: the stance foot's friction mode,
   /// |λ| up to 9,600/s, bounds the explicit step at 2/|λ| ≈ 2e-4 s); RungeKutta3 1e-3 is exact
-  /// (5e-6) but 12x.
-  IntegratorKind integrator = IntegratorKind::kSemiExplicitEuler2;
+  /// (5e-6) but 12x. Default: kSemiImplicitEuler at h = 1e-3 (issue 12), the scheme the committed
+  /// gains (data/params) are tuned under.
+  IntegratorKind integrator = IntegratorKind::kSemiImplicitEuler;
   double accuracy = 1e-3;  ///< relative accuracy of error-controlled integrators [-].
   double max_step = 5e-3;  ///< largest step of error-controlled integrators [s] (≤ control_step).
-  double fixed_step = 2e-4;  ///< step of the fixed-step schemes (kSemiExplicitEuler,
+  double fixed_step = 1e-3;  ///< step of the fixed-step schemes (kSemiExplicitEuler,
                              ///< kSymplecticEuler, kSemiImplicitEuler) [s]; a whole fraction of
-                             ///< control_step.
+                             ///< control_step. The explicit ones need <= 2.5e-4 (see integrator).
   double control_step =
       0.005;  ///< controls are held for this long per step() [s] (SCONE fixed_control_step_size).
   bool muscles =

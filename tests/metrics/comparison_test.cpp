@@ -226,13 +226,24 @@ TEST(Comparison, TimeWindowAndInvalidResults) {
   ASSERT_TRUE(t.valid);
   EXPECT_EQ(t.pairs, 201);
   EXPECT_NEAR(t.mse, 0.0, 1e-20);
+  /* no complete stride: its rows are compared with the mean cycle tiled at the healthy stride duration, never
+   * left out (weight: 1 s of rows = 1 s / T strides of cycle_points) */
   const Comparison c = compare_to_reference(ref, shorter, Alignment::kGaitCycle);
-  EXPECT_FALSE(c.valid);
-  EXPECT_TRUE(std::isnan(c.mse));
-  EXPECT_TRUE(std::isnan(c.dissimilarity));
+  ASSERT_TRUE(c.valid);
+  EXPECT_EQ(c.strides, 0);
+  EXPECT_NEAR(c.pairs, 101 * 201 * s.dt / ref.stride_duration, 1e-6);
+  EXPECT_GT(c.mse, 0.01);  // its phase at the start is not the cycle's 0 %
+  /* an episode with no sample after skip_initial cannot be compared: invalid, left out of the mean and counted */
+  ComparisonOptions skip = options_for(s);
+  skip.skip_initial = 2.0;
+  const Reference ref2 = make_reference({h}, skip);
+  const Comparison e = compare_to_reference(ref2, shorter, Alignment::kGaitCycle);
+  EXPECT_FALSE(e.valid);
+  EXPECT_TRUE(std::isnan(e.mse));
+  EXPECT_TRUE(std::isnan(e.dissimilarity));
   /* mean ± SD over rollouts leaves the invalid one out and counts it */
   const ConditionComparison cond = compare_condition(
-      ref, {offset_angles(h, 0.1), offset_angles(h, 0.2), shorter}, Alignment::kGaitCycle);
+      ref2, {offset_angles(h, 0.1), offset_angles(h, 0.2), shorter}, Alignment::kGaitCycle);
   ASSERT_EQ(cond.rollouts.size(), 3u);
   ASSERT_EQ(cond.summary[0].name, "mse");
   EXPECT_EQ(cond.summary[0].units, "rad2");
@@ -242,6 +253,68 @@ TEST(Comparison, TimeWindowAndInvalidResults) {
   EXPECT_NEAR(cond.summary[0].stat.sd, 7 * (0.04 - 0.01) / std::sqrt(2.0), 1e-12);
   EXPECT_EQ(cond.summary[1].name, "mae");
   EXPECT_NEAR(cond.summary[1].stat.mean, 7 * 0.15, 1e-12);
+}
+
+/* the walker truncated at `t_fall` (what a fall leaves), marked as fallen */
+Trajectory fallen_at(const WalkerSpec& s, double t_fall, double offset) {
+  WalkerSpec f = s;
+  f.duration = t_fall;
+  Trajectory t = offset_angles(make_walker(f), offset);
+  t.fell = true;
+  t.duration = t_fall;
+  return t;
+}
+
+TEST(Comparison, FallHeldToTheWindowScoresWorseThanWalkingOnInEveryAlignment) {
+  const WalkerSpec s;
+  ComparisonOptions o = options_for(s);
+  o.window = s.duration;
+  o.skip_initial = 0.5;
+  const Reference ref = make_reference({make_walker(s)}, o);
+  ASSERT_GT(ref.stride_duration, 1.0);
+  EXPECT_NEAR(ref.stride_duration, s.period, 1e-2);
+  const Trajectory walking = offset_angles(make_walker(s), 0.05);  // a little off the healthy gait
+  for (double t_fall : {0.3, 1.7, 3.9}) {  // before skip_initial, after one stride, late
+    const Trajectory fell = fallen_at(s, t_fall, 0.05);
+    for (Alignment a : kAllAlignments) {
+      const Comparison w = compare_to_reference(ref, walking, a);
+      const Comparison f = compare_to_reference(ref, fell, a);
+      ASSERT_TRUE(w.valid) << to_string(a);
+      ASSERT_TRUE(f.valid) << to_string(a) << " fall at " << t_fall;  // never dropped
+      EXPECT_GT(f.mse, w.mse) << to_string(a) << " fall at " << t_fall;
+      EXPECT_GT(f.mae, w.mae) << to_string(a) << " fall at " << t_fall;
+      EXPECT_GT(f.dissimilarity, w.dissimilarity) << to_string(a) << " fall at " << t_fall;
+      EXPECT_NEAR(f.held_time, s.duration - std::max(t_fall, o.skip_initial), 0.01) << to_string(a);
+      EXPECT_EQ(w.held_time, 0.0);
+    }
+    /* time alignment compares every rollout over the same window */
+    EXPECT_NEAR(compare_to_reference(ref, fell, Alignment::kTime).pairs,
+                compare_to_reference(ref, walking, Alignment::kTime).pairs, 1.0);
+  }
+  /* the earlier the fall, the worse (time alignment: more of the window held) */
+  const double early = compare_to_reference(ref, fallen_at(s, 1.7, 0.05), Alignment::kTime).mse;
+  const double late = compare_to_reference(ref, fallen_at(s, 3.9, 0.05), Alignment::kTime).mse;
+  EXPECT_GT(early, late);
+}
+
+TEST(Comparison, WindowCutsLongerEpisodesAndHoldsTheLastSample) {
+  /* an episode longer than the window is compared only up to it; a held episode's held rows equal its
+   * last recorded sample, so a rollout that stops exactly in the healthy pose at rest would score the
+   * difference of that pose from the gait */
+  WalkerSpec s, longer = s;
+  longer.duration = 2 * s.duration;
+  ComparisonOptions o = options_for(s);
+  o.window = s.duration;
+  const Reference ref = make_reference({make_walker(s)}, o);
+  const Comparison c = compare_to_reference(ref, make_walker(longer), Alignment::kTime);
+  EXPECT_NEAR(c.mse, 0.0, 1e-20);
+  EXPECT_NEAR(c.pairs, static_cast<double>(make_walker(s).samples()), 1.0);
+  EXPECT_EQ(c.held_time, 0.0);
+  /* a condition's summary has no missing rollout when one falls */
+  const ConditionComparison cond =
+      compare_condition(ref, {make_walker(s), fallen_at(s, 0.2, 0.0)}, Alignment::kGaitCycle);
+  EXPECT_EQ(cond.summary[0].stat.n, 2);
+  EXPECT_EQ(cond.summary[0].stat.missing, 0);
 }
 
 TEST(Comparison, SkipInitialDropsTheStart) {

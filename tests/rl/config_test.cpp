@@ -18,7 +18,7 @@ ppo: {learning_rate: 1e-4, n_steps: 1024, clip_range_vf: 0.2, target_kl: 0.02, m
 gail:
   enabled: true
   loop_order: policy_first
-  discriminator: {use_next_observation: true, hidden: [64, 64], penalty: r1, penalty_weight: 5, batch_size: 256}
+  discriminator: {input: transition, hidden: [64, 64], penalty: r1, penalty_weight: 5, batch_size: 256}
 reward_weights: {velocity: 10, grf: -3, limit: -0.1, disc: 10}
 )", "t.yaml");
   const TrainerOptions o = make_trainer_options(n);
@@ -35,7 +35,7 @@ reward_weights: {velocity: 10, grf: -3, limit: -0.1, disc: 10}
   EXPECT_TRUE(o.ppo.anneal_lr);
   EXPECT_EQ(o.gail.loop_order, LoopOrder::kPolicyFirst);
   EXPECT_EQ(o.gail.discriminator.penalty, GradientPenalty::kR1);
-  EXPECT_TRUE(o.gail.discriminator.use_next_observation);
+  EXPECT_EQ(o.gail.discriminator.input, DiscriminatorInput::kTransition);
   EXPECT_EQ(o.gail.discriminator.batch_size, 256);
   EXPECT_DOUBLE_EQ(o.reward_weights.at("grf"), -3.0);
   EXPECT_DOUBLE_EQ(o.reward_weights.at("disc"), 10.0);

@@ -97,9 +97,9 @@ TEST(Discriminator, RewardIsMinusLogOneMinusD) {
   EXPECT_NEAR(r[1], std::log(2.0), 1e-7);
 }
 
-TEST(Discriminator, NextObservationInputConcatenatesNormalisedHalves) {
+TEST(Discriminator, TransitionInputConcatenatesNormalisedHalves) {
   DiscriminatorOptions o;
-  o.use_next_observation = true;
+  o.input = DiscriminatorInput::kTransition;
   Discriminator<float> disc(2, o);
   EXPECT_EQ(disc.input_size(), 4);
   RunningNormalizer nz(2);
@@ -113,6 +113,32 @@ TEST(Discriminator, NextObservationInputConcatenatesNormalisedHalves) {
   EXPECT_NEAR(in(1, 0), 0.0f, 1e-6);
   EXPECT_NEAR(in(2, 0), 0.0f, 1e-6);
   EXPECT_NEAR(in(3, 0), 3.0f, 1e-6);
+}
+
+TEST(Discriminator, DefaultScoresTheNextStateSoTheRewardDependsOnTheAction) {
+  /* the same s_t, two actions leading to different s_{t+1}: D(s') rewards them differently, D(s) cannot */
+  DiscriminatorOptions o;
+  EXPECT_EQ(o.input, DiscriminatorInput::kNextState);
+  Discriminator<float> next(2, o);
+  EXPECT_EQ(next.input_size(), 2);
+  o.input = DiscriminatorInput::kState;
+  Discriminator<float> state(2, o);
+  Rng rng(3);
+  Eigen::VectorXf p(next.num_params());
+  next.init(p.data(), rng);
+  RunningNormalizer nz(2);
+  Md s(2, 2), sn(2, 2);
+  s << 0.2, 0.2, -0.1, -0.1;  // one state, twice
+  sn << 1.5, -1.5, 0.5, -0.7;  // where two different actions led
+  Eigen::MatrixXf in_next, in_state;
+  next.make_input(nz, s, sn, in_next);
+  state.make_input(nz, s, sn, in_state);
+  Discriminator<float>::Workspace ws;
+  const Eigen::VectorXd r_next = next.reward(p.data(), in_next, ws);
+  const Eigen::VectorXd r_state = state.reward(p.data(), in_state, ws);
+  EXPECT_GT(std::abs(r_next[0] - r_next[1]), 1e-4);
+  EXPECT_EQ(r_state[0], r_state[1]);
+  EXPECT_NEAR(in_next(0, 0), 1.5f, 1e-6);  // unit normaliser: the next state itself
 }
 
 TEST(UpdateDiscriminator, SeparatesDistinctDistributions) {

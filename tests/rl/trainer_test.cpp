@@ -103,7 +103,7 @@ struct GailCase {
   GradientPenalty penalty;
   double lambda;
   LoopOrder order = LoopOrder::kDiscriminatorFirst;
-  bool next_observation = false;  // D(s, s′)
+  DiscriminatorInput input = DiscriminatorInput::kState;
 };
 
 class GailToy : public ::testing::TestWithParam<GailCase> {};
@@ -124,7 +124,7 @@ TEST_P(GailToy, PureDiscriminatorRewardImitatesScriptedExpert) {
   o.gail.discriminator.penalty = GetParam().penalty;
   o.gail.discriminator.penalty_weight = GetParam().lambda;
   o.gail.loop_order = GetParam().order;
-  o.gail.discriminator.use_next_observation = GetParam().next_observation;
+  o.gail.discriminator.input = GetParam().input;
   o.reward_weights = {{"disc", 1.0}};
   Trainer tr(o, venv, &ex);
   Eigen::MatrixXd e_states, l_states;
@@ -154,11 +154,14 @@ TEST_P(GailToy, PureDiscriminatorRewardImitatesScriptedExpert) {
 
 INSTANTIATE_TEST_SUITE_P(Penalties, GailToy,
                          ::testing::Values(GailCase{GradientPenalty::kWganGp, 10.0}, GailCase{GradientPenalty::kR1, 1.0},
-                                           GailCase{GradientPenalty::kWganGp, 10.0, LoopOrder::kPolicyFirst, true}),
+                                           GailCase{GradientPenalty::kWganGp, 10.0, LoopOrder::kPolicyFirst,
+                                                    DiscriminatorInput::kTransition},
+                                           GailCase{GradientPenalty::kWganGp, 10.0, LoopOrder::kDiscriminatorFirst,
+                                                    DiscriminatorInput::kNextState}),
                          [](const auto& info) {
                            std::string n = info.param.penalty == GradientPenalty::kR1 ? "r1" : "wgan_gp";
                            if (info.param.order == LoopOrder::kPolicyFirst) n += "_policy_first";
-                           if (info.param.next_observation) n += "_next_obs";
+                           if (info.param.input != DiscriminatorInput::kState) n += std::string("_") + to_string(info.param.input);
                            return n;
                          });
 
@@ -176,7 +179,7 @@ TrainerOptions resume_options(LoopOrder order) {
   o.gail.enabled = true;
   o.gail.loop_order = order;
   o.gail.discriminator.hidden = {8, 8};
-  o.gail.discriminator.use_next_observation = true;
+  o.gail.discriminator.input = DiscriminatorInput::kTransition;
   o.gail.discriminator.batch_size = 16;
   o.gail.warmup_iterations = 2;
   o.gail.warmup_updates = 4;
@@ -344,6 +347,31 @@ TEST(Trainer, RewardMixingUsesNamedTermsAndRejectsUnknownOnes) {
   EXPECT_THROW((void)Trainer(o, env), InputError);
   o.reward_weights = {{"disc", 1.0}};  // GAIL not enabled
   EXPECT_THROW((void)Trainer(o, env), InputError);
+}
+
+TEST(Trainer, EpisodeReturnIsTheRewardOptimisedNotTheEnvironmentsOwn) {
+  /* weights 3·distance + 3·crash: rollout/ep_rew_mean is 3 × the episode sums of those terms, while
+   * rollout/ep_env_rew_mean keeps the environment's own reward (distance + crash with no effort weight) */
+  PointMassOptions pm;
+  pm.horizon = 16;  // episodes end inside each 32-step rollout
+  pm.effort_weight = 0.0;  // then the env's own reward is the distance term alone
+  VecEnv env(point_masses(2, pm), 5, 1);
+  TrainerOptions o = small_options();
+  o.ppo.n_steps = 32;
+  o.ppo.minibatch_size = 32;
+  o.total_steps = 4 * 64;
+  o.reward_weights = {{"distance", 3.0}, {"crash", 3.0}};
+  Trainer tr(o, env);
+  int rows = 0;
+  tr.train([&](const Progress&, const LogRow& row) {
+    const double opt = row.at("rollout/ep_rew_mean"), own = row.at("rollout/ep_env_rew_mean");
+    EXPECT_TRUE(std::isfinite(opt));
+    EXPECT_LT(own, 0.0);
+    EXPECT_NEAR(opt, 3.0 * own, 1e-9 * std::abs(own));
+    ++rows;
+    return true;
+  });
+  EXPECT_EQ(rows, 4);
 }
 
 TEST(Trainer, LogHasSb3StyleColumnsAndProgressLineHasEta) {

@@ -684,8 +684,19 @@ TEST(SimStep, ControlStepsAdvanceExactly) {
     EXPECT_DOUBLE_EQ(d.time(), 0.005 * k);
     EXPECT_DOUBLE_EQ(d.outputs().time, 0.005 * k);
   }
-  EXPECT_GT(d.num_steps(), 0);
-  EXPECT_GT(d.num_evaluations(), d.num_steps());
+  /* the default fixed-step scheme: 5 steps of 1 ms per control step, one realization each */
+  EXPECT_EQ(d.num_steps(), 50);
+  EXPECT_EQ(d.num_evaluations(), d.num_steps());
+  /* an error-controlled scheme evaluates more often than it steps */
+  exo::sim::SimOptions o;
+  o.integrator = exo::sim::IntegratorKind::kSemiExplicitEuler2;
+  exo::sim::Model m2(spec, o);
+  exo::sim::SimData d2(m2);
+  ASSERT_EQ(exo::sim::reset(d2, exo::sim::make_pose(spec, spec.initial_states.front())), exo::sim::SimStatus::kOk);
+  for (int k = 1; k <= 10; ++k) ASSERT_EQ(exo::sim::step(d2, u, cmd), exo::sim::SimStatus::kOk);
+  EXPECT_DOUBLE_EQ(d2.time(), 0.05);
+  EXPECT_GT(d2.num_steps(), 0);
+  EXPECT_GT(d2.num_evaluations(), d2.num_steps());
 }
 
 TEST(SimStep, NanInputIsDetectedAtItsStepAndNeverReset) {

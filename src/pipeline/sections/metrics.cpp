@@ -8,6 +8,10 @@ Rule metrics_section() {
   r.add("skip_initial",
         Rule::number("seconds dropped at the start of every episode (the reflex gait's start transient)", "s", 0,
                      3600));
+  r.add("window",
+        Rule::number("the fixed comparison window's end (every rollout compared over [skip_initial, window]; one that "
+                     "fell held to it); absent or 0: the evaluation's episode duration",
+                     "s", 0, 3600));
   r.add("table_alignment", Rule::one_of("the alignment whose values fill Table 1 (all three are computed)",
                                         {"time", "gait_cycle", "dtw"}));
   r.add("grf_normalisation", Rule::one_of("scaling of the ground-contact-force term of the dissimilarity",

@@ -12,11 +12,11 @@ Rule model_section() {
       "measured in bench/sim_speed). Reflex gains are tuned under one scheme: change it, retune");
   sim.add(
       "integrator",
-      Rule::one_of("semi_explicit_euler2 (default: error-controlled, accurate), "
-                   "semi_implicit_euler (our fixed-step loop, implicit in the contact and limit "
-                   "damping: about 100x real time at 1e-3 s with the committed gains), "
-                   "symplectic_euler (our explicit fixed-step loop, stable below about 4e-4 s; "
-                   "tune the gains under it), semi_explicit_euler (Simbody's fixed step), "
+      Rule::one_of("semi_implicit_euler (default: our fixed-step loop, implicit in the contact "
+                   "and limit damping, about 100x real time at the default 1e-3 s; the committed "
+                   "gains are tuned under it), semi_explicit_euler2 (error-controlled, accurate, "
+                   "about 15x), symplectic_euler (our explicit fixed-step loop, stable below about "
+                   "4e-4 s: set fixed_step), semi_explicit_euler (Simbody's fixed step), "
                    "runge_kutta3, runge_kutta_merson",
                    {"semi_explicit_euler2", "semi_implicit_euler", "symplectic_euler",
                     "semi_explicit_euler", "runge_kutta3", "runge_kutta_merson"}));
@@ -25,8 +25,8 @@ Rule model_section() {
   sim.add("max_step",
           Rule::number("largest step of the error-controlled integrators", "s", 1e-7, 1));
   sim.add("fixed_step",
-          Rule::number("step of the fixed-step integrators; a whole fraction of the 5 ms "
-                       "control step",
+          Rule::number("step of the fixed-step integrators (default 1e-3); a whole fraction of "
+                       "the 5 ms control step",
                        "s", 1e-7, 0.005));
   r.add("simulation", sim);
   return r;

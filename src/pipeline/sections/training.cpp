@@ -46,7 +46,9 @@ Rule trainer_rule() {
   o.add("max_grad_norm", Rule::number("global gradient-norm clip", "1", 0, 1e6));
   o.add("adam_eps", Rule::number("Adam epsilon", "1", 0, 1, true));
   Rule d = Rule::map("the GAIL discriminator");
-  d.add("use_next_observation", Rule::boolean("D(s, s') instead of D(s)"));
+  d.add("input", Rule::one_of("what D scores: next_state D(s') (default; the reward depends on the action), "
+                               "state D(s) (the paper's literal reading), transition D(s, s')",
+                               {"next_state", "state", "transition"}));
   d.add("hidden", int_list("hidden widths (paper: 64, 64)"));
   d.add("activation", Rule::one_of("hidden nonlinearity", {"tanh", "relu"}));
   d.add("penalty", Rule::one_of("gradient penalty", {"wgan_gp", "r1", "none"}));
@@ -85,6 +87,8 @@ Rule training_section() {
   t.add("reward_configs",
         Rule::map_of("named reward weights by term (velocity, grf, limit, sim_failure, disc)",
                      Rule::map_of("weight per reward term", Rule::number("weight of the term", "1"))));
+  t.add("seed", Rule::integer("training seed N (networks, actions, minibatches, discriminator, environments): "
+                             "derived from the stage seed and N; absent: the stage seed itself", 0, 1e9));
   t.add("envs", Rule::integer("parallel environments", 1, 4096));
   t.add("env_threads", Rule::integer("threads stepping the environments; 0: all cores", 0, 1024));
   t.add("checkpoint_every", Rule::integer("iterations between checkpoints (resume points); 0: only at the end", 0,

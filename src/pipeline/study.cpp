@@ -1,0 +1,109 @@
+#include "pipeline/study.h"
+
+#include <chrono>
+#include <cstdio>
+
+#include "core/error.h"
+
+namespace exo::pipeline {
+
+namespace {
+
+/* a value as a folder-name part: letters, digits, '-', '_' and '.' kept, anything else '_' */
+std::string folder_safe(const std::string& s) {
+  std::string o;
+  for (char c : s) {
+    const bool ok = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '-' ||
+                    c == '_' || c == '.';
+    o += ok ? c : '_';
+  }
+  return o;
+}
+
+std::string last_part(const std::string& key) {
+  const auto dot = key.rfind('.');
+  return dot == std::string::npos ? key : key.substr(dot + 1);
+}
+
+std::string format_duration(double s) {
+  char buf[32];
+  const long t = static_cast<long>(s + 0.5);
+  std::snprintf(buf, sizeof buf, "%ld:%02ld:%02ld", t / 3600, (t / 60) % 60, t % 60);
+  return buf;
+}
+
+}  // namespace
+
+Study make_study(const PipelineConfig& config) {
+  Study study;
+  const Node* s = config.root.find("study");
+  if (s == nullptr || s->is_null()) return study;
+  study.seed_key = s->get_string("seed_key", study.seed_key);
+  const Node* grid = s->find("grid");
+  if (grid == nullptr || grid->entries().empty()) return study;
+  std::vector<std::pair<std::string, std::vector<std::string>>> axes;
+  for (const auto& e : grid->entries()) {
+    std::vector<std::string> values = e.value.as_string_vector();
+    if (values.empty()) e.value.fail("expected at least one value");
+    axes.emplace_back(e.key, values);
+  }
+  /* the combinations, the first axis varying slowest */
+  std::vector<std::size_t> idx(axes.size(), 0);
+  for (;;) {
+    StudyVariant v;
+    for (std::size_t a = 0; a < axes.size(); ++a) {
+      const std::string& value = axes[a].second[idx[a]];
+      v.values.emplace_back(axes[a].first, value);
+      v.sets.push_back(axes[a].first + "=" + value);
+      v.name += (v.name.empty() ? "" : "_") + folder_safe(last_part(axes[a].first)) + "-" + folder_safe(value);
+    }
+    v.runs_root = config.runs_dir + "/variants/" + v.name;
+    v.reports_root = config.reports_dir + "/variants/" + v.name;
+    study.variants.push_back(std::move(v));
+    std::size_t a = axes.size();
+    while (a > 0) {
+      --a;
+      if (++idx[a] < axes[a].second.size()) break;
+      idx[a] = 0;
+      if (a == 0) return study;
+    }
+    if (axes.empty()) return study;
+  }
+}
+
+PipelineConfig load_variant(const LoadOptions& options, const StudyVariant& variant) {
+  LoadOptions l = options;
+  for (const std::string& s : variant.sets) l.sets.push_back(s);
+  l.runs_root = variant.runs_root;
+  l.reports_root = variant.reports_root;
+  return load_pipeline_config(l);
+}
+
+int run_study(const PipelineConfig& config, const Study& study, const RunOptions& options) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const std::size_t n = study.variants.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    const StudyVariant& v = study.variants[i];
+    const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    std::string eta = "ETA after the first variant";
+    if (i > 0) eta = "ETA " + format_duration(elapsed / static_cast<double>(i) * static_cast<double>(n - i));
+    std::fprintf(options.out, "study %s: variant %zu/%zu %s (elapsed %s, %s)\n", config.profile.c_str(), i + 1, n,
+                 v.name.c_str(), format_duration(elapsed).c_str(), eta.c_str());
+    std::fflush(options.out);
+    RunOptions ro = options;
+    const PipelineConfig vc = load_variant(options.load, v);
+    ro.load = options.load;
+    for (const std::string& s : v.sets) ro.load.sets.push_back(s);
+    ro.load.runs_root = v.runs_root;
+    ro.load.reports_root = v.reports_root;
+    const int rc = run_pipeline(vc, ro);
+    if (rc != 0) {
+      std::fprintf(options.out, "study %s: variant %s failed (exit %d); rerun to resume\n", config.profile.c_str(),
+                   v.name.c_str(), rc);
+      return rc;
+    }
+  }
+  return 0;
+}
+
+}  // namespace exo::pipeline

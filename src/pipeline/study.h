@@ -1,0 +1,45 @@
+// Studies: one profile, many full runs. A `study` section names config keys and the values each takes
+// (`study.grid`); every combination is one variant, run as the whole stage graph with those values set (as
+// `--set key=value`) in its own run folder, <runs_dir>/variants/<variant>/, reports in
+// <reports_dir>/variants/<variant>/. `study.seed_key` (default training.seed) marks the replicate key: results
+// are summarised as mean ± SD over its values for each combination of the others (report/study.h). Stages whose
+// config does not depend on a varied key still run once per variant (their own run folder); a rerun skips
+// every up-to-date stage, so an interrupted study resumes where it stopped.
+#pragma once
+
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "pipeline/config.h"
+#include "pipeline/runner.h"
+
+namespace exo::pipeline {
+
+/// One variant of a study.
+struct StudyVariant {
+  std::string name;                                         ///< "reward-gail_seed-1": folder-safe.
+  std::vector<std::pair<std::string, std::string>> values;  ///< (config key, value as written), grid order.
+  std::vector<std::string> sets;                            ///< "key=value" overrides.
+  std::string runs_root;                                    ///< LoadOptions::runs_root of the variant.
+  std::string reports_root;                                 ///< LoadOptions::reports_root of the variant.
+};
+
+/// The study of a resolved config.
+struct Study {
+  std::vector<StudyVariant> variants;  ///< every combination, the first grid key varying slowest.
+  std::string seed_key = "training.seed";  ///< the replicate key.
+  bool empty() const { return variants.empty(); }
+};
+
+/// The config's study (empty without a `study` section). Throws InputError for an empty value list.
+Study make_study(const PipelineConfig& config);
+
+/// The resolved config of one variant (`options` with the variant's sets, runs and reports roots).
+PipelineConfig load_variant(const LoadOptions& options, const StudyVariant& variant);
+
+/// Runs every variant's stage graph in order (run_pipeline with `options`, progress and ETA on options.out);
+/// stops at the first variant that fails. Returns run_pipeline's exit code (0: all ran).
+int run_study(const PipelineConfig& config, const Study& study, const RunOptions& options);
+
+}  // namespace exo::pipeline
