@@ -260,3 +260,23 @@ profiles:
       grid:
         training.reward: [gail, gail_task]
         training.seed: [1, 2, 3]
+  # Issue 12 §3, measured: one global gradient clip (SB3, the paper: the default) against the actor's and the
+  # critic's gradients clipped separately and against return normalisation (SB3 norm_reward), 2 × 2, gail_task,
+  # training seed 1 at the seeds profile's medium budget: `exo-pipeline run --profile ablation`
+  # (reports/ablation/study.md; results in README, "Exoskeleton training and evaluation").
+  ablation:
+    tuning:
+      healthy: {start: data/params/healthy_tuned.par, reuse: true}
+      patient: {start: data/params/patient_tuned.par, reuse: true}
+    training:
+      reward: gail_task
+      seed: 1
+      checkpoint_every: 5
+      trainer:
+        total_steps: 2000000
+        ppo: {n_steps: 1024, n_epochs: 5, minibatch_size: 512}
+    study:
+      grid:
+        training.trainer.ppo.clip_per_network: [false, true]
+        training.trainer.normalize_rewards: [false, true]
+      seed_key: training.seed

@@ -98,7 +98,7 @@ TrainerOptions make_trainer_options(const Node& node) {
   if (const Node* p = node.find("ppo")) {
     only_keys(*p, {"learning_rate", "anneal_lr", "n_steps", "n_epochs", "minibatch_size", "gamma", "gae_lambda",
                    "clip_range", "clip_range_vf", "ent_coef", "vf_coef", "target_kl", "normalize_advantage",
-                   "max_grad_norm", "adam_eps"});
+                   "max_grad_norm", "clip_per_network", "adam_eps"});
     PpoOptions& q = o.ppo;
     read(*p, "learning_rate", q.learning_rate);
     read(*p, "anneal_lr", q.anneal_lr);
@@ -114,6 +114,7 @@ TrainerOptions make_trainer_options(const Node& node) {
     read(*p, "target_kl", q.target_kl);
     read(*p, "normalize_advantage", q.normalize_advantage);
     read(*p, "max_grad_norm", q.adam.max_grad_norm);
+    read(*p, "clip_per_network", q.clip_per_network);
     read(*p, "adam_eps", q.adam.eps);
     check(*p, q.validate());
   }

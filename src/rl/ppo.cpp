@@ -175,7 +175,7 @@ PpoStats update_ppo(const ActorCritic<float>& policy, Eigen::VectorXf& params, A
   std::vector<int> perm(n);
   Eigen::VectorXf adv_mb(mbs);
   Eigen::VectorXf total_grad(params.size());
-  std::vector<double> partial_sq(workers);
+  std::vector<double> partial_sq(workers), partial_sq_actor(workers, 0.0), partial_sq_critic(workers, 0.0);
   for (int epoch = 0; epoch < o.n_epochs && !stats.stopped_early; ++epoch) {
     ++stats.epochs;
     std::iota(perm.begin(), perm.end(), 0);
@@ -235,21 +235,36 @@ PpoStats update_ppo(const ActorCritic<float>& policy, Eigen::VectorXf& params, A
         return std::pair<int, int>(static_cast<int>(static_cast<long>(np) * w / workers),
                                    static_cast<int>(static_cast<long>(np) * (w + 1) / workers));
       };
+      /* the actor's parameters (with log σ) are [0, co), the critic's [co, np) */
+      const int co = policy.critic_offset();
       pool.run(workers, [&](int w) {
         const auto [lo, hi] = range(w);
         auto seg = total_grad.segment(lo, hi - lo);
         seg = ws.grads[0].segment(lo, hi - lo);
         for (int v = 1; v < workers; ++v) seg += ws.grads[v].segment(lo, hi - lo);
         partial_sq[w] = static_cast<double>(seg.squaredNorm());
+        if (o.clip_per_network) {
+          const int mid = std::clamp(co, lo, hi);
+          partial_sq_actor[w] = static_cast<double>(total_grad.segment(lo, mid - lo).squaredNorm());
+          partial_sq_critic[w] = static_cast<double>(total_grad.segment(mid, hi - mid).squaredNorm());
+        }
       });
-      double sq = 0;
-      for (int w = 0; w < workers; ++w) sq += partial_sq[w];
-      const double norm = std::sqrt(sq);
+      double sq = 0, sq_actor = 0, sq_critic = 0;
+      for (int w = 0; w < workers; ++w) {
+        sq += partial_sq[w];
+        sq_actor += partial_sq_actor[w];
+        sq_critic += partial_sq_critic[w];
+      }
+      const double norm = std::sqrt(sq);  // logged as train/grad_norm either way
+      const double norm_actor = o.clip_per_network ? std::sqrt(sq_actor) : norm;
+      const double norm_critic = o.clip_per_network ? std::sqrt(sq_critic) : norm;
       if (adam.m.size() != np) adam.reset(np);
       ++adam.t;
       pool.run(workers, [&](int w) {
         const auto [lo, hi] = range(w);
-        update_adam_range<float>(o.adam, lr, norm, adam, params.data(), total_grad.data(), lo, hi);
+        const int mid = std::clamp(co, lo, hi);
+        update_adam_range<float>(o.adam, lr, norm_actor, adam, params.data(), total_grad.data(), lo, mid);
+        update_adam_range<float>(o.adam, lr, norm_critic, adam, params.data(), total_grad.data(), mid, hi);
       });
       stats.grad_norm += norm;
       ++stats.gradient_steps;

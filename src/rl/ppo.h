@@ -33,6 +33,10 @@ struct PpoOptions {
   double target_kl = 0.0;          ///< early stop of the epochs when approx-KL > 1.5·target_kl; ≤ 0 disables.
   bool normalize_advantage = true; ///< per-minibatch advantage standardisation.
   AdamOptions adam{};              ///< Adam (eps 1e-5) with global-norm clipping (max_grad_norm 0.5).
+  /// Clip the actor's (with log σ) and the critic's gradient norms to max_grad_norm separately instead of their
+  /// joint norm: with returns in the thousands the value loss's gradient sets the joint norm, so the one clip
+  /// factor scales the actor's step by the critic's error (SB3 and the paper: one global clip, the default).
+  bool clip_per_network = false;
 
   /// An error message when the options are unusable, else nothing.
   std::optional<std::string> validate() const;

@@ -1,6 +1,7 @@
 // Validation before anything runs: malformed pipeline files and overrides give exit 2 and name
 // `pipeline.yaml:LINE:COL` and the key. Checked through the real exo-pipeline executable.
 #include "pipeline/config.h"
+#include "pipeline/study.h"
 
 #include <gtest/gtest.h>
 
@@ -165,6 +166,32 @@ TEST(Config, ValidLoadsWithProfileAndSet) {
   EXPECT_NE(stage_seed(c, c.stages[0]), stage_seed(c, c.stages[1]));
 }
 
+TEST(Study, GridVariantsInOrderWithTheirOwnRunFolders) {
+  exo::testing::ScratchDir dir;
+  std::ofstream(dir.file("pipeline.yaml"))
+      << kValid << "  grid_run:\n    study:\n      grid:\n        selftest.a.value: [p, q]\n"
+                   "        selftest.b.sleep_s: [0, 0.5, 1]\n      seed_key: selftest.b.sleep_s\n";
+  LoadOptions o;
+  o.config_file = dir.file("pipeline.yaml");
+  o.profile = "grid_run";
+  const PipelineConfig c = load_pipeline_config(o);
+  const Study st = make_study(c);
+  ASSERT_EQ(st.variants.size(), 6u);
+  EXPECT_EQ(st.seed_key, "selftest.b.sleep_s");
+  EXPECT_EQ(st.variants[0].name, "value-p_sleep_s-0");
+  EXPECT_EQ(st.variants[1].name, "value-p_sleep_s-0.5");
+  EXPECT_EQ(st.variants[3].name, "value-q_sleep_s-0");  // the first key varies slowest
+  EXPECT_EQ(st.variants[3].sets, (std::vector<std::string>{"selftest.a.value=q", "selftest.b.sleep_s=0"}));
+  EXPECT_EQ(st.variants[5].runs_root, c.runs_dir + "/variants/value-q_sleep_s-1");
+  const PipelineConfig v = load_variant(o, st.variants[4]);
+  EXPECT_EQ(v.root.find_path("selftest.a.value")->as_string(), "q");
+  EXPECT_DOUBLE_EQ(v.root.find_path("selftest.b.sleep_s")->as_double(), 0.5);
+  EXPECT_EQ(v.runs_dir, c.runs_dir + "/variants/value-q_sleep_s-0.5/grid_run");
+  /* no study section: no variants */
+  o.profile = "quick";
+  EXPECT_TRUE(make_study(load_pipeline_config(o)).empty());
+}
+
 TEST(Config, RunOrderFollowsDependenciesNotFileOrder) {
   exo::testing::ScratchDir dir;
   std::ofstream(dir.file("pipeline.yaml"))
@@ -182,7 +209,7 @@ TEST(Config, RunOrderFollowsDependenciesNotFileOrder) {
 TEST(Config, TheProjectPipelineIsValid) {
   LoadOptions o;
   o.config_file = std::string(EXO_SOURCE_DIR) + "/pipeline.yaml";
-  for (const char* profile : {"paper", "quick", "medium"}) {
+  for (const char* profile : {"paper", "quick", "medium", "retune", "seeds", "ablation"}) {
     o.profile = profile;
     EXPECT_NO_THROW(load_pipeline_config(o)) << profile;
   }

@@ -3,6 +3,8 @@
 // index.html, report.h5 readable in h5py with the table, and the report marked stale when its inputs change.
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <fstream>
 
@@ -27,7 +29,7 @@ std::string format_exact(double v) {
   return buf;
 }
 
-void write_rollouts(const std::string& path, double corrected_knee) {
+void write_rollouts(const std::string& path, double corrected_knee, bool with_falls = false) {
   io::H5Writer w(path);
   io::Provenance p;
   p.stage = "synthetic";
@@ -42,12 +44,19 @@ void write_rollouts(const std::string& path, double corrected_knee) {
       s.knee_amp = knee;
       s.speed = 1.2 + 0.01 * i;
       s.body_mass = 74.5314;
+      /* with_falls: healthy episode 1 falls at 3 s, pathological episode 2 at 1.5 s (truncated, fell = true) */
+      const std::string c = name;
+      const bool falls = with_falls && ((c == "healthy" && i == 1) || (c == "pathological" && i == 2));
+      if (falls) s.duration = c == "healthy" ? 3.0 : 1.5;
       Trajectory t = make_walker(s);
       t.seed = i;
+      t.fell = falls;
+      t.duration = s.duration;
       eps.push_back(t);
     }
     io::write_trajectories(w, eps, std::string("/") + name);
   }
+  w.set_attribute("/", "duration", 4.0);
   w.commit();
 }
 
@@ -140,6 +149,63 @@ TEST_F(ReportStage, ReportIsMarkedStaleWhenItsInputsChange) {
   ASSERT_EQ(run().exit_code, 0);
   EXPECT_EQ(io::read_file(dir_.file("reports/paper/index.html")).find("STALE"), std::string::npos);
   EXPECT_FALSE(io::file_exists(dir_.file("reports/paper/STALE.txt")));
+}
+
+TEST_F(ReportStage, FallsAreCountedAndAHealthyFallIsReportedLoudly) {
+  write_rollouts(dir_.file("rollouts.h5"), 0.55, true);
+  auto r = run();
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("healthy rollouts FELL"), std::string::npos) << r.output;
+  const Node m = io::load_yaml_file(dir_.file("data/runs/paper/metrics/metrics.json"));
+  EXPECT_EQ(m.find_path("falls.pathological.falls")->as_int(), 1);
+  EXPECT_EQ(m.find_path("falls.healthy.falls")->as_int(), 1);
+  EXPECT_EQ(m.find_path("falls.corrected.falls")->as_int(), 0);
+  EXPECT_EQ(m.find_path("reference.rollouts")->as_int(), 2);
+  EXPECT_DOUBLE_EQ(m.find_path("window")->as_double(), 4.0);
+  /* the fallen pathological rollout is compared (held to the window), not dropped, in every alignment */
+  for (const char* a : {"time", "gait_cycle", "dtw"}) {
+    EXPECT_EQ(m.find_path(std::string("comparison.") + a + ".pathological.mse.n")->as_int(), 3) << a;
+    EXPECT_EQ(m.find_path(std::string("comparison.") + a + ".pathological.mse.missing")->as_int(), 0) << a;
+  }
+  const std::string md = io::read_file(dir_.file("reports/paper/report.md"));
+  EXPECT_NE(md.find("| pathological | 1/3 |"), std::string::npos) << md;
+  EXPECT_NE(md.find("HEALTHY REFERENCE"), std::string::npos);
+  EXPECT_NE(md.find("another cadence"), std::string::npos) << "the cadence sentence beside Table 1";
+  EXPECT_NE(io::read_file(dir_.file("reports/paper/index.html")).find("reference-warning"), std::string::npos);
+}
+
+TEST(Report, StudySummaryIsMeanAndSdOverSeedsWithFallsSummed) {
+  auto metrics = [](double corrected_mse, int corrected_falls, double speed) {
+    char buf[600];
+    std::snprintf(buf, sizeof buf,
+                  "{falls: {pathological: {falls: 2, rollouts: 10}, corrected: {falls: %d, rollouts: 10}},"
+                  " gait: {corrected: {walking_speed: {mean: %g}, cadence: {mean: 100}}},"
+                  " comparison: {time: {pathological: {mse: {mean: 1.0}}, corrected: {mse: {mean: %g}}},"
+                  " gait_cycle: {corrected: {mse: {mean: 0.1}}}}}",
+                  corrected_falls, speed, corrected_mse);
+    return io::parse_yaml(buf, "m.json");
+  };
+  std::vector<report::StudyRun> runs;
+  runs.push_back({"a1", {{"training.reward", "gail"}, {"training.seed", "1"}}, metrics(0.5, 0, 1.1)});
+  runs.push_back({"a2", {{"training.reward", "gail"}, {"training.seed", "2"}}, metrics(0.7, 1, 1.3)});
+  runs.push_back({"b1", {{"training.reward", "gail_task"}, {"training.seed", "1"}}, metrics(0.2, 3, 1.2)});
+  const Node s = report::summarise_study(runs, "training.seed");
+  const auto& configs = s.at("configurations").items();
+  ASSERT_EQ(configs.size(), 2u);
+  EXPECT_EQ(configs[0].at("name").as_string(), "training.reward=gail");
+  EXPECT_EQ(configs[0].at("seeds").items().size(), 2u);
+  const Node& c = *configs[0].find_path("conditions.corrected");
+  EXPECT_DOUBLE_EQ(c.find_path("time.mse.mean")->as_double(), 0.6);
+  EXPECT_NEAR(c.find_path("time.mse.sd")->as_double(), 0.2 / std::sqrt(2.0), 1e-9);  // 10 digits in JSON
+  EXPECT_EQ(c.find_path("time.mse.n")->as_int(), 2);
+  EXPECT_EQ(c.at("falls").as_int(), 1);
+  EXPECT_EQ(c.at("rollouts").as_int(), 20);
+  EXPECT_DOUBLE_EQ(c.find_path("walking_speed.mean")->as_double(), 1.2);
+  EXPECT_EQ(configs[0].find_path("conditions.pathological.falls")->as_int(), 4);
+  EXPECT_EQ(configs[1].find_path("conditions.corrected.time.mse.sd")->as_double(), 0.0);  // one seed
+  const std::string md = report::render_study_markdown(s, "t");
+  EXPECT_NE(md.find("| corrected | 1/20 | 0.6 ± 0.14 |"), std::string::npos) << md;
+  EXPECT_NE(md.find("0.96 ± 0.001"), std::string::npos) << "the paper's values beside ours";
 }
 
 TEST(Report, Table1AndRelativeChange) {

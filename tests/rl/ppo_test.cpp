@@ -210,6 +210,45 @@ TEST(UpdatePpo, ImprovesTheSurrogateAndIsDeterministicPerThreadCount) {
   EXPECT_LT(after, before - 0.05);
 }
 
+TEST(UpdatePpo, PerNetworkClipKeepsTheActorStepIndependentOfTheRewardScale) {
+  /* rewards × 1000: the normalised advantages (so the actor's gradient) stay the same, the critic's gradient grows
+   * 1000-fold. Under one global clip the critic then sets the clip factor of the actor's step; clipped per network
+   * the actor's parameters end where they end at scale 1 */
+  PolicyOptions po;
+  po.observation_size = 1;
+  po.action_size = 1;
+  po.actor_hidden = {16};
+  po.critic_hidden = {16};
+  po.initial_std = 1.0;
+  ActorCritic<float> ac(po);
+  Rng init(3);
+  Eigen::VectorXf p0(ac.num_params());
+  ac.init(p0.data(), init);
+  auto actor_after = [&](double reward_scale, bool per_network) {
+    Rng data_rng(5);
+    RolloutBuffer buf = regression_buffer(data_rng, 512);
+    buf.rewards *= reward_scale;
+    compute_gae(0.99, 0.95, buf);
+    PpoOptions o;
+    o.n_epochs = 4;
+    o.minibatch_size = 64;
+    o.clip_per_network = per_network;
+    Eigen::VectorXf p = p0;
+    AdamState<float> adam;
+    Rng rng(9);
+    WorkerPool pool(2);
+    PpoUpdateWorkspace ws;
+    (void)update_ppo(ac, p, adam, buf, o, 3e-3, rng, pool, ws);
+    return Eigen::VectorXf(p.head(ac.critic_offset()));
+  };
+  const double per_net = (actor_after(1, true) - actor_after(1000, true)).cwiseAbs().maxCoeff();
+  const double global = (actor_after(1, false) - actor_after(1000, false)).cwiseAbs().maxCoeff();
+  const double moved = (actor_after(1, true) - Eigen::VectorXf(p0.head(ac.critic_offset()))).cwiseAbs().maxCoeff();
+  EXPECT_GT(moved, 1e-3);
+  EXPECT_LT(per_net, 1e-3 * moved);
+  EXPECT_GT(global, 10 * per_net);
+}
+
 TEST(UpdatePpo, KlEarlyStopEndsTheEpochs) {
   PolicyOptions po;
   po.observation_size = 1;

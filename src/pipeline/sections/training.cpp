@@ -44,6 +44,8 @@ Rule trainer_rule() {
   o.add("target_kl", Rule::number("early stop when approx-KL > 1.5 × this; <= 0 off", "1", -1, 100));
   o.add("normalize_advantage", Rule::boolean("per-minibatch advantage standardisation"));
   o.add("max_grad_norm", Rule::number("global gradient-norm clip", "1", 0, 1e6));
+  o.add("clip_per_network", Rule::boolean("clip the actor's and the critic's gradient norms to max_grad_norm "
+                                          "separately (default false: one global clip)"));
   o.add("adam_eps", Rule::number("Adam epsilon", "1", 0, 1, true));
   Rule d = Rule::map("the GAIL discriminator");
   d.add("input", Rule::one_of("what D scores: next_state D(s') (default; the reward depends on the action), "
