@@ -280,3 +280,19 @@ profiles:
         training.trainer.ppo.clip_per_network: [false, true]
         training.trainer.normalize_rewards: [false, true]
       seed_key: training.seed
+  # The seeds profile's gail_task with return normalisation (normalize_rewards, the one change the ablation's
+  # single seed favoured), 3 training seeds: `exo-pipeline run --profile norm_seeds` (reports/norm_seeds/study.md).
+  norm_seeds:
+    tuning:
+      healthy: {start: data/params/healthy_tuned.par, reuse: true}
+      patient: {start: data/params/patient_tuned.par, reuse: true}
+    training:
+      reward: gail_task
+      checkpoint_every: 5
+      trainer:
+        total_steps: 2000000
+        normalize_rewards: true
+        ppo: {n_steps: 1024, n_epochs: 5, minibatch_size: 512}
+    study:
+      grid:
+        training.seed: [1, 2, 3]

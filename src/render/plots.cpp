@@ -225,7 +225,7 @@ std::string write_joint_angle_figure(const std::vector<JointCurve>& curves,
 
 std::vector<CurvePanel> default_training_panels() {
   return {
-      {"episode reward (mean)", {"rollout/ep_rew_mean"}, "reward"},
+      {"episode return of the reward optimised (mean)", {"rollout/ep_rew_mean"}, "return"},
       {"episode length (mean)", {"rollout/ep_len_mean"}, "steps"},
       {"discriminator accuracy", {"disc/accuracy_expert", "disc/accuracy_policy"}, "accuracy"},
       {"discriminator loss", {"disc/loss"}, "loss"},

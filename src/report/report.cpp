@@ -422,7 +422,9 @@ std::vector<Table> study_tables(const Node& summary, std::vector<std::string>& t
   for (const Node& c : configs->items()) {
     const std::string name = c.get_string("name", "");
     const Node* conds = c.find("conditions");
-    const double seeds = c.find("seeds") ? static_cast<double>(c.at("seeds").items().size()) : 0;
+    const double n_runs = c.find("runs") ? static_cast<double>(c.at("runs").items().size()) : 0;
+    const bool seeded = c.find("seeds") && !c.at("seeds").items().empty();
+    const std::string over = "mean ± SD over " + fmt(n_runs, "%.0f") + (seeded ? " training seeds" : " runs");
     /* Table 1 (time alignment, the paper's) with falls, speed and cadence */
     Table t;
     t.header = {"condition", "falls", "MSE (ours)", "MSE (paper)", "MAE (ours)", "MAE (paper)",
@@ -442,7 +444,7 @@ std::vector<Table> study_tables(const Node& summary, std::vector<std::string>& t
       row.push_back(format_summary(summary_of(e->find("cadence"))));
       t.rows.push_back(row);
     }
-    titles.push_back(name + ": Table 1 (time alignment), mean ± SD over " + fmt(seeds, "%.0f") + " training seeds");
+    titles.push_back(name + ": Table 1 (time alignment), " + over);
     tables.push_back(t);
     /* every alignment */
     Table a;
@@ -456,7 +458,7 @@ std::vector<Table> study_tables(const Node& summary, std::vector<std::string>& t
           row.push_back(format_summary(summary_of(e->find_path(std::string(al) + "." + m))));
         a.rows.push_back(row);
       }
-    titles.push_back(name + ": every alignment (mean ± SD over training seeds)");
+    titles.push_back(name + ": every alignment (" + over + ")");
     tables.push_back(a);
   }
   return tables;
