@@ -165,6 +165,9 @@ training:
       warmup_updates: 20
       discriminator: {hidden: [64, 64], penalty: wgan_gp, penalty_weight: 10, learning_rate: 0.0001, batch_size: 256,
                       updates_per_iteration: 5}
+    # Kept because it helps (issue 12, measured: gail_task at the medium budget, 3 training seeds, README "GAIL
+    # details"): corrected falls 4/30 → 0/30, time-aligned MSE 1.17 → 0.73 (pathological 0.93). seeds_raw: without.
+    normalize_rewards: true
 
 # The paper's comparison (exo-evaluate): the same seeds for every condition.
 evaluation:
@@ -280,19 +283,19 @@ profiles:
         training.trainer.ppo.clip_per_network: [false, true]
         training.trainer.normalize_rewards: [false, true]
       seed_key: training.seed
-  # The seeds profile's gail_task with return normalisation (normalize_rewards, the one change the ablation's
-  # single seed favoured), 3 training seeds: `exo-pipeline run --profile norm_seeds` (reports/norm_seeds/study.md).
-  norm_seeds:
+  # The seeds study as first measured, before return normalisation became the default (README, "The paper's
+  # configuration and ours"): `exo-pipeline run --profile seeds_raw` (reports/seeds_raw/study.md).
+  seeds_raw:
     tuning:
       healthy: {start: data/params/healthy_tuned.par, reuse: true}
       patient: {start: data/params/patient_tuned.par, reuse: true}
     training:
-      reward: gail_task
       checkpoint_every: 5
       trainer:
         total_steps: 2000000
-        normalize_rewards: true
+        normalize_rewards: false
         ppo: {n_steps: 1024, n_epochs: 5, minibatch_size: 512}
     study:
       grid:
+        training.reward: [gail, gail_task]
         training.seed: [1, 2, 3]

@@ -324,8 +324,10 @@ Node stat_node(const std::vector<double>& v) {
     if (std::isfinite(x)) sum += x, ++n;
   const double mean = n ? sum / n : NAN;
   double ss = 0;
+  bool all_equal = true;  // the same value every seed (healthy, pathological): SD exactly 0, not rounding noise
   for (double x : v)
-    if (std::isfinite(x)) ss += (x - mean) * (x - mean);
+    if (std::isfinite(x)) ss += (x - mean) * (x - mean), all_equal = all_equal && x == v.front();
+  if (all_equal) ss = 0;
   Node s = Node::make_map({}, "");
   s.set("mean", num_node(mean));
   s.set("sd", num_node(n > 1 ? std::sqrt(ss / (n - 1)) : (n == 1 ? 0.0 : NAN)));

@@ -209,7 +209,7 @@ TEST(Config, RunOrderFollowsDependenciesNotFileOrder) {
 TEST(Config, TheProjectPipelineIsValid) {
   LoadOptions o;
   o.config_file = std::string(EXO_SOURCE_DIR) + "/pipeline.yaml";
-  for (const char* profile : {"paper", "quick", "medium", "retune", "seeds", "ablation"}) {
+  for (const char* profile : {"paper", "quick", "medium", "retune", "seeds", "seeds_raw", "ablation"}) {
     o.profile = profile;
     EXPECT_NO_THROW(load_pipeline_config(o)) << profile;
   }
