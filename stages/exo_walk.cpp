@@ -22,7 +22,6 @@
 #include "sim/sim.h"
 #include "stages/cli.h"
 #include "stages/gait_common.h"
-#include "stages/metrics_common.h"
 
 namespace {
 
@@ -145,9 +144,9 @@ int main(int argc, char** argv) {
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
     Node out = Node::make_map({}, "");
-    auto num = stages::json_number;
-    auto str = stages::json_string;
-    auto boolean = [](bool b) { return Node::make_scalar(b ? "true" : "false", false, {}, ""); };
+    auto num = number_node;
+    auto str = string_node;
+    auto boolean = bool_node;
     out.set("subject", str(subject));
     out.set("params", str(params));
     out.set("integrator", str(sim::to_string(model.options().integrator)));

@@ -1,5 +1,7 @@
 #include "core/node.h"
 
+#include <cstdio>
+
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
@@ -246,6 +248,17 @@ void Node::reroot(const std::string& path) {
   for (Entry& e : entries_) e.value.reroot(join_path(path_, e.key));
   for (std::size_t i = 0; i < items_.size(); ++i) items_[i].reroot(path_ + "[" + std::to_string(i) + "]");
 }
+
+Node number_node(double v) {
+  if (!std::isfinite(v)) return Node::make_null({}, "");
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%.10g", v);
+  return Node::make_scalar(buf, false, {}, "");
+}
+
+Node string_node(const std::string& s) { return Node::make_scalar(s, true, {}, ""); }
+
+Node bool_node(bool v) { return Node::make_scalar(v ? "true" : "false", false, {}, ""); }
 
 std::string json_quote(std::string_view s) {
   std::string out = "\"";

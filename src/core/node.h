@@ -112,6 +112,12 @@ struct Node::Entry {
 /// `indent` < 0 gives one line.
 std::string to_json(const Node& node, int indent = -1);
 
+/// Generated-tree leaves (empty marks), for trees emitted with to_json: a number with 10 significant digits
+/// (null for NaN/inf), a quoted string, true/false.
+Node number_node(double v);
+Node string_node(const std::string& s);
+Node bool_node(bool v);
+
 /// Quotes a string as a JSON string literal (UTF-8 passes through; control characters escaped).
 std::string json_quote(std::string_view s);
 

@@ -12,7 +12,7 @@ namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-/* rows [first, first + n) of a matrix, every row of which is `src`'s row min(i, last) for i ≥ rows */
+/* `m` extended to `total` rows, every added row a copy of its last row (the state held) */
 RowMatrix extend_held(const RowMatrix& m, Eigen::Index total) {
   RowMatrix out(total, m.cols());
   const Eigen::Index n = m.rows();
@@ -118,15 +118,20 @@ void scale(EpisodeFeatures& f, double k) {
   f.joint *= k, f.full *= k, f.trunk *= k, f.contact *= k;
 }
 
+/* rows [first, first + n) of every group of `e` */
+EpisodeFeatures rows_of(const EpisodeFeatures& e, Eigen::Index first, Eigen::Index n) {
+  EpisodeFeatures r;
+  r.time = e.time.segment(first, n);
+  r.joint = e.joint.middleRows(first, n), r.full = e.full.middleRows(first, n);
+  r.trunk = e.trunk.middleRows(first, n), r.contact = e.contact.middleRows(first, n);
+  return r;
+}
+
 /* the rows of `e` with time <= end (at least the first) */
 EpisodeFeatures head_until(const EpisodeFeatures& e, double end) {
   Eigen::Index n = 1;
   while (n < e.time.size() && e.time[n] <= end) ++n;
-  EpisodeFeatures h;
-  h.time = e.time.head(n);
-  h.joint = e.joint.topRows(n), h.full = e.full.topRows(n), h.trunk = e.trunk.topRows(n);
-  h.contact = e.contact.topRows(n);
-  return h;
+  return rows_of(e, 0, n);
 }
 
 /* error sums over paired rows */
@@ -142,15 +147,6 @@ void add_rows(Sums& s, const EpisodeFeatures& x, const EpisodeFeatures& y,
   s.se_contact += weight * (x.contact - y.contact).squaredNorm();
   s.se_z += weight * ((x.full - y.full).array().rowwise() / sd.array()).square().sum();
   s.rows += weight * static_cast<double>(x.joint.rows());
-}
-
-/* rows [first, first + n) of every group of `e` */
-EpisodeFeatures rows_of(const EpisodeFeatures& e, Eigen::Index first, Eigen::Index n) {
-  EpisodeFeatures r;
-  r.time = e.time.segment(first, n);
-  r.joint = e.joint.middleRows(first, n), r.full = e.full.middleRows(first, n);
-  r.trunk = e.trunk.middleRows(first, n), r.contact = e.contact.middleRows(first, n);
-  return r;
 }
 
 /* kGaitCycle for rows without strides: each row against the reference's mean cycle at phase

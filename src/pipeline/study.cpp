@@ -67,16 +67,19 @@ Study make_study(const PipelineConfig& config) {
       idx[a] = 0;
       if (a == 0) return study;
     }
-    if (axes.empty()) return study;
   }
 }
 
-PipelineConfig load_variant(const LoadOptions& options, const StudyVariant& variant) {
+LoadOptions variant_load_options(const LoadOptions& options, const StudyVariant& variant) {
   LoadOptions l = options;
   for (const std::string& s : variant.sets) l.sets.push_back(s);
   l.runs_root = variant.runs_root;
   l.reports_root = variant.reports_root;
-  return load_pipeline_config(l);
+  return l;
+}
+
+PipelineConfig load_variant(const LoadOptions& options, const StudyVariant& variant) {
+  return load_pipeline_config(variant_load_options(options, variant));
 }
 
 int run_study(const PipelineConfig& config, const Study& study, const RunOptions& options) {
@@ -91,12 +94,8 @@ int run_study(const PipelineConfig& config, const Study& study, const RunOptions
                  v.name.c_str(), format_duration(elapsed).c_str(), eta.c_str());
     std::fflush(options.out);
     RunOptions ro = options;
-    const PipelineConfig vc = load_variant(options.load, v);
-    ro.load = options.load;
-    for (const std::string& s : v.sets) ro.load.sets.push_back(s);
-    ro.load.runs_root = v.runs_root;
-    ro.load.reports_root = v.reports_root;
-    const int rc = run_pipeline(vc, ro);
+    ro.load = variant_load_options(options.load, v);
+    const int rc = run_pipeline(load_pipeline_config(ro.load), ro);
     if (rc != 0) {
       std::fprintf(options.out, "study %s: variant %s failed (exit %d); rerun to resume\n", config.profile.c_str(),
                    v.name.c_str(), rc);

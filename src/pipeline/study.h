@@ -35,7 +35,9 @@ struct Study {
 /// The config's study (empty without a `study` section). Throws InputError for an empty value list.
 Study make_study(const PipelineConfig& config);
 
-/// The resolved config of one variant (`options` with the variant's sets, runs and reports roots).
+/// `options` with the variant's sets, runs and reports roots (what every stage of the variant is given).
+LoadOptions variant_load_options(const LoadOptions& options, const StudyVariant& variant);
+/// The resolved config of one variant: load_pipeline_config(variant_load_options(options, variant)).
 PipelineConfig load_variant(const LoadOptions& options, const StudyVariant& variant);
 
 /// Runs every variant's stage graph in order (run_pipeline with `options`, progress and ETA on options.out);

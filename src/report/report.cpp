@@ -307,15 +307,6 @@ namespace exo::report {
 
 namespace {
 
-Node num_node(double v) {
-  if (!std::isfinite(v)) return Node::make_null({}, "");
-  char buf[40];
-  std::snprintf(buf, sizeof buf, "%.10g", v);
-  return Node::make_scalar(buf, false, {}, "");
-}
-
-Node str_node(const std::string& s) { return Node::make_scalar(s, true, {}, ""); }
-
 /* mean ± sample SD of the finite values */
 Node stat_node(const std::vector<double>& v) {
   double sum = 0;
@@ -329,9 +320,9 @@ Node stat_node(const std::vector<double>& v) {
     if (std::isfinite(x)) ss += (x - mean) * (x - mean), all_equal = all_equal && x == v.front();
   if (all_equal) ss = 0;
   Node s = Node::make_map({}, "");
-  s.set("mean", num_node(mean));
-  s.set("sd", num_node(n > 1 ? std::sqrt(ss / (n - 1)) : (n == 1 ? 0.0 : NAN)));
-  s.set("n", num_node(n));
+  s.set("mean", number_node(mean));
+  s.set("sd", number_node(n > 1 ? std::sqrt(ss / (n - 1)) : (n == 1 ? 0.0 : NAN)));
+  s.set("n", number_node(n));
   return s;
 }
 
@@ -358,18 +349,18 @@ Node summarise_study(const std::vector<StudyRun>& runs, const std::string& seed_
     members[i].push_back(&r);
   }
   Node out = Node::make_map({}, "");
-  out.set("seed_key", str_node(seed_key));
+  out.set("seed_key", string_node(seed_key));
   Node configs = Node::make_sequence({}, "");
   for (std::size_t i = 0; i < names.size(); ++i) {
     Node c = Node::make_map({}, "");
-    c.set("name", str_node(names[i]));
+    c.set("name", string_node(names[i]));
     Node values = Node::make_map({}, ""), seeds = Node::make_sequence({}, ""), run_names = Node::make_sequence({}, "");
     for (const auto& [k, v] : members[i].front()->values)
-      if (k != seed_key) values.set(k, str_node(v));
+      if (k != seed_key) values.set(k, string_node(v));
     for (const StudyRun* r : members[i]) {
       for (const auto& [k, v] : r->values)
-        if (k == seed_key) seeds.push_back(str_node(v));
-      run_names.push_back(str_node(r->name));
+        if (k == seed_key) seeds.push_back(string_node(v));
+      run_names.push_back(string_node(r->name));
     }
     c.set("values", values);
     c.set("seeds", seeds);
@@ -385,13 +376,13 @@ Node summarise_study(const std::vector<StudyRun>& runs, const std::string& seed_
         const double k = number_at(&r->metrics, std::string("falls.") + cond + ".falls");
         const double n = number_at(&r->metrics, std::string("falls.") + cond + ".rollouts");
         if (std::isfinite(n)) any = true, falls += k, rollouts += n;
-        per_seed.push_back(num_node(k));
+        per_seed.push_back(number_node(k));
         speed.push_back(number_at(&r->metrics, std::string("gait.") + cond + ".walking_speed.mean"));
         cadence.push_back(number_at(&r->metrics, std::string("gait.") + cond + ".cadence.mean"));
       }
       if (!any) continue;
-      e.set("falls", num_node(falls));
-      e.set("rollouts", num_node(rollouts));
+      e.set("falls", number_node(falls));
+      e.set("rollouts", number_node(rollouts));
       e.set("falls_per_seed", per_seed);
       e.set("walking_speed", stat_node(speed));
       e.set("cadence", stat_node(cadence));

@@ -137,15 +137,11 @@ TrainerOptions make_trainer_options(const Node& node) {
                      "batch_size", "updates_per_iteration", "reward_epsilon"});
       DiscriminatorOptions& q = o.gail.discriminator;
       if (const Node* c = d->find("input")) {
-        const std::string& s = c->as_string();
-        if (s == "next_state")
-          q.input = DiscriminatorInput::kNextState;
-        else if (s == "state")
-          q.input = DiscriminatorInput::kState;
-        else if (s == "transition")
-          q.input = DiscriminatorInput::kTransition;
-        else
-          c->fail("expected next_state, state or transition, got " + c->describe());
+        bool known = false;
+        for (DiscriminatorInput k :
+             {DiscriminatorInput::kNextState, DiscriminatorInput::kState, DiscriminatorInput::kTransition})
+          if (c->as_string() == to_string(k)) q.input = k, known = true;
+        if (!known) c->fail("expected next_state, state or transition, got " + c->describe());
       }
       read(*d, "hidden", q.hidden);
       read(*d, "activation", q.activation);

@@ -166,14 +166,19 @@ RolloutBuffer regression_buffer(Rng& rng, int n) {
   return b;
 }
 
-TEST(UpdatePpo, ImprovesTheSurrogateAndIsDeterministicPerThreadCount) {
+/* a 1-D actor-critic whose initial σ = 1 is the bandit buffer's behaviour policy (first ratios ≈ 1) */
+PolicyOptions bandit_policy_options() {
   PolicyOptions po;
   po.observation_size = 1;
   po.action_size = 1;
   po.actor_hidden = {16};
   po.critic_hidden = {16};
   po.initial_std = 1.0;
-  ActorCritic<float> ac(po);
+  return po;
+}
+
+TEST(UpdatePpo, ImprovesTheSurrogateAndIsDeterministicPerThreadCount) {
+  ActorCritic<float> ac(bandit_policy_options());
   Rng init(3);
   Eigen::VectorXf p0(ac.num_params());
   ac.init(p0.data(), init);
@@ -214,13 +219,7 @@ TEST(UpdatePpo, PerNetworkClipKeepsTheActorStepIndependentOfTheRewardScale) {
   /* rewards × 1000: the normalised advantages (so the actor's gradient) stay the same, the critic's gradient grows
    * 1000-fold. Under one global clip the critic then sets the clip factor of the actor's step; clipped per network
    * the actor's parameters end where they end at scale 1 */
-  PolicyOptions po;
-  po.observation_size = 1;
-  po.action_size = 1;
-  po.actor_hidden = {16};
-  po.critic_hidden = {16};
-  po.initial_std = 1.0;
-  ActorCritic<float> ac(po);
+  ActorCritic<float> ac(bandit_policy_options());
   Rng init(3);
   Eigen::VectorXf p0(ac.num_params());
   ac.init(p0.data(), init);
@@ -250,13 +249,7 @@ TEST(UpdatePpo, PerNetworkClipKeepsTheActorStepIndependentOfTheRewardScale) {
 }
 
 TEST(UpdatePpo, KlEarlyStopEndsTheEpochs) {
-  PolicyOptions po;
-  po.observation_size = 1;
-  po.action_size = 1;
-  po.actor_hidden = {16};
-  po.critic_hidden = {16};
-  po.initial_std = 1.0;  // the buffer's behaviour policy: the first ratios are ≈ 1
-  ActorCritic<float> ac(po);
+  ActorCritic<float> ac(bandit_policy_options());
   Rng init(3);
   Eigen::VectorXf p(ac.num_params());
   ac.init(p.data(), init);
