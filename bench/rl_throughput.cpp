@@ -121,7 +121,18 @@ double inference_us(const ActorCritic<float>& ac, const Eigen::VectorXf& p, int 
 }  // namespace
 
 int main(int argc, char** argv) {
-  const int n = argc > 1 ? std::atoi(argv[1]) : 4096;  // samples per timed epoch
+  int n = 4096;  // samples per timed epoch
+  if (argc > 1) {
+    /* a non-number (say "--quick") gave n = 0 through atoi and an empty buffer: update_ppo then read past it */
+    char* end = nullptr;
+    const long v = std::strtol(argv[1], &end, 10);
+    if (argc > 2 || end == argv[1] || *end != '\0' || v < 512 || v > 1 << 24) {
+      std::fprintf(stderr, "usage: bench_rl_throughput [SAMPLES]  (samples per timed epoch, 512..16777216; got \"%s\")\n",
+                   argv[1]);
+      return 2;
+    }
+    n = static_cast<int>(v);
+  }
   PolicyOptions po;
   po.observation_size = 18;
   po.action_size = 4;
