@@ -17,6 +17,12 @@ set(EXO_MARCH "x86-64-v3" CACHE STRING "Target for -march= (empty: compiler defa
 if(EXO_MARCH)
   add_compile_options(-march=${EXO_MARCH})
 endif()
+# No floating-point contraction: GCC fuses a*b + c into an FMA wherever inlining lets it (-ffp-contract=fast is its
+# default), so the out-of-line copy of an inline function (an Eigen kernel, say) rounds differently in each
+# translation unit that emits it, and which copy an executable runs depends on its link order. Measured: exo-tune
+# and exo-expert ran different copies of Eigen's GEMV and triangular solve and the same 20 s rollout differed by
+# 1e-9 rad. Without contraction every copy rounds as written (Eigen's explicit FMA intrinsics stay).
+add_compile_options(-ffp-contract=off)
 
 find_package(Eigen3 3.4 CONFIG REQUIRED)
 find_package(yaml-cpp CONFIG REQUIRED)
@@ -162,12 +168,13 @@ function(exo_add_test path)
 endfunction()
 
 # Every module folder with a CMakeLists.txt takes part; modules are ordered so that users come after providers.
-set(EXO_MODULE_ORDER core io model muscle contact sim control gait tune rl env metrics render report pipeline)
+set(EXO_MODULE_ORDER core io model muscle contact sim control gait tune rl env metrics render study report pipeline)
 foreach(m ${EXO_MODULE_ORDER})
   if(EXISTS ${PROJECT_SOURCE_DIR}/src/${m}/CMakeLists.txt)
     add_subdirectory(src/${m})
   endif()
 endforeach()
 add_subdirectory(stages)
+add_subdirectory(tools)
 add_subdirectory(tests)
 add_subdirectory(bench)

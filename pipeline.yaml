@@ -63,7 +63,7 @@ stages:
 
 model:
   file: data/models/h0914v3.yaml
-  # Every stage integrates with this scheme (the default; README "Speed"). The committed gains are tuned under it:
+  # Every stage integrates with this scheme (the default; docs/performance.md). The committed gains are tuned under it:
   # change it, retune (semi_explicit_euler2, symplectic_euler ... stay selectable).
   simulation: {integrator: semi_implicit_euler, fixed_step: 0.001}
 
@@ -83,7 +83,7 @@ controller:
 # Reflex-gain tuning per subject (exo-tune). Objective: SCONE MeasureGait10Grf15 (healthy) / Tutorial 5b's
 # MeasureGait05 (patient) + 100·(v − target)²; published only if the verification walk does not fall.
 tuning:
-  # Robust tuning (issue 12): every candidate is scored over its start and 5 starts perturbed by 7.5 mrad (more than
+  # Robust tuning: every candidate is scored over its start and 5 starts perturbed by 7.5 mrad (more than
   # the 5 mrad the expert and evaluation stages draw, on other seeds), 20 s each; the verification walks all six.
   healthy:
     subject: healthy
@@ -97,7 +97,7 @@ tuning:
     threads: 2
     cmaes_evaluations: 600
     cmaes_sigma_factor: 1.5
-    ceres_iterations: 0     # paper = how data/params/healthy_tuned.par was made (CMA-ES only); Ceres: see README
+    ceres_iterations: 0     # how healthy_tuned.par was made (CMA-ES only); > 0 adds the Ceres solve
     relative_step: 0.02
   # Warm start from the healthy gains (the stage's input); `reuse: true` publishes them unchanged if they walk.
   patient:
@@ -122,7 +122,7 @@ expert:
     rate: 100
     offset_std: 0.005
     require_no_fall: true
-  # The same 10 × 20 s at 5 mrad as the healthy gait (issue 12: the patient's gains are tuned over perturbed starts).
+  # The same 10 × 20 s at 5 mrad as the healthy gait (the patient's gains are tuned over perturbed starts).
   patient:
     subject: patient
     episodes: 10
@@ -165,8 +165,7 @@ training:
       warmup_updates: 20
       discriminator: {hidden: [64, 64], penalty: wgan_gp, penalty_weight: 10, learning_rate: 0.0001, batch_size: 256,
                       updates_per_iteration: 5}
-    # Kept because it helps (issue 12, measured: gail_task at the medium budget, 3 training seeds, README "GAIL
-    # details"): corrected falls 4/30 → 0/30, time-aligned MSE 1.17 → 0.73 (pathological 0.93). seeds_raw: without.
+    # Kept because it helps (measured: gail_task at the medium budget, 3 training seeds, docs/training.md): corrected falls 4/30 → 0/30, time-aligned MSE 1.17 → 0.73 (pathological 0.93). seeds_raw: without.
     normalize_rewards: true
 
 # The paper's comparison (exo-evaluate): the same seeds for every condition.
@@ -179,7 +178,7 @@ evaluation:
   patient_gains: tune_patient/gains.par
   policy: train/policy.ckpt
 
-# Comparison with the healthy reference (exo-metrics; definitions in README.md, "Metrics").
+# Comparison with the healthy reference (exo-metrics; definitions in docs/metrics.md).
 metrics:
   skip_initial: 2
   table_alignment: time
@@ -196,14 +195,14 @@ report:
 
 profiles:
   paper: {}
-  # How data/params/{healthy,patient}_tuned.par were made (issue 12): both subjects retuned under the default scheme
+  # How data/params/{healthy,patient}_tuned.par were made: both subjects retuned under the default scheme
   # from the previous committed gains with the robust objective above (`exo-pipeline run --profile retune --until
   # tune_patient`, then copy data/runs/retune/tune_*/gains.par).
   retune:
     tuning:
       healthy: {start: data/params/healthy_tuned.par, cmaes_evaluations: 400, cmaes_sigma_factor: 1.0}
       patient: {start: data/params/patient_tuned.par, cmaes_evaluations: 500, cmaes_sigma_factor: 1.5}
-  # Documented medium run (issue 6): 2e6 steps with the paper's networks, from the committed tuned gains (healthy and
+  # Documented medium run: 2e6 steps with the paper's networks, from the committed tuned gains (healthy and
   # patient, both reused when they walk).
   # `exo-pipeline run --profile medium` (the train stage resumes from data/runs/medium/train/work/ if interrupted).
   medium:
@@ -246,7 +245,7 @@ profiles:
       duration: 4
     metrics: {skip_initial: 0.5}
     render: {skip_initial: 0.5}
-  # Issue 12: the paper's Table 1 configuration (gail: discriminator only) and the paper's best weights (gail_task),
+  # The paper's Table 1 configuration (gail: discriminator only) and the paper's best weights (gail_task),
   # 3 training seeds each at the medium budget, every run evaluated on the same evaluation seeds; one command:
   # `exo-pipeline run --profile seeds` (each variant in data/runs/seeds/variants/<variant>/; the summary over seeds
   # in reports/seeds/study.md). Resumes where it stopped.
@@ -263,10 +262,10 @@ profiles:
       grid:
         training.reward: [gail, gail_task]
         training.seed: [1, 2, 3]
-  # Issue 12 §3, measured: one global gradient clip (SB3, the paper: the default) against the actor's and the
+  # Measured: one global gradient clip (SB3, the paper: the default) against the actor's and the
   # critic's gradients clipped separately and against return normalisation (SB3 norm_reward), 2 × 2, gail_task,
   # training seed 1 at the seeds profile's medium budget: `exo-pipeline run --profile ablation`
-  # (reports/ablation/study.md; results in README, "Exoskeleton training and evaluation").
+  # (reports/ablation/study.md; results in docs/training.md).
   ablation:
     tuning:
       healthy: {start: data/params/healthy_tuned.par, reuse: true}
@@ -283,8 +282,7 @@ profiles:
         training.trainer.ppo.clip_per_network: [false, true]
         training.trainer.normalize_rewards: [false, true]
       seed_key: training.seed
-  # The seeds study as first measured, before return normalisation became the default (README, "The paper's
-  # configuration and ours"): `exo-pipeline run --profile seeds_raw` (reports/seeds_raw/study.md).
+  # The seeds study as first measured, before return normalisation became the default (docs/training.md): `exo-pipeline run --profile seeds_raw` (reports/seeds_raw/study.md).
   seeds_raw:
     tuning:
       healthy: {start: data/params/healthy_tuned.par, reuse: true}

@@ -21,9 +21,10 @@
 
 #include "env/exo_env.h"
 #include "gait/closed_loop.h"
-#include "io/par.h"
 #include "io/yaml.h"
 #include "rl/trainer.h"
+#include "study/episodes.h"
+#include "study/training.h"
 
 using namespace exo;
 using Clock = std::chrono::steady_clock;
@@ -42,34 +43,11 @@ double cpu_s() {
   return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
 }
 
-struct Walking {
-  model::ModelSpec spec;
-  std::unique_ptr<sim::Model> model;
-  control::ControllerSpec ctrl;
-  control::ReflexGains gains;
-  model::InitialState init;
-};
-
-std::unique_ptr<Walking> load(bool patient, const sim::SimOptions& sim_options) {
-  auto w = std::make_unique<Walking>();
+/* each subject of pipeline.yaml under its own committed gains, as the pipeline's train stage runs the patient */
+std::unique_ptr<study::Subject> load(const std::string& subject, const sim::SimOptions& sim_options) {
   const std::string dir = EXO_SOURCE_DIR;
-  model::ModelSpec spec =
-      model::make_model_spec(io::load_yaml_file(dir + "/data/models/h0914v3.yaml"));
-  if (patient)
-    spec =
-        model::apply_subject(spec, model::make_subject_spec(io::parse_yaml(
-                                       "muscles: {hamstrings: {optimal_fiber_length: 0.8}}", "p")));
-  w->spec = spec;
-  w->model = std::make_unique<sim::Model>(w->spec, sim_options);
-  w->ctrl = gait::make_controller(*w->model);
-  std::vector<control::ParamValue> v;
-  /* each subject under its own committed gains, as the pipeline's train stage runs the patient */
-  const std::string par = patient ? "patient_tuned.par" : "healthy_tuned.par";
-  for (const io::ParEntry& e : io::load_par_file(dir + "/data/params/" + par))
-    v.push_back({e.name, e.best, e.mark});
-  w->gains = control::make_gains(w->ctrl.layout, v, par);
-  w->init = *model::find_initial_state(w->spec, "InitStateH0918Gait10ActA");
-  return w;
+  return study::load_subject(io::load_yaml_file(dir + "/pipeline.yaml"), dir, subject,
+                             dir + "/data/params/" + subject + "_tuned.par", sim_options);
 }
 
 }  // namespace
@@ -110,35 +88,17 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "%s\n", e->c_str());
     return 2;
   }
-  const auto healthy = load(false, sim_options), patient = load(true, sim_options);
+  const auto healthy = load("healthy", sim_options), patient = load("patient", sim_options);
   /* expert: 10 s of the healthy reflex gait at 100 Hz */
   gait::RolloutOptions ro;
   ro.duration = 10;
   ro.record_every = 2;
   const gait::RolloutResult ex =
-      gait::rollout(*healthy->model, healthy->ctrl, healthy->gains, healthy->init, ro);
-  rl::ExpertData expert;
-  const long n = static_cast<long>(ex.trajectory.rows()) - 1;
-  expert.observations.resize(18, n);
-  expert.next_observations.resize(18, n);
-  for (long r = 0; r < n; ++r) {
-    const auto a =
-        env::expert_observation(&ex.trajectory.q.values[r * 9], &ex.trajectory.qdot.values[r * 9]);
-    const auto b = env::expert_observation(&ex.trajectory.q.values[(r + 1) * 9],
-                                           &ex.trajectory.qdot.values[(r + 1) * 9]);
-    for (int i = 0; i < 18; ++i) {
-      expert.observations(i, r) = a[i];
-      expert.next_observations(i, r) = b[i];
-    }
-  }
+      gait::rollout(*healthy->model, healthy->controller, healthy->gains, healthy->init, ro);
+  const rl::ExpertData expert =
+      study::make_expert_data({ex.trajectory}, 0.01, "bench expert");
   env::ExoEnvOptions eo;
-  auto make_venv = [&] {
-    std::vector<std::unique_ptr<rl::Env>> v;
-    for (int e = 0; e < envs; ++e)
-      v.push_back(std::make_unique<env::ExoEnv>(*patient->model, patient->ctrl, patient->gains,
-                                                patient->init, eo));
-    return std::make_unique<rl::VecEnv>(std::move(v), 11, threads);
-  };
+  auto make_venv = [&] { return std::make_unique<rl::VecEnv>(study::make_envs(*patient, eo, envs), 11, threads); };
 
   rl::TrainerOptions to;
   to.seed = 5;

@@ -6,3 +6,7 @@ foreach(d ${_test_dirs})
     add_subdirectory(${d})
   endif()
 endforeach()
+
+# The module table of docs/architecture.md (who may use whom), checked over every include of src/.
+add_test(NAME module_layers COMMAND ${CMAKE_COMMAND} -DSRC=${PROJECT_SOURCE_DIR}/src -P ${PROJECT_SOURCE_DIR}/cmake/check_layers.cmake)
+set_tests_properties(module_layers PROPERTIES LABELS unit)

@@ -35,6 +35,13 @@ class InputError : public std::runtime_error {
   std::string key_;
 };
 
+/// Thrown when a cooperative stop was requested (SIGINT/SIGTERM in a stage): long loops check a stop flag and
+/// throw it; pipeline::run_stage_main turns it into exit 130/143.
+class StopRequested : public std::runtime_error {
+ public:
+  StopRequested() : std::runtime_error("stop requested") {}
+};
+
 /// Aborts with file, line and the failed condition. Always on, also in release builds.
 [[noreturn]] void demand_failed(const char* cond, const char* file, int line, const std::string& msg);
 

@@ -344,4 +344,18 @@ std::string join_path(std::string_view parent, std::string_view key) {
   return s;
 }
 
+void check_keys(const Node& n, const std::vector<std::string>& known) {
+  if (n.is_null()) return;
+  if (!n.is_map()) n.fail("expected a map, got " + n.describe());
+  for (const Node::Entry& e : n.entries()) {
+    bool ok = false;
+    for (const std::string& k : known) ok = ok || e.key == k;
+    if (!ok) {
+      std::string list;
+      for (const std::string& k : known) list += (list.empty() ? "" : ", ") + k;
+      throw InputError(e.key_mark, join_path(n.path(), e.key), "unknown key (expected one of: " + list + ")");
+    }
+  }
+}
+
 }  // namespace exo

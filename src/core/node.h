@@ -121,6 +121,11 @@ Node bool_node(bool v);
 /// Quotes a string as a JSON string literal (UTF-8 passes through; control characters escaped).
 std::string json_quote(std::string_view s);
 
+/// The one unknown-key check of every options reader: throws InputError at the first key of the map `n` that is
+/// not in `known` ("unknown key (expected one of: a, b)"), naming the key's position and dotted path. A null node
+/// (an empty section) passes; anything else that is not a map is an error.
+void check_keys(const Node& n, const std::vector<std::string>& known);
+
 /// Joins a parent path and a key: ("a.b", "c") -> "a.b.c"; ("", "c") -> "c".
 std::string join_path(std::string_view parent, std::string_view key);
 

@@ -1,5 +1,7 @@
 // A recorded episode as data: named 2-D blocks (rows = time samples) with units and column names,
-// matching the HDF5 trajectory layout of DESIGN.md (io/trajectory.h reads and writes it). Plain
+// matching the HDF5 trajectory layout of DESIGN.md (io/trajectory.h reads and writes it). The one
+// episode type of the project: the gait recorder (gait::Recorder) fills it, exo-sim writes it, io
+// stores it, metrics and render read it. Every block is optional (empty = not recorded). Plain
 // data, no behaviour beyond look-ups and a consistency check.
 #pragma once
 
@@ -53,13 +55,20 @@ struct Trajectory {
   Block grf_r;  ///< ground reaction force on the right foot [N], columns x, y (vertical), z.
   Block grf_l;  ///< ground reaction force on the left foot [N], columns x, y (vertical), z.
   Block trunk_velocity;   ///< torso COM velocity in ground [m/s], columns x, y, z.
-  Block metabolic_power;  ///< metabolic power [W]: per muscle, and a column "total" (basal +
-                          ///< muscles) if known.
+  Block metabolic_power;  ///< whole-body metabolic power [W], one column "total" (Wang2012 incl.
+                          ///< basal 1.51·M); per muscle: the extra block muscle_metabolic_power.
   Block excitation;       ///< muscle excitations [1], one column per muscle.
   Block activation;       ///< muscle activations [1], one column per muscle.
   Block exo_torque;       ///< applied exoskeleton torques [N·m], columns = driven coordinates.
   Block limit_torque;     ///< joint-limit torques [N·m], columns = limited coordinates.
-  /// Further datasets (cop_r, com_position, …) by name.
+  Block com_position;     ///< whole-body COM [m], columns x, y, z.
+  Block com_velocity;     ///< whole-body COM velocity [m/s], columns x, y, z.
+  Block foot_position;    ///< calcn COM x of the right and left foot [m], columns calcn_r_x, calcn_l_x.
+  Block force;            ///< muscle force sensor F_T / F_max [1], one column per muscle.
+  Block norm_length;      ///< normalised fibre length l_f / l_opt [1], one column per muscle.
+  Block norm_velocity;    ///< normalised fibre velocity v_f / l_opt [1/s], one column per muscle.
+  Block gait_state;       ///< reflex controller gait state per leg (control::GaitState numbering) [1], r, l.
+  /// Further datasets (cop_r, fiber_length, muscle_metabolic_power, …) by name.
   std::vector<std::pair<std::string, Block>> extra;
   std::int64_t seed = 0;  ///< the episode's seed.
   bool fell = false;      ///< whether the episode ended in a fall.
@@ -72,7 +81,7 @@ struct Trajectory {
 
 /// The named blocks of a Trajectory in DESIGN.md order, as (dataset name, member) pairs: lets
 /// readers, writers and checks iterate over the layout without repeating it.
-inline constexpr std::array<std::pair<const char*, Block Trajectory::*>, 10> kTrajectoryBlocks = {{
+inline constexpr std::array<std::pair<const char*, Block Trajectory::*>, 17> kTrajectoryBlocks = {{
     {"q", &Trajectory::q},
     {"qdot", &Trajectory::qdot},
     {"grf_r", &Trajectory::grf_r},
@@ -83,6 +92,13 @@ inline constexpr std::array<std::pair<const char*, Block Trajectory::*>, 10> kTr
     {"activation", &Trajectory::activation},
     {"exo_torque", &Trajectory::exo_torque},
     {"limit_torque", &Trajectory::limit_torque},
+    {"com_position", &Trajectory::com_position},
+    {"com_velocity", &Trajectory::com_velocity},
+    {"foot_position", &Trajectory::foot_position},
+    {"force", &Trajectory::force},
+    {"norm_length", &Trajectory::norm_length},
+    {"norm_velocity", &Trajectory::norm_velocity},
+    {"gait_state", &Trajectory::gait_state},
 }};
 
 /// Why `t` is inconsistent (time not strictly increasing or not finite, a block with the wrong

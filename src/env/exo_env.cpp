@@ -39,35 +39,24 @@ std::optional<std::string> ExoEnvOptions::validate() const {
   return std::nullopt;
 }
 
+const std::vector<std::string>& env_option_keys() {
+  static const std::vector<std::string> keys = {"policy_period",     "episode_duration", "action_scale",
+                                                "offset_std",        "fall_com_fraction", "torso_min_height",
+                                                "target_velocity",   "grf_threshold"};
+  return keys;
+}
+
 ExoEnvOptions make_env_options(const Node& node) {
+  check_keys(node, env_option_keys());
   ExoEnvOptions o;
-  if (node.is_null()) return o;
-  if (!node.is_map()) node.fail("expected a map of environment options, got " + node.describe());
-  for (const auto& e : node.entries()) {
-    const std::string& k = e.key;
-    const Node& v = e.value;
-    if (k == "policy_period")
-      o.policy_period = v.as_double();
-    else if (k == "episode_duration")
-      o.episode_duration = v.as_double();
-    else if (k == "action_scale")
-      o.action_scale = v.as_double();
-    else if (k == "offset_std")
-      o.offset_std = v.as_double();
-    else if (k == "fall_com_fraction")
-      o.fall_com_fraction = v.as_double();
-    else if (k == "torso_min_height")
-      o.torso_min_height = v.as_double();
-    else if (k == "target_velocity")
-      o.target_velocity = v.as_double();
-    else if (k == "grf_threshold")
-      o.grf_threshold = v.as_double();
-    else
-      throw InputError(e.key_mark, v.path(),
-                       "unknown key (expected one of: policy_period, episode_duration, "
-                       "action_scale, offset_std, "
-                       "fall_com_fraction, torso_min_height, target_velocity, grf_threshold)");
-  }
+  o.policy_period = node.get_double("policy_period", o.policy_period);
+  o.episode_duration = node.get_double("episode_duration", o.episode_duration);
+  o.action_scale = node.get_double("action_scale", o.action_scale);
+  o.offset_std = node.get_double("offset_std", o.offset_std);
+  o.fall_com_fraction = node.get_double("fall_com_fraction", o.fall_com_fraction);
+  o.torso_min_height = node.get_double("torso_min_height", o.torso_min_height);
+  o.target_velocity = node.get_double("target_velocity", o.target_velocity);
+  o.grf_threshold = node.get_double("grf_threshold", o.grf_threshold);
   if (auto err = o.validate()) node.fail(*err);
   return o;
 }

@@ -76,6 +76,8 @@ struct ExoEnvOptions {
 /// fall_com_fraction, torso_min_height, target_velocity, grf_threshold}; missing keys keep the
 /// defaults; InputError on unknown keys.
 ExoEnvOptions make_env_options(const Node& node);
+/// The keys make_env_options reads (pipeline.yaml `training.env`).
+const std::vector<std::string>& env_option_keys();
 
 /// Names of the env's reward terms: velocity, grf, limit, sim_failure.
 std::vector<std::string> reward_term_names();

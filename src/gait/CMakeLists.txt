@@ -2,6 +2,6 @@
 # measures as pure functions of a rollout. No files, no printing.
 if(TARGET exo_sim AND TARGET exo_control)
   exo_add_module(gait
-    SOURCES trajectory.cpp closed_loop.cpp measures.cpp walker.cpp
+    SOURCES recorder.cpp closed_loop.cpp measures.cpp walker.cpp
     DEPS exo_sim exo_control exo_model exo_core)
 endif()

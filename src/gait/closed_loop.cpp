@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "core/error.h"
+#include "gait/recorder.h"
 #include "gait/walker.h"
 #include "model/kinematics.h"
 
@@ -122,31 +123,6 @@ double RolloutResult::average_speed() const {
   return end_time > 0 ? (final_com_x - initial_com_x) / end_time : 0.0;
 }
 
-void record_sample(Trajectory& t, const sim::StepOutputs& o, const std::array<double, 2>& foot_x,
-                   std::span<const double> excitation, const control::ReflexState& rs) {
-  const double time = o.time;
-  t.time.append(std::span<const double>(&time, 1));
-  t.q.append(std::span<const double>(o.observation.data(), sim::kNumCoords));
-  t.qdot.append(std::span<const double>(o.observation.data() + sim::kNumCoords, sim::kNumCoords));
-  t.grf_r.append(o.grf_r);
-  t.grf_l.append(o.grf_l);
-  t.trunk_velocity.append(o.trunk_velocity);
-  t.com_position.append(o.com_position);
-  t.com_velocity.append(o.com_velocity);
-  t.foot_position.append(foot_x);
-  t.metabolic_power.append(std::span<const double>(&o.metabolic_total, 1));
-  t.excitation.append(excitation);
-  t.activation.append(o.activation);
-  t.force.append(o.force);
-  t.norm_length.append(o.norm_length);
-  t.norm_velocity.append(o.norm_velocity);
-  t.limit_torque.append(o.limit_torque);
-  t.exo_torque.append(o.exo_torque);
-  const std::array<double, 2> gs = {static_cast<double>(rs.legs[0]),
-                                    static_cast<double>(rs.legs[1])};
-  t.gait_state.append(gs);
-}
-
 RolloutResult rollout(const sim::Model& model, const control::ControllerSpec& controller,
                       const control::ReflexGains& gains, const model::InitialState& init,
                       const RolloutOptions& options) {
@@ -156,7 +132,7 @@ RolloutResult rollout(const sim::Model& model, const control::ControllerSpec& co
   const long n_steps = std::lround(options.duration / controller.control_step);
 
   RolloutResult res;
-  res.trajectory = make_trajectory(names);
+  Recorder recorder(names);
   Walker walker(model);
   WalkerStart start;
   start.extra_offsets = options.extra_offsets;
@@ -170,8 +146,11 @@ RolloutResult rollout(const sim::Model& model, const control::ControllerSpec& co
   res.initial_com_height = walker.initial_com_height();
   res.initial_com_x = walker.initial_com_x();
   res.final_com_x = res.initial_com_x;
-  if (res.status != sim::SimStatus::kOk) return res;
-  walker.record(res.trajectory);
+  if (res.status != sim::SimStatus::kOk) {
+    res.trajectory = recorder.trajectory(0, true, 0);
+    return res;
+  }
+  walker.record(recorder);
 
   std::array<double, sim::kNumExo> exo{};
   for (long k = 1; k <= n_steps; ++k) {
@@ -183,7 +162,7 @@ RolloutResult rollout(const sim::Model& model, const control::ControllerSpec& co
     if (valid) {
       res.final_com_x = walker.outputs().com_position[0];
       if (k % options.record_every == 0 || st == sim::SimStatus::kFell)
-        walker.record(res.trajectory);
+        walker.record(recorder);
     }
     res.end_time = walker.outputs().time;
     if (st != sim::SimStatus::kOk) {
@@ -192,6 +171,7 @@ RolloutResult rollout(const sim::Model& model, const control::ControllerSpec& co
     }
   }
   res.integrator_steps = walker.integrator_steps();
+  res.trajectory = recorder.trajectory(0, res.failed(), res.end_time);
   return res;
 }
 

@@ -11,7 +11,7 @@
 #include <vector>
 
 #include "control/gh2010.h"
-#include "gait/trajectory.h"
+#include "core/trajectory.h"
 #include "model/model_spec.h"
 #include "sim/sim.h"
 
@@ -86,18 +86,14 @@ struct RolloutResult {
   double initial_com_x = 0;                     ///< COM x after placement [m].
   double final_com_x = 0;                       ///< COM x at the end [m].
   long integrator_steps = 0;                    ///< Simbody integrator steps taken.
-  Trajectory trajectory;                        ///< every record_every-th control step, from t = 0.
+  Trajectory trajectory;  ///< every record_every-th control step from t = 0 (gait::Recorder's blocks); its
+                          ///< fell and duration are failed() and end_time, its seed 0.
 
   /// Whether the episode ended by a fall or a numerical/integrator failure before `duration`.
   bool failed() const { return status != sim::SimStatus::kOk; }
   /// (final − initial COM x) / end_time [m/s] (0 for end_time 0).
   double average_speed() const;
 };
-
-/// Appends one sample to `t` (made with make_trajectory for the model's muscles): the outputs, the feet's x, the
-/// excitations held over the next step and the controller's gait states — the row rollout() and Walker record.
-void record_sample(Trajectory& t, const sim::StepOutputs& o, const std::array<double, 2>& foot_x,
-                   std::span<const double> excitation, const control::ReflexState& rs);
 
 /// Runs one episode on a gait::Walker: sets the initial state `init` + the gains' initial-state
 /// offsets + options.extra_offsets, equilibrates and places it (sim::reset), starts the controller

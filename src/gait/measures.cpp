@@ -8,21 +8,30 @@
 namespace exo::gait {
 namespace {
 
-double norm3(const Series& s, std::size_t r) {
-  const double x = s.at(r, 0), y = s.at(r, 1), z = s.at(r, 2);
+/* rows and columns as the loops below count them */
+std::size_t rows(const Trajectory& t) { return static_cast<std::size_t>(t.samples()); }
+double at(const Block& b, std::size_t r, std::size_t c) {
+  EXO_DEMAND(r < static_cast<std::size_t>(b.values.rows()) && c < static_cast<std::size_t>(b.values.cols()),
+             "trajectory index out of range");
+  return b.values(static_cast<Eigen::Index>(r), static_cast<Eigen::Index>(c));
+}
+double time_at(const Trajectory& t, std::size_t r) { return t.time[static_cast<Eigen::Index>(r)]; }
+
+double norm3(const Block& s, std::size_t r) {
+  const double x = at(s, r, 0), y = at(s, r, 1), z = at(s, r, 2);
   return std::sqrt(x * x + y * y + z * z);
 }
 
-std::size_t column_of(const Series& s, const std::string& name) {
+std::size_t column_of(const Block& s, const std::string& name) {
   const int c = s.find_column(name);
-  EXO_DEMAND(c >= 0, "no column " + name + " in " + s.name);
+  EXO_DEMAND(c >= 0, "no column " + name);
   return static_cast<std::size_t>(c);
 }
 
 /* SCONE GaitMeasure::GetGaitDist: the mean of the two smallest of COM x and the feet's x */
 double gait_distance(const Trajectory& t, std::size_t r) {
-  std::array<double, 3> x = {t.com_position.at(r, 0), t.foot_position.at(r, 0),
-                             t.foot_position.at(r, 1)};
+  std::array<double, 3> x = {at(t.com_position, r, 0), at(t.foot_position, r, 0),
+                             at(t.foot_position, r, 1)};
   std::sort(x.begin(), x.end());
   return 0.5 * (x[0] + x[1]);
 }
@@ -38,7 +47,7 @@ double apply_threshold(double m, double threshold, double transition) {
 GaitMeasureResult compute_gait_measure(const Trajectory& t, double body_weight, double max_duration,
                                        const GaitMeasureOptions& o) {
   GaitMeasureResult res;
-  const std::size_t n = t.rows();
+  const std::size_t n = rows(t);
   if (n == 0) return res;
   double weighted = 0, sum_dt = 0;
   double prev_time = 0, prev_dist = 0, last_step = -1e300;
@@ -51,7 +60,7 @@ GaitMeasureResult compute_gait_measure(const Trajectory& t, double body_weight, 
       if (now && !loaded[leg]) new_contact = true;
       loaded[leg] = now;
     }
-    const double time = t.time.at(r, 0);
+    const double time = time_at(t, r);
     if (!new_contact || time - last_step < o.min_step_duration) continue;
     last_step = time;
     ++res.steps;
@@ -72,7 +81,7 @@ GaitMeasureResult compute_gait_measure(const Trajectory& t, double body_weight, 
     prev_dist = dist;
   }
   res.measured_time = sum_dt;
-  const double end = t.time.at(n - 1, 0);
+  const double end = time_at(t, n - 1);
   const double lost = std::max(0.0, max_duration - end);
   const double denom = sum_dt + lost;
   res.result = denom > 0 ? 1.0 - weighted / denom : 1.0;
@@ -81,24 +90,24 @@ GaitMeasureResult compute_gait_measure(const Trajectory& t, double body_weight, 
 
 double compute_cost_of_transport(const Trajectory& t, double mass) {
   EXO_DEMAND(mass > 0, "mass > 0");
-  const std::size_t n = t.rows();
+  const std::size_t n = rows(t);
   if (n < 2) return 0.0;
   double energy = 0;
   for (std::size_t r = 1; r < n; ++r)
-    energy += 0.5 * (t.metabolic_power.at(r, 0) + t.metabolic_power.at(r - 1, 0)) *
-              (t.time.at(r, 0) - t.time.at(r - 1, 0));
-  const double dx = std::abs(t.com_position.at(n - 1, 0) - t.com_position.at(0, 0));
+    energy += 0.5 * (at(t.metabolic_power, r, 0) + at(t.metabolic_power, r - 1, 0)) *
+              (time_at(t, r) - time_at(t, r - 1));
+  const double dx = std::abs(at(t.com_position, n - 1, 0) - at(t.com_position, 0, 0));
   return energy / (mass * std::max(1.0, dx));
 }
 
 double compute_dof_range_penalty(const Trajectory& t, const std::string& coordinate, double min_deg,
                                  double max_deg) {
   const std::size_t c = column_of(t.q, coordinate);
-  const std::size_t n = t.rows();
+  const std::size_t n = rows(t);
   if (n == 0) return 0.0;
   double sum = 0;
   for (std::size_t r = 0; r < n; ++r) {
-    const double deg = t.q.at(r, c) * 180.0 / M_PI;
+    const double deg = at(t.q, r, c) * 180.0 / M_PI;
     const double v = deg < min_deg ? min_deg - deg : (deg > max_deg ? deg - max_deg : 0.0);
     sum += v * v;
   }
@@ -107,10 +116,10 @@ double compute_dof_range_penalty(const Trajectory& t, const std::string& coordin
 
 double compute_limit_torque_penalty(const Trajectory& t, const std::string& coordinate) {
   const std::size_t c = column_of(t.limit_torque, coordinate);
-  const std::size_t n = t.rows();
+  const std::size_t n = rows(t);
   if (n == 0) return 0.0;
   double sum = 0;
-  for (std::size_t r = 0; r < n; ++r) sum += std::abs(t.limit_torque.at(r, c));
+  for (std::size_t r = 0; r < n; ++r) sum += std::abs(at(t.limit_torque, r, c));
   return sum / static_cast<double>(n);
 }
 
@@ -119,8 +128,8 @@ double compute_grf_penalty(const Trajectory& t, double body_weight, double max_b
   EXO_DEMAND(body_weight > 0, "body weight > 0");
   double sum = 0;
   std::size_t count = 0;
-  for (std::size_t r = 0; r < t.rows(); ++r) {
-    if (t.time.at(r, 0) < start_time) continue;
+  for (std::size_t r = 0; r < rows(t); ++r) {
+    if (time_at(t, r) < start_time) continue;
     sum += std::max(0.0, (norm3(t.grf_r, r) + norm3(t.grf_l, r)) / body_weight - max_bw);
     ++count;
   }
@@ -128,48 +137,12 @@ double compute_grf_penalty(const Trajectory& t, double body_weight, double max_b
 }
 
 double compute_average_speed(const Trajectory& t, double start_time) {
-  const std::size_t n = t.rows();
+  const std::size_t n = rows(t);
   std::size_t first = 0;
-  while (first < n && t.time.at(first, 0) < start_time) ++first;
+  while (first < n && time_at(t, first) < start_time) ++first;
   if (n < 2 || first >= n - 1) return 0.0;
-  const double dt = t.time.at(n - 1, 0) - t.time.at(first, 0);
-  return dt > 0 ? (t.com_position.at(n - 1, 0) - t.com_position.at(first, 0)) / dt : 0.0;
-}
-
-std::vector<double> compute_mean_cycle(const Trajectory& t, const std::string& column,
-                                       double body_weight, double start_time, std::size_t points,
-                                       double load_threshold) {
-  EXO_DEMAND(points >= 2 && body_weight > 0, "cycle profile options");
-  const std::size_t c = column_of(t.q, column);
-  std::vector<std::size_t> strikes;
-  for (std::size_t r = 1; r < t.rows(); ++r) {
-    const bool before = norm3(t.grf_r, r - 1) / body_weight >= load_threshold;
-    const bool now = norm3(t.grf_r, r) / body_weight >= load_threshold;
-    if (now && !before && t.time.at(r, 0) >= start_time) strikes.push_back(r);
-  }
-  std::vector<double> mean;
-  if (strikes.size() < 2) return mean;
-  mean.assign(points, 0.0);
-  for (std::size_t k = 0; k + 1 < strikes.size(); ++k) {
-    const double t0 = t.time.at(strikes[k], 0), t1 = t.time.at(strikes[k + 1], 0);
-    std::size_t r = strikes[k];
-    for (std::size_t i = 0; i < points; ++i) {
-      const double ti = t0 + (t1 - t0) * static_cast<double>(i) / static_cast<double>(points - 1);
-      while (r + 1 < strikes[k + 1] && t.time.at(r + 1, 0) <= ti) ++r;
-      const double ta = t.time.at(r, 0), tb = t.time.at(r + 1, 0);
-      const double w = tb > ta ? (ti - ta) / (tb - ta) : 0.0;
-      mean[i] += (1 - w) * t.q.at(r, c) + w * t.q.at(r + 1, c);
-    }
-  }
-  for (double& v : mean) v /= static_cast<double>(strikes.size() - 1);
-  return mean;
-}
-
-double compute_rmse(const std::vector<double>& a, const std::vector<double>& b) {
-  EXO_DEMAND(a.size() == b.size() && !a.empty(), "rmse of equally long profiles");
-  double s = 0;
-  for (std::size_t i = 0; i < a.size(); ++i) s += (a[i] - b[i]) * (a[i] - b[i]);
-  return std::sqrt(s / static_cast<double>(a.size()));
+  const double dt = time_at(t, n - 1) - time_at(t, first);
+  return dt > 0 ? (at(t.com_position, n - 1, 0) - at(t.com_position, first, 0)) / dt : 0.0;
 }
 
 std::vector<double> ObjectiveTerms::residuals() const {

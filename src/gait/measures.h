@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "gait/trajectory.h"
+#include "core/trajectory.h"
 
 namespace exo::gait {
 
@@ -61,16 +61,6 @@ double compute_grf_penalty(const Trajectory& t, double body_weight, double max_b
 /// samples).
 double compute_average_speed(const Trajectory& t, double start_time = 0.0);
 
-/// The mean gait-cycle profile of column `column` of t.q over right-leg cycles (heel strike = the
-/// right leg's |GRF| rising through `load_threshold`·BW) that begin at or after `start_time`: each
-/// cycle resampled to `points` samples (linear interpolation, 0 … 100 %) and averaged [rad | m].
-/// Empty when there is no complete cycle.
-std::vector<double> compute_mean_cycle(const Trajectory& t, const std::string& column,
-                                       double body_weight, double start_time = 2.0,
-                                       std::size_t points = 101, double load_threshold = 0.1);
-
-/// Root-mean-square difference of two equally long profiles (EXO_DEMANDs equal, non-zero sizes).
-double compute_rmse(const std::vector<double>& a, const std::vector<double>& b);
 
 /// Weights and settings of the composite objective (defaults: SCONE MeasureGait10Grf15 + a
 /// target-speed term).

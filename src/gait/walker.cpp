@@ -81,9 +81,9 @@ sim::SimStatus Walker::step(std::span<const double> exo_command) {
   return status_;
 }
 
-void Walker::record(Trajectory& t) const {
+void Walker::record(Recorder& recorder) const {
   const sim::StepOutputs& o = data_.outputs();
-  record_sample(t, o, compute_foot_x(model_.spec(), map_, o), excitation_, reflex_);
+  recorder.append(o, compute_foot_x(model_.spec(), map_, o), excitation_, &reflex_);
 }
 
 }  // namespace exo::gait

@@ -12,7 +12,7 @@
 
 #include "control/gh2010.h"
 #include "gait/closed_loop.h"
-#include "gait/trajectory.h"
+#include "gait/recorder.h"
 #include "model/model_spec.h"
 #include "sim/sim.h"
 
@@ -86,9 +86,8 @@ class Walker {
   /// The simulation data (integrator statistics, time).
   const sim::SimData& sim_data() const { return data_; }
 
-  /// Appends the current sample to `t` (made with make_trajectory for the model's muscles), the
-  /// same row rollout() records.
-  void record(Trajectory& t) const;
+  /// Appends the current sample to `recorder` (made for the model's muscles): the row rollout() records.
+  void record(Recorder& recorder) const;
 
  private:
   const sim::Model& model_;

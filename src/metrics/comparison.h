@@ -1,7 +1,7 @@
 // Distances of rollouts from the healthy reference: the paper's MSE, MAE and dissimilarity
 // (Table 1), under three alignments of rollouts that differ in length and phase.
 //
-// Definitions (copied into the README). Each episode's time is taken relative to its first
+// Definitions (restated in docs/metrics.md). Each episode's time is taken relative to its first
 // sample, and its rows before `skip_initial` are dropped. Feature groups (features.h):
 //   J = joint angles [rad] (7); Z = full joint trajectories (17, z-scored with the healthy pooled
 //   per-feature mean and SD); V = trunk velocity [m/s] (3); G = both feet's GRF (6), divided by

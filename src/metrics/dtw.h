@@ -2,7 +2,7 @@
 // Debian 12 packages no C/C++ DTW library (apt-cache search "time warping" / "dtw": nothing), and
 // a banded DTW is a few dozen lines.
 //
-// Definition (copied into the README): for sequences A (n × F) and B (m × F) with the local cost
+// Definition (restated in docs/metrics.md): for sequences A (n × F) and B (m × F) with the local cost
 // d(i, j) = Σ_f (A_if − B_jf)² (squared Euclidean), the path runs from (0, 0) to (n−1, m−1) with
 // steps (1, 0), (0, 1), (1, 1) and minimises Σ d over its cells; cell (i, j) is allowed when
 // |j − i·(m−1)/(n−1)| ≤ w, with the half-width

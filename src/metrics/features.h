@@ -1,7 +1,7 @@
 // Feature matrices taken from trajectories, and the error and summary primitives every metric
 // is built from.
 //
-// Definitions (used by comparison.h and gait.h; copied into the README):
+// Definitions (used by comparison.h and gait.h; restated in docs/metrics.md):
 // - A feature matrix X is samples × F (rows = time samples or gait-cycle points, columns =
 //   features).
 // - MSE(X, Y) = (1/T) Σ_t Σ_f (X_tf − Y_tf)²: summed over the F features, averaged over the T

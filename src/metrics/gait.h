@@ -1,6 +1,6 @@
 // Gait measures of one rollout, and their mean ± SD per condition.
 //
-// Definitions (copied into the README). Times are relative to the episode start; rows before
+// Definitions (restated in docs/metrics.md). Times are relative to the episode start; rows before
 // skip_initial are ignored. Strides are per leg, heel strike to heel strike (gait_events.h);
 // "the window" runs from the first to the last right heel strike that bound a kept stride (or
 // over all kept rows when there is no right stride).

@@ -1,6 +1,6 @@
 // Gait events from the vertical ground reaction force, strides, and time/cycle resampling.
 //
-// Definitions (copied into the README):
+// Definitions (restated in docs/metrics.md):
 // - Contact detection with hysteresis on one foot's vertical GRF F_y: contact begins when F_y
 //   rises to ≥ on_threshold_bw · BW and ends when it falls to < off_threshold_bw · BW (off < on,
 //   so noise around one threshold cannot chatter). A foot already loaded at the first sample is

@@ -1,3 +1,5 @@
+// The model as data: reading a ModelSpec from a config tree (every key checked, SI units), writing it back as a
+// tree (to_node), and the look-ups by name. Validation is in validate.cpp, subjects in subject.cpp.
 #include "model/model_spec.h"
 
 #include <cmath>
@@ -14,16 +16,7 @@ namespace {
  */
 void check_keys(const Node& map, std::initializer_list<std::string_view> allowed) {
   if (!map.is_map()) map.fail("expected a map, got " + map.describe());
-  for (const Node::Entry& e : map.entries()) {
-    bool ok = false;
-    for (std::string_view a : allowed) ok = ok || e.key == a;
-    if (!ok) {
-      std::string list;
-      for (std::string_view a : allowed) list += (list.empty() ? "" : ", ") + std::string(a);
-      throw InputError(e.key_mark, join_path(map.path(), e.key),
-                       "unknown key (expected one of: " + list + ")");
-    }
-  }
+  exo::check_keys(map, std::vector<std::string>(allowed.begin(), allowed.end()));
 }
 
 const Node& require_map(const Node& n) {
@@ -255,16 +248,6 @@ InitialState read_initial_state(const Node& n) {
   return s;
 }
 
-/* Checks that every name in `items` resolves in the model; reports the first that does not. */
-template <typename F>
-std::optional<std::string> check_names(const std::vector<NamedValue>& items,
-                                       const std::string& what, F exists) {
-  for (const NamedValue& v : items) {
-    if (!exists(v.name)) return what + ": unknown name \"" + v.name + "\"";
-  }
-  return std::nullopt;
-}
-
 /* Builders for to_node (marks are empty: the tree is generated, not read). */
 Node num(double v) {
   char buf[32];
@@ -452,131 +435,6 @@ ModelSpec make_model_spec(const Node& root) {
   return spec;
 }
 
-std::optional<std::string> validate(const ModelSpec& spec) {
-  if (spec.name.empty()) return "empty model name";
-  if (spec.bodies.empty()) return "no bodies";
-  std::set<std::string> names;
-  for (const Body& b : spec.bodies) {
-    if (b.name == "ground") return "body \"ground\" is implicit and must not be listed";
-    if (!names.insert(b.name).second) return "duplicate body \"" + b.name + "\"";
-    if (!(b.mass > 0)) return "body \"" + b.name + "\": mass must be positive";
-    for (double i : b.inertia) {
-      if (!(i > 0)) return "body \"" + b.name + "\": inertia must be positive";
-    }
-  }
-  /* Every body has exactly one joint whose parent comes earlier (a tree listed parents first). */
-  std::set<std::string> placed{"ground"};
-  std::set<std::string> joint_names;
-  std::vector<std::string> joint_coordinates;
-  for (const Body& b : spec.bodies) {
-    const Joint* j = find_joint_of_child(spec, b.name);
-    if (j == nullptr) return "body \"" + b.name + "\" has no joint";
-    if (placed.count(j->parent) == 0) {
-      return "joint \"" + j->name + "\": parent \"" + j->parent +
-             "\" is not listed before its child";
-    }
-    placed.insert(b.name);
-  }
-  for (const Joint& j : spec.joints) {
-    if (!joint_names.insert(j.name).second) return "duplicate joint \"" + j.name + "\"";
-    if (find_body(spec, j.child) == nullptr)
-      return "joint \"" + j.name + "\": unknown child \"" + j.child + "\"";
-    if (j.parent != "ground" && find_body(spec, j.parent) == nullptr) {
-      return "joint \"" + j.name + "\": unknown parent \"" + j.parent + "\"";
-    }
-    int count = 0;
-    for (const Joint& k : spec.joints) count += k.child == j.child ? 1 : 0;
-    if (count != 1)
-      return "body \"" + j.child + "\" is the child of " + std::to_string(count) + " joints";
-    std::size_t expected = j.type == JointType::kPlanar ? 3 : j.type == JointType::kPin ? 1 : 0;
-    if (j.coordinates.size() != expected)
-      return "joint \"" + j.name + "\": wrong number of coordinates";
-    for (const std::string& c : j.coordinates) joint_coordinates.push_back(c);
-  }
-  std::set<std::string> coordinate_names;
-  for (const Coordinate& c : spec.coordinates) {
-    if (!coordinate_names.insert(c.name).second) return "duplicate coordinate \"" + c.name + "\"";
-    const Joint* j = nullptr;
-    for (const Joint& k : spec.joints) j = k.name == c.joint ? &k : j;
-    if (j == nullptr) return "coordinate \"" + c.name + "\": unknown joint \"" + c.joint + "\"";
-    bool listed = false;
-    for (std::size_t i = 0; i < j->coordinates.size(); ++i) {
-      if (j->coordinates[i] != c.name) continue;
-      listed = true;
-      /* Planar: (tilt, tx, ty) = (rotational, translational, translational). */
-      CoordinateKind want = (j->type == JointType::kPlanar && i > 0)
-                                ? CoordinateKind::kTranslational
-                                : CoordinateKind::kRotational;
-      if (c.kind != want)
-        return "coordinate \"" + c.name + "\": wrong kind for its place in joint " + j->name;
-    }
-    if (!listed) return "coordinate \"" + c.name + "\" is not listed by joint \"" + c.joint + "\"";
-    if (!(c.range_min < c.range_max)) return "coordinate \"" + c.name + "\": empty range";
-  }
-  if (coordinate_names.size() != joint_coordinates.size()) {
-    return "the joints list " + std::to_string(joint_coordinates.size()) + " coordinates but " +
-           std::to_string(coordinate_names.size()) + " are defined";
-  }
-  for (const std::string& c : joint_coordinates) {
-    if (coordinate_names.count(c) == 0) return "joint coordinate \"" + c + "\" is not defined";
-  }
-  for (const CoordinateLimit& l : spec.limits) {
-    if (find_coordinate_index(spec, l.coordinate) < 0) {
-      return "limit \"" + l.name + "\": unknown coordinate \"" + l.coordinate + "\"";
-    }
-    if (!(l.lower < l.upper)) return "limit \"" + l.name + "\": lower must be below upper";
-    if (l.model == LimitModel::kOpenSimCoordinateLimit && !(l.transition > 0)) {
-      return "limit \"" + l.name + "\": transition must be positive";
-    }
-  }
-  std::set<std::string> muscle_names;
-  for (const Muscle& m : spec.muscles) {
-    if (!muscle_names.insert(m.name).second) return "duplicate muscle \"" + m.name + "\"";
-    std::string p = "muscle \"" + m.name + "\": ";
-    if (!(m.max_isometric_force > 0)) return p + "max_isometric_force must be positive";
-    if (!(m.optimal_fiber_length > 0)) return p + "optimal_fiber_length must be positive";
-    if (!(m.tendon_slack_length > 0)) return p + "tendon_slack_length must be positive";
-    if (!(m.pennation_angle >= 0 && m.pennation_angle < std::numbers::pi / 2))
-      return p + "pennation_angle outside [0, π/2)";
-    if (!(m.max_contraction_velocity > 0)) return p + "max_contraction_velocity must be positive";
-    if (!(m.activation_time_constant > 0) || !(m.deactivation_time_constant > 0)) {
-      return p + "activation time constants must be positive";
-    }
-    if (!(m.minimum_activation >= 0 && m.minimum_activation < 1))
-      return p + "minimum_activation outside [0, 1)";
-    if (!(m.fiber_damping > 0))
-      return p + "fiber_damping must be positive (the fibre-velocity solve needs it)";
-    if (m.path.size() < 2) return p + "fewer than 2 path points";
-    for (const PathPoint& pt : m.path) {
-      if (find_body(spec, pt.body) == nullptr)
-        return p + "path point on unknown body \"" + pt.body + "\"";
-    }
-  }
-  for (const ContactSphere& s : spec.contact.spheres) {
-    if (find_body(spec, s.body) == nullptr)
-      return "contact sphere \"" + s.name + "\": unknown body";
-    if (!(s.radius > 0)) return "contact sphere \"" + s.name + "\": radius must be positive";
-  }
-  const ContactMaterial& cm = spec.contact.material;
-  if (!(cm.stiffness > 0) || !(cm.transition_velocity > 0) || cm.dissipation < 0 ||
-      cm.static_friction < 0 || cm.dynamic_friction < 0 || cm.viscous_friction < 0) {
-    return "contact material: stiffness and transition_velocity must be positive, the rest ≥ 0";
-  }
-  for (const InitialState& s : spec.initial_states) {
-    auto coord = [&](const std::string& n) { return find_coordinate_index(spec, n) >= 0; };
-    auto muscle = [&](const std::string& n) { return find_muscle(spec, n) != nullptr; };
-    if (auto e = check_names(s.values, "initial state " + s.name + " values", coord)) return e;
-    if (auto e = check_names(s.velocities, "initial state " + s.name + " velocities", coord))
-      return e;
-    if (auto e = check_names(s.activations, "initial state " + s.name + " activations", muscle))
-      return e;
-  }
-  for (double g : spec.gravity) {
-    if (!std::isfinite(g)) return "gravity must be finite";
-  }
-  return std::nullopt;
-}
-
 const Body* find_body(const ModelSpec& spec, std::string_view name) {
   for (const Body& b : spec.bodies) {
     if (b.name == name) return &b;
@@ -616,122 +474,6 @@ double total_mass(const ModelSpec& spec) {
   double m = 0;
   for (const Body& b : spec.bodies) m += b.mass;
   return m;
-}
-
-bool muscle_matches(std::string_view key, const Muscle& muscle) {
-  if (key == "all" || key == muscle.name) return true;
-  std::string_view n = muscle.name;
-  if (muscle.side != Side::kNone && n.size() > 2) return key == n.substr(0, n.size() - 2);
-  return false;
-}
-
-std::string_view to_string(MuscleProperty p) {
-  switch (p) {
-    case MuscleProperty::kMaxIsometricForce:
-      return "max_isometric_force";
-    case MuscleProperty::kOptimalFiberLength:
-      return "optimal_fiber_length";
-    case MuscleProperty::kTendonSlackLength:
-      return "tendon_slack_length";
-    case MuscleProperty::kPennationAngle:
-      return "pennation_angle";
-    case MuscleProperty::kMaxContractionVelocity:
-      return "max_contraction_velocity";
-    case MuscleProperty::kActivationTimeConstant:
-      return "activation_time_constant";
-    case MuscleProperty::kDeactivationTimeConstant:
-      return "deactivation_time_constant";
-  }
-  return "";
-}
-
-std::optional<MuscleProperty> find_muscle_property(std::string_view key) {
-  for (MuscleProperty p :
-       {MuscleProperty::kMaxIsometricForce, MuscleProperty::kOptimalFiberLength,
-        MuscleProperty::kTendonSlackLength, MuscleProperty::kPennationAngle,
-        MuscleProperty::kMaxContractionVelocity, MuscleProperty::kActivationTimeConstant,
-        MuscleProperty::kDeactivationTimeConstant}) {
-    if (to_string(p) == key) return p;
-  }
-  return std::nullopt;
-}
-
-SubjectSpec make_subject_spec(const Node& node) {
-  SubjectSpec s;
-  s.name = "healthy";
-  if (node.is_null()) return s;
-  check_keys(node, {"name", "muscles"});
-  s.name = node.get_string("name", s.name);
-  const Node* muscles = node.find("muscles");
-  if (muscles == nullptr || muscles->is_null()) return s;
-  require_map(*muscles);
-  for (const Node::Entry& target : muscles->entries()) {
-    require_map(target.value);
-    for (const Node::Entry& prop : target.value.entries()) {
-      std::optional<MuscleProperty> p = find_muscle_property(prop.key);
-      if (!p) {
-        throw InputError(
-            prop.key_mark, join_path(target.value.path(), prop.key),
-            "unknown muscle property (expected max_isometric_force, optimal_fiber_length, "
-            "tendon_slack_length, pennation_angle, max_contraction_velocity, "
-            "activation_time_constant or deactivation_time_constant)");
-      }
-      const Node* factor = &prop.value;
-      if (prop.value.is_map()) {
-        check_keys(prop.value, {"factor"});
-        factor = &prop.value.at("factor");
-      }
-      double f = factor->as_double();
-      if (!(f > 0) || !std::isfinite(f))
-        factor->fail("expected a positive factor, got " + factor->describe());
-      s.scalings.push_back(
-          {target.key, *p, f, target.key_mark, join_path(muscles->path(), target.key)});
-    }
-  }
-  return s;
-}
-
-ModelSpec apply_subject(const ModelSpec& spec, const SubjectSpec& subject) {
-  ModelSpec out = spec;
-  for (const MuscleScaling& sc : subject.scalings) {
-    int matched = 0;
-    for (Muscle& m : out.muscles) {
-      if (!muscle_matches(sc.target, m)) continue;
-      ++matched;
-      switch (sc.property) {
-        case MuscleProperty::kMaxIsometricForce:
-          m.max_isometric_force *= sc.factor;
-          break;
-        case MuscleProperty::kOptimalFiberLength:
-          m.optimal_fiber_length *= sc.factor;
-          break;
-        case MuscleProperty::kTendonSlackLength:
-          m.tendon_slack_length *= sc.factor;
-          break;
-        case MuscleProperty::kPennationAngle:
-          m.pennation_angle *= sc.factor;
-          break;
-        case MuscleProperty::kMaxContractionVelocity:
-          m.max_contraction_velocity *= sc.factor;
-          break;
-        case MuscleProperty::kActivationTimeConstant:
-          m.activation_time_constant *= sc.factor;
-          break;
-        case MuscleProperty::kDeactivationTimeConstant:
-          m.deactivation_time_constant *= sc.factor;
-          break;
-      }
-    }
-    if (matched == 0) {
-      throw InputError(sc.mark, sc.path.empty() ? sc.target : sc.path,
-                       "matches no muscle of model " + spec.name +
-                           " (use a muscle name, a name without _r/_l, or all)");
-    }
-  }
-  if (std::optional<std::string> problem = validate(out)) {
-    throw InputError("subject " + subject.name, "makes the model invalid: " + *problem);
-  }
-  return out;
 }
 
 }  // namespace exo::model

@@ -88,6 +88,40 @@ std::string StageContext::output(const std::string& name) const {
   return (fs::path(dir()) / name).string();
 }
 
+namespace {
+bool ends_with(const std::string& s, const std::string& suffix) {
+  return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
+}
+}  // namespace
+
+std::string StageContext::output_with_extension(const std::string& extension) const {
+  for (const std::string& o : spec_.outputs)
+    if (ends_with(o, extension)) return output(o);
+  return "";
+}
+
+std::string StageContext::input_with_extension(const std::string& extension) const {
+  for (const std::string& in : spec_.inputs)
+    if (ends_with(in, extension)) return input(in);
+  return "";
+}
+
+std::string StageContext::input_named(const std::string& file_name) const {
+  for (const std::string& in : spec_.inputs)
+    if (fs::path(in).filename() == file_name) return input(in);
+  throw InputError(config_.file, "stage " + spec_.name + " must declare an input named " + file_name);
+}
+
+std::string StageContext::section_key(const std::string& prefix, const std::string& what) const {
+  for (const std::string& c : spec_.config)
+    if (c.rfind(prefix, 0) == 0) return c;
+  throw InputError(spec_.name + ".config", what + " needs one " + prefix + "<run> section");
+}
+
+std::function<bool()> StageContext::stop_callback() const {
+  return [] { return g_stop_signal != 0; };
+}
+
 bool StageContext::stop_requested() const { return g_stop_signal != 0; }
 
 void StageContext::throw_if_stopped() const {

@@ -13,16 +13,14 @@
 #include <utility>
 #include <vector>
 
+#include "core/error.h"
 #include "io/provenance.h"
 #include "pipeline/config.h"
 
 namespace exo::pipeline {
 
 /// Thrown by StageContext::throw_if_stopped() after SIGINT/SIGTERM; run_stage_main turns it into exit 130/143.
-class StopRequested : public std::runtime_error {
- public:
-  StopRequested() : std::runtime_error("stop requested") {}
-};
+using StopRequested = exo::StopRequested;
 
 /// Exit codes shared by the runner and every stage.
 enum ExitCode : int { kExitOk = 0, kExitFailed = 1, kExitInputError = 2, kExitSigint = 130, kExitSigterm = 143 };
@@ -40,6 +38,17 @@ class StageContext {
   std::string input(const std::string& written) const;
   /// The path of a declared output in the stage's run folder (created); EXO_DEMAND that it is declared.
   std::string output(const std::string& name) const;
+  /// The declared output whose name ends with `extension` (".h5"), its path in the run folder; "" when none.
+  std::string output_with_extension(const std::string& extension) const;
+  /// The first declared input whose name ends with `extension` (".par"), resolved; "" when none.
+  std::string input_with_extension(const std::string& extension) const;
+  /// The declared input whose file name is `file_name` ("rollouts.h5"), resolved; InputError when none.
+  std::string input_named(const std::string& file_name) const;
+  /// The key of the one declared config section under `prefix` ("tuning." -> "tuning.healthy"); InputError
+  /// naming `what` (the executable) when the stage declares none.
+  std::string section_key(const std::string& prefix, const std::string& what) const;
+  /// The stop flag as a callback for the study layer (true after SIGINT/SIGTERM).
+  std::function<bool()> stop_callback() const;
   /// The stage's run folder.
   std::string dir() const;
   /// The stage's seed (derived from the top-level seed and the stage name).

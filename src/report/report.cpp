@@ -3,6 +3,8 @@
 #include <cmath>
 #include <cstdio>
 
+#include "core/conditions.h"
+
 namespace exo::report {
 
 namespace {
@@ -41,8 +43,6 @@ const std::pair<const char*, const char*> kGaitRows[] = {
     {"cost of transport", "cost_of_transport"}, {"peak GRF right", "peak_grf_r"},
     {"peak GRF left", "peak_grf_l"},
 };
-
-const char* kConditions[] = {"healthy", "pathological", "corrected"};
 
 std::string units_of(const Node& metrics, const std::string& path) {
   const Node* u = metrics.find_path(path + ".units");
@@ -170,7 +170,7 @@ const char* kDefinitions =
     "MSE and MAE: joint angles [rad] summed over the 7 joint features and averaged over aligned samples; "
     "dissimilarity = |metabolic cost difference| [W/kg] + trunk-velocity MSE [(m/s)²] + GRF MSE [BW²] + "
     "standardised MSE of the full joint trajectories (z-scored with the healthy data); mean ± sample SD over "
-    "rollouts. Exact definitions: README.md, \"Metrics\", and src/metrics/comparison.h.";
+    "rollouts. Exact definitions: docs/metrics.md and src/metrics/comparison.h.";
 
 const char* kFallTreatment =
     "Falls count: every rollout is compared over the same window; one that fell has its fallen state held to the "

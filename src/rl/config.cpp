@@ -10,17 +10,7 @@ namespace exo::rl {
 namespace {
 
 void only_keys(const Node& n, std::initializer_list<std::string_view> allowed) {
-  if (n.is_null()) return;
-  if (!n.is_map()) n.fail("expected a map, got " + n.describe());
-  for (const auto& e : n.entries()) {
-    bool ok = false;
-    for (auto a : allowed) ok = ok || e.key == a;
-    if (!ok) {
-      std::string list;
-      for (auto a : allowed) list += (list.empty() ? "" : ", ") + std::string(a);
-      throw InputError(e.key_mark, e.value.path(), "unknown key (expected one of: " + list + ")");
-    }
-  }
+  check_keys(n, std::vector<std::string>(allowed.begin(), allowed.end()));
 }
 
 void read(const Node& n, std::string_view key, double& v) {

@@ -246,8 +246,7 @@ Evaluation evaluate_gains(const sim::Model& model, const control::ControllerSpec
   const auto sum_terms = additive_terms(sum);
   double speed_sum = e.average_speed, residual_sum = e.terms.speed_residual;
   for (int k = 1; k < o.episodes; ++k) {
-    Evaluation ek = evaluate_episode(model, controller, gains, init, o,
-                                     gait::draw_offsets(o.offset_seed + k, o.offset_std));
+    Evaluation ek = evaluate_episode(model, controller, gains, init, o, episode_start_offsets(o, k));
     const auto terms = additive_terms(ek.terms);
     for (std::size_t i = 0; i < terms.size(); ++i) *sum_terms[i] += *terms[i];
     speed_sum += ek.average_speed;
@@ -404,6 +403,28 @@ TuneResult tune_gains(const sim::Model& model, const control::ControllerSpec& co
   }
   res.evaluations = evaluations.load();
   return res;
+}
+
+std::array<double, sim::kNumCoords> episode_start_offsets(const TuneOptions& options, int k) {
+  if (k <= 0) return {};
+  return gait::draw_offsets(options.offset_seed + static_cast<std::uint64_t>(k), options.offset_std);
+}
+
+Verification verify_gains(const sim::Model& model, const control::ControllerSpec& controller,
+                          const control::ReflexGains& gains, const model::InitialState& init,
+                          const TuneOptions& options, double duration) {
+  gait::RolloutOptions vo;
+  vo.duration = duration;
+  Verification v;
+  v.rollout = gait::rollout(model, controller, gains, init, vo);
+  for (int k = 1; k < options.episodes && !v.rollout.failed(); ++k) {
+    gait::RolloutOptions vk = vo;
+    vk.extra_offsets = episode_start_offsets(options, k);
+    gait::RolloutResult rk = gait::rollout(model, controller, gains, init, vk);
+    if (rk.failed()) v.rollout = std::move(rk), v.episode = k;
+  }
+  v.speed = gait::compute_average_speed(v.rollout.trajectory, 2.0);
+  return v;
 }
 
 }  // namespace exo::tune

@@ -7,6 +7,7 @@
 // thread count (and for any thread count).
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <functional>
 #include <optional>
@@ -89,6 +90,21 @@ struct TuneResult {
 Evaluation evaluate_gains(const sim::Model& model, const control::ControllerSpec& controller,
                           const control::ReflexGains& gains, const model::InitialState& init,
                           const TuneOptions& options);
+
+/// The start offsets of objective episode k: none for k = 0, gait::draw_offsets(offset_seed + k, offset_std)
+/// for k ≥ 1 (the same for every candidate and for the verification).
+std::array<double, sim::kNumCoords> episode_start_offsets(const TuneOptions& options, int k);
+
+/// The verification of tuned gains: they must walk `duration` without falling, from the start and from each
+/// perturbed start of the objective (episode_start_offsets, k < options.episodes).
+struct Verification {
+  gait::RolloutResult rollout;  ///< the first failing rollout, else the unperturbed one.
+  int episode = 0;              ///< its start (0: unperturbed).
+  double speed = 0;             ///< its average speed after the first 2 s [m/s] (gait::compute_average_speed).
+};
+Verification verify_gains(const sim::Model& model, const control::ControllerSpec& controller,
+                          const control::ReflexGains& gains, const model::InitialState& init,
+                          const TuneOptions& options, double duration);
 
 /// Tunes `initial` (within the layout's bounds; throws InputError for an unknown free name or
 /// invalid options).

@@ -1,7 +1,3 @@
 if(TARGET exo_env AND TARGET exo_io)
   exo_add_test(env/exo_env LIBS exo_env exo_io)
 endif()
-if(TARGET exo-train AND TARGET exo-evaluate AND TARGET exo-pipeline)
-  exo_add_test(env/train_stage LIBS exo_io LABELS stage TIMEOUT 600)
-  add_dependencies(test_env_train_stage exo-train exo-evaluate exo-pipeline exo-tune exo-expert)
-endif()

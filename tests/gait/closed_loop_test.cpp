@@ -144,27 +144,22 @@ TEST(ClosedLoop, ShortRolloutIsBitIdenticalTwice) {
   const RolloutResult b = rollout(model, c, g, init, o);
   ASSERT_EQ(a.status, sim::SimStatus::kOk);
   EXPECT_NEAR(a.end_time, 0.3, 1e-12);
-  ASSERT_EQ(a.trajectory.rows(), 61u);  // t = 0 and 60 control steps
-  const auto sa = a.trajectory.all(), sb = b.trajectory.all();
-  ASSERT_EQ(sa.size(), sb.size());
-  for (std::size_t i = 0; i < sa.size(); ++i) {
-    ASSERT_EQ(sa[i]->values.size(), sb[i]->values.size()) << sa[i]->name;
-    EXPECT_EQ(std::memcmp(sa[i]->values.data(), sb[i]->values.data(),
-                          sa[i]->values.size() * sizeof(double)),
-              0)
-        << sa[i]->name;
-    EXPECT_EQ(sa[i]->values.size(), a.trajectory.rows() * sa[i]->cols()) << sa[i]->name;
+  ASSERT_EQ(a.trajectory.samples(), 61);  // t = 0 and 60 control steps
+  EXPECT_EQ(std::memcmp(a.trajectory.time.data(), b.trajectory.time.data(), 61 * sizeof(double)), 0);
+  for (const auto& [name, member] : kTrajectoryBlocks) {
+    const Block &x = a.trajectory.*member, &y = b.trajectory.*member;
+    ASSERT_EQ(x.values.size(), y.values.size()) << name;
+    EXPECT_EQ(std::memcmp(x.values.data(), y.values.data(), x.values.size() * sizeof(double)), 0) << name;
+    EXPECT_EQ(x.values.rows(), 61) << name;
   }
   /* recorded excitations are the controller's, within SCONE's clamp */
-  for (double u : a.trajectory.excitation.values) {
-    EXPECT_GE(u, 0.01);
-    EXPECT_LE(u, 1.0);
-  }
+  EXPECT_GE(a.trajectory.excitation.values.minCoeff(), 0.01);
+  EXPECT_LE(a.trajectory.excitation.values.maxCoeff(), 1.0);
   /* 100 Hz recording keeps every second sample */
   o.record_every = 2;
   const RolloutResult h = rollout(model, c, g, init, o);
-  ASSERT_EQ(h.trajectory.rows(), 31u);
-  EXPECT_EQ(h.trajectory.q.at(5, 4), a.trajectory.q.at(10, 4));
+  ASSERT_EQ(h.trajectory.samples(), 31);
+  EXPECT_EQ(h.trajectory.q.values(5, 4), a.trajectory.q.values(10, 4));
 }
 
 TEST(ClosedLoop, InitialGuessWalksTwoSeconds) {
@@ -180,7 +175,7 @@ TEST(ClosedLoop, InitialGuessWalksTwoSeconds) {
   /* both legs pass through stance (state 0) and swing (state 3) */
   for (std::size_t leg = 0; leg < 2; ++leg) {
     bool stance = false, swing = false;
-    for (double s : r.trajectory.gait_state.column(leg)) {
+    for (double s : r.trajectory.gait_state.values.col(static_cast<Eigen::Index>(leg))) {
       stance |= s == 0.0;
       swing |= s == 3.0;
     }
@@ -204,8 +199,7 @@ TEST(ClosedLoop, IntegratorWorkGuardEndsTheEpisode) {
   EXPECT_LT(r.end_time, 1.0);
   EXPECT_GT(r.integrator_steps, 2 * 200);
   /* every control step reached is recorded, the last (valid) one included */
-  EXPECT_EQ(r.trajectory.rows(),
-            static_cast<std::size_t>(std::lround(r.end_time / c.control_step)) + 1);
+  EXPECT_EQ(r.trajectory.samples(), std::lround(r.end_time / c.control_step) + 1);
   o.max_integrator_steps_per_control_step = 50;
   EXPECT_EQ(rollout(model, c, init_gains(c),
                     *model::find_initial_state(spec, "InitStateH0918Gait10ActA"), o)
@@ -229,9 +223,10 @@ TEST(ClosedLoop, AFallEndsTheEpisodeWithItsStatus) {
   EXPECT_EQ(r.status, sim::SimStatus::kFell);
   EXPECT_TRUE(r.failed());
   EXPECT_LT(r.end_time, 5.0);
-  const std::size_t last = r.trajectory.rows() - 1;
-  EXPECT_NEAR(r.trajectory.time.at(last, 0), r.end_time, 1e-12);
-  EXPECT_LT(r.trajectory.com_position.at(last, 1), 0.85 * r.initial_com_height);
+  const Eigen::Index last = r.trajectory.samples() - 1;
+  EXPECT_TRUE(r.trajectory.fell);
+  EXPECT_NEAR(r.trajectory.time[last], r.end_time, 1e-12);
+  EXPECT_LT(r.trajectory.com_position.values(last, 1), 0.85 * r.initial_com_height);
 }
 
 }  // namespace

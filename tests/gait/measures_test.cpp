@@ -4,6 +4,8 @@
 
 #include <cmath>
 
+#include "gait/recorder.h"
+
 namespace exo::gait {
 namespace {
 
@@ -11,20 +13,22 @@ constexpr double kTol = 1e-12;
 
 /* n samples at spacing dt; everything 0 until filled in */
 Trajectory blank(std::size_t n, double dt) {
-  Trajectory t = make_trajectory({"m_r", "m_l"});
-  for (auto* s :
-       {&t.time, &t.q, &t.qdot, &t.grf_r, &t.grf_l, &t.trunk_velocity, &t.com_position,
-        &t.com_velocity, &t.foot_position, &t.metabolic_power, &t.excitation, &t.activation,
-        &t.force, &t.norm_length, &t.norm_velocity, &t.limit_torque, &t.exo_torque, &t.gait_state})
-    s->values.assign(n * s->cols(), 0.0);
-  for (std::size_t r = 0; r < n; ++r) t.time.values[r] = static_cast<double>(r) * dt;
+  /* the recorder's blocks with n zero rows */
+  Trajectory t = Recorder({"m_r", "m_l"}).trajectory(0, false, 0);
+  for (const auto& [name, member] : kTrajectoryBlocks) {
+    Block& b = t.*member;
+    b.values = RowMatrix::Zero(static_cast<Eigen::Index>(n), static_cast<Eigen::Index>(b.columns.size()));
+  }
+  t.gait_state = make_block("1", {"r", "l"}, static_cast<Eigen::Index>(n));
+  t.time.resize(static_cast<Eigen::Index>(n));
+  for (std::size_t r = 0; r < n; ++r) t.time[static_cast<Eigen::Index>(r)] = static_cast<double>(r) * dt;
   return t;
 }
 
-void set(Series& s, std::size_t row, const std::string& col, double v) {
+void set(Block& s, std::size_t row, const std::string& col, double v) {
   const int c = s.find_column(col);
   ASSERT_GE(c, 0) << col;
-  s.values[row * s.cols() + static_cast<std::size_t>(c)] = v;
+  s.values(static_cast<Eigen::Index>(row), c) = v;
 }
 
 TEST(Measures, ThresholdSemantics) {
@@ -37,13 +41,13 @@ TEST(Measures, ThresholdSemantics) {
 TEST(Measures, CostOfTransportIsEnergyPerMassAndDistance) {
   Trajectory t = blank(5, 0.5);  // 0 … 2 s
   for (std::size_t r = 0; r < 5; ++r) {
-    t.metabolic_power.values[r] = 100;
+    t.metabolic_power.values(static_cast<Eigen::Index>(r), 0) = 100;
     set(t.com_position, r, "x", 0.75 * static_cast<double>(r));  // 3 m in 2 s
   }
   EXPECT_NEAR(compute_cost_of_transport(t, 50), 200.0 / (50 * 3), kTol);
   /* a ramp in power is integrated with trapezoids: ∫ over [0, 2] of 100 r = 0, 50, ..., 200 → 200 J
    */
-  for (std::size_t r = 0; r < 5; ++r) t.metabolic_power.values[r] = 50.0 * static_cast<double>(r);
+  for (std::size_t r = 0; r < 5; ++r) t.metabolic_power.values(static_cast<Eigen::Index>(r), 0) = 50.0 * static_cast<double>(r);
   EXPECT_NEAR(compute_cost_of_transport(t, 50), 200.0 / (50 * 3), kTol);
   /* less than 1 m travelled: divided by 1 m */
   for (std::size_t r = 0; r < 5; ++r) set(t.com_position, r, "x", 0.1 * static_cast<double>(r));
@@ -80,7 +84,7 @@ Trajectory walking(double v, double end) {
   const std::size_t n = static_cast<std::size_t>(std::lround(end / dt)) + 1;
   Trajectory t = blank(n, dt);
   for (std::size_t r = 0; r < n; ++r) {
-    const double time = t.time.values[r];
+    const double time = t.time[static_cast<Eigen::Index>(r)];
     set(t.com_position, r, "x", v * time);
     set(t.foot_position, r, "calcn_r_x", v * time + 0.3);
     set(t.foot_position, r, "calcn_l_x", v * time - 0.1);
@@ -120,7 +124,7 @@ TEST(Measures, GaitMeasureOnSyntheticSteps) {
 TEST(Measures, AverageSpeedAndObjectiveSum) {
   Trajectory t = walking(0.8, 4.0);
   EXPECT_NEAR(compute_average_speed(t, 2.0), 0.8, 1e-9);
-  for (double& p : t.metabolic_power.values) p = 300;
+  t.metabolic_power.values.setConstant(300);
   ObjectiveOptions o;
   o.max_duration = 4.0;
   o.target_speed = 1.2;
@@ -143,30 +147,6 @@ TEST(Measures, AverageSpeedAndObjectiveSum) {
   /* below the gait threshold the gait term vanishes */
   const ObjectiveTerms fast = compute_objective(walking(1.2, 4.0), mass, bw, o);
   EXPECT_EQ(fast.gait, 0.0);
-}
-
-TEST(Measures, MeanCycleAndRmse) {
-  /* right heel strikes every 1 s (walking(): the right leg is loaded in odd half-second phases);
-     hip = sin of the cycle phase plus a per-cycle constant k, so the mean over cycles 2→3, 3→4 is
-     sin + 0.5 */
-  Trajectory t = walking(1.0, 4.2);
-  for (std::size_t r = 0; r < t.rows(); ++r) {
-    const double time = t.time.values[r];
-    const double k = std::floor(time + 1e-9) - 2;  // 0 in [2, 3), 1 in [3, 4)
-    set(t.q, r, "hip_flexion_r", std::sin(2 * M_PI * (time - 0.5)) + k);
-  }
-  /* right strikes at 0.5, 1.5, 2.5, 3.5 s; from 2 s on: cycles 2.5→3.5 only, k = 0 until 3 then 1
-   */
-  const std::vector<double> m = compute_mean_cycle(t, "hip_flexion_r", 1000, 2.0, 11);
-  ASSERT_EQ(m.size(), 11u);
-  for (std::size_t i = 0; i < 11; ++i) {
-    const double ti = 2.5 + 0.1 * static_cast<double>(i);
-    const double expect = std::sin(2 * M_PI * (ti - 0.5)) + (ti < 3.0 - 1e-9 ? 0.0 : 1.0);
-    EXPECT_NEAR(m[i], expect, 0.02) << i;  // linear interpolation of 10 ms samples
-  }
-  EXPECT_TRUE(compute_mean_cycle(t, "hip_flexion_r", 1000, 3.6).empty());
-  EXPECT_NEAR(compute_rmse({0, 1, 2}, {0, 1, 2}), 0.0, kTol);
-  EXPECT_NEAR(compute_rmse({0, 0, 0, 0}, {1, -1, 1, -1}), 1.0, kTol);
 }
 
 }  // namespace

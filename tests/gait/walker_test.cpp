@@ -23,11 +23,12 @@ control::ReflexGains load_gains(const control::ControllerSpec& c, const std::str
   return control::make_gains(c.layout, v, file);
 }
 
-void expect_same_series(const Series& a, const Series& b) {
-  ASSERT_EQ(a.columns, b.columns) << a.name;
-  ASSERT_EQ(a.values.size(), b.values.size()) << a.name;
-  for (std::size_t i = 0; i < a.values.size(); ++i)
-    ASSERT_EQ(a.values[i], b.values[i]) << a.name << " at " << i;
+void expect_same_blocks(const Trajectory& a, const Trajectory& b) {
+  ASSERT_EQ(a.time, b.time);
+  for (const auto& [name, member] : kTrajectoryBlocks) {
+    ASSERT_EQ((a.*member).columns, (b.*member).columns) << name;
+    ASSERT_EQ((a.*member).values, (b.*member).values) << name;
+  }
 }
 
 /* The healthy model under its tuned gains, from the committed files (shared by the tests below). */
@@ -52,21 +53,19 @@ TEST_F(WalkerTest, ZeroExoReproducesRolloutBitForBit) {
   start.extra_offsets = ro.extra_offsets;
   ASSERT_EQ(w.reset(ctrl, gains, init, start), sim::SimStatus::kOk);
   EXPECT_EQ(w.initial_com_height(), ref.initial_com_height);
-  Trajectory t = make_trajectory([&] {
+  Recorder rec([&] {
     std::vector<std::string> n;
     for (const model::Muscle& m : spec.muscles) n.push_back(m.name);
     return n;
   }());
-  w.record(t);
+  w.record(rec);
   const std::array<double, sim::kNumExo> zero{};
   const long n = std::lround(1.0 / ctrl.control_step);
   for (long k = 0; k < n; ++k) {
     ASSERT_EQ(w.step(zero), sim::SimStatus::kOk);
-    w.record(t);
+    w.record(rec);
   }
-  const std::vector<const Series*> a = t.all(), b = ref.trajectory.all();
-  ASSERT_EQ(a.size(), b.size());
-  for (std::size_t i = 0; i < a.size(); ++i) expect_same_series(*a[i], *b[i]);
+  expect_same_blocks(rec.trajectory(0, false, 1.0), ref.trajectory);
   EXPECT_EQ(w.integrator_steps(), ref.integrator_steps);
 }
 

@@ -4,8 +4,3 @@ exo_add_test(render/scene LIBS exo_render)
 exo_add_test(render/renderer LIBS exo_render)
 exo_add_test(render/filmstrip LIBS exo_render)
 exo_add_test(render/plots LIBS exo_render)
-# exo-figures end to end on synthetic trajectories (the test runs bin/exo-figures).
-if(TARGET exo-figures)
-  exo_add_test(render/figures_stage LIBS exo_render exo_io LABELS stage)
-  add_dependencies(test_render_figures_stage exo-figures)
-endif()

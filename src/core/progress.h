@@ -1,5 +1,5 @@
 // Progress with ETA for anything slower than a few seconds: a redrawn line when the stream is a terminal,
-// periodic plain lines otherwise (logs, CI).
+// periodic plain lines otherwise (logs, CI). In core so that stages, the study layer and tools report alike.
 #pragma once
 
 #include <chrono>
@@ -7,7 +7,7 @@
 #include <string>
 #include <string_view>
 
-namespace exo::pipeline {
+namespace exo {
 
 /// Reports progress of `total` units of work (steps, iterations, episodes) on a C stream (default stderr).
 class Progress {
@@ -39,4 +39,4 @@ class Progress {
   bool printed_ = false;
 };
 
-}  // namespace exo::pipeline
+}  // namespace exo

@@ -1,4 +1,4 @@
-// exo-sim (stages/exo_sim.cpp): the trajectory files it writes and its exit status on bad input.
+// exo-sim (tools/exo_sim.cpp): the trajectory files it writes and its exit status on bad input.
 #include <gtest/gtest.h>
 
 #include <cstdlib>
@@ -6,6 +6,7 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include "io/hdf5.h"
 #include "io/sto.h"
@@ -69,12 +70,17 @@ TEST_F(ExoSimStage, WritesTrajectoryInTheDesignLayoutAndAJsonSummary) {
   EXPECT_EQ(f.read_int_attribute("/episode_000", "fell"), 0);
   EXPECT_NEAR(f.read_double_attribute("/episode_000", "duration"), 0.05, 1e-12);
   EXPECT_EQ(f.read_string_attribute("/", "stage"), "exo-sim");
+  /* the one episode layout: metabolic_power is the whole-body total, per muscle in muscle_metabolic_power */
+  EXPECT_EQ(f.read_columns("/episode_000/metabolic_power"), std::vector<std::string>{"total"});
+  for (const char* name : {"force", "com_position", "foot_position", "muscle_metabolic_power", "fiber_length", "cop_r"})
+    EXPECT_TRUE(f.exists(std::string("/episode_000/") + name)) << name;
+  EXPECT_FALSE(f.exists("/episode_000/gait_state"));  // constant excitations: no reflex controller
   const auto t = exo::io::load_sto(sto);
-  ASSERT_EQ(t.columns.size(), 18u);
+  ASSERT_EQ(t.columns.size(), 18u + 14u);  // values, speeds, activations
   EXPECT_EQ(t.columns[4], "/jointset/knee_r/knee_angle_r/value");
   EXPECT_EQ(t.columns[9 + 4], "/jointset/knee_r/knee_angle_r/speed");
   ASSERT_EQ(t.time.size(), 11u);
-  EXPECT_EQ(t.values[10 * 18 + 4], q.at(10, 4));  // same numbers in both files
+  EXPECT_EQ(t.values[10 * 32 + 4], q.at(10, 4));  // same numbers in both files
 }
 
 TEST_F(ExoSimStage, ParDrivesTheReflexController) {
@@ -88,6 +94,7 @@ TEST_F(ExoSimStage, ParDrivesTheReflexController) {
   exo::io::H5Reader f(h5);
   const auto u = f.read_matrix("/episode_000/excitation");
   ASSERT_EQ(u.rows, 101u);
+  EXPECT_TRUE(f.exists("/episode_000/gait_state"));
   bool varies = false;
   for (std::size_t r2 = 1; r2 < u.rows; ++r2)
     varies |= u.at(r2, 3) != u.at(0, 3);  // vasti_r follows reflexes

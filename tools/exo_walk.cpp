@@ -15,19 +15,23 @@
 #include <thread>
 #include <vector>
 
+#include "cli.h"
 #include "gait/closed_loop.h"
 #include "gait/measures.h"
 #include "gait/walker.h"
+#include "metrics/gait.h"
 #include "pipeline/config.h"
 #include "sim/sim.h"
-#include "stages/cli.h"
-#include "stages/gait_common.h"
+#include "study/comparison.h"
+#include "study/subject.h"
 
 namespace {
 
 using namespace exo;
 
 constexpr const char* kUsage =
+    "exo-walk: N reflex-gait starts of a pipeline.yaml subject, drawn as its expert stage draws them: JSON of falls,\n"
+    "          speeds, SCONE measures and (--compare-*) the gait-cycle RMSE against another gait.\n"
     "usage: exo-walk [--config pipeline.yaml] [--profile P] [--subject healthy|patient] [--params FILE.par]\n"
     "                [--seconds T] [--episodes N] [--offset-std X] [--seed-stage STAGE] [--threads K]\n"
     "                [--initial-state NAME] [--min-velocity V] [--target-speed V]\n"
@@ -120,11 +124,11 @@ int main(int argc, char** argv) {
                                           : "no stage \"" + seed_stage + "\" in " + config);
     const std::uint64_t stage_seed = stage ? pipeline::stage_seed(cfg, *stage) : 0;
 
-    const model::ModelSpec spec = stages::load_subject_model(cfg.root, cfg.base_dir, subject);
-    const sim::Model model(spec, stages::load_sim_options(cfg.root));
+    const model::ModelSpec spec = study::load_subject_model(cfg.root, cfg.base_dir, subject);
+    const sim::Model model(spec, study::load_sim_options(cfg.root));
     const control::ControllerSpec ctrl = gait::make_controller(model);
-    const control::ReflexGains gains = stages::load_gains(ctrl.layout, params);
-    const model::InitialState& start = stages::find_init(spec, init, "--initial-state");
+    const control::ReflexGains gains = study::load_gains(ctrl.layout, params);
+    const model::InitialState& start = study::find_init(spec, init, "--initial-state");
 
     /* the episodes, `threads` at a time; results in episode order (each is a pure function of its start) */
     const auto t0 = std::chrono::steady_clock::now();
@@ -208,23 +212,37 @@ int main(int argc, char** argv) {
     if (!compare_subject.empty() || !compare_params.empty()) {
       if (compare_subject.empty() || compare_params.empty())
         throw InputError("--compare-subject", "needs --compare-params too (and vice versa)");
-      const model::ModelSpec cspec = stages::load_subject_model(cfg.root, cfg.base_dir, compare_subject);
-      const sim::Model cmodel(cspec, stages::load_sim_options(cfg.root));
+      const model::ModelSpec cspec = study::load_subject_model(cfg.root, cfg.base_dir, compare_subject);
+      const sim::Model cmodel(cspec, study::load_sim_options(cfg.root));
       const control::ControllerSpec cctrl = gait::make_controller(cmodel);
       gait::RolloutOptions ro;
       ro.duration = seconds;
       const gait::RolloutResult c =
-          gait::rollout(cmodel, cctrl, stages::load_gains(cctrl.layout, compare_params),
-                        stages::find_init(cspec, init, "--initial-state"), ro);
+          gait::rollout(cmodel, cctrl, study::load_gains(cctrl.layout, compare_params),
+                        study::find_init(cspec, init, "--initial-state"), ro);
       Node cmp = Node::make_map({}, "");
       cmp.set("subject", str(compare_subject));
       cmp.set("fell", boolean(c.failed()));
       cmp.set("average_speed", num(c.average_speed()));
-      for (const char* col : {"hip_flexion_r", "knee_angle_r", "ankle_angle_r"}) {
-        const auto a = gait::compute_mean_cycle(r0.trajectory, col, model.body_weight());
-        const auto b = gait::compute_mean_cycle(c.trajectory, col, cmodel.body_weight());
-        cmp.set(std::string(col) + "_cycle_rmse_deg",
-                num(a.empty() || b.empty() ? NAN : gait::compute_rmse(a, b) * 180 / M_PI));
+      /* metrics::compute_cycle_profile (the one gait-event and cycle algorithm) over right strides after the
+       * study's start transient */
+      const std::vector<metrics::Feature> features = {
+          {"q", "hip_flexion_r"}, {"q", "knee_angle_r"}, {"q", "ankle_angle_r"}};
+      auto cycle = [&](const gait::RolloutResult& r, const model::ModelSpec& s) {
+        metrics::GaitOptions g;
+        g.body_mass = model::total_mass(s);
+        g.gravity = std::abs(s.gravity[1]);
+        g.skip_initial = study::kSkipInitial;
+        return metrics::compute_cycle_profile({r.trajectory}, features, "r", g);
+      };
+      const metrics::CycleProfile a = cycle(r0, spec), b = cycle(c, cspec);
+      for (std::size_t f = 0; f < features.size(); ++f) {
+        const auto j = static_cast<Eigen::Index>(f);
+        const double rmse = a.rollouts == 0 || b.rollouts == 0
+                                ? NAN
+                                : std::sqrt((a.mean.col(j) - b.mean.col(j)).squaredNorm() /
+                                            static_cast<double>(a.mean.rows()));
+        cmp.set(features[f].column + "_cycle_rmse_deg", num(rmse * 180 / M_PI));
       }
       out.set("compare", cmp);
     }

@@ -25,6 +25,7 @@ namespace {
 using exo::InputError;
 
 constexpr const char* kUsage =
+    "exo-render-pose: one OSMesa frame of the model at a pose (PNG).\n"
     "usage: exo-render-pose [--model FILE.yaml] [--pose COORD=VALUE,...] [--activation A | "
     "NAME=A,...]\n"
     "                       [--size WxH] [--supersample N] [--no-ground] [--no-muscles] --out "

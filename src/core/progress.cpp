@@ -1,10 +1,10 @@
-#include "pipeline/progress.h"
+#include "core/progress.h"
 
 #include <unistd.h>
 
 #include <cmath>
 
-namespace exo::pipeline {
+namespace exo {
 
 Progress::Progress(std::string label, double total, std::string unit, std::FILE* stream, double plain_interval_s)
     : label_(std::move(label)),
@@ -68,4 +68,4 @@ void Progress::finish(std::string_view extra) {
   std::fflush(stream_);
 }
 
-}  // namespace exo::pipeline
+}  // namespace exo

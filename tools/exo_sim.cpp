@@ -24,6 +24,7 @@
 #include "core/error.h"
 #include "core/node.h"
 #include "gait/closed_loop.h"
+#include "gait/recorder.h"
 #include "gait/walker.h"
 #include "io/atomic_file.h"
 #include "io/hash.h"
@@ -35,6 +36,7 @@
 #include "io/yaml.h"
 #include "model/model_spec.h"
 #include "sim/sim.h"
+#include "study/episodes.h"
 
 namespace {
 
@@ -43,6 +45,8 @@ using exo::sim::kNumCoords;
 using exo::sim::kNumExo;
 
 constexpr const char* kUsage =
+    "exo-sim: one simulation of the model (constant excitations, or the reflex loop with --par): trajectory .h5/.sto\n"
+    "         and a JSON summary; with --muscles, each muscle's MTU length and moment arms at a pose.\n"
     "usage: exo-sim [--model FILE.yaml] [--seconds T] [--excitation E | NAME=E,...] [--exo "
     "COORD=TAU,...]\n"
     "               [--initial-state NAME] [--initial-load BW] [--activation A]\n"
@@ -65,13 +69,6 @@ int coordinate_slot(const std::string& key, const std::string& name) {
   for (int i = 0; i < kNumCoords; ++i)
     if (name == exo::sim::kCoordinateNames[i]) return i;
   throw InputError(key, "unknown coordinate \"" + name + "\"");
-}
-
-std::string json_number(double v) {
-  if (!std::isfinite(v)) return "null";
-  char buf[32];
-  auto r = std::to_chars(buf, buf + sizeof buf, v);
-  return std::string(buf, r.ptr);
 }
 
 struct Args {
@@ -170,60 +167,34 @@ int print_geometry(const exo::model::ModelSpec& spec, const Args& a) {
     for (const auto& [name, v] : parse_assignments("--pose", a.pose))
       q[coordinate_slot("--pose", name)] = v;
   const exo::sim::MuscleGeometry g = exo::sim::muscle_geometry(model, q);
-  std::string s = "{\"pose\": {";
-  for (int i = 0; i < kNumCoords; ++i)
-    s += std::string(i ? ", " : "") + exo::json_quote(exo::sim::kCoordinateNames[i]) + ": " +
-         json_number(q[i]);
-  s += "},\n \"units\": {\"mtu_length\": \"m\", \"moment_arms\": \"m (r = -dL/dq)\"},\n "
-       "\"muscles\": [";
-  for (std::size_t m = 0; m < g.muscles.size(); ++m) {
-    const auto& e = g.muscles[m];
-    s += std::string(m ? ",\n  " : "\n  ") + "{\"name\": " + exo::json_quote(e.muscle) +
-         ", \"mtu_length\": " + json_number(e.mtu_length) + ", \"moment_arms\": {";
-    for (std::size_t k = 0; k < e.coordinates.size(); ++k)
-      s += std::string(k ? ", " : "") + exo::json_quote(e.coordinates[k]) + ": " +
-           json_number(e.moment_arms[k]);
-    s += "}}";
+  using exo::number_node;
+  using exo::string_node;
+  exo::Node out = exo::Node::make_map({}, "");
+  exo::Node pose = exo::Node::make_map({}, "");
+  for (int i = 0; i < kNumCoords; ++i) pose.set(exo::sim::kCoordinateNames[i], number_node(q[i]));
+  out.set("pose", pose);
+  exo::Node units = exo::Node::make_map({}, "");
+  units.set("mtu_length", string_node("m"));
+  units.set("moment_arms", string_node("m (r = -dL/dq)"));
+  out.set("units", units);
+  exo::Node muscles = exo::Node::make_sequence({}, "");
+  for (const auto& e : g.muscles) {
+    exo::Node m = exo::Node::make_map({}, "");
+    m.set("name", string_node(e.muscle));
+    m.set("mtu_length", number_node(e.mtu_length));
+    exo::Node arms = exo::Node::make_map({}, "");
+    for (std::size_t k = 0; k < e.coordinates.size(); ++k) arms.set(e.coordinates[k], number_node(e.moment_arms[k]));
+    m.set("moment_arms", arms);
+    muscles.push_back(m);
   }
-  s += "]}\n";
-  std::fputs(s.c_str(), stdout);
+  out.set("muscles", muscles);
+  std::printf("%s\n", exo::to_json(out, 2).c_str());
   return 0;
 }
-
-/* Per-step rows of the trajectory (row-major). */
-struct Trajectory {
-  std::vector<double> time, q, qdot, grf_r, grf_l, cop_r, cop_l, trunk, com, metab, exc, act, fib,
-      force, exo, lim;
-  void add(const exo::sim::StepOutputs& o) {
-    time.push_back(o.time);
-    q.insert(q.end(), o.observation.begin(), o.observation.begin() + kNumCoords);
-    qdot.insert(qdot.end(), o.observation.begin() + kNumCoords, o.observation.end());
-    grf_r.insert(grf_r.end(), o.grf_r.begin(), o.grf_r.end());
-    grf_l.insert(grf_l.end(), o.grf_l.begin(), o.grf_l.end());
-    cop_r.insert(cop_r.end(), o.cop_r.begin(), o.cop_r.end());
-    cop_l.insert(cop_l.end(), o.cop_l.begin(), o.cop_l.end());
-    trunk.insert(trunk.end(), o.trunk_velocity.begin(), o.trunk_velocity.end());
-    com.insert(com.end(), o.com_position.begin(), o.com_position.end());
-    metab.insert(metab.end(), o.metabolic_power.begin(), o.metabolic_power.end());
-    metab.push_back(o.metabolic_total);
-    exc.insert(exc.end(), o.excitation.begin(), o.excitation.end());
-    act.insert(act.end(), o.activation.begin(), o.activation.end());
-    fib.insert(fib.end(), o.fiber_length.begin(), o.fiber_length.end());
-    force.insert(force.end(), o.force.begin(), o.force.end());
-    exo.insert(exo.end(), o.exo_torque.begin(), o.exo_torque.end());
-    lim.insert(lim.end(), o.limit_torque.begin(), o.limit_torque.end());
-  }
-};
 
 /* --subject names a YAML file (else: a subject of the pipeline config's `subjects`). */
 bool is_subject_file(const std::string& subject) {
   return subject.find(".yaml") != std::string::npos || subject.find(".yml") != std::string::npos;
-}
-
-std::string joint_of(const exo::model::ModelSpec& spec, const std::string& coord) {
-  for (const auto& c : spec.coordinates)
-    if (c.name == coord) return c.joint;
-  return "unknown";
 }
 
 int simulate(const exo::model::ModelSpec& spec, const Args& a, const std::string& model_text_hash) {
@@ -239,7 +210,7 @@ int simulate(const exo::model::ModelSpec& spec, const Args& a, const std::string
       if (exo::model::muscle_matches(name, spec.muscles[i])) u[i] = v, hit = true;
     if (!hit) throw InputError("--excitation", "\"" + name + "\" matches no muscle");
     if (!(v >= 0 && v <= 1))
-      throw InputError("--excitation " + name, "expected a value in [0, 1], got " + json_number(v));
+      throw InputError("--excitation " + name, "expected a value in [0, 1], got " + std::to_string(v));
   }
   std::array<double, kNumExo> cmd{};
   if (!a.exo.empty())
@@ -288,44 +259,58 @@ int simulate(const exo::model::ModelSpec& spec, const Args& a, const std::string
     st = exo::sim::reset(*plain, exo::sim::make_pose(spec, *init), ro);
   }
   const exo::sim::SimData& data = walker ? walker->sim_data() : *plain;
-  Trajectory tr;
-  tr.add(data.outputs());
+  /* one recorder for both loops: the walker records its own excitations and gait states, the constant-excitation
+     loop the held excitations; `details` adds cop_r/l, fiber_length and muscle_metabolic_power */
+  std::vector<std::string> muscles;
+  for (const auto& m : spec.muscles) muscles.push_back(m.name);
+  exo::gait::Recorder rec(muscles, true);
+  const exo::gait::SensorMap map = exo::gait::make_sensor_map(spec, model.body_weight());
+  auto record = [&] {
+    if (walker) {
+      walker->record(rec);
+    } else {
+      const exo::sim::StepOutputs& o = data.outputs();
+      rec.append(o, exo::gait::compute_foot_x(spec, map, o), o.excitation, nullptr);
+    }
+  };
+  record();
+  const double x0 = data.outputs().com_position[0];
   const long n_steps = std::lround(a.seconds / a.sim.control_step);
   for (long k = 0; k < n_steps && st == exo::sim::SimStatus::kOk; ++k) {
     st = walker ? walker->step(cmd) : exo::sim::step(*plain, u, cmd);
-    if (st == exo::sim::SimStatus::kOk || st == exo::sim::SimStatus::kFell) tr.add(data.outputs());
+    if (st == exo::sim::SimStatus::kOk || st == exo::sim::SimStatus::kFell) record();
   }
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const double cpu = static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC;
   const double sim_time = data.time();
   const bool fell = st == exo::sim::SimStatus::kFell;
-  const std::size_t rows = tr.time.size();
+  const exo::Trajectory e = rec.trajectory(0, fell, sim_time);
 
-  std::vector<std::string> coords(exo::sim::kCoordinateNames.begin(),
-                                  exo::sim::kCoordinateNames.end());
-  std::vector<std::string> muscles;
-  for (const auto& m : spec.muscles) muscles.push_back(m.name);
-  std::string config =
-      "{\"model\": " + exo::json_quote(a.model) + ", \"seconds\": " + json_number(a.seconds) +
-      ", \"excitation\": " + exo::json_quote(a.excitation) +
-      ", \"exo\": " + exo::json_quote(a.exo) +
-      ", \"initial_state\": " + exo::json_quote(a.initial_state) +
-      ", \"initial_load\": " + json_number(a.initial_load) +
-      ", \"activation\": " + json_number(a.activation) +
-      ", \"subject\": " + exo::json_quote(a.subject) + ", \"par\": " + exo::json_quote(a.par) +
-      ", \"integrator\": " + exo::json_quote(exo::sim::to_string(a.sim.integrator)) +
-      ", \"accuracy\": " + json_number(a.sim.accuracy) +
-      ", \"fixed_step\": " + json_number(a.sim.fixed_step) +
-      ", \"control_step\": " + json_number(a.sim.control_step) + "}";
+  using exo::number_node;
+  using exo::string_node;
+  exo::Node config = exo::Node::make_map({}, "");
+  config.set("model", string_node(a.model));
+  config.set("seconds", number_node(a.seconds));
+  config.set("excitation", string_node(a.excitation));
+  config.set("exo", string_node(a.exo));
+  config.set("initial_state", string_node(a.initial_state));
+  config.set("initial_load", number_node(a.initial_load));
+  config.set("activation", number_node(a.activation));
+  config.set("subject", string_node(a.subject));
+  config.set("par", string_node(a.par));
+  config.set("integrator", string_node(exo::sim::to_string(a.sim.integrator)));
+  config.set("accuracy", number_node(a.sim.accuracy));
+  config.set("fixed_step", number_node(a.sim.fixed_step));
+  config.set("control_step", number_node(a.sim.control_step));
+  const std::string config_json = exo::to_json(config);
   if (!a.out.empty()) {
     exo::io::H5Writer w(a.out);
     exo::io::Provenance p;
     p.stage = "exo-sim";
-    p.config_hash = exo::io::sha256_hex(config);
+    p.config_hash = exo::io::sha256_hex(config_json);
     p.input_hashes.emplace_back(a.model, model_text_hash);
     if (!a.subject.empty()) {
-      /* a subject file is an input; a subject named from the pipeline config makes the config one
-       */
+      /* a subject file is an input; a subject named from the pipeline config makes the config one */
       if (is_subject_file(a.subject))
         p.input_hashes.emplace_back(a.subject, exo::io::sha256_file(a.subject));
       else
@@ -336,96 +321,41 @@ int simulate(const exo::model::ModelSpec& spec, const Args& a, const std::string
     p.executable_hash = exo::io::executable_hash();
     p.program_version = exo::io::program_version();
     p.start_time = start_time;
-    p.config_yaml = config + "\n";  // JSON is valid YAML
+    p.config_yaml = config_json + "\n";  // JSON is valid YAML
     w.set_provenance(p);
-    /* One episode in DESIGN.md's layout through the project's one episode writer
-       (io::write_trajectory); cop_*, com_position, fiber_length and muscle_force ride along as
-       extra blocks. */
-    auto block = [&](const std::vector<double>& v, const char* units,
-                     std::vector<std::string> cols) {
-      exo::Block b;
-      b.units = units;
-      b.values = Eigen::Map<const exo::RowMatrix>(v.data(), static_cast<Eigen::Index>(rows),
-                                                  static_cast<Eigen::Index>(cols.size()));
-      b.columns = std::move(cols);
-      return b;
-    };
-    const std::vector<std::string> xyz = {"x", "y", "z"};
-    std::vector<std::string> mcols = muscles;
-    mcols.push_back("total");
-    exo::Trajectory e;
-    e.time = Eigen::Map<const Eigen::VectorXd>(tr.time.data(), static_cast<Eigen::Index>(rows));
-    e.q = block(tr.q, "rad|m", coords);
-    e.qdot = block(tr.qdot, "rad/s|m/s", coords);
-    e.grf_r = block(tr.grf_r, "N", xyz);
-    e.grf_l = block(tr.grf_l, "N", xyz);
-    e.trunk_velocity = block(tr.trunk, "m/s", xyz);
-    e.metabolic_power = block(tr.metab, "W", mcols);
-    e.excitation = block(tr.exc, "1", muscles);
-    e.activation = block(tr.act, "1", muscles);
-    e.exo_torque =
-        block(tr.exo, "N*m",
-              {exo::sim::kExoCoordinateNames.begin(), exo::sim::kExoCoordinateNames.end()});
-    e.limit_torque =
-        block(tr.lim, "N*m",
-              {exo::sim::kLimitCoordinateNames.begin(), exo::sim::kLimitCoordinateNames.end()});
-    e.extra.emplace_back("cop_r", block(tr.cop_r, "m", xyz));
-    e.extra.emplace_back("cop_l", block(tr.cop_l, "m", xyz));
-    e.extra.emplace_back("com_position", block(tr.com, "m", xyz));
-    e.extra.emplace_back("fiber_length", block(tr.fib, "m", muscles));
-    e.extra.emplace_back("muscle_force", block(tr.force, "1", muscles));
-    e.seed = 0;
-    e.fell = fell;
-    e.duration = sim_time;
     exo::io::write_trajectory(w, "/episode_000", e);
     w.set_attribute("/episode_000", "status", exo::sim::to_string(st));
     w.commit();
   }
-  if (!a.sto.empty()) {
-    exo::io::StoTable t;
-    t.name = "exo-sim";
-    for (const auto& c : coords)
-      t.columns.push_back("/jointset/" + joint_of(spec, c) + "/" + c + "/value");
-    for (const auto& c : coords)
-      t.columns.push_back("/jointset/" + joint_of(spec, c) + "/" + c + "/speed");
-    t.time = tr.time;
-    for (std::size_t r = 0; r < rows; ++r) {
-      t.values.insert(t.values.end(), tr.q.begin() + r * kNumCoords,
-                      tr.q.begin() + (r + 1) * kNumCoords);
-      t.values.insert(t.values.end(), tr.qdot.begin() + r * kNumCoords,
-                      tr.qdot.begin() + (r + 1) * kNumCoords);
-    }
-    exo::io::save_sto(a.sto, t);
-  }
+  if (!a.sto.empty()) exo::io::save_sto(a.sto, exo::study::make_sto(spec, e, "exo-sim"));
   const auto& o = data.outputs();
-  std::string s =
-      "{\"simulated_time\": " + json_number(sim_time) + ", \"wall_time\": " + json_number(wall) +
-      ", \"real_time_factor\": " + json_number(sim_time / wall) +
-      ", \"cpu_time\": " + json_number(cpu) +
-      ", \"cpu_real_time_factor\": " + json_number(sim_time / cpu) + ", \"average_speed\": " +
-      json_number(rows > 1 && sim_time > 0 ? (tr.com[3 * (rows - 1)] - tr.com[0]) / sim_time
-                                           : 0.0) +
-      ", \"fell\": " + (fell ? "true" : "false") +
-      ", \"status\": " + exo::json_quote(exo::sim::to_string(st)) +
-      ", \"integrator\": " + exo::json_quote(exo::sim::to_string(a.sim.integrator)) +
-      ", \"integrator_steps\": " + std::to_string(data.num_steps()) +
-      ", \"evaluations\": " + std::to_string(data.num_evaluations()) +
-      ",\n \"final_state\": {\"q\": {";
-  for (int i = 0; i < kNumCoords; ++i)
-    s += std::string(i ? ", " : "") + exo::json_quote(coords[i]) + ": " +
-         json_number(o.observation[i]);
-  s += "}, \"qdot\": {";
-  for (int i = 0; i < kNumCoords; ++i)
-    s += std::string(i ? ", " : "") + exo::json_quote(coords[i]) + ": " +
-         json_number(o.observation[kNumCoords + i]);
-  s += "}, \"com\": [" + json_number(o.com_position[0]) + ", " + json_number(o.com_position[1]) +
-       ", " + json_number(o.com_position[2]) +
-       "], \"vertical_grf_bw\": " + json_number((o.grf_r[1] + o.grf_l[1]) / model.body_weight()) +
-       "}";
-  if (!a.out.empty()) s += ", \"out\": " + exo::json_quote(a.out);
-  if (!a.sto.empty()) s += ", \"sto\": " + exo::json_quote(a.sto);
-  s += "}\n";
-  std::fputs(s.c_str(), stdout);
+  exo::Node out = exo::Node::make_map({}, "");
+  out.set("simulated_time", number_node(sim_time));
+  out.set("wall_time", number_node(wall));
+  out.set("real_time_factor", number_node(sim_time / wall));
+  out.set("cpu_time", number_node(cpu));
+  out.set("cpu_real_time_factor", number_node(sim_time / cpu));
+  out.set("average_speed", number_node(e.samples() > 1 && sim_time > 0 ? (o.com_position[0] - x0) / sim_time : 0.0));
+  out.set("fell", exo::bool_node(fell));
+  out.set("status", string_node(exo::sim::to_string(st)));
+  out.set("integrator", string_node(exo::sim::to_string(a.sim.integrator)));
+  out.set("integrator_steps", number_node(static_cast<double>(data.num_steps())));
+  out.set("evaluations", number_node(static_cast<double>(data.num_evaluations())));
+  exo::Node final_state = exo::Node::make_map({}, "");
+  exo::Node qn = exo::Node::make_map({}, ""), qd = exo::Node::make_map({}, ""), com = exo::Node::make_sequence({}, "");
+  for (int i = 0; i < kNumCoords; ++i) {
+    qn.set(exo::sim::kCoordinateNames[i], number_node(o.observation[i]));
+    qd.set(exo::sim::kCoordinateNames[i], number_node(o.observation[kNumCoords + i]));
+  }
+  for (double c : o.com_position) com.push_back(number_node(c));
+  final_state.set("q", qn);
+  final_state.set("qdot", qd);
+  final_state.set("com", com);
+  final_state.set("vertical_grf_bw", number_node((o.grf_r[1] + o.grf_l[1]) / model.body_weight()));
+  out.set("final_state", final_state);
+  if (!a.out.empty()) out.set("out", string_node(a.out));
+  if (!a.sto.empty()) out.set("sto", string_node(a.sto));
+  std::printf("%s\n", exo::to_json(out, 2).c_str());
   return st == exo::sim::SimStatus::kOk || fell ? 0 : 1;
 }
 

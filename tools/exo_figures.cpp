@@ -5,7 +5,7 @@
 //
 //   exo-figures --healthy expert.h5 --pathological patient.h5 --corrected rollouts.h5 --out
 //   reports/figs
-//               [--training-log log.csv] [--skip-initial 2] [--frames 8] [--model
+//               [--training-log log.csv] [--skip-initial 2 (default)] [--frames 8] [--model
 //               data/models/h0914v3.yaml]
 //
 // Definitions: strides come from metrics::compute_gait_events on the vertical GRF (thresholds of
@@ -21,37 +21,27 @@
 
 #include "cli.h"
 #include "core/error.h"
-#include "io/atomic_file.h"
-#include "io/csv_log.h"
 #include "io/trajectory.h"
 #include "io/yaml.h"
-#include "metrics/gait.h"
 #include "model/model_spec.h"
-#include "render/filmstrip.h"
-#include "render/plots.h"
-#include "render/png.h"
-#include "stages/figures_common.h"
+#include "study/comparison.h"
+#include "study/figures.h"
 
 namespace {
 
 using exo::InputError;
 
 constexpr const char* kUsage =
+    "exo-figures: Figure 1, Figure 2 and the training curves from any trajectory files (the render stage's figures).\n"
     "usage: exo-figures [--healthy H.h5] [--pathological P.h5] [--corrected C.h5] --out DIR\n"
     "                   [--training-log log.csv] [--skip-initial S] [--frames N] [--group /]\n"
     "                   [--model FILE.yaml]\n";
 
-struct Condition {
-  std::string name;
-  std::string file;
-  std::vector<exo::Trajectory> episodes;
-};
-
 int run(int argc, char** argv) {
   std::string model_path = std::string(EXO_SOURCE_DIR) + "/data/models/h0914v3.yaml";
   std::string out_dir, log_path, group = "/";
-  std::vector<Condition> conditions;
-  double skip_initial = 1.0;
+  std::vector<exo::study::FigureCondition> conditions;
+  double skip_initial = exo::study::kSkipInitial;
   int frames = 8;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
@@ -89,18 +79,16 @@ int run(int argc, char** argv) {
 
   const exo::model::ModelSpec spec =
       exo::model::make_model_spec(exo::io::load_yaml_file(model_path));
-  std::vector<exo::stages::FigureCondition> loaded;
-  for (Condition& cond : conditions) {
+  for (exo::study::FigureCondition& cond : conditions) {
     cond.episodes = exo::io::load_trajectories(cond.file, group);
     if (cond.episodes.empty()) throw InputError(cond.file, "no episode_NNN group under " + group);
-    loaded.push_back({cond.name, cond.file, std::move(cond.episodes)});
   }
-  exo::stages::FigureOptions fo;
+  exo::study::FigureOptions fo;
   fo.out_dir = out_dir;
   fo.log_path = log_path;
   fo.skip_initial = skip_initial;
   fo.frames = frames;
-  std::printf("%s\n", exo::stages::make_figures(spec, std::move(loaded), fo).c_str());
+  std::printf("%s\n", exo::to_json(exo::study::make_figures(spec, std::move(conditions), fo), 2).c_str());
   return 0;
 }
 

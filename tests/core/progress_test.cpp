@@ -1,11 +1,11 @@
-#include "pipeline/progress.h"
+#include "core/progress.h"
 
 #include <gtest/gtest.h>
 
 #include <cstdio>
 #include <string>
 
-namespace exo::pipeline {
+namespace exo {
 namespace {
 
 std::string read_all(std::FILE* f) {
@@ -38,4 +38,4 @@ TEST(Progress, FormatsDurations) {
 }
 
 }  // namespace
-}  // namespace exo::pipeline
+}  // namespace exo

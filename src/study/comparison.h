@@ -1,0 +1,47 @@
+// The metrics stage's comparison: every condition of an evaluation (rollouts.h5: /healthy, /pathological,
+// /corrected) against the healthy reference — MSE, MAE and the dissimilarity under the time, gait-cycle and DTW
+// alignments (definitions in src/metrics/comparison.h and docs/metrics.md), plus gait measures per condition —
+// into metrics.h5 (per rollout and mean ± SD) and the metrics.json tree.
+//
+// The fixed comparison window: `window`, else the evaluation's episode duration (rollouts.h5 root attribute
+// `duration`), else the longest episode; a rollout that fell is held to it. The reference is the healthy rollouts
+// that walked the whole window; a healthy fall is reported loudly (stderr and the tree's `reference.warning`).
+#pragma once
+
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "core/node.h"
+#include "io/provenance.h"
+#include "metrics/comparison.h"
+#include "model/model_spec.h"
+
+namespace exo::study {
+
+/// The seconds every study-level comparison and figure skips at the start of an episode (the reflex gait's start
+/// transient) unless the config says otherwise: the one default of metrics.skip_initial and render.skip_initial.
+inline constexpr double kSkipInitial = 2.0;
+
+/// The `metrics` section (defaults here only; the schema documents the same keys).
+struct MetricsOptions {
+  double skip_initial = kSkipInitial;  ///< [s]
+  double window = 0;                   ///< [s] the comparison window's end; 0: the evaluation's duration.
+  metrics::Alignment table_alignment = metrics::Alignment::kTime;  ///< fills Table 1.
+  metrics::GrfNormalisation grf_normalisation = metrics::GrfNormalisation::kBodyWeight;
+  double dtw_band = metrics::DtwOptions{}.band_fraction;  ///< Sakoe–Chiba band fraction.
+};
+
+/// The keys of MetricsOptions as written in pipeline.yaml.
+const std::vector<std::string>& metrics_option_keys();
+/// Reads the `metrics` section (unknown keys and values are an InputError naming the key).
+MetricsOptions make_metrics_options(const Node& section);
+
+/// Compares the rollouts of `rollouts_path` (header comment), writes metrics.h5 to `h5_path` with `provenance`
+/// and returns the metrics.json tree. Throws InputError without a /healthy group, std::runtime_error when every
+/// healthy rollout fell, StopRequested when `stop` returns true.
+Node compare_rollouts(const model::ModelSpec& spec, const std::string& rollouts_path, const MetricsOptions& options,
+                      const std::string& h5_path, const io::Provenance& provenance,
+                      const std::function<bool()>& stop);
+
+}  // namespace exo::study

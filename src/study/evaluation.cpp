@@ -1,0 +1,107 @@
+#include "study/evaluation.h"
+
+#include <span>
+
+#include "core/conditions.h"
+#include "core/error.h"
+#include "core/progress.h"
+#include "gait/walker.h"
+#include "io/hdf5.h"
+#include "io/trajectory.h"
+#include "gait/recorder.h"
+
+namespace exo::study {
+
+const std::vector<std::string>& evaluation_option_keys() {
+  static const std::vector<std::string> keys = {"episodes",        "duration",      "healthy_subject", "healthy_gains",
+                                                "patient_subject", "patient_gains", "policy"};
+  return keys;
+}
+
+EvaluationOptions make_evaluation_options(const Node& section) {
+  check_keys(section, evaluation_option_keys());
+  EvaluationOptions o;
+  o.episodes = static_cast<int>(section.get_int("episodes", o.episodes));
+  o.duration = section.get_double("duration", o.duration);
+  o.healthy_subject = section.get_string("healthy_subject", o.healthy_subject);
+  o.healthy_gains = section.at("healthy_gains").as_string();
+  o.patient_subject = section.get_string("patient_subject", o.patient_subject);
+  o.patient_gains = section.at("patient_gains").as_string();
+  o.policy = section.at("policy").as_string();
+  return o;
+}
+
+Rollout run_rollout(const Subject& subject, const env::ExoEnvOptions& o, std::uint64_t seed,
+                    const rl::SnapshotPolicy* policy) {
+  env::ExoEnv e(*subject.model, subject.controller, subject.gains, subject.init, o);
+  Rollout r;
+  gait::Recorder recorder(muscle_names(subject.spec));
+  std::vector<double> obs = e.reset(seed);
+  e.walker().record(recorder);
+  Eigen::MatrixXd x(sim::kNumObs, 1), a(sim::kNumExo, 1);
+  a.setZero();
+  for (;;) {
+    if (policy) {
+      for (int i = 0; i < sim::kNumObs; ++i) x(i, 0) = obs[i];
+      a = policy->act(x);
+    }
+    const rl::StepResult s = e.step(std::span<const double>(a.data(), sim::kNumExo));
+    if (e.end_status() != sim::SimStatus::kNumericalFailure && e.end_status() != sim::SimStatus::kIntegratorFailure)
+      e.walker().record(recorder);
+    obs = s.observation;
+    if (s.terminated || s.truncated) break;
+  }
+  r.fell = e.end_status() != sim::SimStatus::kOk;
+  r.status = e.end_status();
+  r.duration = e.walker().outputs().time;
+  r.speed = r.duration > 0 ? (e.walker().outputs().com_position[0] - e.walker().initial_com_x()) / r.duration : 0;
+  r.trajectory = recorder.trajectory(seed, r.fell, r.duration);
+  return r;
+}
+
+std::vector<ConditionSummary> run_evaluation(const Subject& healthy, const Subject& patient,
+                                             const rl::SnapshotPolicy& policy, const env::ExoEnvOptions& env,
+                                             int episodes, std::uint64_t seed, const std::string& path,
+                                             const io::Provenance& provenance, const std::function<bool()>& stop) {
+  io::H5Writer w(path);
+  w.set_provenance(provenance);
+  /* kConditions order: healthy, pathological, corrected */
+  const Subject* subjects[] = {&healthy, &patient, &patient};
+  const rl::SnapshotPolicy* policies[] = {nullptr, nullptr, &policy};
+  Progress progress("exo-evaluate", 3.0 * episodes, "rollouts");
+  int done = 0;
+  std::vector<ConditionSummary> out;
+  std::string names;
+  for (std::size_t c = 0; c < kConditions.size(); ++c) {
+    const std::string name = kConditions[c];
+    names += (names.empty() ? "" : " ") + name;
+    w.create_group("/" + name);
+    ConditionSummary cs;
+    cs.name = name;
+    double speed = 0, time = 0;
+    for (int k = 0; k < episodes; ++k) {
+      if (stop && stop()) throw StopRequested();
+      const std::uint64_t episode_seed = gait::episode_seed(seed, k);
+      const Rollout r = run_rollout(*subjects[c], env, episode_seed, policies[c]);
+      const std::string group = "/" + name + "/" + io::episode_group_name(k);
+      io::write_trajectory(w, group, r.trajectory);
+      w.set_attribute(group, "status", std::string_view(sim::to_string(r.status)));
+      w.set_attribute(group, "average_speed", r.speed);
+      cs.falls += r.fell ? 1 : 0;
+      speed += r.speed;
+      time += r.duration;
+      progress.update(++done, name + (r.fell ? " fell" : " ok"));
+    }
+    cs.mean_speed = speed / episodes;
+    cs.mean_duration = time / episodes;
+    out.push_back(cs);
+  }
+  w.set_attribute("/", "episodes", static_cast<std::int64_t>(episodes));
+  w.set_attribute("/", "duration", env.episode_duration);
+  w.set_attribute("/", "conditions", std::string_view(names));
+  w.commit();
+  progress.finish();
+  return out;
+}
+
+}  // namespace exo::study

@@ -1,0 +1,72 @@
+// The paper's comparison of three conditions (the evaluate stage), `episodes` rollouts each with the same seeds
+// for every condition (rollout k's seed is gait::episode_seed(seed, k); the env draws its initial offsets from it
+// as in training, env/exo_env.h):
+//   healthy       the healthy subject under its reflex controller, no exo torque;
+//   pathological  the patient under its reflex controller, no exo torque;
+//   corrected     the patient with the trained policy's deterministic (mean) action every policy period.
+// All three run through the same ExoEnv (zero action = no exo torque, bit-identical to gait::rollout), recorded at
+// the policy rate from t = 0 until the duration or a fall. rollouts.h5 holds one group per condition with
+// DESIGN.md's episode groups (/healthy/episode_000, ...): every block gait::Recorder records with units and
+// columns, and the attributes seed, fell, duration (+ status, average_speed). Its root attribute `duration` is
+// the episode duration: the metrics compare every rollout over that same window (a fall held to its end). The
+// distances from the healthy gait are the metrics' job alone (one definition of every number).
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "core/node.h"
+#include "env/exo_env.h"
+#include "core/trajectory.h"
+#include "io/provenance.h"
+#include "rl/trainer.h"
+#include "sim/sim.h"
+#include "study/subject.h"
+
+namespace exo::study {
+
+/// The `evaluation` section (defaults here only; the schema documents the same keys). The env options come from
+/// `training.env` with the episode duration replaced by `duration`.
+struct EvaluationOptions {
+  int episodes = 10;                          ///< rollouts per condition.
+  double duration = 10;                       ///< [s] each (ends earlier on a fall).
+  std::string healthy_subject = "healthy";    ///< subject of the healthy condition.
+  std::string healthy_gains;                  ///< the stage input (as written) with the healthy gains.
+  std::string patient_subject = "patient";    ///< subject of the pathological and corrected conditions.
+  std::string patient_gains;                  ///< the stage input with the patient's gains.
+  std::string policy;                         ///< the stage input with the trained policy checkpoint.
+};
+
+/// The keys of EvaluationOptions as written in pipeline.yaml.
+const std::vector<std::string>& evaluation_option_keys();
+/// Reads the `evaluation` section (unknown keys are an InputError naming the key; gains and policy required).
+EvaluationOptions make_evaluation_options(const Node& section);
+
+/// One rollout of a subject: `policy` acts every policy period (nullptr: no exo torque).
+struct Rollout {
+  Trajectory trajectory;  ///< seed, fell and duration set.
+  bool fell = false;
+  sim::SimStatus status = sim::SimStatus::kOk;
+  double duration = 0, speed = 0;  ///< [s], [m/s] (COM x travelled / duration).
+};
+Rollout run_rollout(const Subject& subject, const env::ExoEnvOptions& o, std::uint64_t seed,
+                    const rl::SnapshotPolicy* policy);
+
+/// Per condition: falls, mean speed and mean duration over its rollouts.
+struct ConditionSummary {
+  std::string name;
+  int falls = 0;
+  double mean_speed = 0, mean_duration = 0;
+};
+
+/// Runs every condition (header comment) and writes rollouts.h5 to `path` with `provenance`. Throws
+/// StopRequested when `stop` returns true.
+std::vector<ConditionSummary> run_evaluation(const Subject& healthy, const Subject& patient,
+                                             const rl::SnapshotPolicy& policy, const env::ExoEnvOptions& env,
+                                             int episodes, std::uint64_t seed, const std::string& path,
+                                             const io::Provenance& provenance, const std::function<bool()>& stop);
+
+}  // namespace exo::study

@@ -1,0 +1,55 @@
+// Recording a subject's reflex gait (the expert and patient stages): N closed-loop episodes at the policy rate
+// into an HDF5 file in DESIGN.md's trajectory layout (episode_000, ...), episode 0 as an OpenSim .sto and the
+// gains re-published as .par. Episode k's seed is gait::episode_seed(seed, k); episode 0 starts from the gains'
+// own initial offsets, episode k > 0 adds N(0, offset_std²) to each of the 7 offset coordinates
+// (gait::episode_offsets).
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "core/node.h"
+#include "io/provenance.h"
+#include "study/subject.h"
+
+namespace exo::study {
+
+/// One `expert.<run>` section (defaults here only; the schema documents the same keys).
+struct ExpertOptions {
+  std::string subject;           ///< a name of the subjects section; empty: the run's name.
+  int episodes = 1;              ///< episodes to record.
+  double duration = 20;          ///< [s] each.
+  double rate = 100;             ///< recording rate [Hz]: a divisor of the control rate.
+  double offset_std = 0.0;       ///< [rad] start perturbation of episodes after the first.
+  bool require_no_fall = true;   ///< a fall is an error (nothing published).
+};
+
+/// The keys of ExpertOptions as written in pipeline.yaml.
+const std::vector<std::string>& expert_option_keys();
+/// Reads an `expert.<run>` section (unknown keys are an InputError naming the key); `run` is the default subject.
+ExpertOptions make_expert_options(const Node& section, const std::string& run);
+
+/// Where a recording goes (an empty path: not written) and how it is labelled.
+struct ExpertOutputs {
+  std::string h5, sto, par;
+  std::string run;             ///< the run's name ("healthy"): the .sto table name and progress label.
+  std::string gains_file;      ///< the gains' path, recorded as the .h5's `gains_file` attribute.
+  io::Provenance provenance;   ///< stamped on the .h5.
+};
+
+/// What a recording measured.
+struct ExpertSummary {
+  int episodes = 0, falls = 0;
+  double mean_speed = 0;  ///< [m/s] over episodes.
+};
+
+/// Records the episodes of `subject` (with its gains) and writes the outputs. `rate_key` names the rate in
+/// messages. Throws InputError for a rate that does not divide the control rate, std::runtime_error when an
+/// episode falls and require_no_fall, StopRequested when `stop` returns true.
+ExpertSummary record_expert(const Subject& subject, const ExpertOptions& options, std::uint64_t seed,
+                            const ExpertOutputs& outputs, const std::string& rate_key,
+                            const std::function<bool()>& stop);
+
+}  // namespace exo::study

@@ -1,0 +1,138 @@
+#include "study/figures.h"
+
+#include <cmath>
+
+#include "core/conditions.h"
+#include "core/error.h"
+#include "io/atomic_file.h"
+#include "io/csv_log.h"
+#include "io/hdf5.h"
+#include "io/trajectory.h"
+#include "metrics/gait.h"
+#include "render/filmstrip.h"
+#include "render/plots.h"
+#include "render/png.h"
+
+namespace exo::study {
+
+const std::vector<std::string>& render_option_keys() {
+  static const std::vector<std::string> keys = {"skip_initial", "frames"};
+  return keys;
+}
+
+void read_render_options(const Node& section, FigureOptions& o) {
+  check_keys(section, render_option_keys());
+  o.skip_initial = section.get_double("skip_initial", o.skip_initial);
+  o.frames = static_cast<int>(section.get_int("frames", o.frames));
+}
+
+std::vector<FigureCondition> load_conditions(const std::string& path) {
+  std::vector<FigureCondition> out;
+  const io::H5Reader reader(path);
+  for (const char* c : kConditions)
+    if (reader.exists(std::string("/") + c))
+      out.push_back({c, path, io::read_trajectories(reader, path, std::string("/") + c)});
+  return out;
+}
+
+Node make_figures(const model::ModelSpec& spec, std::vector<FigureCondition> conditions,
+                  const FigureOptions& options) {
+  constexpr double kPi = 3.14159265358979323846;
+  const std::string& out_dir = options.out_dir;
+  const double skip_initial = options.skip_initial;
+  const int frames = options.frames;
+  metrics::GaitOptions gait;
+  gait.body_mass = model::total_mass(spec);
+  gait.gravity = std::abs(spec.gravity[1]);
+  gait.skip_initial = skip_initial;
+  io::make_dirs(out_dir);
+  Node summary = Node::make_map({}, "");
+  summary.set("out", string_node(out_dir));
+  Node made = Node::make_sequence({}, "");
+  Node skipped = Node::make_sequence({}, "");
+
+  if (!conditions.empty()) {
+    std::vector<render::FilmstripRow> rows;
+    std::vector<render::JointCurve> curves;
+    const std::vector<std::pair<std::string, std::vector<std::string>>> legs = {
+        {"r", {"pelvis_tilt", "hip_flexion_r", "knee_angle_r", "ankle_angle_r"}},
+        {"l", {"hip_flexion_l", "knee_angle_l", "ankle_angle_l"}}};
+    for (std::size_t c = 0; c < conditions.size(); ++c) {
+      FigureCondition& cond = conditions[c];
+      if (cond.episodes.empty()) throw InputError(cond.file, "no episodes of condition " + cond.name);
+      /* Figure 1: the first right stride of the first episode. */
+      const Trajectory& first = cond.episodes.front();
+      const metrics::GaitEvents events = metrics::compute_gait_events(first, gait.body_mass * gait.gravity,
+                                                                      gait.events, first.time[0] + skip_initial);
+      if (events.strides_r.empty()) {
+        /* a condition without a stride (a gait that falls early) is left out of both figures and reported */
+        skipped.push_back(string_node(cond.name));
+        continue;
+      }
+      const metrics::Stride stride = events.strides_r.front();
+      render::FilmstripRow row;
+      row.label = std::string("(") + static_cast<char>('a' + c) + ") " + cond.name;
+      row.frames = render::sample_stride(render::make_pose_series(spec, first), stride.start, stride.end, frames);
+      rows.push_back(std::move(row));
+      /* Figure 2: mean ± SD over rollouts of each rollout's mean cycle, in degrees. */
+      int rollouts = 0;
+      for (const auto& [leg, names] : legs) {
+        std::vector<metrics::Feature> features;
+        for (const std::string& n : names) features.push_back({"q", n});
+        const metrics::CycleProfile prof = metrics::compute_cycle_profile(cond.episodes, features, leg, gait);
+        if (prof.rollouts == 0) continue; /* no stride of this leg in any episode */
+        rollouts = prof.rollouts;
+        for (std::size_t f = 0; f < names.size(); ++f) {
+          render::JointCurve jc{cond.name, "", names[f], {}, {}, {}};
+          for (Eigen::Index k = 0; k < prof.percent.size(); ++k) {
+            jc.x.push_back(prof.percent[k]);
+            jc.mean.push_back(prof.mean(k, static_cast<Eigen::Index>(f)) * 180 / kPi);
+            jc.std_dev.push_back(prof.sd(k, static_cast<Eigen::Index>(f)) * 180 / kPi);
+          }
+          curves.push_back(std::move(jc));
+        }
+      }
+      Node entry = Node::make_map({}, "");
+      entry.set("name", string_node(cond.name));
+      entry.set("episodes", number_node(static_cast<double>(cond.episodes.size())));
+      entry.set("rollouts_with_strides", number_node(rollouts));
+      Node span = Node::make_sequence({}, "");
+      span.push_back(number_node(stride.start));
+      span.push_back(number_node(stride.end));
+      entry.set("filmstrip_stride", span);
+      made.push_back(entry);
+    }
+    if (rows.empty()) {
+      throw InputError(conditions.front().file, "no right stride in any condition after " +
+                                                    std::to_string(skip_initial) +
+                                                    " s (see metrics::GaitEventOptions)");
+    }
+    /* Panels ordered pelvis, right leg, left leg (first-seen order of the curves' joints). */
+    render::Renderer renderer;
+    render::FilmstripOptions film;
+    film.frame_captions = render::stride_captions(frames);
+    const render::Image strip = render::render_filmstrip(renderer, spec, rows, film);
+    io::write_file_atomic(out_dir + "/figure1.png", render::encode_png(strip));
+    render::FigureOptions fo;
+    fo.png_path = out_dir + "/figure2.png";
+    fo.svg_path = out_dir + "/figure2.svg";
+    fo.title = "Joint angles over the gait cycle (mean ± SD over rollouts)";
+    render::write_joint_angle_figure(curves, fo);
+  }
+  summary.set("conditions", made);
+  summary.set("skipped", skipped);
+  if (!options.log_path.empty()) {
+    const io::CsvTable log = io::read_csv_log(options.log_path);
+    const auto panels = render::find_available_panels(log, render::default_training_panels());
+    if (panels.empty()) throw InputError(options.log_path, "none of the default training columns has a value");
+    render::FigureOptions co;
+    co.png_path = out_dir + "/training_curves.png";
+    co.svg_path = out_dir + "/training_curves.svg";
+    co.height = 400;
+    render::write_training_curves(log, "time/total_timesteps", panels, co);
+    summary.set("training_panels", number_node(static_cast<double>(panels.size())));
+  }
+  return summary;
+}
+
+}  // namespace exo::study

@@ -1,0 +1,49 @@
+// Figure 1 (OSMesa filmstrips of one stride per condition), Figure 2 (gnuplot joint angles over the gait cycle,
+// mean ± SD over rollouts) and the training curves: made by the render stage and the exo-figures tool.
+//
+// Definitions: strides come from metrics::compute_gait_events on the vertical GRF (thresholds of
+// metrics::GaitEventOptions, body weight = model mass × |gravity|), ignoring the first skip_initial seconds.
+// Figure 1 shows the first right stride of each condition's first episode, `frames` poses from right heel strike
+// on. Figure 2 shows metrics::compute_cycle_profile (per rollout the mean over its strides, then mean ± sample SD
+// over rollouts), pelvis tilt and right-leg angles over right strides, left-leg angles over left strides, in
+// degrees.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "core/node.h"
+#include "core/trajectory.h"
+#include "model/model_spec.h"
+
+namespace exo::study {
+
+/// One condition's episodes (`file` names them in messages).
+struct FigureCondition {
+  std::string name;
+  std::string file;
+  std::vector<Trajectory> episodes;
+};
+
+/// The `render` section's keys and where the figures go.
+struct FigureOptions {
+  std::string out_dir;        ///< figure1.png, figure2.{png,svg}, training_curves.{png,svg}.
+  std::string log_path;       ///< training CSV log; empty: no training curves.
+  double skip_initial = 2.0;  ///< [s]
+  int frames = 8;             ///< filmstrip frames per stride.
+};
+
+/// The keys of the `render` section (skip_initial, frames).
+const std::vector<std::string>& render_option_keys();
+/// Reads the `render` section into `o` (unknown keys are an InputError naming the key).
+void read_render_options(const Node& section, FigureOptions& o);
+
+/// The conditions (core/conditions.h order) found as groups of a trajectory file.
+std::vector<FigureCondition> load_conditions(const std::string& path);
+
+/// Makes the figures; returns a summary tree (out, conditions with their episodes and filmstrip stride, skipped
+/// conditions, training panels) for JSON. Throws InputError naming the file for unusable input.
+Node make_figures(const model::ModelSpec& spec, std::vector<FigureCondition> conditions,
+                  const FigureOptions& options);
+
+}  // namespace exo::study

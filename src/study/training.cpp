@@ -1,0 +1,124 @@
+#include "study/training.h"
+
+#include <algorithm>
+#include <cstdio>
+#include <filesystem>
+#include <thread>
+
+#include "core/error.h"
+#include "core/progress.h"
+#include "core/rng.h"
+#include "io/atomic_file.h"
+#include "io/checkpoint.h"
+#include "io/csv_log.h"
+#include "rl/trainer.h"
+
+namespace exo::study {
+
+namespace fs = std::filesystem;
+
+int hardware_threads() { return std::max(1, static_cast<int>(std::thread::hardware_concurrency())); }
+
+const std::vector<std::string>& training_option_keys() {
+  static const std::vector<std::string> keys = {"subject", "gains",       "expert",           "reward", "reward_configs",
+                                                "seed",    "envs",        "env_threads",      "checkpoint_every",
+                                                "env",     "trainer"};
+  return keys;
+}
+
+TrainingConfig make_training_config(const Node& t, std::uint64_t seed) {
+  check_keys(t, training_option_keys());
+  TrainingConfig c;
+  c.reward = t.get_string("reward", c.reward);
+  const Node* w = t.at("reward_configs").find(c.reward);
+  if (!w) t.at("reward").fail("no reward configuration \"" + c.reward + "\" in training.reward_configs");
+  /* the named reward configuration becomes the trainer's reward_weights (validated together) */
+  Node trainer = t.find("trainer") ? t.at("trainer") : Node::make_map(t.mark(), t.path() + ".trainer");
+  trainer.set("reward_weights", *w);
+  c.trainer = rl::make_trainer_options(trainer);
+  /* training.seed: N picks training seed N (networks, actions, minibatches, discriminator, environments), drawn
+   * apart from every evaluation seed; absent: the stage's own seed */
+  c.seed = seed;
+  if (const Node* n = t.find("seed")) {
+    const std::int64_t k = n->as_int();
+    if (k < 0) n->fail("expected a training seed >= 0, got " + n->describe());
+    c.seed = derive_seed(seed, "training_seed_" + std::to_string(k));
+  }
+  c.trainer.seed = c.seed;
+  if (!t.find("trainer") || !t.at("trainer").find("threads")) c.trainer.threads = hardware_threads();
+  if (const Node* n = t.find("env")) c.env = env::make_env_options(*n);
+  c.subject = t.get_string("subject", c.subject);
+  c.gains = t.at("gains").as_string();
+  c.expert = t.at("expert").as_string();
+  c.envs = static_cast<int>(t.get_int("envs", c.envs));
+  c.env_threads = static_cast<int>(t.get_int("env_threads", c.env_threads));
+  if (c.env_threads <= 0) c.env_threads = hardware_threads();
+  c.checkpoint_every = static_cast<int>(t.get_int("checkpoint_every", c.checkpoint_every));
+  return c;
+}
+
+std::vector<std::unique_ptr<rl::Env>> make_envs(const Subject& subject, const env::ExoEnvOptions& o, int n) {
+  std::vector<std::unique_ptr<rl::Env>> envs;
+  for (int i = 0; i < n; ++i)
+    envs.push_back(
+        std::make_unique<env::ExoEnv>(*subject.model, subject.controller, subject.gains, subject.init, o));
+  return envs;
+}
+
+TrainingSummary train_policy(const TrainingConfig& cfg, const Subject& subject, const rl::ExpertData& expert,
+                             const TrainingFiles& files, const std::function<bool()>& stop) {
+  rl::VecEnv venv(make_envs(subject, cfg.env, cfg.envs), derive_seed(cfg.seed, "envs"), cfg.env_threads);
+  rl::Trainer trainer(cfg.trainer, venv, &expert);
+
+  fs::create_directories(files.work_dir);
+  const std::string ckpt = files.work_dir + "/checkpoint.ckpt", csv = files.work_dir + "/log.csv";
+  TrainingSummary out;
+  if (fs::exists(ckpt) && fs::exists(csv)) {
+    io::CheckpointData d = io::load_checkpoint(ckpt);
+    auto it = d.texts.find("stage/resume_key");
+    if (it != d.texts.end() && it->second == files.resume_key) {
+      d.texts.erase(it);
+      trainer.restore({d.arrays, d.texts});
+      out.resumed = true;
+    }
+  }
+  io::CsvLog log = out.resumed ? io::CsvLog::resume(csv, trainer.log_columns(), trainer.iteration())
+                               : io::CsvLog::create(csv, trainer.log_columns());
+  auto save = [&] {
+    rl::Snapshot s = trainer.snapshot();
+    s.texts["stage/resume_key"] = files.resume_key;
+    io::save_checkpoint(ckpt, {s.arrays, s.texts});
+  };
+  if (out.resumed)
+    std::fprintf(stderr, "exo-train: resuming at iteration %lld (%lld steps)\n",
+                 static_cast<long long>(trainer.iteration()), static_cast<long long>(trainer.steps()));
+
+  Progress progress("exo-train", static_cast<double>(cfg.trainer.total_steps), "steps");
+  trainer.train([&](const rl::Progress& p, const rl::LogRow& row) {
+    log.append(row.values);
+    out.ep_rew_mean = row.at("rollout/ep_rew_mean");
+    out.ep_len_mean = row.at("rollout/ep_len_mean");
+    out.steps_per_s = p.steps_per_s;
+    char extra[160];
+    std::snprintf(extra, sizeof extra, "it %lld, %.0f steps/s, ep_len_mean %.0f, ep_rew_mean %.2f",
+                  static_cast<long long>(p.iteration), p.steps_per_s, out.ep_len_mean, out.ep_rew_mean);
+    progress.update(static_cast<double>(p.steps), extra);
+    if (cfg.checkpoint_every > 0 && p.iteration % cfg.checkpoint_every == 0) save();
+    return !(stop && stop());
+  });
+  save();
+  if (stop && stop()) throw StopRequested();
+
+  for (int e = 0; e < venv.size(); ++e) out.sim_failures += static_cast<env::ExoEnv&>(venv.env(e)).failures();
+  rl::Snapshot s = trainer.snapshot();
+  io::save_checkpoint(files.policy, {s.arrays, s.texts});
+  io::write_file_atomic(files.log, io::read_file(csv));
+  /* published: the resume point has served (a rerun trains afresh, deterministically) */
+  fs::remove_all(files.work_dir);
+  progress.finish();
+  out.steps = static_cast<long long>(trainer.steps());
+  out.iterations = static_cast<long long>(trainer.iteration());
+  return out;
+}
+
+}  // namespace exo::study

@@ -1,0 +1,74 @@
+// Training the exoskeleton policy (the train stage and bench/train_throughput): the `training` section resolved
+// into trainer and env options, environments on one subject, and the resumable GAIL + PPO run.
+//
+// Interruption and resume: every checkpoint_every iterations the complete trainer snapshot is saved atomically to
+// <work_dir>/checkpoint.ckpt beside <work_dir>/log.csv; a rerun whose resume key (the stage's config and input
+// hashes) is the same continues from it (log rows after the checkpoint are dropped). ExoEnv cannot snapshot a
+// Simbody state, so the episodes in progress at the checkpoint are restarted (rl::VecEnv::restore); everything
+// else — networks, optimisers, normalisers, RNG streams, step counts — continues exactly. A stop request saves a
+// checkpoint before StopRequested is thrown. The policy .ckpt and log.csv are published only at the end,
+// atomically; work_dir is then removed, so a rerun of a finished run trains afresh.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "core/node.h"
+#include "env/exo_env.h"
+#include "rl/config.h"
+#include "rl/discriminator.h"
+#include "rl/env.h"
+#include "study/subject.h"
+
+namespace exo::study {
+
+/// The `training` section resolved: trainer options (trainer sub-map; reward weights from the named reward
+/// configuration), env options, and the stage's own settings.
+struct TrainingConfig {
+  rl::TrainerOptions trainer;
+  env::ExoEnvOptions env;
+  std::string subject = "patient";
+  std::string gains, expert;  ///< the declared inputs (as written) of the gains .par and the expert .h5.
+  std::string reward = "gail";
+  int envs = 8;
+  int env_threads = 0;        ///< resolved: hardware threads when 0 in the config.
+  int checkpoint_every = 10;  ///< iterations.
+  std::uint64_t seed = 0;     ///< the training seed (trainer.seed; environments: derive_seed(seed, "envs")).
+};
+
+/// Hardware threads (at least 1).
+int hardware_threads();
+
+/// The keys of the `training` section (its `trainer` and `env` maps are checked by their own readers).
+const std::vector<std::string>& training_option_keys();
+/// Resolves the `training` section (unknown keys are an InputError naming the key); `seed` is the stage's seed (training.seed: N derives training seed N from it).
+TrainingConfig make_training_config(const Node& training, std::uint64_t seed);
+
+/// `n` environments on one walking subject.
+std::vector<std::unique_ptr<rl::Env>> make_envs(const Subject& subject, const env::ExoEnvOptions& o, int n);
+
+/// Where a training run keeps its resume point and publishes its results.
+struct TrainingFiles {
+  std::string work_dir;     ///< checkpoint.ckpt and log.csv while training.
+  std::string policy;       ///< the published policy checkpoint.
+  std::string log;          ///< the published training log (CSV).
+  std::string resume_key;   ///< what must match for a resume (config and input hashes).
+};
+
+/// What a training run reached.
+struct TrainingSummary {
+  long long steps = 0, iterations = 0;
+  double steps_per_s = 0, ep_rew_mean = 0, ep_len_mean = 0;
+  long sim_failures = 0;  ///< simulator failures over all environments since the start.
+  bool resumed = false;
+};
+
+/// Trains the policy of `config` on `subject` with the expert data and publishes it (header comment). Throws
+/// StopRequested when `stop` returns true (after saving a checkpoint).
+TrainingSummary train_policy(const TrainingConfig& config, const Subject& subject, const rl::ExpertData& expert,
+                             const TrainingFiles& files, const std::function<bool()>& stop);
+
+}  // namespace exo::study

@@ -1,0 +1,13 @@
+# The stage executables end to end through the real runner (label `stage`).
+if(TARGET exo-train AND TARGET exo-evaluate AND TARGET exo-pipeline)
+  exo_add_test(stages/train_evaluate LIBS exo_io LABELS stage TIMEOUT 600)
+  add_dependencies(test_stages_train_evaluate exo-train exo-evaluate exo-pipeline exo-tune exo-expert)
+endif()
+if(TARGET exo-tune AND TARGET exo-expert AND TARGET exo-pipeline)
+  exo_add_test(stages/tune_expert LIBS exo_io exo_control LABELS stage TIMEOUT 600)
+  add_dependencies(test_stages_tune_expert exo-tune exo-expert exo-pipeline)
+endif()
+if(TARGET exo-metrics AND TARGET exo-report AND TARGET exo-pipeline)
+  exo_add_test(stages/metrics_report LIBS exo_report exo_metrics exo_io LABELS stage)
+  add_dependencies(test_stages_metrics_report exo-metrics exo-render exo-report exo-pipeline)
+endif()

@@ -1,0 +1,13 @@
+# The stand-alone tools (tools/) as executables (label `stage`: they run bin/exo-*).
+if(TARGET exo-sim AND TARGET exo_io)
+  exo_add_test(tools/exo_sim LIBS exo_io LABELS stage)
+  add_dependencies(test_tools_exo_sim exo-sim)
+endif()
+if(TARGET exo-figures)
+  exo_add_test(tools/exo_figures LIBS exo_render exo_io LABELS stage)
+  add_dependencies(test_tools_exo_figures exo-figures)
+endif()
+if(TARGET exo-walk)
+  exo_add_test(tools/exo_walk LIBS exo_io exo_core LABELS stage)
+  add_dependencies(test_tools_exo_walk exo-walk)
+endif()
