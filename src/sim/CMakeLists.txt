@@ -2,6 +2,10 @@
 if(Simbody_FOUND AND TARGET exo_model AND TARGET exo_muscle AND TARGET exo_contact)
   exo_add_module(sim
     SOURCES sim.cpp
+            options.cpp
+            forces.cpp
+            build_system.cpp
+            integrators.cpp
             cmaes.cpp
     DEPS exo_model exo_muscle exo_contact SimTKsimbody)
 endif()

@@ -1,7 +1,9 @@
-// Internal to src/sim: the Simbody objects behind sim::Model and sim::SimData. Only src/sim
-// includes this.
+// Internal to src/sim: the Simbody objects behind sim::Model and sim::SimData, and the functions
+// that the files of src/sim share (sim.cpp: the API; forces.cpp: the custom forces and the
+// Model::Impl evaluations; build_system.cpp; integrators.cpp). Only src/sim includes this.
 #pragma once
 
+#include <Eigen/Core>
 #include <array>
 #include <map>
 #include <memory>
@@ -154,5 +156,50 @@ struct SimData::Impl {
     }
   }
 };
+
+/* ---------------------------------------------------------------- shared helpers */
+
+inline SimTK::Vec3 to_simtk(const model::Vec3& v) { return SimTK::Vec3(v[0], v[1], v[2]); }
+
+/* Raw pointers into Simbody vectors: Vector::operator[] is a range-checked call in Debian's build.
+ */
+inline const double* raw(const SimTK::Vector& v) { return v.size() ? &v[0] : nullptr; }
+inline double* raw(SimTK::Vector& v) { return v.size() ? &v[0] : nullptr; }
+
+/// The index of a coordinate name in kCoordinateNames, or -1 (sim.cpp).
+int coordinate_slot(const std::string& name);
+
+/* ---------------------------------------------------------------- forces.cpp */
+
+/// Adds a force f (ground) at the ground point p to body b's spatial force about its origin.
+void add_point_force(SimTK::Vector_<SimTK::SpatialVec>& body_forces, SimTK::MobilizedBodyIndex b,
+                     const SimTK::Vec3& origin, const SimTK::Vec3& p, const SimTK::Vec3& f);
+/// Adds the muscle force, the contact force (when m.options.contact) and the limit/exo joint force
+/// to m's force subsystem, in that order (each a Force::Custom).
+void add_custom_forces(Model::Impl& m);
+
+/* ---------------------------------------------------------------- build_system.cpp */
+
+/// Builds the Simbody System of `m` (a fresh Impl) from a spec and options. Throws InputError for
+/// invalid options or a spec without H0914's structure.
+void build_system(Model::Impl& m, const model::ModelSpec& spec, const SimOptions& options);
+
+/* ---------------------------------------------------------------- integrators.cpp */
+
+/// The Simbody integrator of m.options.integrator; null for our own fixed-step loops.
+std::unique_ptr<SimTK::Integrator> make_integrator(const Model::Impl& m);
+/// Whether q, u and z are finite and every |u| is at most m.options.max_speed.
+bool state_is_sane(const Model::Impl& m, const SimTK::State& s);
+/// Our fixed-step loops: advances d.own to t_next; false as soon as the state is not sane.
+bool advance_fixed_step(SimData::Impl& d, double t_next);
+
+inline constexpr int kMaxU = 32;  // most mobilities our fixed-step loops handle
+using DenseMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxU, kMaxU>;
+using DenseVector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxU, 1>;
+
+/// D = ∂f/∂u (nu × nu, Simbody's u order) of the velocity-dependent forces at s (realized to
+/// Velocity), frame Jacobians cached in `frames`; false when nothing damps (D = 0).
+bool damping_matrix(const Model::Impl& m, const SimTK::State& s,
+                    SimData::Impl::FrameJacobians& frames, DenseMatrix& D);
 
 }  // namespace exo::sim

@@ -1,0 +1,139 @@
+// The option side of src/sim: IntegratorKind and SimStatus names, SimOptions::validate and
+// make_sim_options (SimOptions from a config section).
+#include <cmath>
+#include <string>
+
+#include "core/error.h"
+#include "sim/sim.h"
+
+namespace exo::sim {
+
+const char* to_string(IntegratorKind k) {
+  switch (k) {
+    case IntegratorKind::kSemiExplicitEuler2:
+      return "semi_explicit_euler2";
+    case IntegratorKind::kSemiExplicitEuler:
+      return "semi_explicit_euler";
+    case IntegratorKind::kRungeKuttaMerson:
+      return "runge_kutta_merson";
+    case IntegratorKind::kRungeKutta3:
+      return "runge_kutta3";
+    case IntegratorKind::kSymplecticEuler:
+      return "symplectic_euler";
+    case IntegratorKind::kSemiImplicitEuler:
+      return "semi_implicit_euler";
+  }
+  return "?";
+}
+
+namespace {
+constexpr IntegratorKind kAllIntegratorKinds[] = {
+    IntegratorKind::kSemiExplicitEuler2, IntegratorKind::kSemiExplicitEuler,
+    IntegratorKind::kRungeKuttaMerson,   IntegratorKind::kRungeKutta3,
+    IntegratorKind::kSymplecticEuler,    IntegratorKind::kSemiImplicitEuler};
+}  // namespace
+
+std::optional<IntegratorKind> find_integrator_kind(const std::string& name) {
+  for (IntegratorKind k : kAllIntegratorKinds)
+    if (name == to_string(k)) return k;
+  return std::nullopt;
+}
+
+std::string integrator_kind_names() {
+  std::string out;
+  const std::size_t n = std::size(kAllIntegratorKinds);
+  for (std::size_t i = 0; i < n; ++i)
+    out += (i == 0       ? ""
+            : i + 1 == n ? " or "
+                         : ", ") +
+           std::string(to_string(kAllIntegratorKinds[i]));
+  return out;
+}
+
+const char* to_string(SimStatus s) {
+  switch (s) {
+    case SimStatus::kOk:
+      return "ok";
+    case SimStatus::kFell:
+      return "fell";
+    case SimStatus::kNumericalFailure:
+      return "numerical_failure";
+    case SimStatus::kIntegratorFailure:
+      return "integrator_failure";
+  }
+  return "?";
+}
+
+std::optional<std::string> SimOptions::validate() const {
+  auto bad = [](const char* key, const char* what, double v) {
+    return std::string(key) + ": expected " + what + ", got " + std::to_string(v);
+  };
+  if (!(control_step > 0 && control_step <= 1))
+    return bad("control_step", "a step in (0, 1] s", control_step);
+  if (!(accuracy > 0 && accuracy < 1)) return bad("accuracy", "a value in (0, 1)", accuracy);
+  if (!(max_step > 0)) return bad("max_step", "> 0 s", max_step);
+  if (!(fixed_step > 0 && fixed_step <= control_step))
+    return bad("fixed_step", "a step in (0, control_step]", fixed_step);
+  if ((integrator == IntegratorKind::kSemiExplicitEuler ||
+       integrator == IntegratorKind::kSymplecticEuler ||
+       integrator == IntegratorKind::kSemiImplicitEuler) &&
+      std::abs(control_step / fixed_step - std::round(control_step / fixed_step)) > 1e-9)
+    return bad("fixed_step", "a whole fraction of control_step", fixed_step);
+  if (!(exo_torque_limit >= 0)) return bad("exo_torque_limit", ">= 0 N·m", exo_torque_limit);
+  if (!(fall_com_fraction >= 0 && fall_com_fraction < 1))
+    return bad("fall_com_fraction", "a fraction in [0, 1)", fall_com_fraction);
+  if (!(max_speed > 0)) return bad("max_speed", "> 0", max_speed);
+  if (!std::isfinite(gravity_scale)) return bad("gravity_scale", "a finite number", gravity_scale);
+  return std::nullopt;
+}
+
+SimOptions make_sim_options(const Node& node) {
+  SimOptions o;
+  if (node.is_null()) return o;
+  if (!node.is_map()) node.fail("expected a map of sim options, got " + node.describe());
+  for (const Node::Entry& e : node.entries()) {
+    const Node& v = e.value;
+    const std::string& k = e.key;
+    if (k == "integrator") {
+      const auto kind = find_integrator_kind(v.as_string());
+      if (!kind) v.fail("expected " + integrator_kind_names() + ", got " + v.describe());
+      o.integrator = *kind;
+    } else if (k == "accuracy")
+      o.accuracy = v.as_double();
+    else if (k == "max_step")
+      o.max_step = v.as_double();
+    else if (k == "fixed_step")
+      o.fixed_step = v.as_double();
+    else if (k == "control_step")
+      o.control_step = v.as_double();
+    else if (k == "muscles")
+      o.muscles = v.as_bool();
+    else if (k == "contact")
+      o.contact = v.as_bool();
+    else if (k == "knee_limits")
+      o.knee_limits = v.as_bool();
+    else if (k == "hip_ankle_limits")
+      o.hip_ankle_limits = v.as_bool();
+    else if (k == "exo_torque_limit")
+      o.exo_torque_limit = v.as_double();
+    else if (k == "fall_com_fraction")
+      o.fall_com_fraction = v.as_double();
+    else if (k == "max_speed")
+      o.max_speed = v.as_double();
+    else if (k == "metabolic_model") {
+      const std::string& m = v.as_string();
+      if (m == "wang2012")
+        o.metabolic_model = MetabolicModel::kWang2012;
+      else if (m == "uchida2016")
+        o.metabolic_model = MetabolicModel::kUchida2016;
+      else
+        v.fail("expected wang2012 or uchida2016, got " + v.describe());
+    } else {
+      throw InputError(e.key_mark, join_path(node.path(), k), "unknown sim option");
+    }
+  }
+  if (auto err = o.validate()) node.fail(*err);
+  return o;
+}
+
+}  // namespace exo::sim
