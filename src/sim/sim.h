@@ -23,6 +23,7 @@
 #include <vector>
 
 #include "core/node.h"
+#include "core/trajectory.h"
 #include "model/model_spec.h"
 
 namespace exo::sim {
@@ -33,10 +34,10 @@ inline constexpr int kNumCoords = 9;
 inline constexpr int kNumExo = 4;
 /// Observation size: 9 values then 9 speeds (DESIGN.md order).
 inline constexpr int kNumObs = 2 * kNumCoords;
-/// Coordinate order of observations, poses and q/qdot outputs (DESIGN.md; SCONE/sconegym order).
-inline constexpr std::array<const char*, kNumCoords> kCoordinateNames = {
-    "pelvis_tilt",   "pelvis_tx",     "pelvis_ty",    "hip_flexion_r", "knee_angle_r",
-    "ankle_angle_r", "hip_flexion_l", "knee_angle_l", "ankle_angle_l"};
+/// Coordinate order of observations, poses and q/qdot outputs (DESIGN.md; SCONE/sconegym order):
+/// the trajectory columns' list, core's kTrajectoryCoordinates, under the name sim uses.
+inline constexpr const auto& kCoordinateNames = kTrajectoryCoordinates;
+static_assert(kCoordinateNames.size() == kNumCoords);
 /// The coordinates driven by the exo motors, in action order (DESIGN.md).
 inline constexpr std::array<const char*, kNumExo> kExoCoordinateNames = {
     "hip_flexion_r", "knee_angle_r", "hip_flexion_l", "knee_angle_l"};
