@@ -2,6 +2,7 @@
 // make_sim_options (SimOptions from a config section).
 #include <cmath>
 #include <string>
+#include <vector>
 
 #include "core/error.h"
 #include "sim/sim.h"
@@ -87,50 +88,69 @@ std::optional<std::string> SimOptions::validate() const {
   return std::nullopt;
 }
 
+namespace {
+
+/* One key of a sim options section: its name (the SimOptions field's) and how its value is read. */
+struct OptionKey {
+  const char* name;
+  void (*read)(const Node& v, SimOptions& o);
+};
+
+/* Every SimOptions field a config may set (all but gravity_scale, a test knob), in field order. */
+constexpr OptionKey kOptionKeys[] = {
+    {"integrator",
+     [](const Node& v, SimOptions& o) {
+       const auto kind = find_integrator_kind(v.as_string());
+       if (!kind) v.fail("expected " + integrator_kind_names() + ", got " + v.describe());
+       o.integrator = *kind;
+     }},
+    {"accuracy", [](const Node& v, SimOptions& o) { o.accuracy = v.as_double(); }},
+    {"max_step", [](const Node& v, SimOptions& o) { o.max_step = v.as_double(); }},
+    {"fixed_step", [](const Node& v, SimOptions& o) { o.fixed_step = v.as_double(); }},
+    {"control_step", [](const Node& v, SimOptions& o) { o.control_step = v.as_double(); }},
+    {"muscles", [](const Node& v, SimOptions& o) { o.muscles = v.as_bool(); }},
+    {"contact", [](const Node& v, SimOptions& o) { o.contact = v.as_bool(); }},
+    {"knee_limits", [](const Node& v, SimOptions& o) { o.knee_limits = v.as_bool(); }},
+    {"hip_ankle_limits", [](const Node& v, SimOptions& o) { o.hip_ankle_limits = v.as_bool(); }},
+    {"exo_torque_limit", [](const Node& v, SimOptions& o) { o.exo_torque_limit = v.as_double(); }},
+    {"fall_com_fraction",
+     [](const Node& v, SimOptions& o) { o.fall_com_fraction = v.as_double(); }},
+    {"max_speed", [](const Node& v, SimOptions& o) { o.max_speed = v.as_double(); }},
+    {"metabolic_model",
+     [](const Node& v, SimOptions& o) {
+       const std::string& m = v.as_string();
+       if (m == "wang2012")
+         o.metabolic_model = MetabolicModel::kWang2012;
+       else if (m == "uchida2016")
+         o.metabolic_model = MetabolicModel::kUchida2016;
+       else
+         v.fail("expected wang2012 or uchida2016, got " + v.describe());
+     }},
+};
+
+}  // namespace
+
+std::vector<std::string> sim_option_keys() {
+  std::vector<std::string> keys;
+  for (const OptionKey& k : kOptionKeys) keys.emplace_back(k.name);
+  return keys;
+}
+
 SimOptions make_sim_options(const Node& node) {
   SimOptions o;
   if (node.is_null()) return o;
   if (!node.is_map()) node.fail("expected a map of sim options, got " + node.describe());
   for (const Node::Entry& e : node.entries()) {
-    const Node& v = e.value;
-    const std::string& k = e.key;
-    if (k == "integrator") {
-      const auto kind = find_integrator_kind(v.as_string());
-      if (!kind) v.fail("expected " + integrator_kind_names() + ", got " + v.describe());
-      o.integrator = *kind;
-    } else if (k == "accuracy")
-      o.accuracy = v.as_double();
-    else if (k == "max_step")
-      o.max_step = v.as_double();
-    else if (k == "fixed_step")
-      o.fixed_step = v.as_double();
-    else if (k == "control_step")
-      o.control_step = v.as_double();
-    else if (k == "muscles")
-      o.muscles = v.as_bool();
-    else if (k == "contact")
-      o.contact = v.as_bool();
-    else if (k == "knee_limits")
-      o.knee_limits = v.as_bool();
-    else if (k == "hip_ankle_limits")
-      o.hip_ankle_limits = v.as_bool();
-    else if (k == "exo_torque_limit")
-      o.exo_torque_limit = v.as_double();
-    else if (k == "fall_com_fraction")
-      o.fall_com_fraction = v.as_double();
-    else if (k == "max_speed")
-      o.max_speed = v.as_double();
-    else if (k == "metabolic_model") {
-      const std::string& m = v.as_string();
-      if (m == "wang2012")
-        o.metabolic_model = MetabolicModel::kWang2012;
-      else if (m == "uchida2016")
-        o.metabolic_model = MetabolicModel::kUchida2016;
-      else
-        v.fail("expected wang2012 or uchida2016, got " + v.describe());
-    } else {
-      throw InputError(e.key_mark, join_path(node.path(), k), "unknown sim option");
+    const OptionKey* key = nullptr;
+    for (const OptionKey& k : kOptionKeys)
+      if (e.key == k.name) key = &k;
+    if (!key) {
+      std::string list;
+      for (const OptionKey& k : kOptionKeys)
+        list += (list.empty() ? "" : ", ") + std::string(k.name);
+      throw InputError(e.key_mark, e.value.path(), "unknown key (expected one of: " + list + ")");
     }
+    key->read(e.value, o);
   }
   if (auto err = o.validate()) node.fail(*err);
   return o;

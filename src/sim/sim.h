@@ -120,14 +120,16 @@ struct SimOptions {
   std::optional<std::string> validate() const;
 };
 
-/// SimOptions from a config section (e.g. pipeline.yaml `sim:`), keys as the field names:
-/// integrator
-/// ("semi_explicit_euler2" ...), accuracy, max_step, fixed_step, control_step, muscles, contact,
-/// knee_limits, hip_ankle_limits, exo_torque_limit, fall_com_fraction, max_speed, metabolic_model
-/// ("wang2012" | "uchida2016"); missing keys keep the defaults. A null node gives the defaults.
-/// Throws InputError naming the key (unknown key, wrong type, or the first problem validate()
-/// finds).
+/// SimOptions from a config section (pipeline.yaml `model.simulation`), keys as the field names
+/// (sim_option_keys()): integrator ("semi_explicit_euler2" ...), accuracy, max_step, fixed_step,
+/// control_step, muscles, contact, knee_limits, hip_ankle_limits, exo_torque_limit,
+/// fall_com_fraction, max_speed, metabolic_model ("wang2012" | "uchida2016"); missing keys keep the
+/// in-class defaults. A null node gives the defaults. Throws InputError naming the key (unknown
+/// key, wrong type, or the first problem validate() finds).
 SimOptions make_sim_options(const Node& node);
+/// The keys make_sim_options reads, in SimOptions field order: every field but gravity_scale (a
+/// test knob). The config schema's `model.simulation` admits exactly these (tests/pipeline).
+std::vector<std::string> sim_option_keys();
 
 /// The result of reset() or step() (STYLE.md error channel 3: expected numerical failures are
 /// statuses).

@@ -167,6 +167,12 @@ TEST(SimOptions, FromConfigWithErrorsNamingTheKey) {
   EXPECT_EQ(o.fixed_step, 2.5e-4);
   EXPECT_TRUE(o.hip_ankle_limits);
   EXPECT_EQ(o.metabolic_model, exo::sim::MetabolicModel::kUchida2016);
+  const auto c = exo::sim::make_sim_options(exo::io::parse_yaml(
+      "control_step: 0.01\nmax_speed: 100\nexo_torque_limit: 20\nknee_limits: false\n", "c"));
+  EXPECT_EQ(c.control_step, 0.01);
+  EXPECT_EQ(c.max_speed, 100);
+  EXPECT_EQ(c.exo_torque_limit, 20);
+  EXPECT_FALSE(c.knee_limits);
   EXPECT_EQ(exo::sim::make_sim_options(exo::Node()).accuracy, exo::sim::SimOptions{}.accuracy);
   auto error = [](const std::string& text) {
     try {
@@ -179,6 +185,9 @@ TEST(SimOptions, FromConfigWithErrorsNamingTheKey) {
   EXPECT_NE(error("accuracy: abc\n").find("cfg.yaml:1"), std::string::npos)
       << error("accuracy: abc\n");
   EXPECT_NE(error("acuracy: 1e-3\n").find("acuracy"), std::string::npos);
+  EXPECT_NE(error("acuracy: 1e-3\n").find("expected one of: integrator, accuracy"),
+            std::string::npos)
+      << "the error lists the keys";
   EXPECT_NE(error("integrator: euler\n").find("euler"), std::string::npos);
   EXPECT_NE(error("integrator: euler\n").find("semi_implicit_euler"), std::string::npos)
       << "the error lists every scheme";
@@ -692,7 +701,8 @@ TEST(SimStep, ControlStepsAdvanceExactly) {
   o.integrator = exo::sim::IntegratorKind::kSemiExplicitEuler2;
   exo::sim::Model m2(spec, o);
   exo::sim::SimData d2(m2);
-  ASSERT_EQ(exo::sim::reset(d2, exo::sim::make_pose(spec, spec.initial_states.front())), exo::sim::SimStatus::kOk);
+  ASSERT_EQ(exo::sim::reset(d2, exo::sim::make_pose(spec, spec.initial_states.front())),
+            exo::sim::SimStatus::kOk);
   for (int k = 1; k <= 10; ++k) ASSERT_EQ(exo::sim::step(d2, u, cmd), exo::sim::SimStatus::kOk);
   EXPECT_DOUBLE_EQ(d2.time(), 0.05);
   EXPECT_GT(d2.num_steps(), 0);
