@@ -2,8 +2,6 @@
 // CMA-ES seed, then Ceres — from a .par start point, verifies the result with a longer rollout and
 // publishes gains.par and tuning.h5 (gains, objective terms, Ceres summary in the provenance) only
 // when the solve is usable and the gait walks (exit 1 otherwise, nothing published).
-#include <unistd.h>
-
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -98,12 +96,9 @@ int main(int argc, char** argv) {
     };
     o.stop = [&] { return ctx.stop_requested(); };
 
-    /* c-cmaes writes actparcmaes.par into the working directory (src/sim/cmaes.h): keep it in the
-     * run folder */
-    const std::string dir = ctx.dir();
-    std::filesystem::create_directories(dir);
-    if (o.cmaes_evaluations > 0 && chdir(dir.c_str()) != 0)
-      throw std::runtime_error("cannot enter " + dir);
+    /* CMA-ES works in the run folder (c-cmaes writes actparcmaes.par there; src/sim/cmaes.h) */
+    o.work_dir = ctx.dir();
+    std::filesystem::create_directories(o.work_dir);
     const tune::TuneResult r = tune::tune_gains(model, ctrl, start_gains, init, o);
     progress.finish("best cost " + fmt("%.4g", r.final.terms.total) + ", speed " +
                     fmt("%.3f m/s", r.final.average_speed));

@@ -1,9 +1,17 @@
 #include "sim/cmaes.h"
 
+#include <sched.h>
+#include <unistd.h>
+
 #include <atomic>
+#include <cerrno>
 #include <cmath>
+#include <cstring>
+#include <exception>
 #include <filesystem>
+#include <stdexcept>
 #include <system_error>
+#include <thread>
 
 #include "core/error.h"
 #include "sim/simbody.h"
@@ -36,6 +44,38 @@ SimTK::Vector to_vector(const std::vector<double>& v) {
   SimTK::Vector out(static_cast<int>(v.size()));
   for (std::size_t i = 0; i < v.size(); ++i) out[static_cast<int>(i)] = v[i];
   return out;
+}
+
+/* Runs f with `dir` as its working directory (empty: here, as it is): on a thread of its own that
+   first leaves the filesystem context it shares with the process (unshare(CLONE_FS), Linux) and
+   then enters dir, so that no other thread's working directory changes; the threads f starts
+   inherit dir. What f throws is rethrown here. */
+template <class F>
+void run_in_directory(const std::string& dir, F&& f) {
+  if (dir.empty()) {
+    f();
+    return;
+  }
+  std::exception_ptr error;
+  std::thread worker([&] {
+    try {
+      if (unshare(CLONE_FS) != 0) {
+        const int err = errno;
+        throw std::runtime_error("cmaes: no working directory of its own for the optimizer in " +
+                                 dir + " (unshare: " + std::strerror(err) + ")");
+      }
+      if (chdir(dir.c_str()) != 0) {
+        const int err = errno;
+        throw InputError("cmaes",
+                         "cannot enter the working directory " + dir + ": " + std::strerror(err));
+      }
+      f();
+    } catch (...) {
+      error = std::current_exception();
+    }
+  });
+  worker.join();
+  if (error) std::rethrow_exception(error);
 }
 
 }  // namespace
@@ -75,13 +115,14 @@ CmaesResult minimize_cmaes(const std::function<double(std::span<const double>)>&
   }
   SimTK::Vector x = to_vector(x0);
   CmaesResult res;
-  /* SimTKmath's c-cmaes writes its settings to ./actparcmaes.par whatever the options
-     (cmaes_init_final tests isNoneStr() on a file name that stays NULL): remove that file again
-     unless it was there before. */
-  const std::filesystem::path stray = "actparcmaes.par";
+  /* SimTKmath's c-cmaes writes its settings to actparcmaes.par in its working directory whatever
+     the options (cmaes_init_final tests isNoneStr() on a file name that stays NULL): remove that
+     file again unless it was there before. */
+  const std::filesystem::path stray =
+      std::filesystem::path(options.working_dir) / "actparcmaes.par";
   std::error_code ec;
   const bool stray_existed = std::filesystem::exists(stray, ec);
-  res.f = opt.optimize(x);
+  run_in_directory(options.working_dir, [&] { res.f = opt.optimize(x); });
   if (!stray_existed) std::filesystem::remove(stray, ec);
   res.x.assign(n, 0.0);
   for (std::size_t i = 0; i < n; ++i) res.x[i] = x[static_cast<int>(i)];

@@ -4,8 +4,8 @@
 // identical for any thread count as long as the objective is a pure function of its argument. Known
 // side effect of Debian's Simbody 3.7: c-cmaes writes its resolved settings to `actparcmaes.par` in
 // the current directory on every call (SimTK passes "none" as the parameter file, which c-cmaes
-// resets before the gate that should skip the write); callers that care run it from a scratch
-// folder.
+// resets before the gate that should skip the write); CmaesOptions::working_dir puts it elsewhere
+// without changing the process's working directory.
 #pragma once
 
 #include <cstdint>
@@ -25,6 +25,11 @@ struct CmaesOptions {
   int max_evaluations = 1000;  ///< stop after this many objective evaluations (stopMaxFunEvals).
   int population = 0;          ///< λ; 0: c-cmaes default 4 + ⌊3 ln n⌋.
   int threads = 1;             ///< objective evaluations in parallel (c-cmaes "multithreading").
+  /// The working directory of the optimizer, where c-cmaes writes actparcmaes.par (an existing
+  /// folder); empty: the current directory. The optimizer then runs on a thread of its own with
+  /// its own working directory (Linux unshare(CLONE_FS)), inherited by the threads it starts: the
+  /// process's working directory, and other threads', stay as they are.
+  std::string working_dir;
 };
 
 /// Result of minimize_cmaes.
@@ -36,8 +41,10 @@ struct CmaesResult {
 
 /// Minimises `objective` over the box [lower, upper] from `x0` (Hansen's CMA-ES as shipped in
 /// SimTKmath). A non-finite objective value counts as +1e30. The objective is called concurrently
-/// when options.threads > 1. Throws InputError for inconsistent sizes, x0 outside the bounds or a
-/// non-positive sigma.
+/// when options.threads > 1. actparcmaes.par is removed again after the call unless it was there
+/// before. Throws InputError for inconsistent sizes, x0 outside the bounds, a non-positive sigma or
+/// a working_dir that cannot be entered, std::runtime_error when the optimizer thread cannot have
+/// a working directory of its own.
 CmaesResult minimize_cmaes(const std::function<double(std::span<const double>)>& objective,
                            const std::vector<double>& x0, const std::vector<double>& lower,
                            const std::vector<double>& upper, const CmaesOptions& options);

@@ -309,6 +309,7 @@ TuneResult tune_gains(const sim::Model& model, const control::ControllerSpec& co
     co.max_evaluations = o.cmaes_evaluations;
     co.population = o.cmaes_population;
     co.threads = o.threads;
+    co.working_dir = o.work_dir;
     for (std::size_t i = 0; i < n; ++i) co.sigma.push_back(o.cmaes_sigma_factor * free.std[i]);
     const int lambda = o.cmaes_population > 0
                            ? o.cmaes_population

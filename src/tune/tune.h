@@ -60,6 +60,8 @@ struct TuneOptions {
   double relative_step =
       0.02;                 ///< central-difference step h = relative_step · max(|x|, min_scale).
   double min_scale = 0.05;  ///< floor of the step scale for parameters near 0.
+  std::string work_dir;     ///< CMA-ES's working directory (sim::CmaesOptions::working_dir: where
+                            ///< c-cmaes writes actparcmaes.par); empty: the current directory.
   std::function<void(const TuneProgress&)>
       progress;                ///< called after each generation / iteration (may be empty).
   std::function<bool()> stop;  ///< true: finish early with the best point so far.

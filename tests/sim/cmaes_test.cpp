@@ -6,8 +6,12 @@
 #include <cmath>
 #include <cstring>
 #include <filesystem>
+#include <mutex>
+#include <set>
+#include <string>
 
 #include "core/error.h"
+#include "testing/scratch_dir.h"
 
 namespace exo::sim {
 namespace {
@@ -74,6 +78,55 @@ TEST(Cmaes, LeavesNoSettingsFileInTheWorkingFolder) {
   o.max_evaluations = 50;
   minimize_cmaes(f, {1, 1}, {-2, -2}, {2, 2}, o);
   EXPECT_FALSE(std::filesystem::exists("actparcmaes.par"));
+}
+
+TEST(Cmaes, RunsInItsWorkingDirWithoutChangingTheProcesss) {
+  /* working_dir: c-cmaes writes actparcmaes.par there (removed again after the call), the
+     objective's threads see it as their working directory, the process's stays as it was, and
+     the result is the one from the current directory */
+  const exo::testing::ScratchDir dir;
+  const std::filesystem::path cwd = std::filesystem::current_path();
+  std::filesystem::remove("actparcmaes.par");
+  std::atomic<bool> file_there{false}, file_here{false};
+  std::mutex mutex;
+  std::set<std::string> seen_dirs, main_dirs;
+  auto f = [&](std::span<const double> x) {
+    if (std::filesystem::exists(dir.path() / "actparcmaes.par")) file_there = true;
+    if (std::filesystem::exists(cwd / "actparcmaes.par")) file_here = true;
+    {
+      std::lock_guard<std::mutex> lock(mutex);
+      seen_dirs.insert(std::filesystem::current_path().string());
+      /* /proc/self/cwd: the main thread's, which must not follow */
+      main_dirs.insert(std::filesystem::read_symlink("/proc/self/cwd").string());
+    }
+    return rosenbrock(x);
+  };
+  CmaesOptions o;
+  o.sigma.assign(3, 0.3);
+  o.seed = 5;
+  o.max_evaluations = 200;
+  o.threads = 2;
+  const std::vector<double> x0 = {0.5, 0.5, 0.5}, lo(3, -2), hi(3, 2);
+  const CmaesResult here = minimize_cmaes(rosenbrock, x0, lo, hi, o);
+  o.working_dir = dir.path().string();
+  const CmaesResult there = minimize_cmaes(f, x0, lo, hi, o);
+  EXPECT_TRUE(file_there) << "actparcmaes.par in working_dir while the optimizer runs";
+  EXPECT_FALSE(file_here);
+  EXPECT_EQ(seen_dirs, std::set<std::string>{std::filesystem::canonical(dir.path()).string()});
+  EXPECT_EQ(main_dirs, std::set<std::string>{cwd.string()});
+  EXPECT_EQ(std::filesystem::current_path(), cwd);
+  EXPECT_FALSE(std::filesystem::exists(dir.path() / "actparcmaes.par")) << "removed again";
+  EXPECT_EQ(here.x, there.x);
+  EXPECT_EQ(here.f, there.f);
+
+  o.working_dir = (dir.path() / "missing").string();
+  try {
+    minimize_cmaes(rosenbrock, x0, lo, hi, o);
+    ADD_FAILURE() << "no error for a missing working_dir";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find(o.working_dir), std::string::npos) << e.what();
+  }
+  EXPECT_EQ(std::filesystem::current_path(), cwd);
 }
 
 TEST(Cmaes, RejectsBadInput) {
