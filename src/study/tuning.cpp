@@ -1,7 +1,5 @@
 #include "study/tuning.h"
 
-#include <unistd.h>
-
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -81,9 +79,9 @@ TuningSummary tune_subject(const Subject& subject, const control::ReflexGains& s
   };
   o.stop = [&] { return stop && stop(); };
 
-  /* c-cmaes writes actparcmaes.par into the working directory (src/sim/cmaes.h): keep it in the run folder */
+  /* c-cmaes writes actparcmaes.par into its working directory (src/sim/cmaes.h): the run folder, not the cwd */
   std::filesystem::create_directories(work_dir);
-  if (o.cmaes_evaluations > 0 && chdir(work_dir.c_str()) != 0) throw std::runtime_error("cannot enter " + work_dir);
+  o.work_dir = work_dir;
   TuningSummary out;
   out.result = tune::tune_gains(*subject.model, ctrl, start_gains, subject.init, o);
   const tune::TuneResult& r = out.result;
