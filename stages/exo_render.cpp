@@ -47,7 +47,7 @@ int main(int argc, char** argv) {
       io::write_file_atomic(ctx.output(out), io::read_file(made));
     }
     fs::remove_all(work);
-    ctx.add_figure("figures", to_json(summary));
+    ctx.add_figure("figures", summary);
     ctx.set_summary_line("figures in " + ctx.dir());
   });
 }

@@ -37,7 +37,7 @@ int main(int argc, char** argv) {
     ctx.add_figure("ceres_iterations", static_cast<double>(r.ceres_iterations));
     ctx.add_figure("verify_time", v.end_time);
     ctx.add_figure("verify_speed", s.verification.speed);
-    ctx.add_figure("verify_fell", v.failed() ? "true" : "false");
+    ctx.add_figure("verify_fell", bool_node(v.failed()));
     char line[240];
     std::snprintf(line, sizeof line, "%s: cost %.4g → %.4g, walks %.1f s at %.3f m/s, %d rollouts",
                   subject->name.c_str(), r.initial.terms.total, r.final.terms.total, v.end_time,

@@ -19,7 +19,7 @@
 #include <string>
 #include <vector>
 
-#include "cli.h"
+#include "core/cli.h"
 #include "core/error.h"
 #include "io/trajectory.h"
 #include "io/yaml.h"

@@ -10,8 +10,9 @@
 #include <utility>
 #include <vector>
 
-#include "cli.h"
+#include "core/cli.h"
 #include "core/error.h"
+#include "core/node.h"
 #include "io/atomic_file.h"
 #include "io/yaml.h"
 #include "model/kinematics.h"
@@ -107,8 +108,11 @@ int run(int argc, char** argv) {
   exo::render::Renderer renderer;
   const exo::render::Image img = renderer.render(spec, pose, ro);
   exo::io::write_file_atomic(out, exo::render::encode_png(img));
-  std::printf("{\"out\": \"%s\", \"width\": %d, \"height\": %d}\n", out.c_str(), img.width,
-              img.height);
+  exo::Node summary = exo::Node::make_map({}, "");
+  summary.set("out", exo::string_node(out));
+  summary.set("width", exo::number_node(img.width));
+  summary.set("height", exo::number_node(img.height));
+  std::printf("%s\n", exo::to_json(summary, 2).c_str());
   return 0;
 }
 

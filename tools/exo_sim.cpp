@@ -18,7 +18,7 @@
 #include <string>
 #include <vector>
 
-#include "cli.h"
+#include "core/cli.h"
 #include "control/gh2010.h"
 #include "control/parameters.h"
 #include "core/error.h"
@@ -29,7 +29,6 @@
 #include "io/atomic_file.h"
 #include "io/hash.h"
 #include "io/hdf5.h"
-#include "io/par.h"
 #include "io/provenance.h"
 #include "io/sto.h"
 #include "io/trajectory.h"
@@ -37,6 +36,7 @@
 #include "model/model_spec.h"
 #include "sim/sim.h"
 #include "study/episodes.h"
+#include "study/subject.h"
 
 namespace {
 
@@ -224,25 +224,20 @@ int simulate(const exo::model::ModelSpec& spec, const Args& a, const std::string
             "expected hip_flexion_r|knee_angle_r|hip_flexion_l|knee_angle_l, got \"" + name + "\"");
       cmd[slot] = v;
     }
-  /* Optional reflex controller. */
-  std::optional<exo::control::ControllerSpec> cspec;
-  exo::control::ReflexGains gains;
   exo::sim::ResetOptions ro;
   ro.initial_load = a.initial_load;
   ro.equilibration_activation = a.activation;
-  if (!a.par.empty()) {
-    std::vector<std::string> names;
-    for (const auto& m : spec.muscles) names.push_back(m.name);
-    cspec = exo::control::make_gh2010v12_spec(names);
-    cspec->control_step = a.sim.control_step;
-    std::vector<exo::control::ParamValue> values;
-    for (const auto& e : exo::io::load_par_file(a.par)) values.push_back({e.name, e.best, e.mark});
-    gains = exo::control::make_gains(cspec->layout, values, a.par);
-  }
   const auto start_time = exo::io::utc_now_iso8601();
   const auto t0 = std::chrono::steady_clock::now();
   const std::clock_t c0 = std::clock();
   exo::sim::Model model(spec, a.sim);
+  /* Optional reflex controller: the one the stages use (gait::make_controller), gains through study::load_gains. */
+  std::optional<exo::control::ControllerSpec> cspec;
+  exo::control::ReflexGains gains;
+  if (!a.par.empty()) {
+    cspec = exo::gait::make_controller(model);
+    gains = exo::study::load_gains(cspec->layout, a.par);
+  }
   /* constant excitations drive SimData directly; with --params the reflex loop is gait::Walker, the
      same closed loop as exo-walk, the tuner, the expert data and the exo environment */
   std::optional<exo::sim::SimData> plain;

@@ -15,7 +15,7 @@
 #include <thread>
 #include <vector>
 
-#include "cli.h"
+#include "core/cli.h"
 #include "gait/closed_loop.h"
 #include "gait/measures.h"
 #include "gait/walker.h"

@@ -260,6 +260,10 @@ Node string_node(const std::string& s) { return Node::make_scalar(s, true, {}, "
 
 Node bool_node(bool v) { return Node::make_scalar(v ? "true" : "false", false, {}, ""); }
 
+Node integer_node(std::int64_t v) { return Node::make_scalar(std::to_string(v), false, {}, ""); }
+
+Node integer_node(std::uint64_t v) { return Node::make_scalar(std::to_string(v), false, {}, ""); }
+
 std::string json_quote(std::string_view s) {
   std::string out = "\"";
   for (unsigned char c : s) {

@@ -117,6 +117,9 @@ std::string to_json(const Node& node, int indent = -1);
 Node number_node(double v);
 Node string_node(const std::string& s);
 Node bool_node(bool v);
+/// Exact integer leaves (64-bit seeds survive, unlike number_node's 10 digits).
+Node integer_node(std::int64_t v);
+Node integer_node(std::uint64_t v);
 
 /// Quotes a string as a JSON string literal (UTF-8 passes through; control characters escaped).
 std::string json_quote(std::string_view s);

@@ -57,18 +57,22 @@ std::string executable_hash() {
   }
 }
 
-std::string provenance_json(const Provenance& p) {
-  std::string s = "{\"stage\":" + json_quote(p.stage) + ",\"config_hash\":" + json_quote(p.config_hash) +
-                  ",\"input_hashes\":{";
-  for (std::size_t i = 0; i < p.input_hashes.size(); ++i) {
-    if (i) s += ',';
-    s += json_quote(p.input_hashes[i].first) + ":" + json_quote(p.input_hashes[i].second);
-  }
-  s += "},\"seed\":" + std::to_string(p.seed) + ",\"git_revision\":" + json_quote(p.git_revision) +
-       ",\"executable_hash\":" + json_quote(p.executable_hash) +
-       ",\"program_version\":" + json_quote(p.program_version) + ",\"start_time\":" + json_quote(p.start_time) +
-       ",\"end_time\":" + json_quote(p.end_time) + "}";
-  return s;
+Node provenance_node(const Provenance& p) {
+  Node n = Node::make_map({}, "");
+  n.set("stage", string_node(p.stage));
+  n.set("config_hash", string_node(p.config_hash));
+  Node inputs = Node::make_map({}, "");
+  for (const auto& [path, hash] : p.input_hashes) inputs.set(path, string_node(hash));
+  n.set("input_hashes", inputs);
+  n.set("seed", integer_node(p.seed));
+  n.set("git_revision", string_node(p.git_revision));
+  n.set("executable_hash", string_node(p.executable_hash));
+  n.set("program_version", string_node(p.program_version));
+  n.set("start_time", string_node(p.start_time));
+  n.set("end_time", string_node(p.end_time));
+  return n;
 }
+
+std::string provenance_json(const Provenance& p) { return to_json(provenance_node(p)); }
 
 }  // namespace exo::io

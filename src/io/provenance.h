@@ -7,6 +7,8 @@
 #include <utility>
 #include <vector>
 
+#include "core/node.h"
+
 namespace exo::io {
 
 /// What produced an output file.
@@ -38,7 +40,8 @@ std::string executable_hash();
 /// exorehab's program version.
 std::string program_version();
 
-/// The provenance as a JSON object (for summary.json and lock files).
+/// The provenance as a tree and as one line of JSON (summary.json).
+Node provenance_node(const Provenance& p);
 std::string provenance_json(const Provenance& p);
 
 }  // namespace exo::io

@@ -128,26 +128,21 @@ void StageContext::throw_if_stopped() const {
   if (stop_requested()) throw StopRequested();
 }
 
-void StageContext::add_figure(const std::string& key, const std::string& json_value) {
-  figures_.emplace_back(key, json_value);
-}
+void StageContext::add_figure(const std::string& key, Node value) { figures_.emplace_back(key, std::move(value)); }
 
-void StageContext::add_figure(const std::string& key, double value) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.10g", value);
-  figures_.emplace_back(key, std::isfinite(value) ? std::string(buf) : std::string("null"));
-}
+void StageContext::add_figure(const std::string& key, double value) { figures_.emplace_back(key, number_node(value)); }
 
 void StageContext::write_summary(double wall_s) const {
-  std::string s = "{\n  \"stage\": " + json_quote(spec_.name) + ",\n  \"summary\": " + json_quote(summary_line_) +
-                  ",\n  \"wall_s\": " + std::to_string(wall_s) + ",\n  \"figures\": {";
-  for (std::size_t i = 0; i < figures_.size(); ++i) {
-    s += (i ? ",\n    " : "\n    ") + json_quote(figures_[i].first) + ": " + figures_[i].second;
-  }
-  s += figures_.empty() ? "},\n" : "\n  },\n";
-  s += "  \"provenance\": " + io::provenance_json(provenance_) + "\n}\n";
+  Node s = Node::make_map({}, "");
+  s.set("stage", string_node(spec_.name));
+  s.set("summary", string_node(summary_line_));
+  s.set("wall_s", number_node(wall_s));
+  Node figures = Node::make_map({}, "");
+  for (const auto& [key, value] : figures_) figures.set(key, value);
+  s.set("figures", figures);
+  s.set("provenance", io::provenance_node(provenance_));
   io::make_dirs(dir());
-  io::write_file_atomic((fs::path(dir()) / "summary.json").string(), s);
+  io::write_file_atomic((fs::path(dir()) / "summary.json").string(), to_json(s, 2) + "\n");
 }
 
 int run_stage_main(int argc, char** argv, const std::function<void(StageContext&)>& body) {

@@ -62,8 +62,9 @@ class StageContext {
   /// Throws StopRequested if a stop was requested.
   void throw_if_stopped() const;
 
-  /// Adds a key figure to summary.json (value as JSON text, e.g. "1.2" or "\"ok\"").
-  void add_figure(const std::string& key, const std::string& json_value);
+  /// Adds a key figure to summary.json (a tree: number_node, bool_node, a map ...; a number: 10 digits, null if not
+  /// finite).
+  void add_figure(const std::string& key, Node value);
   void add_figure(const std::string& key, double value);
   /// The one-line summary printed at the end and stored in summary.json.
   void set_summary_line(std::string line) { summary_line_ = std::move(line); }
@@ -77,7 +78,7 @@ class StageContext {
   StageSpec spec_;
   std::uint64_t seed_;
   io::Provenance provenance_;
-  std::vector<std::pair<std::string, std::string>> figures_;
+  std::vector<std::pair<std::string, Node>> figures_;
   std::string summary_line_;
 };
 

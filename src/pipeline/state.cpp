@@ -64,33 +64,31 @@ static void flatten(const Node& n, const std::string& prefix, std::map<std::stri
 
 std::string lock_path(const PipelineConfig& config) { return (fs::path(config.runs_dir) / "pipeline.lock").string(); }
 
-static std::string json_map(const std::map<std::string, std::string>& m, bool raw_values) {
-  std::string s = "{";
-  bool first = true;
-  for (const auto& [k, v] : m) {
-    if (!first) s += ',';
-    first = false;
-    s += "\n      " + json_quote(k) + ": " + (raw_values ? json_quote(v) : json_quote(v));
-  }
-  return s + (m.empty() ? "}" : "\n    }");
+static Node string_map(const std::map<std::string, std::string>& m) {
+  Node n = Node::make_map({}, "");
+  for (const auto& [k, v] : m) n.set(k, string_node(v));
+  return n;
 }
 
 void save_lock(const std::string& path, const LockFile& lock) {
-  std::string s = "{\n  \"schema\": 1,\n  \"stages\": {";
-  bool first = true;
+  Node doc = Node::make_map({}, "");
+  doc.set("schema", integer_node(std::int64_t{1}));
+  Node stages = Node::make_map({}, "");
   for (const auto& [name, st] : lock.stages) {
-    if (!first) s += ',';
-    first = false;
-    s += "\n  " + json_quote(name) + ": {\n    \"hash\": " + json_quote(st.hash) +
-         ",\n    \"definition\": " + json_quote(st.definition) + ",\n    \"exe\": " + json_quote(st.exe_hash) +
-         ",\n    \"config\": " + json_map(st.config_values, true) + ",\n    \"inputs\": " +
-         json_map(st.input_hashes, false) + ",\n    \"outputs\": " + json_map(st.output_hashes, false) +
-         ",\n    \"finished\": " + json_quote(st.finished) + ",\n    \"wall_s\": " + std::to_string(st.wall_s) +
-         "\n  }";
+    Node e = Node::make_map({}, "");
+    e.set("hash", string_node(st.hash));
+    e.set("definition", string_node(st.definition));
+    e.set("exe", string_node(st.exe_hash));
+    e.set("config", string_map(st.config_values));
+    e.set("inputs", string_map(st.input_hashes));
+    e.set("outputs", string_map(st.output_hashes));
+    e.set("finished", string_node(st.finished));
+    e.set("wall_s", number_node(st.wall_s));
+    stages.set(name, e);
   }
-  s += lock.stages.empty() ? "}\n}\n" : "\n  }\n}\n";
+  doc.set("stages", stages);
   io::make_dirs(fs::path(path).parent_path().string());
-  io::write_file_atomic(path, s);
+  io::write_file_atomic(path, to_json(doc, 2) + "\n");
 }
 
 LockFile load_lock(const std::string& path) {

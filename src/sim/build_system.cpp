@@ -12,10 +12,6 @@
 
 namespace exo::sim {
 
-using SimTK::MobilizedBody;
-using SimTK::MobilizedBodyIndex;
-using SimTK::Transform;
-using SimTK::Vec3;
 
 namespace {
 

@@ -10,14 +10,6 @@
 
 namespace exo::sim {
 
-using SimTK::MobilizedBody;
-using SimTK::MobilizedBodyIndex;
-using SimTK::SpatialVec;
-using SimTK::Stage;
-using SimTK::State;
-using SimTK::Transform;
-using SimTK::Vec3;
-using SimTK::Vector;
 
 namespace {
 

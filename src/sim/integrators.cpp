@@ -10,11 +10,6 @@
 
 namespace exo::sim {
 
-using SimTK::MobilizedBodyIndex;
-using SimTK::Stage;
-using SimTK::State;
-using SimTK::Vec3;
-using SimTK::Vector;
 
 std::unique_ptr<SimTK::Integrator> make_integrator(const Model::Impl& m) {
   const SimOptions& o = m.options;

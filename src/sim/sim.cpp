@@ -14,13 +14,6 @@
 
 namespace exo::sim {
 
-using SimTK::MobilizedBodyIndex;
-using SimTK::SpatialVec;
-using SimTK::Stage;
-using SimTK::State;
-using SimTK::Transform;
-using SimTK::Vec3;
-using SimTK::Vector;
 
 int coordinate_slot(const std::string& name) {
   for (int i = 0; i < kNumCoords; ++i)

@@ -20,6 +20,16 @@
 
 namespace exo::sim {
 
+/* The Simbody names every file of this module uses (this header is private to src/sim). */
+using SimTK::MobilizedBody;
+using SimTK::MobilizedBodyIndex;
+using SimTK::SpatialVec;
+using SimTK::Stage;
+using SimTK::State;
+using SimTK::Transform;
+using SimTK::Vec3;
+using SimTK::Vector;
+
 /// Most Simbody bodies (ground included) and path points per muscle this module supports.
 inline constexpr int kMaxBodies = 16;
 inline constexpr int kMaxPathPoints = 8;

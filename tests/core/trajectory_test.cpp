@@ -72,7 +72,8 @@ TEST(Trajectory, InconsistenciesAreReported) {
 TEST(Trajectory, BlockTableCoversTheDesignLayout) {
   const std::vector<std::string> expected = {
       "q",          "qdot",       "grf_r",      "grf_l",       "trunk_velocity", "metabolic_power",
-      "excitation", "activation", "exo_torque", "limit_torque"};
+      "excitation", "activation", "exo_torque", "limit_torque", "com_position", "com_velocity",
+      "foot_position", "force",    "norm_length", "norm_velocity", "gait_state"};
   ASSERT_EQ(kTrajectoryBlocks.size(), expected.size());
   Trajectory t;
   for (std::size_t i = 0; i < expected.size(); ++i) {

@@ -269,7 +269,7 @@ TEST_F(Runner, StageExecutableRunsOnItsOwn) {
   EXPECT_NE(summary.find("\"bytes\": "), std::string::npos) << summary;
   EXPECT_NE(summary.find("\"git_revision\""), std::string::npos) << summary;
   /* the binary that wrote it, as the runner's lock hashes it */
-  EXPECT_NE(summary.find("\"executable_hash\":\"" + io::sha256_file(exo::testing::bin("exo-selftest")) + "\""),
+  EXPECT_NE(summary.find("\"executable_hash\": \"" + io::sha256_file(exo::testing::bin("exo-selftest")) + "\""),
             std::string::npos)
       << summary;
   /* b needs a's output: present now */

@@ -1,6 +1,6 @@
 # The stand-alone tools (tools/) as executables (label `stage`: they run bin/exo-*).
 if(TARGET exo-sim AND TARGET exo_io)
-  exo_add_test(tools/exo_sim LIBS exo_io LABELS stage)
+  exo_add_test(tools/exo_sim LIBS exo_study LABELS stage)
   add_dependencies(test_tools_exo_sim exo-sim)
 endif()
 if(TARGET exo-figures)

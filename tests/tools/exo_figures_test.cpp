@@ -46,10 +46,13 @@ TEST(FiguresStage, WritesFigure1Figure2AndTrainingCurves) {
   const auto r = exo::testing::run_command(
       exo::testing::bin("exo-figures") + " --healthy " + dir.file("healthy.h5") +
       " --pathological " + dir.file("patho.h5") + " --corrected " + dir.file("corr.h5") +
-      " --training-log " + dir.file("log.csv") + " --out " + dir.file("figs"));
+      " --training-log " + dir.file("log.csv") + " --out " + dir.file("figs") + " --skip-initial 1");
   ASSERT_EQ(r.exit_code, 0) << r.output;
-  EXPECT_NE(r.output.find("\"rollouts_with_strides\": 2"), std::string::npos) << r.output;
-  EXPECT_NE(r.output.find("\"filmstrip_stride\": [1.09"), std::string::npos) << r.output;
+  const Node summary = io::parse_yaml(r.output, "exo-figures output");
+  const Node& healthy = summary.at("conditions").items().at(0);
+  EXPECT_EQ(healthy.at("name").as_string(), "healthy");
+  EXPECT_EQ(healthy.at("rollouts_with_strides").as_int(), 2);
+  EXPECT_NEAR(healthy.at("filmstrip_stride").items().at(0).as_double(), 1.09, 0.005);
   EXPECT_NE(r.output.find("\"training_panels\": 1"), std::string::npos) << r.output;
   const PngSize f1 = read_png_size(io::read_file(dir.file("figs/figure1.png")));
   EXPECT_EQ(f1.width, 1600);   // 8 frames x 200 px

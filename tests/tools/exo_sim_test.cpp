@@ -8,8 +8,11 @@
 #include <string>
 #include <vector>
 
+#include "gait/walker.h"
 #include "io/hdf5.h"
 #include "io/sto.h"
+#include "io/yaml.h"
+#include "study/subject.h"
 
 namespace {
 
@@ -102,6 +105,27 @@ TEST_F(ExoSimStage, ParDrivesTheReflexController) {
   const Result bad = run("--model " + kModel + " --par " + (dir_ / "none.par").string(), dir_);
   EXPECT_EQ(bad.rc, 2);
   EXPECT_NE(bad.err.find("none.par"), std::string::npos) << bad.err;
+}
+
+/* Determinism across executables: the tool and this test link the library in different orders, so they may run
+   different out-of-line copies of the same inline functions; with -ffp-contract=off every copy rounds alike and the
+   reflex walk is the same to the bit (with contraction on, exo-tune and exo-expert once differed by 1e-9 rad). */
+TEST_F(ExoSimStage, TheReflexWalkIsBitIdenticalToTheLibraryInProcess) {
+  const std::string h5 = (dir_ / "walk.h5").string(), par = EXO_SOURCE_DIR "/data/params/healthy_tuned.par";
+  const Result r = run("--model " + kModel + " --config " EXO_SOURCE_DIR "/pipeline.yaml --par " + par +
+                           " --seconds 2 --out " + h5,
+                       dir_);
+  ASSERT_EQ(r.rc, 0) << r.err;
+  const exo::Node root = exo::io::load_yaml_file(EXO_SOURCE_DIR "/pipeline.yaml");
+  const auto s = exo::study::load_subject(root, EXO_SOURCE_DIR, "healthy", par, exo::sim::SimOptions{});
+  exo::gait::Walker w(*s->model);
+  ASSERT_EQ(w.reset(s->controller, s->gains, s->init), exo::sim::SimStatus::kOk);
+  const std::array<double, exo::sim::kNumExo> zero{};
+  for (int k = 0; k < 400; ++k) ASSERT_EQ(w.step(zero), exo::sim::SimStatus::kOk);
+  const exo::io::H5Reader f(h5);
+  const auto q = f.read_matrix("/episode_000/q");
+  ASSERT_EQ(q.rows, 401u);
+  for (int i = 0; i < exo::sim::kNumCoords; ++i) EXPECT_EQ(q.at(400, i), w.outputs().observation[i]) << i;
 }
 
 TEST_F(ExoSimStage, MusclesPrintsGeometryAsJson) {

@@ -1,4 +1,4 @@
-// Small command-line helpers shared by the stand-alone tool mains (exo-sim, exo-render-pose,
+// Small command-line helpers of the stand-alone tools (tools/: exo-sim, exo-walk, exo-render-pose,
 // exo-figures): numbers and "name=value,..." lists with InputError messages naming the option,
 // and the exit-2-on-InputError wrapper.
 #pragma once
