@@ -148,7 +148,6 @@ training:
     episode_duration: 10
     action_scale: 50
     offset_std: 0.005
-    fall_com_fraction: 0.85
     torso_min_height: 0.9
     target_velocity: 1.2
     grf_threshold: 1.2

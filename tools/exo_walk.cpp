@@ -139,7 +139,7 @@ int main(int argc, char** argv) {
         for (int k = w; k < episodes; k += threads) {
           gait::RolloutOptions ro;
           ro.duration = seconds;
-          ro.extra_offsets = gait::episode_offsets(stage_seed, k, offset_std);
+          ro.start.extra_offsets = gait::episode_offsets(stage_seed, k, offset_std);
           eps[k].seed = k == 0 ? 0 : gait::episode_seed(stage_seed, k);
           eps[k].result = gait::rollout(model, ctrl, gains, start, ro);
         }

@@ -11,6 +11,8 @@ namespace {
 
 constexpr int kTx = 1;
 const std::vector<std::string> kTermNames = {"velocity", "grf", "limit", "sim_failure"};
+/* the index of the simulator-failure term in kTermNames (after the three task terms) */
+constexpr std::size_t kSimFailureTerm = 3;
 
 bool multiple_of(double a, double b) {
   const double r = a / b;
@@ -26,8 +28,6 @@ std::optional<std::string> ExoEnvOptions::validate() const {
     return "episode_duration must be a multiple of policy_period";
   if (!(action_scale > 0)) return "action_scale must be > 0";
   if (!(offset_std >= 0)) return "offset_std must be >= 0";
-  if (!(fall_com_fraction >= 0 && fall_com_fraction < 1))
-    return "fall_com_fraction must be in [0, 1)";
   if (!(torso_min_height >= 0)) return "torso_min_height must be >= 0";
   if (!(max_integrator_steps_per_control_step >= 0))
     return "max_integrator_steps_per_control_step must be >= 0";
@@ -41,7 +41,7 @@ std::optional<std::string> ExoEnvOptions::validate() const {
 
 const std::vector<std::string>& env_option_keys() {
   static const std::vector<std::string> keys = {"policy_period",     "episode_duration", "action_scale",
-                                                "offset_std",        "fall_com_fraction", "torso_min_height",
+                                                "offset_std",        "torso_min_height",
                                                 "target_velocity",   "grf_threshold"};
   return keys;
 }
@@ -53,7 +53,6 @@ ExoEnvOptions make_env_options(const Node& node) {
   o.episode_duration = node.get_double("episode_duration", o.episode_duration);
   o.action_scale = node.get_double("action_scale", o.action_scale);
   o.offset_std = node.get_double("offset_std", o.offset_std);
-  o.fall_com_fraction = node.get_double("fall_com_fraction", o.fall_com_fraction);
   o.torso_min_height = node.get_double("torso_min_height", o.torso_min_height);
   o.target_velocity = node.get_double("target_velocity", o.target_velocity);
   o.grf_threshold = node.get_double("grf_threshold", o.grf_threshold);
@@ -163,17 +162,16 @@ rl::StepResult ExoEnv::step(std::span<const double> action) {
   if (failed) {
     ++failures_;
     end_status_ = st;
-    r.info.reward_terms[3] = 1.0;
+    r.info.reward_terms[kSimFailureTerm] = 1.0;
     r.terminated = true;
   } else {
     const sim::StepOutputs& out = walker_.outputs();
     const std::array<double, 3> t = task_reward_terms(out, walker_.model().body_weight(), options_);
     std::copy(t.begin(), t.end(), r.info.reward_terms.begin());
-    const bool com_fall =
-        out.com_position[1] < options_.fall_com_fraction * walker_.initial_com_height();
+    /* the COM criterion is the simulator's (model.simulation.fall_com_fraction: status kFell), the torso's is ours */
     const bool torso_fall =
         options_.torso_min_height > 0 && torso_height() < options_.torso_min_height;
-    fell_ = st == sim::SimStatus::kFell || com_fall || torso_fall;
+    fell_ = st == sim::SimStatus::kFell || torso_fall;
     if (fell_) end_status_ = sim::SimStatus::kFell;
     r.terminated = fell_;
     last_obs_ = make_observation(out);

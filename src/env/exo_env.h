@@ -17,8 +17,9 @@
 //
 // Episodes: `episode_duration` (10 s = 1000 policy steps) from the initial state + the gains'
 // offsets + offsets drawn from the reset seed (gait::draw_offsets, N(0, offset_std²) on the 7
-// non-translational coordinates). Termination (a fall): whole-body COM height < fall_com_fraction ×
-// its height after placement, or the torso COM below torso_min_height [m]. Truncation: the time
+// non-translational coordinates). Termination (a fall): the simulator's fall (whole-body COM height <
+// model.simulation.fall_com_fraction × its height after placement, status kFell), or the torso COM below
+// torso_min_height [m]. Truncation: the time
 // limit without a fall (not a termination; the learner bootstraps). A simulation failure (NaN,
 // blow-up, integrator failure) ends the episode as terminated with the flag reward term
 // "sim_failure" = 1 on that step and failures() counting it — never a silent reset; the observation
@@ -58,7 +59,6 @@ struct ExoEnvOptions {
   double episode_duration = 10;     ///< [s].
   double action_scale = 50;         ///< exo torque per unit action [N·m].
   double offset_std = 0.005;        ///< std of the seed-drawn initial offsets [rad].
-  double fall_com_fraction = 0.85;  ///< fell when COM height < this × initial COM height [1].
   double torso_min_height =
       0.9;  ///< fell when the torso COM is below this [m] (sconegym: 0.9); 0 disables.
   double target_velocity = 1.2;  ///< v* of r_v [m/s].
@@ -73,7 +73,7 @@ struct ExoEnvOptions {
 };
 
 /// Options from a map {policy_period, episode_duration, action_scale, offset_std,
-/// fall_com_fraction, torso_min_height, target_velocity, grf_threshold}; missing keys keep the
+/// torso_min_height, target_velocity, grf_threshold}; missing keys keep the
 /// defaults; InputError on unknown keys.
 ExoEnvOptions make_env_options(const Node& node);
 /// The keys make_env_options reads (pipeline.yaml `training.env`).

@@ -134,11 +134,8 @@ RolloutResult rollout(const sim::Model& model, const control::ControllerSpec& co
   RolloutResult res;
   Recorder recorder(names);
   Walker walker(model);
-  WalkerStart start;
-  start.extra_offsets = options.extra_offsets;
-  start.initial_load = options.initial_load;
-  start.equilibration_activation = options.equilibration_activation;
-  start.activations_from_controller = options.activations_from_controller;
+  WalkerStart start = options.start;
+  start.integrator_step_budget = 0;
   if (options.max_integrator_steps_per_control_step > 0)
     start.integrator_step_budget = static_cast<long>(options.max_integrator_steps_per_control_step *
                                                      static_cast<double>(n_steps));

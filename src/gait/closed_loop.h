@@ -54,19 +54,27 @@ void compute_controller_input(const model::ModelSpec& spec, const SensorMap& map
 /// The GH2010v12 controller for the model's muscles (actuator order).
 control::ControllerSpec make_controller(const sim::Model& model);
 
+/// How an episode starts (Walker::reset, rollout()). The placement defaults are sim::ResetOptions' own.
+struct WalkerStart {
+  std::array<double, sim::kNumCoords>
+      extra_offsets{};  ///< added to the gains' initial-state offsets [rad | m] (expert episodes perturb with these).
+  double initial_load = sim::ResetOptions{}.initial_load;  ///< vertical GRF at placement [BW] (SCONE initial_load).
+  double equilibration_activation =
+      sim::ResetOptions{}.equilibration_activation;  ///< SCONE initial_equilibration_activation [1].
+  bool activations_from_controller = true;  ///< SCONE initialize_activations_from_controller: re-equilibrate the
+                                            ///< fibres with the controller's t = 0 excitations.
+  /// Integrator-work guard: once the Simbody integrator has taken more than this many steps in the episode,
+  /// Walker::step() ends it as kIntegratorFailure; 0 disables it. rollout() sets it to
+  /// max_integrator_steps_per_control_step × its control steps.
+  long integrator_step_budget = 0;
+};
+
 /// Options of one closed-loop episode (SCONE SimulationObjective + ModelOpenSim3 defaults of the
 /// gait scenarios).
 struct RolloutOptions {
   double duration = 10;  ///< max_duration [s].
   int record_every = 1;  ///< record every n-th control step (1: 200 Hz, 2: 100 Hz), t = 0 too.
-  std::array<double, sim::kNumCoords>
-      extra_offsets{};                     ///< added to the gains' initial-state offsets [rad | m]
-                                           ///< (expert episodes perturb with these).
-  double initial_load = 0.2;               ///< vertical GRF at placement [BW] (SCONE initial_load).
-  double equilibration_activation = 0.05;  ///< SCONE initial_equilibration_activation [1].
-  bool activations_from_controller =
-      true;  ///< SCONE initialize_activations_from_controller: re-equilibrate the
-             ///< fibres with the controller's t = 0 excitations.
+  WalkerStart start;      ///< the start: extra offsets, placement, activations (not its step budget).
   /// Optional exo command per control step (kNumExo torques [N·m]) from the current outputs; empty:
   /// no torque.
   std::function<void(const sim::StepOutputs&, std::span<double>)> exo_command;
@@ -96,7 +104,7 @@ struct RolloutResult {
 };
 
 /// Runs one episode on a gait::Walker: sets the initial state `init` + the gains' initial-state
-/// offsets + options.extra_offsets, equilibrates and places it (sim::reset), starts the controller
+/// offsets + options.start.extra_offsets, equilibrates and places it (sim::reset), starts the controller
 /// at t = 0 as SCONE does, then alternates controller and sim::step every control step until
 /// `duration`, a fall (COM below the sim's fall fraction of its initial height) or a numerical
 /// failure (the status says which). Deterministic.

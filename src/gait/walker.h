@@ -18,20 +18,6 @@
 
 namespace exo::gait {
 
-/// How an episode starts (the start-related fields of RolloutOptions, same defaults).
-struct WalkerStart {
-  std::array<double, sim::kNumCoords>
-      extra_offsets{};                     ///< added to the gains' initial-state offsets [rad | m].
-  double initial_load = 0.2;               ///< vertical GRF at placement [BW].
-  double equilibration_activation = 0.05;  ///< [1].
-  bool activations_from_controller = true;  ///< re-equilibrate with the t = 0 excitations (SCONE).
-  /// Integrator-work guard: once the Simbody integrator has taken more than this many steps in the
-  /// episode, step() ends it as kIntegratorFailure (a stiff, blown-up state can crawl for minutes
-  /// in an error-controlled integrator); 0 disables it. rollout() sets it to
-  /// max_integrator_steps_per_control_step × its control steps.
-  long integrator_step_budget = 0;
-};
-
 /// Seed-drawn perturbations of the initial offsets: N(0, std²) on each coordinate except pelvis_tx
 /// and pelvis_ty (the scheme of exo-expert's episodes k > 0), from exo::Rng(seed). std = 0 gives
 /// zeros.

@@ -140,7 +140,7 @@ void implicit_velocity_step(const Model::Impl& m, SimData::Impl& d, const State&
    its per-step state copies, projections and event bookkeeping. False as soon as the state is not
    sane. */
 bool advance_fixed_step(SimData::Impl& d, double t_next) {
-  const Model::Impl& m = *d.sys;
+  const Model::Impl& m = *d.own_model;
   const bool implicit = m.options.integrator == IntegratorKind::kSemiImplicitEuler;
   State& s = d.own;
   const int nq = s.getNQ(), nu = s.getNU(), nz = s.getNZ();

@@ -168,11 +168,11 @@ SimData::SimData(const Model& model) : impl_(std::make_unique<Impl>()) {
   impl_->model = &model;
   /* A private System per SimData (0.3 ms to build): Simbody 3.7's System is not safe to step from
      several threads at once, so this is what makes one Model shareable between threads. */
-  impl_->sys = std::make_unique<Model::Impl>();
-  build_system(*impl_->sys, model.spec(), model.options());
-  impl_->integ = make_integrator(*impl_->sys);
-  impl_->initialize(impl_->sys->default_state);
-  fill_outputs(*impl_->sys, impl_->state(), outputs_);
+  impl_->own_model = std::make_unique<Model::Impl>();
+  build_system(*impl_->own_model, model.spec(), model.options());
+  impl_->integ = make_integrator(*impl_->own_model);
+  impl_->initialize(impl_->own_model->default_state);
+  fill_outputs(*impl_->own_model, impl_->state(), outputs_);
 }
 SimData::~SimData() = default;
 SimData::SimData(SimData&&) noexcept = default;
@@ -187,7 +187,7 @@ long SimData::num_evaluations() const {
 
 SimStatus reset(SimData& data, const Pose& pose, const ResetOptions& options) {
   SimData::Impl& d = *data.impl_;
-  const Model::Impl& m = *d.sys;
+  const Model::Impl& m = *d.own_model;
   const int n = static_cast<int>(m.muscles.size());
   State s = m.default_state;
   s.setTime(0);
@@ -263,7 +263,7 @@ SimStatus reset(SimData& data, const Pose& pose, const ResetOptions& options) {
 SimStatus step(SimData& data, std::span<const double> excitations,
                std::span<const double> exo_command) {
   SimData::Impl& d = *data.impl_;
-  const Model::Impl& m = *d.sys;
+  const Model::Impl& m = *d.own_model;
   const int n = static_cast<int>(m.muscles.size());
   EXO_DEMAND(static_cast<int>(excitations.size()) == n, "step: one excitation per muscle");
   EXO_DEMAND(static_cast<int>(exo_command.size()) == kNumExo, "step: kNumExo exo commands");
@@ -341,14 +341,14 @@ MuscleGeometry muscle_geometry(const Model& model, const std::array<double, kNum
 }
 
 double mechanical_energy(const SimData& data) {
-  const Model::Impl& m = *data.impl().sys;
+  const Model::Impl& m = *data.impl().own_model;
   const State& s = data.impl().state();
   m.system.realize(s, Stage::Dynamics);
   return m.system.calcEnergy(s);
 }
 
 std::array<double, 6> applied_force(const SimData& data, const std::string& body) {
-  const Model::Impl& m = *data.impl().sys;
+  const Model::Impl& m = *data.impl().own_model;
   auto it = m.body_index.find(body);
   if (it == m.body_index.end()) throw InputError("applied_force", "unknown body " + body);
   const State& s = data.impl().state();
@@ -358,7 +358,7 @@ std::array<double, 6> applied_force(const SimData& data, const std::string& body
 }
 
 Linearization linearize(const SimData& data) {
-  const Model::Impl& m = *data.impl().sys;
+  const Model::Impl& m = *data.impl().own_model;
   const State& s = data.impl().state();
   m.system.realize(s, Stage::Acceleration);
   SimData::Impl::FrameJacobians frames;
@@ -379,7 +379,7 @@ Linearization linearize(const SimData& data) {
 }
 
 double evaluate_derivatives(SimData& data) {
-  const Model::Impl& m = *data.impl().sys;
+  const Model::Impl& m = *data.impl().own_model;
   State& s = data.impl().scratch;
   if (s.getNumSubsystems() == 0) s = data.impl().state();
   s.updQ();  // invalidates Stage::Position, as an integrator stage does
@@ -391,7 +391,7 @@ double evaluate_derivatives(SimData& data) {
 }
 
 void set_speeds(SimData& data, const std::array<double, kNumCoords>& u) {
-  const Model::Impl& m = *data.impl().sys;
+  const Model::Impl& m = *data.impl().own_model;
   State& s = data.impl().upd_state();
   for (int i = 0; i < kNumCoords; ++i) s.updU()[m.u_index[i]] = u[i];
   data.impl().reinitialize(Stage::Velocity);

@@ -128,7 +128,7 @@ struct Model::Impl {
 
 struct SimData::Impl {
   std::unique_ptr<Model::Impl>
-      sys;  ///< this SimData's own System (declared first: destroyed last).
+      own_model;  ///< this SimData's own built model: System, forces, caches (declared first: destroyed last).
   const Model* model = nullptr;
   std::unique_ptr<SimTK::Integrator> integ;  ///< a Simbody integrator; null for our own loops.
   SimTK::State own;                          ///< the state our own fixed-step loop advances.

@@ -70,7 +70,7 @@ ExpertSummary record_expert(const Subject& subject, const ExpertOptions& options
     ro.duration = options.duration;
     ro.record_every = record_every;
     ro.stop = [&] { return stop && stop(); };
-    ro.extra_offsets = gait::episode_offsets(seed, k, options.offset_std);
+    ro.start.extra_offsets = gait::episode_offsets(seed, k, options.offset_std);
     gait::RolloutResult r = gait::rollout(*subject.model, ctrl, subject.gains, subject.init, ro);
     throw_if_stopped();
     const bool fell = r.failed();

@@ -213,7 +213,7 @@ Evaluation evaluate_episode(const sim::Model& model, const control::ControllerSp
                             const std::array<double, sim::kNumCoords>& extra) {
   gait::RolloutOptions ro = o.rollout;
   ro.stop = {};
-  for (int i = 0; i < sim::kNumCoords; ++i) ro.extra_offsets[i] += extra[i];
+  for (int i = 0; i < sim::kNumCoords; ++i) ro.start.extra_offsets[i] += extra[i];
   /* a candidate that makes the integrator crawl is scored as a failure at that time, not waited for
    */
   if (ro.max_integrator_steps_per_control_step <= 0) ro.max_integrator_steps_per_control_step = 50;
@@ -420,7 +420,7 @@ Verification verify_gains(const sim::Model& model, const control::ControllerSpec
   v.rollout = gait::rollout(model, controller, gains, init, vo);
   for (int k = 1; k < options.episodes && !v.rollout.failed(); ++k) {
     gait::RolloutOptions vk = vo;
-    vk.extra_offsets = episode_start_offsets(options, k);
+    vk.start.extra_offsets = episode_start_offsets(options, k);
     gait::RolloutResult rk = gait::rollout(model, controller, gains, init, vk);
     if (rk.failed()) v.rollout = std::move(rk), v.episode = k;
   }

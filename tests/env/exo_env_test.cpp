@@ -146,10 +146,12 @@ TEST(ExoEnv, FallsTerminate) {
   EXPECT_TRUE(a.fell());
   EXPECT_EQ(a.end_status(), sim::SimStatus::kFell);
   /* the COM criterion: the COM bobs below 99.9 % of its initial height within the first steps of walking */
+  sim::SimOptions strict;
+  strict.fall_com_fraction = 0.999;  // the one COM criterion: the simulator's
+  const sim::Model strict_model(setup().spec, strict);
   ExoEnvOptions com;
-  com.fall_com_fraction = 0.999;
   com.torso_min_height = 0;
-  ExoEnv b = setup().make(com);
+  ExoEnv b(strict_model, setup().ctrl, setup().gains, setup().init, com);
   b.reset(6);
   int k = 0;
   do {

@@ -44,13 +44,13 @@ class WalkerTest : public ::testing::Test {
 TEST_F(WalkerTest, ZeroExoReproducesRolloutBitForBit) {
   RolloutOptions ro;
   ro.duration = 1.0;
-  ro.extra_offsets = draw_offsets(7, 0.01);
+  ro.start.extra_offsets = draw_offsets(7, 0.01);
   const RolloutResult ref = rollout(model, ctrl, gains, init, ro);
   ASSERT_EQ(ref.status, sim::SimStatus::kOk);
 
   Walker w(model);
   WalkerStart start;
-  start.extra_offsets = ro.extra_offsets;
+  start.extra_offsets = ro.start.extra_offsets;
   ASSERT_EQ(w.reset(ctrl, gains, init, start), sim::SimStatus::kOk);
   EXPECT_EQ(w.initial_com_height(), ref.initial_com_height);
   Recorder rec([&] {

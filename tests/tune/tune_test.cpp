@@ -87,7 +87,7 @@ TEST(Tune, EpisodesAverageTheObjectiveOverPerturbedStarts) {
   for (int k = 1; k < 3; ++k) {
     TuneOptions ok = rig.options;
     ok.episodes = 1;
-    ok.rollout.extra_offsets = gait::draw_offsets(5 + k, 0.02);
+    ok.rollout.start.extra_offsets = gait::draw_offsets(5 + k, 0.02);
     sum += evaluate_gains(rig.model, rig.controller, rig.gains, rig.init, ok).terms.total;
   }
   EXPECT_NEAR(a.terms.total, sum / 3, 1e-9 * std::abs(sum));

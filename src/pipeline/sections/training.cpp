@@ -12,7 +12,6 @@ static Rule env_options_rule() {
   e.add("action_scale", Rule::number("exo torque per unit action (actions are clipped to [-1, 1])", "N.m", 0, 1000,
                                      true));
   e.add("offset_std", Rule::number("std of the seed-drawn initial coordinate offsets", "rad", 0, 0.5));
-  e.add("fall_com_fraction", Rule::number("terminated when the COM height < this × its initial height", "1", 0, 1));
   e.add("torso_min_height", Rule::number("terminated when the torso COM is below this; 0: off", "m", 0, 3));
   e.add("target_velocity", Rule::number("v* of the velocity reward term", "m/s", 0, 10));
   e.add("grf_threshold", Rule::number("load above which the grf term counts", "BW", 0, 100));
