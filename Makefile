@@ -11,7 +11,7 @@ BIN := $(BUILD_DIR)/bin
 PROFILE_ARG := $(if $(PROFILE),--profile $(PROFILE),)
 STAGES := $(shell sed -n '/^stages:/,/^[^ \#]/s/^  \([a-z_][a-z0-9_]*\):.*/\1/p' pipeline.yaml 2>/dev/null)
 
-.PHONY: all deps configure build pipeline test status dry-run bench clean $(STAGES)
+.PHONY: all deps configure build pipeline test status dry-run clean $(STAGES)
 
 all: build
 

@@ -46,6 +46,13 @@ double best_ms(int reps, F f) {
 
 int main(int argc, char** argv) {
   const std::string out_dir = argc > 1 ? argv[1] : "";
+  if (argc > 2 || out_dir.rfind("-", 0) == 0) {
+    const bool help = out_dir == "--help" || out_dir == "-h";
+    std::fputs("bench_render_speed: OSMesa frame and figure times on a synthetic gait.\n"
+               "usage: bench_render_speed [DIR]   (DIR: also write the sample figures there)\n",
+               help ? stdout : stderr);
+    return help ? 0 : 2;
+  }
   const ModelSpec spec = exo::model::make_model_spec(
       exo::io::load_yaml_file(std::string(EXO_SOURCE_DIR) + "/data/models/h0914v3.yaml"));
   const auto t_ctx = std::chrono::steady_clock::now();
@@ -126,7 +133,7 @@ int main(int argc, char** argv) {
   const double fig_ms = best_ms(1, [&] { exo::render::write_joint_angle_figure(curves, fo); });
   std::printf("figure 2 (gnuplot, PNG 1600x800 + SVG): %.0f ms\n", fig_ms);
   /* Training curves from a synthetic log with rl::Trainer's column names. */
-  exo::io::CsvTable log;
+  exo::Table log;
   log.columns = {"time/total_timesteps", "rollout/ep_rew_mean", "rollout/ep_len_mean", "disc/loss",
                  "disc/accuracy_expert", "disc/accuracy_policy"};
   for (int i = 1; i <= 200; ++i) {

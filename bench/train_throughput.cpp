@@ -21,6 +21,7 @@
 
 #include "env/exo_env.h"
 #include "gait/closed_loop.h"
+#include "core/cli.h"
 #include "io/yaml.h"
 #include "rl/trainer.h"
 #include "study/episodes.h"
@@ -52,42 +53,43 @@ std::unique_ptr<study::Subject> load(const std::string& subject, const sim::SimO
 
 }  // namespace
 
-int main(int argc, char** argv) {
+constexpr const char* kUsage =
+    "bench_train_throughput: end-to-end env steps/s of the GAIL + PPO loop, split into simulation, inference and\n"
+    "updates.\n"
+    "usage: bench_train_throughput [--envs N] [--threads T] [--n-steps S] [--iterations I] [--hidden H]\n"
+    "                              [--epochs E] [--integrator NAME] [--fixed-step H]\n";
+
+int run(int argc, char** argv) {
   int envs = 8, threads = 2, n_steps = 256, iterations = 3, hidden = 512, epochs = 10;
   sim::SimOptions sim_options;
-  for (int i = 1; i + 1 < argc; i += 2) {
+  for (int i = 1; i < argc; ++i) {
     const std::string k = argv[i];
-    const int v = std::atoi(argv[i + 1]);
+    if (k == "--help" || k == "-h") {
+      std::fputs(kUsage, stdout);
+      return 0;
+    }
+    if (i + 1 >= argc) throw InputError(k, std::string("expected a value\n") + kUsage);
+    const std::string v = argv[++i];
     if (k == "--integrator") {
-      const auto kind = sim::find_integrator_kind(argv[i + 1]);
-      if (!kind) {
-        std::fprintf(stderr, "--integrator: unknown integrator %s\n", argv[i + 1]);
-        return 2;
-      }
+      const auto kind = sim::find_integrator_kind(v);
+      if (!kind) throw InputError(k, "expected " + sim::integrator_kind_names() + ", got \"" + v + "\"");
       sim_options.integrator = *kind;
-    } else if (k == "--fixed-step")
-      sim_options.fixed_step = std::atof(argv[i + 1]);
-    else if (k == "--envs")
-      envs = v;
-    else if (k == "--threads")
-      threads = v;
-    else if (k == "--n-steps")
-      n_steps = v;
-    else if (k == "--iterations")
-      iterations = v;
-    else if (k == "--hidden")
-      hidden = v;
-    else if (k == "--epochs")
-      epochs = v;
-    else {
-      std::fprintf(stderr, "unknown option %s\n", argv[i]);
-      return 2;
+    } else if (k == "--fixed-step") {
+      sim_options.fixed_step = cli::parse_number(k, v);
+    } else {
+      int* target = k == "--envs"         ? &envs
+                    : k == "--threads"    ? &threads
+                    : k == "--n-steps"    ? &n_steps
+                    : k == "--iterations" ? &iterations
+                    : k == "--hidden"     ? &hidden
+                    : k == "--epochs"     ? &epochs
+                                          : nullptr;
+      if (!target) throw InputError(k, std::string("unknown option\n") + kUsage);
+      *target = cli::parse_int(k, v);
+      if (*target < 1) throw InputError(k, "expected at least 1, got " + v);
     }
   }
-  if (const auto e = sim_options.validate()) {
-    std::fprintf(stderr, "%s\n", e->c_str());
-    return 2;
-  }
+  if (const auto e = sim_options.validate()) throw InputError("options", *e);
   const auto healthy = load("healthy", sim_options), patient = load("patient", sim_options);
   /* expert: 10 s of the healthy reflex gait at 100 Hz */
   gait::RolloutOptions ro;
@@ -185,4 +187,8 @@ int main(int argc, char** argv) {
         threads, threads / cpu_step);
   }
   return 0;
+}
+
+int main(int argc, char** argv) {
+  return cli::run_main("bench_train_throughput", [&] { return run(argc, argv); });
 }

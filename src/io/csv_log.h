@@ -6,6 +6,8 @@
 #include <string>
 #include <vector>
 
+#include "core/table.h"
+
 namespace exo::io {
 
 /// An append-only CSV file with a fixed header.
@@ -36,10 +38,8 @@ class CsvLog {
 };
 
 /// A parsed CSV log (for tests and plotting): header names and rows of numbers.
-struct CsvTable {
-  std::vector<std::string> columns;
-  std::vector<std::vector<double>> rows;
-};
+/// The table a CSV log holds (core/table.h).
+using CsvTable = exo::Table;
 
 /// Reads a CSV written by CsvLog; throws InputError naming the file and line on malformed content.
 CsvTable read_csv_log(const std::string& path);

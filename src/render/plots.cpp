@@ -125,7 +125,7 @@ std::string si_label(double v) {
   return buf;
 }
 
-bool has_finite(const io::CsvTable& log, std::size_t column) {
+bool has_finite(const Table& log, std::size_t column) {
   for (const std::vector<double>& row : log.rows) {
     if (column < row.size() && std::isfinite(row[column])) return true;
   }
@@ -232,7 +232,7 @@ std::vector<CurvePanel> default_training_panels() {
   };
 }
 
-std::vector<CurvePanel> find_available_panels(const io::CsvTable& log,
+std::vector<CurvePanel> find_available_panels(const Table& log,
                                               const std::vector<CurvePanel>& panels) {
   std::vector<CurvePanel> out;
   for (const CurvePanel& p : panels) {
@@ -249,7 +249,7 @@ std::vector<CurvePanel> find_available_panels(const io::CsvTable& log,
   return out;
 }
 
-std::string make_training_curves_script(const io::CsvTable& log, const std::string& x_column,
+std::string make_training_curves_script(const Table& log, const std::string& x_column,
                                         const std::vector<CurvePanel>& panels,
                                         const FigureOptions& o, const std::string& png_out,
                                         const std::string& svg_out) {
@@ -280,7 +280,7 @@ std::string make_training_curves_script(const io::CsvTable& log, const std::stri
   }
   std::string head = "set encoding utf8\nset datafile missing 'NaN'\n$log << EOD\n";
   for (const std::vector<double>& row : log.rows) {
-    EXO_DEMAND(row.size() == log.columns.size(), "CsvTable rows match its header");
+    EXO_DEMAND(row.size() == log.columns.size(), "table rows match its header");
     for (std::size_t k = 0; k < used.size(); ++k) {
       if (k > 0) head += ' ';
       head += num(row[used[k]]);
@@ -327,7 +327,7 @@ std::string make_training_curves_script(const io::CsvTable& log, const std::stri
   return for_each_terminal(head, body, o, png_out, svg_out);
 }
 
-std::string write_training_curves(const io::CsvTable& log, const std::string& x_column,
+std::string write_training_curves(const Table& log, const std::string& x_column,
                                   const std::vector<CurvePanel>& panels,
                                   const FigureOptions& options) {
   check_options(options, "training curves");

@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "io/csv_log.h"
+#include "core/table.h"
 
 namespace exo::render {
 
@@ -69,20 +69,20 @@ std::vector<CurvePanel> default_training_panels();
 
 /// The panels restricted to the columns that `log` has with at least one finite value; panels left
 /// without a column are dropped (a run without a discriminator has no disc/ columns).
-std::vector<CurvePanel> find_available_panels(const io::CsvTable& log,
+std::vector<CurvePanel> find_available_panels(const Table& log,
                                               const std::vector<CurvePanel>& panels);
 
 /// The gnuplot script of the training curves; NaN entries are missing points. Throws
 /// InputError("training curves", ...) naming a column that the log lacks or that has no finite
 /// value, or when the log has fewer than 2 rows.
-std::string make_training_curves_script(const io::CsvTable& log, const std::string& x_column,
+std::string make_training_curves_script(const Table& log, const std::string& x_column,
                                         const std::vector<CurvePanel>& panels,
                                         const FigureOptions& options, const std::string& png_out,
                                         const std::string& svg_out);
 
 /// Writes training curves (x_column, e.g. "time/total_timesteps", on every panel's x axis) like
 /// write_joint_angle_figure; returns gnuplot's warnings.
-std::string write_training_curves(const io::CsvTable& log, const std::string& x_column,
+std::string write_training_curves(const Table& log, const std::string& x_column,
                                   const std::vector<CurvePanel>& panels,
                                   const FigureOptions& options);
 
