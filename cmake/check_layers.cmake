@@ -17,7 +17,7 @@ set(uses_metrics core)
 set(uses_render model io core)
 set(uses_study core io model muscle contact sim control gait tune rl env metrics render)
 set(uses_report core)
-set(uses_pipeline io core)
+set(uses_pipeline report io core)
 
 file(GLOB modules LIST_DIRECTORIES true RELATIVE ${SRC} ${SRC}/*)
 set(violations "")

@@ -1,18 +1,16 @@
 // exo-pipeline: validate pipeline.yaml, show what is stale and why, and run the stages in order.
 //   exo-pipeline run [--profile P] [--only S] [--from S] [--until S] [--force S] [--dry-run] [--keep-going]
 //   exo-pipeline status | validate | config | schema      (each takes --config FILE, --profile P, --set k=v)
-// A profile with a `study` section runs every variant's graph (pipeline/study.h), then writes the summary over
-// them (report::summarise_study) into reports/<profile>/study.{md,json} and index.html.
+// A profile with a `study` section runs every variant's graph, then writes the summary over them into
+// reports/<profile>/study.{md,json} and index.html (pipeline/study.h).
 #include <cstdio>
 #include <string>
 #include <vector>
 
 #include "core/error.h"
-#include "io/atomic_file.h"
 #include "io/yaml.h"
 #include "pipeline/runner.h"
 #include "pipeline/study.h"
-#include "report/report.h"
 #include "pipeline/schema.h"
 #include "pipeline/stage.h"
 
@@ -93,20 +91,9 @@ int main(int argc, char** argv) {
     }
     if (const int rc = run_study(cfg, study, opts); rc != 0) return rc;
     if (!opts.only.empty() || !opts.until.empty()) return kExitOk;  // a partial run: no summary
-    std::vector<exo::report::StudyRun> runs;
-    for (const StudyVariant& v : study.variants) {
-      const PipelineConfig vc = load_variant(opts.load, v);
-      const std::string file = stage_dir(vc, "metrics") + "/metrics.json";
-      runs.push_back({v.name, v.values, exo::io::load_yaml_file(file)});
-    }
-    const exo::Node summary = exo::report::summarise_study(runs, study.seed_key);
-    const std::string title = "exorehab study \"" + cfg.profile + "\": " + std::to_string(runs.size()) + " runs";
-    exo::io::make_dirs(cfg.reports_dir);
-    exo::io::write_file_atomic(cfg.reports_dir + "/study.json", exo::to_json(summary, 2) + "\n");
-    exo::io::write_file_atomic(cfg.reports_dir + "/study.md", exo::report::render_study_markdown(summary, title));
-    exo::io::write_file_atomic(cfg.reports_dir + "/index.html", exo::report::render_study_html(summary, title));
+    write_study_summary(cfg, study, opts.load);
     std::printf("study %s: summary of %zu runs in %s/study.md (study.json, index.html)\n", cfg.profile.c_str(),
-                runs.size(), cfg.reports_dir.c_str());
+                study.variants.size(), cfg.reports_dir.c_str());
     return kExitOk;
   } catch (const exo::InputError& e) {
     std::fprintf(stderr, "exo-pipeline: %s\n", e.what());

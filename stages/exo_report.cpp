@@ -19,45 +19,6 @@ namespace {
 using namespace exo;
 namespace fs = std::filesystem;
 
-/* captions of the figures the render stage writes, by file name */
-std::string caption_for(const std::string& name) {
-  if (name.rfind("figure1", 0) == 0) {
-    return "Figure 1: one stride of (a) the healthy, (b) the pathological and (c) the corrected gait (OSMesa).";
-  }
-  if (name.rfind("figure2", 0) == 0) {
-    return "Figure 2: hip, knee and ankle angles (both legs) and pelvis tilt over the gait cycle, mean ± SD over "
-           "rollouts; healthy blue, pathological orange, corrected green.";
-  }
-  if (name.rfind("training", 0) == 0) return "Training curves from the training log.";
-  return name;
-}
-
-void write_tree(io::H5Writer& w, const std::string& group, const Node& n) {
-  /* metric entries {mean, sd, n, units, rollouts: [...]} become a dataset with attributes */
-  if (n.is_map() && n.find("rollouts") && n.find("mean")) {
-    std::vector<double> v;
-    for (const Node& x : n.at("rollouts").items()) v.push_back(x.is_number() ? x.as_double() : NAN);
-    w.write_vector(group, v, n.get_string("units", ""));
-    for (const char* k : {"mean", "sd"}) {
-      const Node* x = n.find(k);
-      w.set_attribute(group, k, x && x->is_number() ? x->as_double() : NAN);
-    }
-    w.set_attribute(group, "n", static_cast<std::int64_t>(n.get_double("n", 0)));
-    return;
-  }
-  if (n.is_map()) {
-    for (const auto& e : n.entries()) write_tree(w, group + "/" + e.key, e.value);
-  } else if (n.is_scalar()) {
-    const std::string parent = group.substr(0, group.find_last_of('/'));
-    const std::string name = group.substr(group.find_last_of('/') + 1);
-    if (n.is_number()) {
-      w.set_attribute(parent.empty() ? "/" : parent, name, n.as_double());
-    } else {
-      w.set_attribute(parent.empty() ? "/" : parent, name, n.text());
-    }
-  }
-}
-
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -86,7 +47,7 @@ int main(int argc, char** argv) {
         f.mime = name.substr(name.size() - 4) == ".png" ? "image/png" : "image/svg+xml";
         f.bytes = io::read_file(path);
         f.source = name;
-        f.caption = caption_for(name);
+        f.caption = report::figure_caption(name);
         in.figures.push_back(f);
       }
     }
@@ -103,7 +64,7 @@ int main(int argc, char** argv) {
     /* report.h5: every metric value per rollout and aggregated, Table 1, figures as datasets, provenance */
     io::H5Writer h5(ctx.output("report.h5"));
     h5.set_provenance(ctx.provenance());
-    write_tree(h5, "/metrics", in.metrics);
+    io::write_metric_tree(h5, "/metrics", in.metrics);
     for (const report::Table1Row& r : report::make_table1(in.metrics)) {
       for (std::size_t m = 0; m < 3; ++m) {
         const std::string g = "/table1/" + r.condition + "/" + report::kTable1Metrics[m];

@@ -58,6 +58,10 @@ class H5Writer {
   std::unique_ptr<Impl> impl_;
 };
 
+/// Writes a metrics tree (metrics.json's shape) under `group`: each metric entry {mean, sd, n, units, rollouts} as
+/// a dataset of the rollout values with mean/sd/n attributes, maps as groups, other scalars as attributes.
+void write_metric_tree(H5Writer& w, const std::string& group, const Node& tree);
+
 /// Reads an HDF5 file written by H5Writer (or any file with the same layout).
 class H5Reader {
  public:

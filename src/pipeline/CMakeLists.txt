@@ -2,4 +2,4 @@
 file(GLOB _pipeline_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/sections/*.cpp)
 exo_add_module(pipeline
   SOURCES ${_pipeline_sources}
-  DEPS exo_io exo_core)
+  DEPS exo_report exo_io exo_core)

@@ -44,4 +44,8 @@ PipelineConfig load_variant(const LoadOptions& options, const StudyVariant& vari
 /// stops at the first variant that fails. Returns run_pipeline's exit code (0: all ran).
 int run_study(const PipelineConfig& config, const Study& study, const RunOptions& options);
 
+/// After a full run of `study`: the summary over its variants (report::summarise_study of each variant's
+/// metrics.json, replicates by study.seed_key) into <reports_dir>/study.json, study.md and index.html, atomically.
+void write_study_summary(const PipelineConfig& config, const Study& study, const LoadOptions& load);
+
 }  // namespace exo::pipeline

@@ -486,4 +486,16 @@ std::string render_study_html(const Node& summary, const std::string& title) {
   return h + "</body></html>\n";
 }
 
+std::string figure_caption(const std::string& name) {
+  if (name.rfind("figure1", 0) == 0) {
+    return "Figure 1: one stride of (a) the healthy, (b) the pathological and (c) the corrected gait (OSMesa).";
+  }
+  if (name.rfind("figure2", 0) == 0) {
+    return "Figure 2: hip, knee and ankle angles (both legs) and pelvis tilt over the gait cycle, mean ± SD over "
+           "rollouts; healthy blue, pathological orange, corrected green.";
+  }
+  if (name.rfind("training", 0) == 0) return "Training curves from the training log.";
+  return name;
+}
+
 }  // namespace exo::report

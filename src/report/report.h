@@ -97,6 +97,9 @@ std::string render_markdown(const ReportInputs& in);
 
 /// "1.09 ± 0.012"; "n/a" for NaN.
 std::string format_summary(const Summary& s);
+
+/// The caption of a figure the render stage writes, by its file name (figure1*, figure2*, training*; else the name).
+std::string figure_caption(const std::string& file_name);
 /// HTML-escapes text (&, <, >, ", ').
 std::string html_escape(const std::string& s);
 
