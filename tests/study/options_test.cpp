@@ -3,11 +3,13 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <functional>
 #include <set>
 
 #include "core/error.h"
 #include "io/yaml.h"
 #include "pipeline/schema.h"
+#include "rl/config.h"
 #include "study/comparison.h"
 #include "study/evaluation.h"
 #include "study/expert.h"
@@ -39,6 +41,47 @@ TEST(Options, EveryReadersKeysAreItsSchemaRulesKeys) {
   EXPECT_EQ(as_set(render_option_keys()), schema_keys("render"));
   EXPECT_EQ(as_set(training_option_keys()), schema_keys("training"));
   EXPECT_EQ(as_set(env::env_option_keys()), schema_keys("training.env"));
+}
+
+/* The keys a reader accepts, read back from its unknown-key error (check_keys lists them): works for every reader of
+   the one idiom without exposing its list. `nest` puts the bogus key at that sub-path of the node passed in. */
+std::set<std::string> accepted_keys(const std::function<void(const Node&)>& read, const std::string& nest) {
+  Node root = io::parse_yaml(nest.empty() ? "bogus_key: 1\n" : nest + ": {bogus_key: 1}\n", "test.yaml");
+  try {
+    read(root);
+  } catch (const InputError& e) {
+    const std::string m = e.what(), tag = "expected one of: ";
+    const std::size_t a = m.find(tag), b = m.find(')', a);
+    EXPECT_NE(a, std::string::npos) << m;
+    std::set<std::string> keys;
+    std::string list = m.substr(a + tag.size(), b - a - tag.size());
+    for (std::size_t p = 0; p <= list.size();) {
+      const std::size_t q = std::min(list.find(", ", p), list.size());
+      keys.insert(list.substr(p, q - p));
+      p = q + 2;
+    }
+    return keys;
+  }
+  ADD_FAILURE() << "the reader accepted bogus_key";
+  return {};
+}
+
+TEST(Options, TheTrainersReadersAcceptExactlyTheSchemasKeys) {
+  const auto trainer = [](const Node& n) { (void)rl::make_trainer_options(n); };
+  /* seed and reward_weights are set by study::make_training_config (training.seed, the named reward configuration),
+     not by users: the schema leaves them out on purpose */
+  std::set<std::string> top = schema_keys("training.trainer");
+  top.insert("seed");
+  top.insert("reward_weights");
+  EXPECT_EQ(accepted_keys(trainer, ""), top);
+  EXPECT_EQ(accepted_keys(trainer, "policy"), schema_keys("training.trainer.policy"));
+  EXPECT_EQ(accepted_keys(trainer, "ppo"), schema_keys("training.trainer.ppo"));
+  EXPECT_EQ(accepted_keys(trainer, "gail"), schema_keys("training.trainer.gail"));
+  Node gail = io::parse_yaml("gail: {discriminator: {bogus_key: 1}}\n", "test.yaml");
+  const auto disc = [&](const Node&) { (void)rl::make_trainer_options(gail); };
+  EXPECT_EQ(accepted_keys(disc, ""), schema_keys("training.trainer.gail.discriminator"));
+  /* and the study's own readers agree with their declared lists */
+  EXPECT_EQ(accepted_keys([](const Node& n) { (void)make_metrics_options(n); }, ""), as_set(metrics_option_keys()));
 }
 
 /* a one-key section at `path` with an unknown key */
