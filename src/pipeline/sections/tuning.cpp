@@ -36,7 +36,8 @@ Rule tuning_section() {
   t.add("offset_std",
         Rule::number("std of the perturbed starts' coordinate offsets (as expert.*.offset_std)",
                      "rad", 0, 0.5));
-  t.add("threads", Rule::integer("concurrent rollouts (results do not depend on it)", 1, 1024));
+  t.add("threads",
+        Rule::integer("concurrent rollouts; absent: hardware threads (results do not depend on it)", 1, 1024));
   t.add("cmaes_evaluations",
         Rule::integer("CMA-ES seed budget in evaluations (each `episodes` rollouts); 0: no CMA-ES",
                       0, 1e7));
