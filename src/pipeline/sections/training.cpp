@@ -1,4 +1,4 @@
-// Schema of the `training` section: GAIL + PPO on the exoskeleton environment (exo-train; stages/env_common.h).
+// Schema of the `training` section: GAIL + PPO on the exoskeleton environment (exo-train; study/training.h).
 // `trainer` mirrors rl::make_trainer_options (rl/config.h), `env` mirrors env::make_env_options (env/exo_env.h).
 #include "pipeline/schema.h"
 
