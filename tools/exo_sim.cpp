@@ -45,8 +45,7 @@ using exo::sim::kNumCoords;
 using exo::sim::kNumExo;
 
 constexpr const char* kUsage =
-    "exo-sim: one simulation of the model (constant excitations, or the reflex loop with --par): trajectory .h5/.sto\n"
-    "         and a JSON summary; with --muscles, each muscle's MTU length and moment arms at a pose.\n"
+    "exo-sim: simulate the model once (constant excitations or, with --par, the reflex loop); --muscles: geometry\n"
     "usage: exo-sim [--model FILE.yaml] [--seconds T] [--excitation E | NAME=E,...] [--exo "
     "COORD=TAU,...]\n"
     "               [--initial-state NAME] [--initial-load BW] [--activation A]\n"

@@ -30,8 +30,7 @@ namespace {
 using namespace exo;
 
 constexpr const char* kUsage =
-    "exo-walk: N reflex-gait starts of a pipeline.yaml subject, drawn as its expert stage draws them: JSON of falls,\n"
-    "          speeds, SCONE measures and (--compare-*) the gait-cycle RMSE against another gait.\n"
+    "exo-walk: walk N reflex-gait starts of a pipeline.yaml subject, drawn as its expert stage draws them; JSON\n"
     "usage: exo-walk [--config pipeline.yaml] [--profile P] [--subject healthy|patient] [--params FILE.par]\n"
     "                [--seconds T] [--episodes N] [--offset-std X] [--seed-stage STAGE] [--threads K]\n"
     "                [--initial-state NAME] [--min-velocity V] [--target-speed V]\n"
