@@ -11,6 +11,17 @@
 
 namespace exo::pipeline {
 
+const char* const kPlainNameRule =
+    "expected a plain name: 1 to 64 of the letters a-z, A-Z, the digits 0-9, '_' and '-' (it names a folder)";
+
+bool is_plain_name(std::string_view name) {
+  if (name.empty() || name.size() > 64) return false;
+  for (char c : name)
+    if (!((c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_' || c == '-'))
+      return false;
+  return true;
+}
+
 namespace fs = std::filesystem;
 
 const StageSpec* PipelineConfig::find_stage(const std::string& name) const {
@@ -84,8 +95,21 @@ PipelineConfig load_pipeline_config(const LoadOptions& options) {
   const Rule* profile_rule = schema.child("profiles");
   validate_partial(profiles, *profile_rule, cfg.base_dir);
 
+  /* stage and profile names become folder names: single plain names only, so no config reaches outside its run
+     folder (is_plain_name) */
+  for (const auto& e : profiles.entries())
+    if (!is_plain_name(e.key))
+      throw InputError(e.key_mark, join_path("profiles", e.key), kPlainNameRule);
+  if (const Node* stages = base.find("stages"))
+    for (const auto& e : stages->entries())
+      if (!is_plain_name(e.key)) throw InputError(e.key_mark, join_path("stages", e.key), kPlainNameRule);
   cfg.profile = options.profile;
-  if (cfg.profile.empty()) cfg.profile = base.get_string("default_profile", "paper");
+  if (cfg.profile.empty()) {
+    cfg.profile = base.get_string("default_profile", "paper");
+    if (!is_plain_name(cfg.profile)) base.at("default_profile").fail(kPlainNameRule);
+  } else if (!is_plain_name(cfg.profile)) {
+    throw InputError("--profile", kPlainNameRule);
+  }
   const Node* chosen = profiles.find(cfg.profile);
   const Node no_overrides = Node::make_map(profiles.mark(), "profiles." + cfg.profile);
   /* without a profiles section, the default profile is the config as written */

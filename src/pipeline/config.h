@@ -3,6 +3,7 @@
 
 #include <cstdint>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "core/node.h"
@@ -70,5 +71,11 @@ std::uint64_t stage_seed(const PipelineConfig& config, const StageSpec& stage);
 
 /// The names of the stages that (transitively) read outputs of `stage`, in run order.
 std::vector<std::string> downstream_of(const PipelineConfig& config, const std::string& stage);
+
+/// Whether `name` may name a stage or a profile: 1 to 64 of [A-Za-z0-9_-] (no '/', no '.', never empty), since it
+/// becomes a folder of the run tree.
+bool is_plain_name(std::string_view name);
+/// The rule is_plain_name checks, as an error message.
+extern const char* const kPlainNameRule;
 
 }  // namespace exo::pipeline

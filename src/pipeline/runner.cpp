@@ -2,6 +2,7 @@
 
 #include <fcntl.h>
 #include <sys/file.h>
+#include <sys/prctl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -140,12 +141,17 @@ int run_child(const std::vector<std::string>& args, const std::string& cwd, int*
   for (const auto& s : args) argv.push_back(const_cast<char*>(s.c_str()));
   argv.push_back(nullptr);
   std::fflush(nullptr);
+  const pid_t runner = ::getpid();
   const pid_t pid = ::fork();
   if (pid < 0) throw std::runtime_error(std::string("fork failed: ") + std::strerror(errno));
   if (pid == 0) {
     ::setpgid(0, 0);
     signal(SIGINT, SIG_DFL);
     signal(SIGTERM, SIG_DFL);
+    signal(SIGHUP, SIG_DFL);
+    /* the stage is tied to the runner: if the runner dies (even by SIGKILL), the stage gets SIGTERM and stops
+       cooperatively instead of publishing into a run folder nobody records */
+    if (::prctl(PR_SET_PDEATHSIG, SIGTERM) != 0 || ::getppid() != runner) _exit(127);
     if (::chdir(cwd.c_str()) != 0) _exit(127);
     ::execv(argv[0], argv.data());
     std::fprintf(stderr, "exo-pipeline: cannot run %s: %s\n", argv[0], std::strerror(errno));

@@ -20,7 +20,8 @@ namespace {
 
 volatile std::sig_atomic_t g_stop_signal = 0;
 
-extern "C" void on_stop_signal(int sig) { g_stop_signal = sig; }
+/* SIGHUP (a closed terminal or session) stops like SIGTERM */
+extern "C" void on_stop_signal(int sig) { g_stop_signal = sig == SIGHUP ? SIGTERM : sig; }
 
 }  // namespace
 
@@ -31,6 +32,7 @@ void install_stop_handlers() {
   sigemptyset(&sa.sa_mask);
   sigaction(SIGINT, &sa, nullptr);
   sigaction(SIGTERM, &sa, nullptr);
+  sigaction(SIGHUP, &sa, nullptr);
 }
 
 int stop_signal() { return g_stop_signal; }

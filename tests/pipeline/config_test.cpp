@@ -136,6 +136,16 @@ std::vector<Case> cases() {
        "pipeline.yaml:18:15: model.file: no such file"},
       {"misspelt_stages", with_line(2, "stagez:"), "",
        "pipeline.yaml:2:1: stagez: unknown key; did you mean \"stages\""},
+      /* names become folders: none may leave its run folder */
+      {"stage_name_escapes", with_line(3, "  '../../x':"), "", "pipeline.yaml:3:3: stages\\.\\.\\./\\.\\./x: expected a plain name"},
+      {"stage_name_empty", with_line(3, "  '':"), "", "pipeline.yaml:3:3: stages\\.: expected a plain name"},
+      {"stage_name_dotdot", with_line(3, "  '..':"), "", "stages\\.\\.\\.: expected a plain name"},
+      {"stage_name_absolute", with_line(3, "  /tmp/x:"), "", "expected a plain name"},
+      {"profile_name_escapes", with_line(17, "  '../../../P': {}"), "--profile ../../../P",
+       "pipeline.yaml:17:3: profiles\\.\\.\\./\\.\\./\\.\\./P: expected a plain name"},
+      {"profile_option_escapes", kValid, "--profile ../x", "--profile: expected a plain name"},
+      {"default_profile_absolute", std::string(kValid) + "default_profile: /abs/path\n", "",
+       "pipeline.yaml:18:18: default_profile: expected a plain name"},
       {"anchor", with_line(13, "  a: &x {value: x}"), "",
        "pipeline.yaml:13:6: YAML anchors and aliases are not supported"},
   };

@@ -3,6 +3,8 @@
 
 #include <fcntl.h>
 #include <gtest/gtest.h>
+
+#include <iterator>
 #include <signal.h>
 #include <sys/file.h>
 #include <sys/wait.h>
@@ -240,7 +242,7 @@ TEST_P(RunnerSignal, MidStageStopsCleanlyAndTheNextRunResumes) {
   ::waitpid(child, &status, 0);
   const double stop_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   ASSERT_TRUE(WIFEXITED(status));
-  EXPECT_EQ(WEXITSTATUS(status), 128 + sig);
+  EXPECT_EQ(WEXITSTATUS(status), 128 + (sig == SIGHUP ? SIGTERM : sig));  // SIGHUP stops like SIGTERM
   EXPECT_LT(stop_s, 5.0);
   for (const auto& e : std::filesystem::recursive_directory_iterator(dir_.path() / "data")) {
     EXPECT_NE(e.path().filename().string().rfind(".tmp-", 0), 0u) << "temp file left: " << e.path();
@@ -253,10 +255,63 @@ TEST_P(RunnerSignal, MidStageStopsCleanlyAndTheNextRunResumes) {
   EXPECT_EQ(started(r.output), (Set{"b", "c"})) << r.output;
 }
 
-INSTANTIATE_TEST_SUITE_P(Signals, RunnerSignal, ::testing::Values(SIGTERM, SIGINT),
+INSTANTIATE_TEST_SUITE_P(Signals, RunnerSignal, ::testing::Values(SIGTERM, SIGINT, SIGHUP),
                          [](const ::testing::TestParamInfo<int>& i) {
-                           return std::string(i.param == SIGTERM ? "sigterm" : "sigint");
+                           return std::string(i.param == SIGTERM ? "sigterm" : i.param == SIGINT ? "sigint" : "sighup");
                          });
+
+/* processes whose command line mentions `needle` (from /proc) */
+int processes_mentioning(const std::string& needle) {
+  int n = 0;
+  for (const auto& e : std::filesystem::directory_iterator("/proc")) {
+    const std::string name = e.path().filename().string();
+    if (name.find_first_not_of("0123456789") != std::string::npos) continue;
+    std::ifstream f(e.path() / "cmdline");
+    std::string cmdline((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+    for (char& c : cmdline)
+      if (c == '\0') c = ' ';
+    n += cmdline.find(needle) != std::string::npos && cmdline.find("exo-selftest") != std::string::npos;
+  }
+  return n;
+}
+
+/* The stage is tied to its runner: a runner killed by SIGKILL (no chance to forward anything) takes the stage with
+   it, which stops cooperatively, publishes nothing and leaves no temp file. */
+TEST_F(Runner, AStageDoesNotOutliveAKilledRunner) {
+  ASSERT_EQ(run().exit_code, 0);
+  edit("b: {value: y}", "b: {value: y2, sleep_s: 60}");
+  const pid_t child = ::fork();
+  ASSERT_GE(child, 0);
+  if (child == 0) {
+    const int devnull = ::open("/dev/null", O_WRONLY);
+    ::dup2(devnull, 1);
+    ::dup2(devnull, 2);
+    ::execl("/bin/sh", "sh", "-c", cmd("run").c_str(), nullptr);  // cmd() execs: the SIGKILL hits the runner
+    _exit(127);
+  }
+  const auto b_dir = dir_.path() / "data/runs/paper/b";
+  bool staged = false;
+  for (int i = 0; i < 500 && !staged; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    for (const auto& e : std::filesystem::directory_iterator(b_dir)) {
+      staged |= e.path().filename().string().rfind(".tmp-", 0) == 0;
+    }
+  }
+  ASSERT_TRUE(staged);
+  ASSERT_GE(processes_mentioning(dir_.path().string()), 1);
+  ::kill(child, SIGKILL);
+  ::waitpid(child, nullptr, 0);
+  int left = 1;
+  for (int i = 0; i < 250 && left > 0; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    left = processes_mentioning(dir_.path().string());
+  }
+  EXPECT_EQ(left, 0) << "the stage outlived its runner";
+  for (const auto& e : std::filesystem::recursive_directory_iterator(dir_.path() / "data")) {
+    EXPECT_NE(e.path().filename().string().rfind(".tmp-", 0), 0u) << "temp file left: " << e.path();
+  }
+  EXPECT_EQ(io::read_file(out_file("b", "b.txt")).find("y2"), std::string::npos) << "the orphan published";
+}
 
 TEST_F(Runner, StageExecutableRunsOnItsOwn) {
   const std::string base = "cd " + dir_.path().string() + " && " + exo::testing::bin("exo-selftest") +
