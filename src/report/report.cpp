@@ -1,7 +1,9 @@
 #include "report/report.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <string_view>
 
 #include "core/conditions.h"
 
@@ -216,6 +218,35 @@ std::string format_summary(const Summary& s) {
   return fmt(s.mean) + " ± " + fmt(s.sd, "%.2g");
 }
 
+std::string markdown_escape(const std::string& s) {
+  std::string o;
+  std::size_t digits = 0;  // leading digits: "1." would start an ordered list
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    const char c = s[i];
+    if (i == digits && c >= '0' && c <= '9') ++digits;
+    /* '#', '-', '+' and "<digits>." are block markers only where the text starts (line breaks are gone) */
+    const bool starts_block = (i == 0 && (c == '#' || c == '-' || c == '+')) || (c == '.' && i == digits && i > 0);
+    if (c == '\n' || c == '\r') {
+      o += ' ';
+    } else if (c == '&' || c == '<' || c == '>') {
+      o += c == '&' ? "&amp;" : c == '<' ? "&lt;" : "&gt;";
+    } else if (starts_block || std::string_view("\\`*_{}[]()!|~").find(c) != std::string_view::npos) {
+      o += '\\';
+      o += c;
+    } else {
+      o += c;
+    }
+  }
+  return o;
+}
+
+std::string markdown_code_block(const std::string& text, const std::string& info) {
+  std::size_t longest = 0, run = 0;
+  for (char c : text) longest = std::max(longest, run = c == '`' ? run + 1 : 0);
+  const std::string fence(std::max<std::size_t>(3, longest + 1), '`');
+  return fence + info + "\n" + text + (text.empty() || text.back() == '\n' ? "" : "\n") + fence + "\n";
+}
+
 std::string html_escape(const std::string& s) {
   std::string o;
   for (char c : s) {
@@ -281,23 +312,25 @@ std::string render_html(const ReportInputs& in) {
 }
 
 std::string render_markdown(const ReportInputs& in) {
-  std::string m = "# " + in.title + "\n\nProfile **" + in.profile + "**, built " + in.created + ", git " +
-                  in.git_revision + ", config " + in.config_hash.substr(0, 12) + ".\n\n";
+  const auto e = markdown_escape;  // every text that comes from a config, a file or a tree goes in as literal text
+  std::string m = "# " + e(in.title) + "\n\nProfile **" + e(in.profile) + "**, built " + e(in.created) + ", git " +
+                  e(in.git_revision) + ", config " + e(in.config_hash.substr(0, 12)) + ".\n\n";
   if (!in.stale.empty()) {
     m += "> **STALE**: this report is older than its inputs:\n";
-    for (const auto& r : in.stale) m += "> - " + r + "\n";
+    for (const auto& r : in.stale) m += "> - " + e(r) + "\n";
     m += "\n";
   }
-  if (const std::string w = reference_warning(in.metrics); !w.empty()) m += "> **HEALTHY REFERENCE**: " + w + "\n\n";
+  if (const std::string w = reference_warning(in.metrics); !w.empty()) m += "> **HEALTHY REFERENCE**: " + e(w) + "\n\n";
   m += "## Table 1\n\nAlignment: **" + alignment_of(in.metrics) + "**. " + kDefinitions + "\n\n" +
        kFallTreatment + " " + kCadenceNote + "\n\n" + md_table(table1(in));
   m += "\n## All alignments and dissimilarity terms\n\n" + md_table(alignments_table(in));
   m += "\n## Gait measures\n\n" + md_table(gait_table(in));
   m += "\n## Figures\n\n";
-  for (const Figure& f : in.figures) m += "![" + f.name + "](" + f.source + ")\n\n" + f.caption + "\n\n";
-  m += "## Provenance\n\n| item | value |\n|---|---|\n| git revision | " + in.git_revision + " |\n";
-  for (const auto& [k, v] : in.input_hashes) m += "| " + k + " | `" + v + "` |\n";
-  m += "\n```yaml\n" + in.config_yaml + "```\n";
+  for (const Figure& f : in.figures)
+    m += "![" + e(f.name) + "](<" + html_escape(f.source) + ">)\n\n" + e(f.caption) + "\n\n";
+  m += "## Provenance\n\n| item | value |\n|---|---|\n| git revision | " + e(in.git_revision) + " |\n";
+  for (const auto& [k, v] : in.input_hashes) m += "| " + e(k) + " | " + e(v) + " |\n";
+  m += "\n" + markdown_code_block(in.config_yaml, "yaml");
   return m;
 }
 

@@ -102,5 +102,10 @@ std::string format_summary(const Summary& s);
 std::string figure_caption(const std::string& file_name);
 /// HTML-escapes text (&, <, >, ", ').
 std::string html_escape(const std::string& s);
+/// Text as literal Markdown inline text: HTML-escaped (no raw tags), line breaks become spaces (no injected
+/// headings, lists or quotes), and Markdown's punctuation backslash-escaped (no emphasis, links or images).
+std::string markdown_escape(const std::string& s);
+/// A fenced code block holding `text` verbatim: the fence is longer than any run of backticks in it.
+std::string markdown_code_block(const std::string& text, const std::string& info = "");
 
 }  // namespace exo::report

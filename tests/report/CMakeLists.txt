@@ -1,0 +1,1 @@
+exo_add_test(report/report LIBS exo_report)
