@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <optional>
+#include <stdexcept>
 
 #include "core/error.h"
 #include "core/node.h"
@@ -197,15 +198,11 @@ void H5Writer::commit() {
   if (impl_->has_provenance) {
     Provenance& p = impl_->provenance;
     if (p.end_time.empty()) p.end_time = utc_now_iso8601();
-    std::string inputs = "{";
-    for (std::size_t i = 0; i < p.input_hashes.size(); ++i) {
-      if (i) inputs += ',';
-      inputs += json_quote(p.input_hashes[i].first) + ":" + json_quote(p.input_hashes[i].second);
-    }
-    inputs += "}";
+    Node inputs = Node::make_map({}, "");
+    for (const auto& [path, hash] : p.input_hashes) inputs.set(path, string_node(hash));
     set_attribute("/", "stage", p.stage);
     set_attribute("/", "config_hash", p.config_hash);
-    set_attribute("/", "input_hashes", inputs);
+    set_attribute("/", "input_hashes", to_json(inputs));
     set_attribute("/", "seed", std::to_string(p.seed));
     set_attribute("/", "git_revision", p.git_revision);
     set_attribute("/", "executable_hash", p.executable_hash);
@@ -219,7 +216,10 @@ void H5Writer::commit() {
     impl_->file->close();
     impl_->file.reset();
   } catch (const H5::Exception& e) {
-    throw InputError(path_, "cannot close HDF5 file (" + e.getDetailMsg() + ")");
+    /* a failed flush or close (a full disk): the file is given up, never closed a second time by the destructor,
+       and the temp file goes with the writer; an I/O failure, not an input error */
+    impl_->file.reset();
+    throw std::runtime_error(path_ + ": cannot write the HDF5 file (" + e.getDetailMsg() + ")");
   }
   impl_->temp.commit();
 }
