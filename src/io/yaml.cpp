@@ -1,5 +1,6 @@
 #include "io/yaml.h"
 
+#include <yaml-cpp/eventhandler.h>
 #include <yaml-cpp/yaml.h>
 
 #include <fstream>
@@ -53,29 +54,49 @@ static Node convert(const YAML::Node& y, const std::string& name, const std::str
   return Node::make_null(mark, path);
 }
 
+namespace {
+
+/* The anchor check at the parser's event level: yaml-cpp's event parser does not expand aliases, so a billion-laughs
+   file is refused before any tree is built, and a '&' or '*' inside a quoted string (a title, a JSON lock file) is
+   never mistaken for one. */
+class NoAnchors final : public YAML::EventHandler {
+ public:
+  explicit NoAnchors(const std::string& name) : name_(name) {}
+  void OnDocumentStart(const YAML::Mark&) override {}
+  void OnDocumentEnd() override {}
+  void OnNull(const YAML::Mark& m, YAML::anchor_t a) override { check(m, a); }
+  void OnAlias(const YAML::Mark& m, YAML::anchor_t) override { fail(m); }
+  void OnScalar(const YAML::Mark& m, const std::string&, YAML::anchor_t a, const std::string&) override { check(m, a); }
+  void OnSequenceStart(const YAML::Mark& m, const std::string&, YAML::anchor_t a, YAML::EmitterStyle::value) override {
+    check(m, a);
+  }
+  void OnSequenceEnd() override {}
+  void OnMapStart(const YAML::Mark& m, const std::string&, YAML::anchor_t a, YAML::EmitterStyle::value) override {
+    check(m, a);
+  }
+  void OnMapEnd() override {}
+
+ private:
+  void check(const YAML::Mark& m, YAML::anchor_t a) const {
+    if (a != YAML::NullAnchor) fail(m);
+  }
+  [[noreturn]] void fail(const YAML::Mark& m) const {
+    throw InputError(mark_of(m, name_), "", "YAML anchors and aliases are not supported");
+  }
+  const std::string& name_;
+};
+
+}  // namespace
+
 Node parse_yaml(const std::string& text, const std::string& name) {
-  if (text.find('&') != std::string::npos || text.find('*') != std::string::npos) {
-    /* reject anchors/aliases (billion-laughs) without rejecting '&' or '*' inside quoted strings or comments */
-    std::istringstream lines(text);
-    std::string line;
-    int line_no = 0;
-    while (std::getline(lines, line)) {
-      ++line_no;
-      bool in_single = false, in_double = false;
-      for (std::size_t i = 0; i < line.size(); ++i) {
-        const char c = line[i];
-        if (c == '"' && !in_single) in_double = !in_double;
-        else if (c == '\'' && !in_double) in_single = !in_single;
-        else if (c == '#' && !in_single && !in_double && (i == 0 || line[i - 1] == ' ')) break;
-        else if ((c == '&' || c == '*') && !in_single && !in_double && (i == 0 || line[i - 1] == ' ' ||
-                                                                       line[i - 1] == '[' || line[i - 1] == ',')) {
-          if (i + 1 < line.size() && line[i + 1] != ' ') {
-            throw InputError(SourceMark{name, line_no, static_cast<int>(i) + 1}, "",
-                             "YAML anchors and aliases are not supported");
-          }
-        }
-      }
+  try {
+    std::istringstream in(text);
+    YAML::Parser parser(in);
+    NoAnchors handler(name);
+    while (parser.HandleNextDocument(handler)) {
     }
+  } catch (const YAML::Exception& e) {
+    throw InputError(mark_of(e.mark, name), "", "malformed YAML: " + e.msg);
   }
   try {
     std::vector<YAML::Node> docs = YAML::LoadAll(text);

@@ -116,9 +116,10 @@ LockFile load_lock(const std::string& path) {
       read_map("outputs", st.output_hashes);
       lock.stages[e.key] = std::move(st);
     }
-  } catch (const InputError&) {
-    /* a damaged lock file only costs reruns */
-    return LockFile{};
+  } catch (const InputError& e) {
+    /* a lock that does not parse is said loudly, never silently read as "nothing has run" */
+    throw InputError(path, std::string("the run folder's record of finished stages does not parse (") + e.what() +
+                               "); delete it to rerun every stage");
   }
   return lock;
 }

@@ -27,7 +27,8 @@ struct LockFile {
   std::map<std::string, StageState> stages;
 };
 
-/// Reads a lock file; a missing or unreadable one is empty (every stage is then "never run").
+/// Reads a lock file; a missing one is empty (every stage is then "never run"); one that does not parse is an
+/// InputError naming it.
 LockFile load_lock(const std::string& path);
 /// Writes a lock file atomically.
 void save_lock(const std::string& path, const LockFile& lock);

@@ -59,3 +59,35 @@ TEST(Yaml, MissingFileNamesIt) {
 
 }  // namespace
 }  // namespace exo::io
+
+namespace exo::io {
+namespace {
+
+/* Anchors are refused at the parser's event level: the tricks that got past the old line-by-line scan (an
+   apostrophe flipping it into "quoted" mode, an anchor right after '{', an escaped quote) are refused before any
+   alias is expanded, and quoted text with " *x" or " &x" (a report title, the same title in the JSON lock file)
+   is text. */
+TEST(Yaml, AnchorsAreRefusedAtTheEventLevel) {
+  std::string laughs = "q0: [it's, &q0 [x,x,x,x,x,x,x,x,x,x]]\n";
+  for (int k = 1; k <= 6; ++k) {
+    laughs += "q" + std::to_string(k) + ": &q" + std::to_string(k) + " [";
+    for (int j = 0; j < 10; ++j) laughs += std::string(j ? "," : "") + "*q" + std::to_string(k - 1);
+    laughs += "]\n";
+  }
+  for (const std::string& text : {laughs, std::string("{&z0 k: v}\n"), std::string("[\"a\\\"\", &e0 x, *e0]\n"),
+                                   std::string("a: &x 1\nb: *x\n")}) {
+    try {
+      (void)parse_yaml(text, "t.yaml");
+      ADD_FAILURE() << "accepted: " << text;
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find("anchors and aliases are not supported"), std::string::npos) << e.what();
+    }
+  }
+  const Node title = parse_yaml("report: {title: \"Gait rehab *with* an exoskeleton & more\"}\n", "t.yaml");
+  EXPECT_EQ(title.find_path("report.title")->as_string(), "Gait rehab *with* an exoskeleton & more");
+  const Node json = parse_yaml("{\"config\": {\"report.title\": \"\\\"a *x b &y\\\"\"}}\n", "lock.json");
+  EXPECT_EQ(json.find_path("config")->entries().front().value.as_string(), "\"a *x b &y\"");
+}
+
+}  // namespace
+}  // namespace exo::io

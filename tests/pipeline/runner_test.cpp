@@ -313,6 +313,18 @@ TEST_F(Runner, AStageDoesNotOutliveAKilledRunner) {
   EXPECT_EQ(io::read_file(out_file("b", "b.txt")).find("y2"), std::string::npos) << "the orphan published";
 }
 
+/* A lock file that does not parse is a loud error naming it, never a silent "nothing has run". */
+TEST_F(Runner, ADamagedLockIsALoudError) {
+  ASSERT_EQ(run().exit_code, 0);
+  const std::string lock = (dir_.path() / "data/runs/paper/pipeline.lock").string();
+  ASSERT_TRUE(io::file_exists(lock));
+  std::ofstream(lock) << "{\"stages\": [unterminated";
+  const auto r = run();
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("pipeline.lock"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("does not parse"), std::string::npos) << r.output;
+}
+
 TEST_F(Runner, StageExecutableRunsOnItsOwn) {
   const std::string base = "cd " + dir_.path().string() + " && " + exo::testing::bin("exo-selftest") +
                            " --config pipeline.yaml";
