@@ -20,13 +20,24 @@ namespace fs = std::filesystem;
 
 static std::string errno_text() { return std::strerror(errno); }
 
-std::string read_file(const std::string& path) {
+std::string read_file(const std::string& path, std::uintmax_t max_bytes) {
+  /* only regular files, checked before opening: a FIFO would block the open, a device (/dev/zero) never ends */
+  std::error_code ec;
+  const fs::file_status st = fs::status(path, ec);
+  if (ec || !fs::exists(st)) throw InputError(path, "cannot open file for reading (no such file)");
+  if (!fs::is_regular_file(st)) throw InputError(path, "expected a regular file (not a directory, FIFO or device)");
+  const std::uintmax_t size = fs::file_size(path, ec);
+  if (!ec && size > max_bytes)
+    throw InputError(path, "file of " + std::to_string(size) + " bytes, more than the " + std::to_string(max_bytes) +
+                               " this reader takes");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path, "cannot open file for reading (" + errno_text() + ")");
   std::ostringstream ss;
   ss << in.rdbuf();
   if (in.bad()) throw InputError(path, "read error");
-  return ss.str();
+  std::string out = ss.str();
+  if (out.size() > max_bytes) throw InputError(path, "file grew past the " + std::to_string(max_bytes) + " bytes cap");
+  return out;
 }
 
 bool file_exists(const std::string& path) {

@@ -1,14 +1,19 @@
 // Whole-file reads, atomic publication (temp + fsync + rename + directory fsync) and temp-file hygiene.
 #pragma once
 
+#include <cstdint>
 #include <string>
 #include <string_view>
 #include <vector>
 
 namespace exo::io {
 
-/// The whole content of a file; throws InputError naming the file when it cannot be read.
-std::string read_file(const std::string& path);
+/// The most read_file takes unless told otherwise: 1 GiB.
+inline constexpr std::uintmax_t kMaxReadBytes = std::uintmax_t{1} << 30;
+
+/// The whole content of a regular file of at most `max_bytes`; throws InputError naming the file when it cannot be
+/// read, is not a regular file (a FIFO, a device, a directory) or is larger.
+std::string read_file(const std::string& path, std::uintmax_t max_bytes = kMaxReadBytes);
 
 /// Whether a regular file exists at `path`.
 bool file_exists(const std::string& path);

@@ -51,8 +51,10 @@ std::vector<ParEntry> parse_par(std::string_view text, const std::string& name) 
     if (!toks.empty()) {
       SourceMark mark{name, line, toks[0].col};
       std::string pname(toks[0].s);
+      /* messages name the token, never more than 60 bytes of it (a wrong file is not echoed) */
+      const std::string key = pname.size() > 60 ? pname.substr(0, 60) + "..." : pname;
       if (toks.size() != 4) {
-        throw InputError(mark, pname,
+        throw InputError(mark, key,
                          "expected a parameter line \"name best mean std\" (4 "
                          "fields), got " +
                              std::to_string(toks.size()) + " field" +
@@ -65,18 +67,18 @@ std::vector<ParEntry> parse_par(std::string_view text, const std::string& name) 
         auto res = std::from_chars(s.data(), s.data() + s.size(), v[k]);
         if (res.ec != std::errc() || res.ptr != s.data() + s.size() || !std::isfinite(v[k])) {
           SourceMark m{name, line, toks[static_cast<std::size_t>(k) + 1].col};
-          throw InputError(m, pname,
+          throw InputError(m, key,
                            std::string("expected a finite number for ") + kWhat[k] + ", got \"" +
-                               std::string(s) + "\"");
+                               std::string(s.substr(0, 60)) + "\"");
         }
       }
       if (v[2] < 0.0) {
         SourceMark m{name, line, toks[3].col};
-        throw InputError(m, pname, "expected std >= 0, got " + std::string(toks[3].s));
+        throw InputError(m, key, "expected std >= 0, got " + std::string(toks[3].s));
       }
       auto [it, inserted] = index.emplace(pname, out.size());
       if (!inserted) {
-        throw InputError(mark, pname,
+        throw InputError(mark, key,
                          "parameter given twice (first at " + out[it->second].mark.str() + ")");
       }
       out.push_back(ParEntry{pname, v[0], v[1], v[2], mark});

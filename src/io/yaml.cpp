@@ -108,7 +108,8 @@ Node parse_yaml(const std::string& text, const std::string& name) {
   }
 }
 
-Node load_yaml_file(const std::string& path) { return parse_yaml(read_file(path), path); }
+/* config and data text files are small: 16 MiB is far past any of them */
+Node load_yaml_file(const std::string& path) { return parse_yaml(read_file(path, std::uintmax_t{16} << 20), path); }
 
 static bool needs_quotes(const Node& n) {
   const std::string& t = n.text();

@@ -59,3 +59,18 @@ TEST(Node, JsonQuotesStringsAndEscapes) {
 
 }  // namespace
 }  // namespace exo
+
+namespace exo {
+namespace {
+
+/* Errors quote the offending token, never a whole file (a model file set to /etc/passwd reads as one scalar). */
+TEST(Node, DescribeQuotesTheTokenNotTheFile) {
+  const Node line = Node::make_scalar("root:x:0:0:root:/root:/bin/bash\ndaemon:x:1:1:daemon", false, {}, "model");
+  EXPECT_EQ(line.describe(), "\"root:x:0:0:root:/root:/bin/bash\"...");
+  const Node longer = Node::make_scalar(std::string(500, 'a'), false, {}, "k");
+  EXPECT_LE(longer.describe().size(), 70u);
+  EXPECT_EQ(Node::make_scalar("3e7x", false, {}, "k").describe(), "\"3e7x\"");
+}
+
+}  // namespace
+}  // namespace exo

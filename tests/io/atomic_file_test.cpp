@@ -1,6 +1,7 @@
 #include "io/atomic_file.h"
 
 #include <gtest/gtest.h>
+#include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -91,6 +92,30 @@ TEST(Encoding, Base64KnownVectors) {
   EXPECT_EQ(base64_encode("fo"), "Zm8=");
   EXPECT_EQ(base64_encode("foobar"), "Zm9vYmFy");
   EXPECT_EQ(base64_encode(std::string("\x89PNG\r\n\x1a\n", 8)), "iVBORw0KGgo=");
+}
+
+}  // namespace
+}  // namespace exo::io
+
+namespace exo::io {
+namespace {
+
+/* read_file takes regular files only, and only so much: a FIFO would hang the reader, a device never ends. */
+TEST(ReadFile, RefusesFifosDevicesAndOversizedFiles) {
+  testing::ScratchDir dir;
+  const std::string fifo = dir.file("pipe");
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  EXPECT_THROW((void)read_file(fifo), InputError);  // returns at once instead of blocking in open()
+  EXPECT_THROW((void)read_file("/dev/zero"), InputError);
+  EXPECT_THROW((void)read_file(dir.path().string()), InputError);
+  std::ofstream(dir.file("big.txt")) << std::string(5000, 'x');
+  EXPECT_THROW((void)read_file(dir.file("big.txt"), 4096), InputError);
+  EXPECT_EQ(read_file(dir.file("big.txt"), 5000).size(), 5000u);
+  try {
+    (void)read_file("/dev/zero");
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("regular file"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace
