@@ -255,9 +255,7 @@ int simulate(const exo::model::ModelSpec& spec, const Args& a, const std::string
   const exo::sim::SimData& data = walker ? walker->sim_data() : *plain;
   /* one recorder for both loops: the walker records its own excitations and gait states, the constant-excitation
      loop the held excitations; `details` adds cop_r/l, fiber_length and muscle_metabolic_power */
-  std::vector<std::string> muscles;
-  for (const auto& m : spec.muscles) muscles.push_back(m.name);
-  exo::gait::Recorder rec(muscles, true);
+  exo::gait::Recorder rec(exo::model::muscle_names(spec), true);
   const exo::gait::SensorMap map = exo::gait::make_sensor_map(spec, model.body_weight());
   auto record = [&] {
     if (walker) {

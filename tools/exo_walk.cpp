@@ -24,6 +24,7 @@
 #include "sim/sim.h"
 #include "study/comparison.h"
 #include "study/subject.h"
+#include "study/training.h"
 
 namespace {
 
@@ -65,7 +66,7 @@ int main(int argc, char** argv) {
     std::string config = "pipeline.yaml", profile, subject = "healthy", params = "data/params/gh2010_init.par";
     std::string init = "InitStateH0918Gait10ActA", compare_subject, compare_params, seed_stage;
     double seconds = 20, min_velocity = 1.0, target_speed = 1.2, offset_std = 0;
-    int episodes = 1, threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+    int episodes = 1, threads = study::hardware_threads();
     for (int i = 1; i < argc; ++i) {
       const std::string k = argv[i];
       auto value = [&]() -> std::string {

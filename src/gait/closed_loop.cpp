@@ -98,8 +98,7 @@ void compute_controller_input(const model::ModelSpec& spec, const SensorMap& map
 }
 
 control::ControllerSpec make_controller(const sim::Model& model) {
-  std::vector<std::string> names;
-  for (const model::Muscle& m : model.spec().muscles) names.push_back(m.name);
+  const std::vector<std::string> names = model::muscle_names(model.spec());
   EXO_DEMAND(static_cast<int>(names.size()) == model.num_muscles(), "sim muscles = spec muscles");
   control::ControllerSpec spec = control::make_gh2010v12_spec(names);
   spec.control_step = model.options().control_step;
@@ -127,8 +126,7 @@ RolloutResult rollout(const sim::Model& model, const control::ControllerSpec& co
                       const control::ReflexGains& gains, const model::InitialState& init,
                       const RolloutOptions& options) {
   EXO_DEMAND(options.duration >= 0 && options.record_every >= 1, "rollout options");
-  std::vector<std::string> names;
-  for (const model::Muscle& m : model.spec().muscles) names.push_back(m.name);
+  const std::vector<std::string> names = model::muscle_names(model.spec());
   const long n_steps = std::lround(options.duration / controller.control_step);
 
   RolloutResult res;

@@ -470,6 +470,12 @@ const InitialState* find_initial_state(const ModelSpec& spec, std::string_view n
   return nullptr;
 }
 
+std::vector<std::string> muscle_names(const ModelSpec& spec) {
+  std::vector<std::string> n;
+  for (const Muscle& m : spec.muscles) n.push_back(m.name);
+  return n;
+}
+
 double total_mass(const ModelSpec& spec) {
   double m = 0;
   for (const Body& b : spec.bodies) m += b.mass;

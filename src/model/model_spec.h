@@ -211,6 +211,8 @@ int find_coordinate_index(const ModelSpec& spec, std::string_view name);
 const InitialState* find_initial_state(const ModelSpec& spec, std::string_view name);
 /// Total mass of all bodies [kg] (H0914v3: 74.5314).
 double total_mass(const ModelSpec& spec);
+/// The muscle names in model (actuator) order.
+std::vector<std::string> muscle_names(const ModelSpec& spec);
 
 /// Whether a muscle-selection key names `muscle`: the exact name ("hamstrings_r"), the name without
 /// its side suffix ("hamstrings" → both sides) or "all".

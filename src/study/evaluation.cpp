@@ -35,7 +35,7 @@ Rollout run_rollout(const Subject& subject, const env::ExoEnvOptions& o, std::ui
                     const rl::SnapshotPolicy* policy) {
   env::ExoEnv e(*subject.model, subject.controller, subject.gains, subject.init, o);
   Rollout r;
-  gait::Recorder recorder(muscle_names(subject.spec));
+  gait::Recorder recorder(model::muscle_names(subject.spec));
   std::vector<double> obs = e.reset(seed);
   e.walker().record(recorder);
   Eigen::MatrixXd x(sim::kNumObs, 1), a(sim::kNumExo, 1);

@@ -76,10 +76,4 @@ std::unique_ptr<Subject> load_subject(const Node& root, const std::string& base_
   return s;
 }
 
-std::vector<std::string> muscle_names(const model::ModelSpec& spec) {
-  std::vector<std::string> n;
-  for (const model::Muscle& m : spec.muscles) n.push_back(m.name);
-  return n;
-}
-
 }  // namespace exo::study

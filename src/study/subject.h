@@ -67,7 +67,4 @@ std::unique_ptr<Subject> load_subject(const Node& root, const std::string& base_
 std::unique_ptr<Subject> load_subject(const Node& root, const std::string& base_dir, const std::string& subject,
                                       const std::string& gains_file, const sim::SimOptions& sim_options);
 
-/// The muscle names of a model, in actuator order.
-std::vector<std::string> muscle_names(const model::ModelSpec& spec);
-
 }  // namespace exo::study

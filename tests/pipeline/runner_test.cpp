@@ -52,6 +52,32 @@ class Runner : public ::testing::Test {
     write(y);
     return y;
   }
+  /* `run` in the background (output discarded); returns its pid once stage b has staged a temp output, or -1 (the
+     child killed) when it never does within 10 s */
+  pid_t start_run_until_b_stages() {
+    const pid_t child = ::fork();
+    if (child < 0) return -1;
+    if (child == 0) {
+      const int devnull = ::open("/dev/null", O_WRONLY);
+      ::dup2(devnull, 1);
+      ::dup2(devnull, 2);
+      ::execl("/bin/sh", "sh", "-c", cmd("run").c_str(), nullptr);
+      _exit(127);
+    }
+    const auto b_dir = dir_.path() / "data/runs/paper/b";
+    for (int i = 0; i < 500; ++i) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+      for (const auto& e : std::filesystem::directory_iterator(b_dir))
+        if (e.path().filename().string().rfind(".tmp-", 0) == 0) return child;
+    }
+    ::kill(child, SIGKILL);
+    ::waitpid(child, nullptr, 0);
+    return -1;
+  }
+  void expect_no_temp_files() const {
+    for (const auto& e : std::filesystem::recursive_directory_iterator(dir_.path() / "data"))
+      EXPECT_NE(e.path().filename().string().rfind(".tmp-", 0), 0u) << "temp file left: " << e.path();
+  }
   std::string cmd(const std::string& args) const {
     return "cd " + dir_.path().string() + " && exec " + exo::testing::bin("exo-pipeline") + " " + args +
            " --config pipeline.yaml";
@@ -217,25 +243,9 @@ TEST_P(RunnerSignal, MidStageStopsCleanlyAndTheNextRunResumes) {
   const int sig = GetParam();
   ASSERT_EQ(run().exit_code, 0);
   edit("b: {value: y}", "b: {value: y2, sleep_s: 60}");
-  const pid_t child = ::fork();
-  ASSERT_GE(child, 0);
-  if (child == 0) {
-    const int devnull = ::open("/dev/null", O_WRONLY);
-    ::dup2(devnull, 1);
-    ::dup2(devnull, 2);
-    ::execl("/bin/sh", "sh", "-c", cmd("run").c_str(), nullptr);
-    _exit(127);
-  }
-  /* wait until stage b has staged its temp output, then stop the runner */
-  const auto b_dir = dir_.path() / "data/runs/paper/b";
-  bool staged = false;
-  for (int i = 0; i < 500 && !staged; ++i) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
-    for (const auto& e : std::filesystem::directory_iterator(b_dir)) {
-      staged |= e.path().filename().string().rfind(".tmp-", 0) == 0;
-    }
-  }
-  ASSERT_TRUE(staged);
+  /* stop the runner once stage b has staged its temp output */
+  const pid_t child = start_run_until_b_stages();
+  ASSERT_GT(child, 0);
   const auto t0 = std::chrono::steady_clock::now();
   ::kill(child, sig);
   int status = 0;
@@ -244,9 +254,7 @@ TEST_P(RunnerSignal, MidStageStopsCleanlyAndTheNextRunResumes) {
   ASSERT_TRUE(WIFEXITED(status));
   EXPECT_EQ(WEXITSTATUS(status), 128 + (sig == SIGHUP ? SIGTERM : sig));  // SIGHUP stops like SIGTERM
   EXPECT_LT(stop_s, 5.0);
-  for (const auto& e : std::filesystem::recursive_directory_iterator(dir_.path() / "data")) {
-    EXPECT_NE(e.path().filename().string().rfind(".tmp-", 0), 0u) << "temp file left: " << e.path();
-  }
+  expect_no_temp_files();
   /* b's previous outputs are intact and the next run resumes at b */
   EXPECT_TRUE(io::file_exists(out_file("b", "b.txt")));
   edit("sleep_s: 60", "sleep_s: 0");
@@ -280,24 +288,8 @@ int processes_mentioning(const std::string& needle) {
 TEST_F(Runner, AStageDoesNotOutliveAKilledRunner) {
   ASSERT_EQ(run().exit_code, 0);
   edit("b: {value: y}", "b: {value: y2, sleep_s: 60}");
-  const pid_t child = ::fork();
-  ASSERT_GE(child, 0);
-  if (child == 0) {
-    const int devnull = ::open("/dev/null", O_WRONLY);
-    ::dup2(devnull, 1);
-    ::dup2(devnull, 2);
-    ::execl("/bin/sh", "sh", "-c", cmd("run").c_str(), nullptr);  // cmd() execs: the SIGKILL hits the runner
-    _exit(127);
-  }
-  const auto b_dir = dir_.path() / "data/runs/paper/b";
-  bool staged = false;
-  for (int i = 0; i < 500 && !staged; ++i) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
-    for (const auto& e : std::filesystem::directory_iterator(b_dir)) {
-      staged |= e.path().filename().string().rfind(".tmp-", 0) == 0;
-    }
-  }
-  ASSERT_TRUE(staged);
+  const pid_t child = start_run_until_b_stages();  // cmd() execs: the SIGKILL hits the runner
+  ASSERT_GT(child, 0);
   ASSERT_GE(processes_mentioning(dir_.path().string()), 1);
   ::kill(child, SIGKILL);
   ::waitpid(child, nullptr, 0);
@@ -307,9 +299,7 @@ TEST_F(Runner, AStageDoesNotOutliveAKilledRunner) {
     left = processes_mentioning(dir_.path().string());
   }
   EXPECT_EQ(left, 0) << "the stage outlived its runner";
-  for (const auto& e : std::filesystem::recursive_directory_iterator(dir_.path() / "data")) {
-    EXPECT_NE(e.path().filename().string().rfind(".tmp-", 0), 0u) << "temp file left: " << e.path();
-  }
+  expect_no_temp_files();
   EXPECT_EQ(io::read_file(out_file("b", "b.txt")).find("y2"), std::string::npos) << "the orphan published";
 }
 
