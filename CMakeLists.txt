@@ -118,7 +118,7 @@ endfunction()
 
 # exo_add_stage(<name> SOURCE file LIBS ...): the stage executable bin/exo-<name>.
 function(exo_add_stage name)
-  cmake_parse_arguments(A "" "SOURCE" "LIBS" ${ARGN})
+  cmake_parse_arguments(A "TOOL" "SOURCE" "LIBS" ${ARGN})
   exo_sources_present(ok ${A_SOURCE})
   foreach(lib ${A_LIBS})
     if(lib MATCHES "^exo_" AND NOT TARGET ${lib})
@@ -131,6 +131,20 @@ function(exo_add_stage name)
   add_executable(exo-${name} ${A_SOURCE})
   target_compile_options(exo-${name} PRIVATE ${EXO_WARNINGS})
   target_link_libraries(exo-${name} PRIVATE ${A_LIBS})
+  if(NOT A_TOOL AND NOT name STREQUAL "pipeline")
+    exo_register_stage_executable(exo-${name})
+  endif()
+endfunction()
+
+# exo_add_tool(<name> SOURCE file LIBS ...): a stand-alone tool bin/exo-<name>, built as a stage is but not one.
+function(exo_add_tool name)
+  exo_add_stage(${name} TOOL ${ARGN})
+endfunction()
+
+# The stage executables a config's `cmd` may name: the build writes them to bin/exo-stages.list (one per line) and
+# the runner refuses any other file of bin/ (tools, tests, the runner itself).
+function(exo_register_stage_executable exe)
+  set_property(GLOBAL APPEND PROPERTY EXO_STAGE_EXECUTABLES ${exe})
 endfunction()
 
 include(CTest)
@@ -178,3 +192,8 @@ add_subdirectory(stages)
 add_subdirectory(tools)
 add_subdirectory(tests)
 add_subdirectory(bench)
+
+get_property(_exo_stage_exes GLOBAL PROPERTY EXO_STAGE_EXECUTABLES)
+list(SORT _exo_stage_exes)
+list(JOIN _exo_stage_exes "\n" _exo_stage_list)
+file(GENERATE OUTPUT ${CMAKE_RUNTIME_OUTPUT_DIRECTORY}/exo-stages.list CONTENT "${_exo_stage_list}\n")

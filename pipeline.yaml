@@ -4,8 +4,9 @@
 seed: 20240607
 default_profile: paper
 
-# Stages in run order: cmd (an executable in build/bin), config (sections it reads), inputs ("<stage>/<file>"
-# or a committed file), outputs (written into data/runs/<profile>/<stage>/).
+# Stages in run order: cmd (one of the stage executables the build lists in build/bin/exo-stages.list), config
+# (sections it reads), inputs ("<stage>/<file>" or a committed file), outputs (written into
+# data/runs/<profile>/<stage>/).
 stages:
   tune_healthy:
     cmd: exo-tune

@@ -10,6 +10,7 @@
 #include "core/error.h"
 #include "io/yaml.h"
 #include "pipeline/runner.h"
+#include "pipeline/state.h"
 #include "pipeline/study.h"
 #include "pipeline/schema.h"
 #include "pipeline/stage.h"
@@ -54,7 +55,6 @@ int main(int argc, char** argv) {
       else if (a == "--set") opts.load.sets.push_back(value());
       else if (a == "--runs-dir") opts.load.runs_root = value();
       else if (a == "--reports-dir") opts.load.reports_root = value();
-      else if (a == "--bin-dir") opts.bin_dir = value();
       else if (a == "--only" && cmd == "run") opts.only.push_back(value());
       else if (a == "--force" && cmd == "run") opts.force.push_back(value());
       else if (a == "--from" && (cmd == "run" || cmd == "status")) opts.from = value();
@@ -69,6 +69,7 @@ int main(int argc, char** argv) {
     }
     const PipelineConfig cfg = load_pipeline_config(opts.load);
     if (cmd == "validate") {
+      for (const StageSpec& s : cfg.stages) stage_executable(cfg, s, executable_dir());
       std::printf("%s: valid (profile %s, %zu stages)\n", cfg.file.c_str(), cfg.profile.c_str(), cfg.stages.size());
       return kExitOk;
     }

@@ -121,7 +121,6 @@ Selection select(const PipelineConfig& cfg, const RunOptions& o) {
   return sel;
 }
 
-std::string bin_dir_of(const RunOptions& o) { return o.bin_dir.empty() ? executable_dir() : o.bin_dir; }
 
 std::vector<std::string> stage_args(const PipelineConfig& cfg, const StageSpec& s, const RunOptions& o,
                                     const std::string& exe) {
@@ -247,7 +246,7 @@ int print_status(const PipelineConfig& cfg, const RunOptions& o) {
   const Selection sel = select(cfg, o);
   const LockFile lock = load_lock(lock_path(cfg));
   std::set<std::string> pending;
-  const std::string bin = bin_dir_of(o);
+  const std::string bin = executable_dir();
   std::fprintf(o.out, "profile %s, run folder %s\n", cfg.profile.c_str(), cfg.runs_dir.c_str());
   if (cfg.stages.empty()) std::fprintf(o.out, "  (pipeline.yaml declares no stages)\n");
   for (const StageSpec& s : cfg.stages) {
@@ -275,7 +274,7 @@ int run_pipeline(const PipelineConfig& cfg, const RunOptions& o) {
                  run_lock.path().c_str(), run_lock.holder().c_str());
     return kExitFailed;
   }
-  const std::string bin = bin_dir_of(o);
+  const std::string bin = executable_dir();
   LockFile lock = load_lock(lock_path(cfg));
   std::set<std::string> failed;
   int ran = 0, skipped = 0, failures = 0;

@@ -18,7 +18,6 @@ struct RunOptions {
   std::string until;               ///< stop after this stage, running only it and the stages it needs.
   bool dry_run = false;            ///< print what would run and why; run nothing.
   bool keep_going = false;         ///< after a failure, still run stages that do not depend on it.
-  std::string bin_dir;             ///< where the stage executables are (default: the runner's own folder).
   LoadOptions load;                ///< passed on to every stage (config file, profile, --set, runs dir).
   std::FILE* out = stdout;         ///< where the runner reports.
 };

@@ -247,7 +247,7 @@ void collect_input_files(const Node& node, const Rule& rule, std::vector<std::st
 
 static Rule stage_rule() {
   Rule r = Rule::map("one stage of the pipeline");
-  r.add("cmd", Rule::string("the stage executable in build/bin (exo-<stage>)"), true);
+  r.add("cmd", Rule::string("one of the stage executables the build lists in build/bin/exo-stages.list (exo-<stage>)"), true);
   r.add("desc", Rule::string("one line on what the stage does"));
   r.add("config", Rule::string_list("config sections or sub-paths the stage reads (hashed into its state)"));
   r.add("inputs",

@@ -1,8 +1,10 @@
 #include "pipeline/state.h"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <filesystem>
+#include <sstream>
 
 #include "io/atomic_file.h"
 #include "io/hash.h"
@@ -124,6 +126,32 @@ LockFile load_lock(const std::string& path) {
   return lock;
 }
 
+std::vector<std::string> stage_executables(const std::string& bin_dir) {
+  const std::string list = (fs::path(bin_dir) / kStageListFile).string();
+  if (!io::file_exists(list)) throw InputError(list, "not found: the build writes it beside exo-pipeline (is the project built?)");
+  std::vector<std::string> names;
+  std::istringstream in(io::read_file(list, 1 << 16));
+  for (std::string line; std::getline(in, line);)
+    if (!line.empty()) names.push_back(line);
+  return names;
+}
+
+std::string stage_executable(const PipelineConfig& config, const StageSpec& stage, const std::string& bin_dir) {
+  const SourceMark mark{config.file, stage.mark.line, stage.mark.col};
+  const std::vector<std::string> known = stage_executables(bin_dir);
+  if (std::find(known.begin(), known.end(), stage.cmd) == known.end()) {
+    std::string list;
+    for (const std::string& k : known) list += (list.empty() ? "" : ", ") + k;
+    throw InputError(mark, "stages." + stage.name + ".cmd",
+                     "\"" + stage.cmd.substr(0, 60) + "\" is not a stage executable of this build (" + list + ")");
+  }
+  const std::string exe = (fs::path(bin_dir) / stage.cmd).string();
+  if (!io::file_exists(exe)) {
+    throw InputError(mark, "stages." + stage.name + ".cmd", "executable " + exe + " not found (is the project built?)");
+  }
+  return exe;
+}
+
 StageState compute_state(const PipelineConfig& config, const StageSpec& stage, const std::string& bin_dir) {
   StageState st;
   const Node sc = stage_config(config, stage);
@@ -138,11 +166,7 @@ StageState compute_state(const PipelineConfig& config, const StageSpec& stage, c
   for (const InputRef& in : resolve_inputs(config, stage)) {
     st.input_hashes[in.written] = io::file_exists(in.path) ? io::sha256_file(in.path) : "";
   }
-  const std::string exe = (fs::path(bin_dir) / stage.cmd).string();
-  if (!io::file_exists(exe)) {
-    throw InputError(SourceMark{config.file, stage.mark.line, stage.mark.col}, "stages." + stage.name + ".cmd",
-                     "executable " + exe + " not found (is the project built?)");
-  }
+  const std::string exe = stage_executable(config, stage, bin_dir);
   st.exe_hash = io::sha256_file(exe);
   std::string all = def + "\nexe=" + st.exe_hash + "\nconfig_values=" + canonical_json(sc) + "\ninput_hashes=";
   for (const auto& [k, v] : st.input_hashes) all += k + ":" + v + ",";

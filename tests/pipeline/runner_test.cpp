@@ -187,6 +187,33 @@ TEST_F(Runner, ByteIdenticalOutputsDoNotMakeLaterStagesStale) {
   EXPECT_EQ(started(r.output), (Set{"a", "b"})) << "b's output is unchanged, so c stays up to date";
 }
 
+/* `cmd` names only the stage executables the build lists: a test binary, a tool or the runner itself beside them in
+   bin/ is refused by validate and by run, at the stage's line:col; the undocumented --bin-dir is gone */
+TEST_F(Runner, CmdIsOneOfTheBuildsStageExecutables) {
+  const std::string list = io::read_file(exo::testing::bin("exo-stages.list"));
+  EXPECT_NE(list.find("exo-train\n"), std::string::npos) << list;
+  EXPECT_NE(list.find("exo-selftest\n"), std::string::npos) << list;
+  EXPECT_EQ(list.find("exo-pipeline"), std::string::npos) << list;
+  EXPECT_EQ(list.find("test_"), std::string::npos) << list;
+  for (const std::string exe : {"test_pipeline_config", "exo-pipeline", "exo-sim"}) {
+    ASSERT_TRUE(io::file_exists(exo::testing::bin(exe))) << exe << " exists in bin/, so only the list refuses it";
+    write(kPipeline);
+    edit("d: {cmd: exo-selftest", "d: {cmd: " + exe);
+    for (const char* verb : {"validate", "run"}) {
+      const auto r = exo::testing::run_command(cmd(verb));
+      EXPECT_EQ(r.exit_code, 2) << verb << " " << exe << ": " << r.output;
+      EXPECT_NE(r.output.find("pipeline.yaml:7:"), std::string::npos) << r.output;
+      EXPECT_NE(r.output.find("stages.d.cmd"), std::string::npos) << r.output;
+      EXPECT_NE(r.output.find("is not a stage executable of this build"), std::string::npos) << r.output;
+    }
+    EXPECT_FALSE(std::filesystem::exists(dir_.path() / "data/runs/paper/d")) << exe << " must not have run";
+  }
+  write(kPipeline);
+  const auto r = exo::testing::run_command(cmd("run --bin-dir /tmp"));
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("unknown option \"--bin-dir\""), std::string::npos) << r.output;
+}
+
 TEST_F(Runner, SelectionFlags) {
   ASSERT_EQ(run("--until b").exit_code, 0);
   EXPECT_TRUE(io::file_exists(out_file("b", "b.txt")));
