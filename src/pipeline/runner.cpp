@@ -17,6 +17,7 @@
 #include "io/hash.h"
 #include "io/provenance.h"
 #include "io/yaml.h"
+#include "pipeline/folder_lock.h"
 #include "pipeline/stage.h"
 #include "pipeline/state.h"
 
@@ -31,45 +32,6 @@ std::string executable_dir() {
 }
 
 namespace {
-
-/* One run per run folder: an flock on <runs_dir>/.run.lock holding the owner's pid. The kernel releases it when
-   the process dies, so a crash never leaves a stale lock. */
-class RunLock {
- public:
-  explicit RunLock(const std::string& dir) : path_((fs::path(dir) / ".run.lock").string()) {
-    io::make_dirs(dir);
-    fd_ = ::open(path_.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
-    if (fd_ < 0) throw InputError(path_, std::string("cannot open lock file (") + std::strerror(errno) + ")");
-    if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
-      char buf[64] = {0};
-      const ssize_t n = ::pread(fd_, buf, sizeof buf - 1, 0);
-      holder_ = n > 0 ? std::string(buf, static_cast<std::size_t>(n)) : "unknown";
-      while (!holder_.empty() && (holder_.back() == '\n' || holder_.back() == ' ')) holder_.pop_back();
-      ::close(fd_);
-      fd_ = -1;
-      return;
-    }
-    const std::string pid = std::to_string(::getpid()) + "\n";
-    if (::ftruncate(fd_, 0) != 0 || ::pwrite(fd_, pid.data(), pid.size(), 0) < 0) {
-      /* the lock itself is held; the pid text is only for messages */
-    }
-  }
-  ~RunLock() {
-    if (fd_ >= 0) {
-      if (::ftruncate(fd_, 0) != 0) {
-      }
-      ::close(fd_);
-    }
-  }
-  bool held() const { return fd_ >= 0; }
-  const std::string& holder() const { return holder_; }
-  const std::string& path() const { return path_; }
-
- private:
-  std::string path_;
-  int fd_ = -1;
-  std::string holder_;
-};
 
 struct Selection {
   std::set<std::string> selected;
@@ -268,7 +230,7 @@ int run_pipeline(const PipelineConfig& cfg, const RunOptions& o) {
   if (o.dry_run) return print_status(cfg, o);
   const Selection sel = select(cfg, o);
   install_stop_handlers();
-  RunLock run_lock(cfg.runs_dir);
+  FolderLock run_lock(cfg.runs_dir, kRunLockFile);
   if (!run_lock.held()) {
     std::fprintf(stderr, "exo-pipeline: another run holds %s (pid %s); wait for it or stop it\n",
                  run_lock.path().c_str(), run_lock.holder().c_str());
@@ -304,13 +266,24 @@ int run_pipeline(const PipelineConfig& cfg, const RunOptions& o) {
     std::fprintf(o.out, "%s: running (%s)\n", tag.c_str(), forced && f.up_to_date ? "forced" : f.reason.c_str());
     std::fflush(o.out);
     const std::string dir = stage_dir(cfg, s.name);
-    io::make_dirs(dir);
-    io::remove_temp_files(dir);
+    {
+      /* a stage someone runs by hand in this folder keeps it: neither its temp files nor its outputs are touched */
+      const FolderLock probe(dir, kStageLockFile);
+      if (!probe.held()) {
+        std::fprintf(o.out, "%s: not run: %s is held by pid %s (the stage run by hand?); wait for it or stop it\n",
+                     tag.c_str(), probe.path().c_str(), probe.holder().c_str());
+        failed.insert(s.name);
+        ++failures;
+        if (!o.keep_going) return kExitFailed;
+        continue;
+      }
+      io::remove_temp_files(dir);
+    }
     int stopped_by = 0;
     const auto t0 = std::chrono::steady_clock::now();
     const int rc = run_child(stage_args(cfg, s, o, (fs::path(bin) / s.cmd).string()), cfg.base_dir, &stopped_by);
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    io::remove_temp_files(dir);
+    if (const FolderLock after(dir, kStageLockFile); after.held()) io::remove_temp_files(dir);
     if (stopped_by != 0 || stop_signal() != 0) {
       const int sig = stopped_by ? stopped_by : stop_signal();
       std::fprintf(o.out, "%s: interrupted by signal %d after %.1f s; the next run resumes here\n", tag.c_str(), sig,

@@ -10,6 +10,7 @@
 #include "io/atomic_file.h"
 #include "io/hash.h"
 #include "io/yaml.h"
+#include "pipeline/folder_lock.h"
 #include "pipeline/state.h"
 
 namespace exo::pipeline {
@@ -200,6 +201,13 @@ int run_stage_main(int argc, char** argv, const std::function<void(StageContext&
     }
     const StageSpec chosen = *spec;
     StageContext ctx(std::move(cfg), chosen);
+    const FolderLock folder_lock(ctx.dir(), kStageLockFile);
+    if (!folder_lock.held()) {
+      std::fprintf(stderr, "%s: stage %s: %s is held by pid %s (the same stage, by hand or by a pipeline run); wait "
+                           "for it or stop it\n",
+                   exe.c_str(), chosen.name.c_str(), folder_lock.path().c_str(), folder_lock.holder().c_str());
+      return kExitFailed;
+    }
     io::remove_temp_files(ctx.dir());
     const auto t0 = std::chrono::steady_clock::now();
     body(ctx);

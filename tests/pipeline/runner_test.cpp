@@ -330,6 +330,44 @@ TEST_F(Runner, AStageDoesNotOutliveAKilledRunner) {
   EXPECT_EQ(io::read_file(out_file("b", "b.txt")).find("y2"), std::string::npos) << "the orphan published";
 }
 
+/* A stage run by hand holds its stage folder (.stage.lock): a second copy of it, by hand or from a pipeline run,
+   refuses to start instead of removing the first one's temp files and publishing over it. */
+TEST_F(Runner, AStageRunByHandHoldsItsFolder) {
+  ASSERT_EQ(run().exit_code, 0);
+  edit("b: {value: y}", "b: {value: y2, sleep_s: 3}");
+  const std::string by_hand = "cd " + dir_.path().string() + " && exec " + exo::testing::bin("exo-selftest") +
+                              " --config pipeline.yaml --stage b";
+  const pid_t first = ::fork();
+  ASSERT_GE(first, 0);
+  if (first == 0) {
+    const int devnull = ::open("/dev/null", O_WRONLY);
+    ::dup2(devnull, 1);
+    ::dup2(devnull, 2);
+    ::execl("/bin/sh", "sh", "-c", by_hand.c_str(), nullptr);
+    _exit(127);
+  }
+  std::string temp;
+  for (int i = 0; i < 500 && temp.empty(); ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    for (const auto& e : std::filesystem::directory_iterator(dir_.path() / "data/runs/paper/b"))
+      if (e.path().filename().string().rfind(".tmp-", 0) == 0) temp = e.path().string();
+  }
+  ASSERT_FALSE(temp.empty()) << "the hand-run stage never staged its output";
+  auto r = exo::testing::run_command(by_hand);
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_NE(r.output.find("stage b: "), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find(".stage.lock is held by pid " + std::to_string(first)), std::string::npos) << r.output;
+  r = run("--force b");
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_NE(r.output.find("b: not run: "), std::string::npos) << r.output;
+  EXPECT_TRUE(io::file_exists(temp)) << "the runner removed the running stage's temp file";
+  int status = 0;
+  ASSERT_EQ(::waitpid(first, &status, 0), first);
+  EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << status;
+  EXPECT_NE(io::read_file(out_file("b", "b.txt")).find("y2"), std::string::npos) << "the first run published";
+  expect_no_temp_files();
+}
+
 /* A lock file that does not parse is a loud error naming it, never a silent "nothing has run". */
 TEST_F(Runner, ADamagedLockIsALoudError) {
   ASSERT_EQ(run().exit_code, 0);

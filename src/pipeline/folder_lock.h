@@ -1,0 +1,36 @@
+// One process at a time in a folder: an flock on <dir>/<file> holding the owner's pid. The kernel releases it when
+// the process dies, so a crash never leaves a stale lock. The runner holds ".run.lock" in the run folder for a
+// whole run; every stage, whether the runner started it or a user ran it by hand, holds ".stage.lock" in its stage
+// folder while it works there.
+#pragma once
+
+#include <string>
+
+namespace exo::pipeline {
+
+/// The lock file a stage holds in its own folder.
+inline constexpr const char* kStageLockFile = ".stage.lock";
+/// The lock file the runner holds in the run folder.
+inline constexpr const char* kRunLockFile = ".run.lock";
+
+/// Tries once (never waits) to take the lock `file` in `dir` (created); held() tells whether it did.
+class FolderLock {
+ public:
+  /// Throws InputError naming the lock file when it cannot be opened.
+  FolderLock(const std::string& dir, const std::string& file);
+  ~FolderLock();
+  FolderLock(const FolderLock&) = delete;
+  FolderLock& operator=(const FolderLock&) = delete;
+
+  bool held() const { return fd_ >= 0; }
+  /// When not held: the pid the holder wrote ("unknown" if none).
+  const std::string& holder() const { return holder_; }
+  const std::string& path() const { return path_; }
+
+ private:
+  std::string path_;
+  int fd_ = -1;
+  std::string holder_;
+};
+
+}  // namespace exo::pipeline
