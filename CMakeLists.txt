@@ -26,6 +26,7 @@ add_compile_options(-ffp-contract=off)
 
 find_package(Eigen3 3.4 CONFIG REQUIRED)
 find_package(yaml-cpp CONFIG REQUIRED)
+find_package(nlohmann_json 3.10 CONFIG REQUIRED)
 find_package(HDF5 REQUIRED COMPONENTS C CXX)
 find_package(OpenSSL REQUIRED COMPONENTS Crypto)
 find_package(Threads REQUIRED)

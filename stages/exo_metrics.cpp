@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "io/atomic_file.h"
+#include "io/json.h"
 #include "pipeline/stage.h"
 #include "study/comparison.h"
 #include "study/subject.h"
@@ -15,7 +16,7 @@ int main(int argc, char** argv) {
     const Node json = study::compare_rollouts(study::load_model(ctx.config().root, ctx.config().base_dir),
                                               ctx.input_named("rollouts.h5"), o, ctx.output("metrics.h5"),
                                               ctx.provenance(), ctx.stop_callback());
-    io::write_file_atomic(ctx.output("metrics.json"), to_json(json, 2) + "\n");
+    io::write_file_atomic(ctx.output("metrics.json"), io::to_json(json, 2) + "\n");
     /* the one-line summary: Table 1's corrected vs pathological */
     const std::string alignment = metrics::to_string(o.table_alignment);
     const Node* t = json.find_path("comparison." + alignment);

@@ -99,6 +99,8 @@ int main(int argc, char** argv) {
   } catch (const exo::InputError& e) {
     std::fprintf(stderr, "exo-pipeline: %s\n", e.what());
     return kExitInputError;
+  } catch (const exo::WriteError& e) {
+    return report_write_error("exo-pipeline", e);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "exo-pipeline: failed: %s\n", e.what());
     return kExitFailed;

@@ -8,6 +8,7 @@
 #include "io/atomic_file.h"
 #include "io/encoding.h"
 #include "io/hdf5.h"
+#include "io/json.h"
 #include "io/yaml.h"
 #include "pipeline/runner.h"
 #include "pipeline/stage.h"
@@ -40,14 +41,17 @@ int main(int argc, char** argv) {
       const std::string name = fs::path(written).filename().string();
       if (name == "metrics.json") {
         metrics_json = io::read_file(path);
-        in.metrics = io::parse_yaml(metrics_json, path);
+        in.metrics = io::parse_json(metrics_json, path);
+        report::check_metrics(in.metrics);
       } else if (name.size() > 4 && (name.substr(name.size() - 4) == ".png" || name.substr(name.size() - 4) == ".svg")) {
         report::Figure f;
         f.name = fs::path(name).stem().string();
         f.mime = name.substr(name.size() - 4) == ".png" ? "image/png" : "image/svg+xml";
         f.bytes = io::read_file(path);
-        f.source = name;
         f.caption = report::figure_caption(name);
+        f.source = path;
+        report::check_figure(f);
+        f.source = name;
         in.figures.push_back(f);
       }
     }

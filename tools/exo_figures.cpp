@@ -21,6 +21,7 @@
 
 #include "core/cli.h"
 #include "core/error.h"
+#include "io/json.h"
 #include "io/trajectory.h"
 #include "io/yaml.h"
 #include "model/model_spec.h"
@@ -88,7 +89,7 @@ int run(int argc, char** argv) {
   fo.log_path = log_path;
   fo.skip_initial = skip_initial;
   fo.frames = frames;
-  std::printf("%s\n", exo::to_json(exo::study::make_figures(spec, std::move(conditions), fo), 2).c_str());
+  std::printf("%s\n", exo::io::to_json(exo::study::make_figures(spec, std::move(conditions), fo), 2).c_str());
   return 0;
 }
 

@@ -14,6 +14,7 @@
 #include "core/error.h"
 #include "core/node.h"
 #include "io/atomic_file.h"
+#include "io/json.h"
 #include "io/yaml.h"
 #include "model/kinematics.h"
 #include "model/model_spec.h"
@@ -112,7 +113,7 @@ int run(int argc, char** argv) {
   summary.set("out", exo::string_node(out));
   summary.set("width", exo::number_node(img.width));
   summary.set("height", exo::number_node(img.height));
-  std::printf("%s\n", exo::to_json(summary, 2).c_str());
+  std::printf("%s\n", exo::io::to_json(summary, 2).c_str());
   return 0;
 }
 

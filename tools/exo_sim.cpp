@@ -18,9 +18,9 @@
 #include <string>
 #include <vector>
 
-#include "core/cli.h"
 #include "control/gh2010.h"
 #include "control/parameters.h"
+#include "core/cli.h"
 #include "core/error.h"
 #include "core/node.h"
 #include "gait/closed_loop.h"
@@ -29,6 +29,7 @@
 #include "io/atomic_file.h"
 #include "io/hash.h"
 #include "io/hdf5.h"
+#include "io/json.h"
 #include "io/provenance.h"
 #include "io/sto.h"
 #include "io/trajectory.h"
@@ -187,7 +188,7 @@ int print_geometry(const exo::model::ModelSpec& spec, const Args& a) {
     muscles.push_back(m);
   }
   out.set("muscles", muscles);
-  std::printf("%s\n", exo::to_json(out, 2).c_str());
+  std::printf("%s\n", exo::io::to_json(out, 2).c_str());
   return 0;
 }
 
@@ -294,7 +295,7 @@ int simulate(const exo::model::ModelSpec& spec, const Args& a, const std::string
   config.set("accuracy", number_node(a.sim.accuracy));
   config.set("fixed_step", number_node(a.sim.fixed_step));
   config.set("control_step", number_node(a.sim.control_step));
-  const std::string config_json = exo::to_json(config);
+  const std::string config_json = exo::io::to_json(config);
   if (!a.out.empty()) {
     exo::io::H5Writer w(a.out);
     exo::io::Provenance p;
@@ -347,7 +348,7 @@ int simulate(const exo::model::ModelSpec& spec, const Args& a, const std::string
   out.set("final_state", final_state);
   if (!a.out.empty()) out.set("out", string_node(a.out));
   if (!a.sto.empty()) out.set("sto", string_node(a.sto));
-  std::printf("%s\n", exo::to_json(out, 2).c_str());
+  std::printf("%s\n", exo::io::to_json(out, 2).c_str());
   return st == exo::sim::SimStatus::kOk || fell ? 0 : 1;
 }
 

@@ -19,6 +19,7 @@
 #include "gait/closed_loop.h"
 #include "gait/measures.h"
 #include "gait/walker.h"
+#include "io/json.h"
 #include "metrics/gait.h"
 #include "pipeline/config.h"
 #include "sim/sim.h"
@@ -248,7 +249,7 @@ int main(int argc, char** argv) {
     }
     out.set("per_episode", list);
     out.set("wall_s", num(wall));
-    std::printf("%s\n", to_json(out, 2).c_str());
+    std::printf("%s\n", io::to_json(out, 2).c_str());
     return 0;
   } catch (const InputError& e) {
     std::fprintf(stderr, "exo-walk: %s\n%s", e.what(), kUsage);

@@ -38,4 +38,7 @@ void demand_failed(const char* cond, const char* file, int line, const std::stri
   std::abort();
 }
 
+WriteError::WriteError(std::string_view path, std::string_view what, bool disk_full)
+    : std::runtime_error(std::string(path) + ": " + std::string(what)), disk_full_(disk_full) {}
+
 }  // namespace exo

@@ -35,6 +35,18 @@ class InputError : public std::runtime_error {
   std::string key_;
 };
 
+/// An output could not be written: "<path>: <what>". disk_full() when the cause was a full file system (ENOSPC,
+/// EDQUOT, EFBIG, or no space left where the file goes); stage mains exit 3 for it, 1 otherwise. Never an
+/// InputError: nothing in the config or the inputs is wrong.
+class WriteError : public std::runtime_error {
+ public:
+  WriteError(std::string_view path, std::string_view what, bool disk_full);
+  bool disk_full() const { return disk_full_; }
+
+ private:
+  bool disk_full_;
+};
+
 /// Thrown when a cooperative stop was requested (SIGINT/SIGTERM in a stage): long loops check a stop flag and
 /// throw it; pipeline::run_stage_main turns it into exit 130/143.
 class StopRequested : public std::runtime_error {

@@ -294,58 +294,6 @@ std::string json_quote(std::string_view s) {
   return out;
 }
 
-static void emit_json(const Node& n, int indent, int depth, std::string& out) {
-  const auto newline = [&](int d) {
-    if (indent < 0) return;
-    out += '\n';
-    out.append(static_cast<std::size_t>(indent * d), ' ');
-  };
-  switch (n.kind()) {
-    case Node::Kind::kNull: out += "null"; break;
-    case Node::Kind::kScalar: {
-      double v;
-      if (!n.quoted() && (n.is_bool())) {
-        out += n.as_bool() ? "true" : "false";
-      } else if (!n.quoted() && n.is_number() && (v = n.as_double(), std::isfinite(v))) {
-        out += n.text();
-      } else {
-        out += json_quote(n.text());
-      }
-      break;
-    }
-    case Node::Kind::kSequence: {
-      out += '[';
-      for (std::size_t i = 0; i < n.items().size(); ++i) {
-        if (i) out += ',';
-        newline(depth + 1);
-        emit_json(n.items()[i], indent, depth + 1, out);
-      }
-      if (!n.items().empty()) newline(depth);
-      out += ']';
-      break;
-    }
-    case Node::Kind::kMap: {
-      out += '{';
-      for (std::size_t i = 0; i < n.entries().size(); ++i) {
-        if (i) out += ',';
-        newline(depth + 1);
-        out += json_quote(n.entries()[i].key);
-        out += indent < 0 ? ":" : ": ";
-        emit_json(n.entries()[i].value, indent, depth + 1, out);
-      }
-      if (!n.entries().empty()) newline(depth);
-      out += '}';
-      break;
-    }
-  }
-}
-
-std::string to_json(const Node& node, int indent) {
-  std::string out;
-  emit_json(node, indent, 0, out);
-  return out;
-}
-
 std::string join_path(std::string_view parent, std::string_view key) {
   if (parent.empty()) return std::string(key);
   std::string s(parent);

@@ -108,11 +108,7 @@ struct Node::Entry {
   Node value;
 };
 
-/// Canonical JSON of a tree (map order kept, numbers as written): the text that config hashes are taken over.
-/// `indent` < 0 gives one line.
-std::string to_json(const Node& node, int indent = -1);
-
-/// Generated-tree leaves (empty marks), for trees emitted with to_json: a number with 10 significant digits
+/// Generated-tree leaves (empty marks), for trees written as JSON (io::to_json): a number with 10 significant digits
 /// (null for NaN/inf), a quoted string, true/false.
 Node number_node(double v);
 Node string_node(const std::string& s);

@@ -1,6 +1,7 @@
 #include "io/atomic_file.h"
 
 #include <fcntl.h>
+#include <sys/statvfs.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -48,7 +49,7 @@ bool file_exists(const std::string& path) {
 void make_dirs(const std::string& path) {
   std::error_code ec;
   fs::create_directories(path, ec);
-  if (ec) throw InputError(path, "cannot create directory (" + ec.message() + ")");
+  if (ec) throw_write_error(path, "cannot create directory", ec.value());
 }
 
 std::string temp_path_for(const std::string& path) {
@@ -60,22 +61,31 @@ std::string temp_path_for(const std::string& path) {
       .string();
 }
 
+void throw_write_error(const std::string& path, const std::string& what, int err) {
+  bool full = err == ENOSPC || err == EDQUOT || err == EFBIG;
+  if (!full) {
+    const fs::path p(path);
+    struct statvfs fs_info {};
+    const std::string dir = p.has_parent_path() ? p.parent_path().string() : std::string(".");
+    if (::statvfs(dir.c_str(), &fs_info) == 0)
+      full = static_cast<double>(fs_info.f_bavail) * static_cast<double>(fs_info.f_frsize) < 1024.0 * 1024.0;
+  }
+  throw WriteError(path, err != 0 ? what + " (" + std::strerror(err) + ")" : what, full);
+}
+
 static void fsync_path(const std::string& path, int flags) {
   const int fd = ::open(path.c_str(), flags);
-  if (fd < 0) throw InputError(path, "cannot open for fsync (" + errno_text() + ")");
+  if (fd < 0) throw_write_error(path, "cannot open for fsync", errno);
   const int rc = ::fsync(fd);
   const int saved = errno;
   ::close(fd);
-  if (rc != 0) {
-    errno = saved;
-    throw InputError(path, "fsync failed (" + errno_text() + ")");
-  }
+  if (rc != 0) throw_write_error(path, "fsync failed", saved);
 }
 
 static void publish(const std::string& temp, const std::string& final_path) {
   fsync_path(temp, O_RDONLY);
   if (::rename(temp.c_str(), final_path.c_str()) != 0) {
-    throw InputError(final_path, "cannot rename " + temp + " into place (" + errno_text() + ")");
+    throw_write_error(final_path, "cannot rename " + temp + " into place", errno);
   }
   const fs::path p(final_path);
   fsync_path(p.has_parent_path() ? p.parent_path().string() : std::string("."), O_RDONLY | O_DIRECTORY);
@@ -85,19 +95,19 @@ void write_file_atomic(const std::string& path, std::string_view bytes) {
   TempFile tmp(path);
   {
     const int fd = ::open(tmp.temp().c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-    if (fd < 0) throw InputError(path, "cannot create " + tmp.temp() + " (" + errno_text() + ")");
+    if (fd < 0) throw_write_error(path, "cannot create " + tmp.temp(), errno);
     std::size_t done = 0;
     while (done < bytes.size()) {
       const ssize_t n = ::write(fd, bytes.data() + done, bytes.size() - done);
       if (n < 0) {
         if (errno == EINTR) continue;
-        const std::string why = errno_text();
+        const int saved = errno;
         ::close(fd);
-        throw InputError(path, "write failed (" + why + ")");
+        throw_write_error(path, "write failed", saved);
       }
       done += static_cast<std::size_t>(n);
     }
-    if (::close(fd) != 0) throw InputError(path, "close failed (" + errno_text() + ")");
+    if (::close(fd) != 0) throw_write_error(path, "close failed", errno);
   }
   tmp.commit();
 }

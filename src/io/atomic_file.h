@@ -22,8 +22,12 @@ bool file_exists(const std::string& path);
 void make_dirs(const std::string& path);
 
 /// Writes `bytes` to `path` atomically: a temp file in the same folder, fsync, rename over `path`, fsync of the
-/// folder. Either the old content or the new one is visible, never a mix. Throws InputError naming the file.
+/// folder. Either the old content or the new one is visible, never a mix. Throws WriteError naming the file.
 void write_file_atomic(const std::string& path, std::string_view bytes);
+
+/// Throws WriteError for `path`: "<what> (<strerror(err)>)", disk_full when `err` is ENOSPC, EDQUOT or EFBIG or
+/// the file system holding `path` has less than 1 MiB free (HDF5 does not always keep errno). err 0: no errno text.
+[[noreturn]] void throw_write_error(const std::string& path, const std::string& what, int err);
 
 /// The temporary name used while `path` is being written: "<dir>/.tmp-<name>.<pid>.<n>" (hidden, same folder).
 std::string temp_path_for(const std::string& path);
@@ -39,7 +43,7 @@ class TempFile {
 
   const std::string& temp() const { return temp_; }
   const std::string& final() const { return final_; }
-  /// fsyncs the temp file, renames it to the final path and fsyncs the folder. Throws InputError on failure.
+  /// fsyncs the temp file, renames it to the final path and fsyncs the folder. Throws WriteError on failure.
   void commit();
   /// Removes the temp file now (idempotent).
   void discard();

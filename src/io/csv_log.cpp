@@ -1,5 +1,6 @@
 #include "io/csv_log.h"
 
+#include <cerrno>
 #include <cmath>
 #include <sstream>
 
@@ -50,7 +51,7 @@ CsvLog::~CsvLog() {
 CsvLog CsvLog::create(const std::string& path, const std::vector<std::string>& columns) {
   write_file_atomic(path, header_line(columns));
   std::FILE* f = std::fopen(path.c_str(), "ab");
-  if (!f) throw InputError(path, "cannot open the log for appending");
+  if (!f) throw_write_error(path, "cannot open the log for appending", errno);
   return CsvLog(path, f, columns.size(), 0);
 }
 
@@ -69,7 +70,7 @@ CsvLog CsvLog::resume(const std::string& path, const std::vector<std::string>& c
   for (long i = 1; i <= keep_rows; ++i) kept += lines[i] + "\n";
   write_file_atomic(path, kept);
   std::FILE* f = std::fopen(path.c_str(), "ab");
-  if (!f) throw InputError(path, "cannot open the log for appending");
+  if (!f) throw_write_error(path, "cannot open the log for appending", errno);
   return CsvLog(path, f, columns.size(), keep_rows);
 }
 
@@ -87,7 +88,7 @@ void CsvLog::append(const std::vector<double>& values) {
   }
   line += "\n";
   if (std::fwrite(line.data(), 1, line.size(), file_) != line.size() || std::fflush(file_) != 0)
-    throw InputError(path_, "cannot append to the log");
+    throw_write_error(path_, "cannot append to the log", errno);
   ++rows_;
 }
 

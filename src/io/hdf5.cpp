@@ -3,6 +3,7 @@
 #include <H5Cpp.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <cmath>
 #include <optional>
 #include <stdexcept>
@@ -10,6 +11,7 @@
 #include "core/error.h"
 #include "core/node.h"
 #include "io/atomic_file.h"
+#include "io/json.h"
 
 namespace exo::io {
 
@@ -85,7 +87,7 @@ H5Writer::H5Writer(const std::string& path) : path_(path), impl_(std::make_uniqu
   try {
     impl_->file.emplace(impl_->temp.temp(), H5F_ACC_TRUNC);
   } catch (const H5::Exception& e) {
-    throw InputError(path, "cannot create HDF5 file " + impl_->temp.temp() + " (" + e.getDetailMsg() + ")");
+    throw_write_error(path, "cannot create HDF5 file " + impl_->temp.temp() + " (" + e.getDetailMsg() + ")", errno);
   }
 }
 
@@ -107,7 +109,7 @@ void H5Writer::create_group(const std::string& group) {
   try {
     impl_->ensure_group(group);
   } catch (const H5::Exception& e) {
-    throw InputError(path_, "cannot create group " + group + " (" + e.getDetailMsg() + ")");
+    throw_write_error(path_, "cannot create group " + group + " (" + e.getDetailMsg() + ")", errno);
   }
 }
 
@@ -134,7 +136,7 @@ static void write_dataset(H5Writer::Impl& impl, const std::string& file_path, co
       ds.createAttribute("columns", st, H5::DataSpace(1, &n)).write(st, ptrs.data());
     }
   } catch (const H5::Exception& e) {
-    throw InputError(file_path, "cannot write dataset " + path + " (" + e.getDetailMsg() + ")");
+    throw_write_error(file_path, "cannot write dataset " + path + " (" + e.getDetailMsg() + ")", errno);
   }
 }
 
@@ -168,7 +170,7 @@ void H5Writer::set_attribute(const std::string& object, const std::string& name,
     const H5::StrType st = utf8_type();
     obj->createAttribute(name, st, H5::DataSpace(H5S_SCALAR)).write(st, std::string(value));
   } catch (const H5::Exception& e) {
-    throw InputError(path_, "cannot write attribute " + object + "@" + name + " (" + e.getDetailMsg() + ")");
+    throw_write_error(path_, "cannot write attribute " + object + "@" + name + " (" + e.getDetailMsg() + ")", errno);
   }
 }
 
@@ -182,7 +184,7 @@ static void set_numeric_attribute(H5Writer::Impl& impl, const std::string& file_
     if (obj->attrExists(name)) obj->removeAttr(name);
     obj->createAttribute(name, type, H5::DataSpace(H5S_SCALAR)).write(type, &value);
   } catch (const H5::Exception& e) {
-    throw InputError(file_path, "cannot write attribute " + object + "@" + name + " (" + e.getDetailMsg() + ")");
+    throw_write_error(file_path, "cannot write attribute " + object + "@" + name + " (" + e.getDetailMsg() + ")", errno);
   }
 }
 
@@ -218,8 +220,9 @@ void H5Writer::commit() {
   } catch (const H5::Exception& e) {
     /* a failed flush or close (a full disk): the file is given up, never closed a second time by the destructor,
        and the temp file goes with the writer; an I/O failure, not an input error */
+    const int saved = errno;
     impl_->file.reset();
-    throw std::runtime_error(path_ + ": cannot write the HDF5 file (" + e.getDetailMsg() + ")");
+    throw_write_error(path_, "cannot write the HDF5 file (" + e.getDetailMsg() + ")", saved);
   }
   impl_->temp.commit();
 }

@@ -5,6 +5,7 @@
 
 #include "core/node.h"
 #include "io/hash.h"
+#include "io/json.h"
 
 #ifndef EXO_VERSION
 #define EXO_VERSION "unknown"

@@ -79,6 +79,48 @@ std::string first_component(const std::string& p) { return p.substr(0, p.find('/
 
 }  // namespace
 
+/* The input policy: every file a config names lies inside the config's folder or one of `input_dirs`, after
+   following symlinks (schema key input_dirs). */
+static void check_input_locations(const PipelineConfig& cfg) {
+  std::vector<fs::path> roots;
+  std::error_code ec;
+  roots.push_back(fs::weakly_canonical(cfg.base_dir, ec));
+  if (const Node* dirs = cfg.root.find("input_dirs")) {
+    for (const Node& d : dirs->items()) {
+      const fs::path p = fs::weakly_canonical(fs::path(cfg.base_dir) / d.text(), ec);
+      if (ec || !fs::is_directory(p, ec)) d.fail("no such folder: " + d.describe());
+      if (p == p.root_path()) d.fail("the file-system root cannot be an input folder");
+      roots.push_back(p);
+    }
+  }
+  const auto inside = [&](const std::string& written) {
+    std::error_code e;
+    const fs::path p = fs::weakly_canonical(fs::path(cfg.base_dir) / written, e);
+    if (e) return false;
+    for (const fs::path& r : roots) {
+      const auto [ri, pi] = std::mismatch(r.begin(), r.end(), p.begin(), p.end());
+      if (ri == r.end() && pi != p.end()) return true;
+    }
+    return false;
+  };
+  const std::string rule =
+      "outside the config's folder and input_dirs: a config reads only files there (copy the file in, or list its "
+      "folder under input_dirs)";
+  const Node& stages = cfg.root.at("stages");
+  for (const StageSpec& s : cfg.stages) {
+    const Node& sn = stages.at(s.name);
+    for (std::size_t i = 0; i < s.inputs.size(); ++i) {
+      const std::string producer = s.inputs[i].substr(0, s.inputs[i].find('/'));
+      if (cfg.find_stage(producer) != nullptr && s.inputs[i].size() > producer.size()) continue;
+      if (!inside(s.inputs[i])) sn.at("inputs").items()[i].fail(rule);
+    }
+  }
+  std::vector<const Node*> files;
+  collect_input_file_nodes(cfg.root, pipeline_schema(), files);
+  for (const Node* f : files)
+    if (!inside(f->text())) f->fail(rule);
+}
+
 PipelineConfig load_pipeline_config(const LoadOptions& options) {
   PipelineConfig cfg;
   cfg.file = options.config_file;
@@ -226,6 +268,7 @@ PipelineConfig load_pipeline_config(const LoadOptions& options) {
       options.reports_root.empty() ? fs::path(cfg.base_dir) / "reports" : fs::absolute(options.reports_root);
   cfg.runs_dir = (runs_root / cfg.profile).lexically_normal().string();
   cfg.reports_dir = (reports_root / cfg.profile).lexically_normal().string();
+  check_input_locations(cfg);
   return cfg;
 }
 

@@ -15,6 +15,7 @@
 
 #include "io/atomic_file.h"
 #include "io/hash.h"
+#include "io/json.h"
 #include "io/provenance.h"
 #include "io/yaml.h"
 #include "pipeline/folder_lock.h"
@@ -145,7 +146,7 @@ std::string read_summary_line(const std::string& dir) {
   const std::string p = (fs::path(dir) / "summary.json").string();
   if (!io::file_exists(p)) return {};
   try {
-    return io::load_yaml_file(p).get_string("summary", "");
+    return io::load_json_file(p).get_string("summary", "");
   } catch (const InputError&) {
     return {};
   }
@@ -294,6 +295,11 @@ int run_pipeline(const PipelineConfig& cfg, const RunOptions& o) {
       std::fprintf(o.out, "%s: FAILED (exit %d) after %.1f s\n", tag.c_str(), rc, wall);
       failed.insert(s.name);
       ++failures;
+      if (rc == kExitDiskFull) {
+        std::fprintf(o.out, "%s: the disk is full; stages already finished are kept, free space and run again\n",
+                     tag.c_str());
+        return kExitDiskFull;
+      }
       if (rc == kExitInputError && !o.keep_going) return kExitInputError;
       if (!o.keep_going) return kExitFailed;
       continue;

@@ -232,17 +232,23 @@ void validate_partial(const Node& node, const Rule& rule, const std::string& bas
   validate_rec(node, rule, base_dir, true);
 }
 
-void collect_input_files(const Node& node, const Rule& rule, std::vector<std::string>& out) {
+void collect_input_file_nodes(const Node& node, const Rule& rule, std::vector<const Node*>& out) {
   using T = Rule::Type;
   if (rule.type == T::kInputFile && node.is_scalar()) {
-    out.push_back(node.text());
+    out.push_back(&node);
   } else if (rule.type == T::kMap && node.is_map()) {
     for (const auto& e : node.entries()) {
-      if (const Rule* c = rule.child(e.key)) collect_input_files(e.value, *c, out);
+      if (const Rule* c = rule.child(e.key)) collect_input_file_nodes(e.value, *c, out);
     }
   } else if (rule.type == T::kMapOf && node.is_map()) {
-    for (const auto& e : node.entries()) collect_input_files(e.value, *rule.element, out);
+    for (const auto& e : node.entries()) collect_input_file_nodes(e.value, *rule.element, out);
   }
+}
+
+void collect_input_files(const Node& node, const Rule& rule, std::vector<std::string>& out) {
+  std::vector<const Node*> nodes;
+  collect_input_file_nodes(node, rule, nodes);
+  for (const Node* n : nodes) out.push_back(n->text());
 }
 
 static Rule stage_rule() {
@@ -280,6 +286,12 @@ static Rule make_pipeline_schema() {
                                  9.007199254740992e15),
            true);
   root.add("default_profile", Rule::string("the profile used when none is given (default: paper)"));
+  root.add("input_dirs",
+           Rule::string_list("folders, besides the config file's own, from which the config may read files (absolute "
+                             "or relative to the config's folder). Every file a config names (a committed stage "
+                             "input, model.file, controller.params, ...) must lie inside the config's folder or one "
+                             "of these, after following symlinks; anything else (/etc, /proc, a home folder) is "
+                             "refused at validation"));
   root.add("stages", Rule::map_of("the stage graph, in run order", stage_rule()), true);
   Rule sections = sections_rule();
   /* a profile overrides any section key; it is checked against the same rules, without required keys */

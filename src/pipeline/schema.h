@@ -58,6 +58,8 @@ void validate_partial(const Node& node, const Rule& rule, const std::string& bas
 
 /// Collects the values of every kInputFile key under `node` (paths as written).
 void collect_input_files(const Node& node, const Rule& rule, std::vector<std::string>& out);
+/// The same, as the nodes themselves (for messages at their line:col).
+void collect_input_file_nodes(const Node& node, const Rule& rule, std::vector<const Node*>& out);
 
 /// The schema of pipeline.yaml: seed, stages, profiles and every config section.
 const Rule& pipeline_schema();

@@ -9,6 +9,7 @@
 
 #include "io/atomic_file.h"
 #include "io/hash.h"
+#include "io/json.h"
 #include "io/yaml.h"
 #include "pipeline/folder_lock.h"
 #include "pipeline/state.h"
@@ -145,7 +146,7 @@ void StageContext::write_summary(double wall_s) const {
   s.set("figures", figures);
   s.set("provenance", io::provenance_node(provenance_));
   io::make_dirs(dir());
-  io::write_file_atomic((fs::path(dir()) / "summary.json").string(), to_json(s, 2) + "\n");
+  io::write_file_atomic((fs::path(dir()) / "summary.json").string(), io::to_json(s, 2) + "\n");
 }
 
 int run_stage_main(int argc, char** argv, const std::function<void(StageContext&)>& body) {
@@ -230,10 +231,22 @@ int run_stage_main(int argc, char** argv, const std::function<void(StageContext&
   } catch (const InputError& e) {
     std::fprintf(stderr, "%s: %s\n", exe.c_str(), e.what());
     return kExitInputError;
+  } catch (const WriteError& e) {
+    return report_write_error(exe, e);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "%s: failed: %s\n", exe.c_str(), e.what());
     return kExitFailed;
   }
+}
+
+int report_write_error(const std::string& program, const WriteError& e) {
+  if (e.disk_full()) {
+    std::fprintf(stderr, "%s: disk full: %s; nothing half-written was published: free space and run again\n",
+                 program.c_str(), e.what());
+    return kExitDiskFull;
+  }
+  std::fprintf(stderr, "%s: failed to write: %s\n", program.c_str(), e.what());
+  return kExitFailed;
 }
 
 }  // namespace exo::pipeline

@@ -23,7 +23,14 @@ namespace exo::pipeline {
 using StopRequested = exo::StopRequested;
 
 /// Exit codes shared by the runner and every stage.
-enum ExitCode : int { kExitOk = 0, kExitFailed = 1, kExitInputError = 2, kExitSigint = 130, kExitSigterm = 143 };
+enum ExitCode : int {
+  kExitOk = 0,
+  kExitFailed = 1,
+  kExitInputError = 2,
+  kExitDiskFull = 3,  ///< an output could not be written because its file system is full (WriteError::disk_full).
+  kExitSigint = 130,
+  kExitSigterm = 143,
+};
 
 /// What a running stage sees: its resolved config, its files, its seed and a stop flag.
 class StageContext {
@@ -83,10 +90,15 @@ class StageContext {
 };
 
 /// Parses `--config FILE --profile P --stage NAME --runs-dir DIR --set k=v ...`, loads the config, runs `body`
-/// and maps the outcome to an exit code: 0 ok (summary.json written), 2 InputError, 1 other failures (including a
+/// and maps the outcome to an exit code: 0 ok (summary.json written), 2 InputError, 3 a full disk (WriteError),
+/// 1 other failures (including a
 /// declared output the body did not write), 130/143 when stopped by SIGINT/SIGTERM. Without --stage, the stage
 /// is the one whose cmd is this executable's name.
 int run_stage_main(int argc, char** argv, const std::function<void(StageContext&)>& body);
+
+/// Prints a WriteError for `program` and returns its exit code: kExitDiskFull when the disk was full, else
+/// kExitFailed.
+int report_write_error(const std::string& program, const WriteError& e);
 
 /// Installs SIGINT/SIGTERM handlers that set the stop flag read by stop_signal(); idempotent.
 void install_stop_handlers();

@@ -8,6 +8,7 @@
 
 #include "io/atomic_file.h"
 #include "io/hash.h"
+#include "io/json.h"
 #include "io/yaml.h"
 #include "pipeline/schema.h"
 
@@ -90,14 +91,14 @@ void save_lock(const std::string& path, const LockFile& lock) {
   }
   doc.set("stages", stages);
   io::make_dirs(fs::path(path).parent_path().string());
-  io::write_file_atomic(path, to_json(doc, 2) + "\n");
+  io::write_file_atomic(path, io::to_json(doc, 2) + "\n");
 }
 
 LockFile load_lock(const std::string& path) {
   LockFile lock;
   if (!io::file_exists(path)) return lock;
   try {
-    const Node doc = io::load_yaml_file(path);
+    const Node doc = io::load_json_file(path);
     const Node* stages = doc.find("stages");
     if (stages == nullptr || !stages->is_map()) return lock;
     for (const auto& e : stages->entries()) {

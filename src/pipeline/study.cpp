@@ -5,6 +5,7 @@
 
 #include "core/error.h"
 #include "io/atomic_file.h"
+#include "io/json.h"
 #include "io/yaml.h"
 #include "report/report.h"
 
@@ -112,12 +113,12 @@ void write_study_summary(const PipelineConfig& cfg, const Study& study, const Lo
   std::vector<report::StudyRun> runs;
   for (const StudyVariant& v : study.variants) {
     const PipelineConfig vc = load_variant(load, v);
-    runs.push_back({v.name, v.values, io::load_yaml_file(stage_dir(vc, "metrics") + "/metrics.json")});
+    runs.push_back({v.name, v.values, io::load_json_file(stage_dir(vc, "metrics") + "/metrics.json")});
   }
   const Node summary = report::summarise_study(runs, study.seed_key);
   const std::string title = "exorehab study \"" + cfg.profile + "\": " + std::to_string(runs.size()) + " runs";
   io::make_dirs(cfg.reports_dir);
-  io::write_file_atomic(cfg.reports_dir + "/study.json", to_json(summary, 2) + "\n");
+  io::write_file_atomic(cfg.reports_dir + "/study.json", io::to_json(summary, 2) + "\n");
   io::write_file_atomic(cfg.reports_dir + "/study.md", report::render_study_markdown(summary, title));
   io::write_file_atomic(cfg.reports_dir + "/index.html", report::render_study_html(summary, title));
 }

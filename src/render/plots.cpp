@@ -87,8 +87,11 @@ std::string write_figure(const FigureOptions& o, MakeScript make_script) {
   std::optional<io::TempFile> png, svg;
   if (!o.png_path.empty()) png.emplace(o.png_path);
   if (!o.svg_path.empty()) svg.emplace(o.svg_path);
-  std::string warnings = run_gnuplot(
-      make_script(png ? png->temp() : std::string(), svg ? svg->temp() : std::string()), o.gnuplot);
+  /* gnuplot's message file goes beside the figure, in the stage's folder, where the runner cleans up after a kill */
+  const std::filesystem::path first = std::filesystem::path(o.png_path.empty() ? o.svg_path : o.png_path);
+  std::string warnings =
+      run_gnuplot(make_script(png ? png->temp() : std::string(), svg ? svg->temp() : std::string()),
+                  first.has_parent_path() ? first.parent_path().string() : std::string("."), o.gnuplot);
   for (std::optional<io::TempFile>* t : {&png, &svg}) {
     if (!*t) continue;
     if (!io::file_exists((*t)->temp())) throw InputError((*t)->final(), "gnuplot wrote no output");
@@ -337,7 +340,7 @@ std::string write_training_curves(const Table& log, const std::string& x_column,
   });
 }
 
-std::string run_gnuplot(const std::string& script, const std::string& gnuplot) {
+std::string run_gnuplot(const std::string& script, const std::string& work_dir, const std::string& gnuplot) {
   /* Look the program up first: writing into the pipe of a shell that found nothing would raise
    * SIGPIPE. */
   bool found = false;
@@ -352,8 +355,8 @@ std::string run_gnuplot(const std::string& script, const std::string& gnuplot) {
   if (!found)
     throw InputError("gnuplot",
                      "cannot find the program \"" + gnuplot + "\" (install gnuplot-nox)");
-  /* gnuplot's messages go to a hidden temp file (never committed) instead of our stderr. */
-  io::TempFile err((std::filesystem::temp_directory_path() / "exo-gnuplot-stderr").string());
+  /* gnuplot's messages go to a hidden temp file in work_dir (never committed) instead of our stderr. */
+  io::TempFile err((std::filesystem::path(work_dir) / "exo-gnuplot-stderr").string());
   /* A gnuplot that dies early must not kill us with SIGPIPE: block it in this thread while writing,
      then drop a pending one. The thread's signal mask is restored afterwards. */
   sigset_t pipe_signal, old_mask;

@@ -86,11 +86,12 @@ std::string write_training_curves(const Table& log, const std::string& x_column,
                                   const std::vector<CurvePanel>& panels,
                                   const FigureOptions& options);
 
-/// Runs `script` through one gnuplot process (gnuplot-iostream) with its stderr captured. Returns
+/// Runs `script` through one gnuplot process (gnuplot-iostream) with its stderr captured in a hidden temp file in
+/// `work_dir` (the stage's folder, never the system temp folder: after a kill the runner removes it). Returns
 /// gnuplot's messages (warnings such as "empty y range", normally ""); throws InputError("gnuplot",
 /// <its messages>) when gnuplot exits with an error status (any error in the script) or cannot be
 /// started.
-std::string run_gnuplot(const std::string& script, const std::string& gnuplot = "gnuplot");
+std::string run_gnuplot(const std::string& script, const std::string& work_dir, const std::string& gnuplot = "gnuplot");
 
 /// `s` as a gnuplot single-quoted string literal ('...' with ' doubled).
 std::string gnuplot_quote(const std::string& s);

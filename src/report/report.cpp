@@ -334,6 +334,35 @@ std::string render_markdown(const ReportInputs& in) {
   return m;
 }
 
+void check_metrics(const Node& metrics) {
+  if (!metrics.is_map()) metrics.fail("expected exo-metrics' metrics (a map), got " + metrics.describe());
+  const Node& alignment = metrics.at("table_alignment");
+  if (!alignment.is_scalar() || !alignment.quoted()) alignment.fail("expected a string, got " + alignment.describe());
+  const Node& comparison = metrics.at("comparison");
+  if (!comparison.is_map()) comparison.fail("expected a map, got " + comparison.describe());
+  for (const char* section : {"falls", "gait"}) {
+    const Node& n = metrics.at(section);
+    if (!n.is_map()) n.fail("expected a map, got " + n.describe());
+  }
+  const Node& table = comparison.at(alignment.text());
+  if (!table.is_map()) table.fail("expected a map, got " + table.describe());
+  for (const auto& e : comparison.entries())
+    if (!e.value.is_map()) e.value.fail("expected a map, got " + e.value.describe());
+  for (const auto& e : table.entries())
+    if (!e.value.is_map()) e.value.fail("expected a map of metrics, got " + e.value.describe());
+}
+
+void check_figure(const Figure& f) {
+  static constexpr char kPng[] = "\x89PNG\r\n\x1a\n";
+  if (f.mime == "image/png") {
+    if (f.bytes.compare(0, 8, kPng, 8) != 0) throw InputError(f.source, "not a PNG file (no PNG signature)");
+  } else if (f.mime == "image/svg+xml") {
+    if (f.bytes.find("<svg") == std::string::npos) throw InputError(f.source, "not an SVG file (no <svg> element)");
+  } else {
+    throw InputError(f.source, "a figure must be a PNG or an SVG");
+  }
+}
+
 }  // namespace exo::report
 
 namespace exo::report {

@@ -66,6 +66,14 @@ struct ReportInputs {
   std::vector<Figure> figures;
 };
 
+/// Checks that `metrics` has exo-metrics' shape before anything is rendered from it: a map with a
+/// `table_alignment` string naming a map under `comparison`, and maps `falls` and `gait`, each condition under them
+/// a map. Throws InputError at the offending node (so the message names the file and key).
+void check_metrics(const Node& metrics);
+/// Checks that a figure's bytes are what its mime type says: a PNG starts with the PNG signature; an SVG has an <svg>
+/// element (figures reach the HTML only base64-encoded). Throws InputError naming `figure.source`.
+void check_figure(const Figure& figure);
+
 /// Where render_html leaves room for a stale banner added later (exo-pipeline marks a report whose inputs
 /// changed after it was built).
 inline constexpr const char* kStaleMarker = "<!--exo:stale-->";

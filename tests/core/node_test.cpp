@@ -43,19 +43,11 @@ TEST(Node, MapSetFindMergeAndPaths) {
   root.merge(over);
   EXPECT_EQ(root.find_path("training.steps")->as_int(), 5);
   EXPECT_DOUBLE_EQ(root.find_path("training.lr")->as_double(), 3e-4);
-  EXPECT_EQ(to_json(root), "{\"training\":{\"lr\":3e-4,\"steps\":5}}");
   EXPECT_THROW(root.at("nope"), InputError);
   EXPECT_TRUE(root.erase("training"));
   EXPECT_EQ(root.size(), 0u);
 }
 
-TEST(Node, JsonQuotesStringsAndEscapes) {
-  Node m = Node::make_map({}, "");
-  m.set("s", scalar("a\"b\n", true));
-  m.set("n", scalar("12", true));
-  m.set("b", scalar("true"));
-  EXPECT_EQ(to_json(m), "{\"s\":\"a\\\"b\\n\",\"n\":\"12\",\"b\":true}");
-}
 
 }  // namespace
 }  // namespace exo

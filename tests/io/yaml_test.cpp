@@ -1,5 +1,7 @@
 #include "io/yaml.h"
 
+#include "io/json.h"
+
 #include <gtest/gtest.h>
 
 namespace exo::io {
@@ -45,7 +47,7 @@ TEST(Yaml, RoundTripThroughEmitter) {
       "seed: 1\nname: \"a: b\"\nnested:\n  list:\n    - 1\n    - x\n  map:\n    k: -2.5e-3\n  empty: {}\n";
   const Node a = parse_yaml(text, "a.yaml");
   const Node b = parse_yaml(to_yaml(a), "b.yaml");
-  EXPECT_EQ(to_json(a), to_json(b));
+  EXPECT_EQ(to_json(a), to_json(b));  // io/json.h
 }
 
 TEST(Yaml, MissingFileNamesIt) {

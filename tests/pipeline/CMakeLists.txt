@@ -25,3 +25,13 @@ if(TARGET exo-pipeline)
                    --runs-dir ${PROJECT_BINARY_DIR}/pipeline-runs --reports-dir ${PROJECT_BINARY_DIR}/pipeline-reports)
   set_tests_properties(pipeline_quick_end_to_end PROPERTIES LABELS stage TIMEOUT 1800)
 endif()
+
+# The kill test: the quick profile killed with SIGKILL at 20 seeded random points (process group or runner alone),
+# then run to the end; every .h5 opens after each kill, no temp file remains, outputs equal an uninterrupted run's.
+if(TARGET exo-pipeline)
+  add_test(NAME pipeline_quick_kill
+           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/../kill/kill_test.py --bin ${PROJECT_BINARY_DIR}/bin
+                   --config ${PROJECT_SOURCE_DIR}/pipeline.yaml --work ${PROJECT_BINARY_DIR}/kill-test --kills 20
+                   --seed 1)
+  set_tests_properties(pipeline_quick_kill PROPERTIES LABELS stage TIMEOUT 2400)
+endif()

@@ -146,6 +146,20 @@ std::vector<Case> cases() {
       {"profile_option_escapes", kValid, "--profile ../x", "--profile: expected a plain name"},
       {"default_profile_absolute", std::string(kValid) + "default_profile: /abs/path\n", "",
        "pipeline.yaml:18:18: default_profile: expected a plain name"},
+      /* a config reads files only inside its folder or input_dirs (and the error quotes no file content) */
+      {"model_file_outside", std::string(kValid) + "model: {file: /etc/passwd}\n", "",
+       "pipeline.yaml:18:15: model.file: outside the config's folder and input_dirs"},
+      {"model_file_outside_by_set", std::string(kValid) + "model: {file: nope.yaml}\n", "--set model.file=/etc/passwd",
+       "model.file: outside the config's folder and input_dirs"},
+      {"model_file_dotdot", std::string(kValid) + "model: {file: ../../../../../../../../etc/passwd}\n", "",
+       "model.file: outside the config's folder"},
+      {"committed_input_outside", with_line(10, "    inputs: [a/a.txt, /etc/hostname]"), "",
+       "pipeline.yaml:10:23: stages.b.inputs\\[1\\]: outside the config's folder"},
+      {"proc_input", with_line(10, "    inputs: [a/a.txt, /proc/self/environ]"), "",
+       "stages.b.inputs\\[1\\]: "},
+      {"input_dirs_missing", std::string(kValid) + "input_dirs: [no/such/folder]\n", "",
+       "pipeline.yaml:18:14: input_dirs\\[0\\]: no such folder"},
+      {"input_dirs_root", std::string(kValid) + "input_dirs: [/]\n", "", "input_dirs\\[0\\]: the file-system root"},
       {"anchor", with_line(13, "  a: &x {value: x}"), "",
        "pipeline.yaml:13:6: YAML anchors and aliases are not supported"},
   };
@@ -155,6 +169,28 @@ INSTANTIATE_TEST_SUITE_P(Validation, MalformedConfig, ::testing::ValuesIn(cases(
                          [](const ::testing::TestParamInfo<Case>& i) {
                            return std::string(i.param.name);
                          });
+
+/* A symlink inside the config's folder to a file outside is outside; a folder listed under input_dirs is inside,
+   whether the config names the file by absolute path or through `..` */
+TEST(Config, InputPolicyFollowsSymlinksAndHonoursInputDirs) {
+  exo::testing::ScratchDir dir, outside;
+  std::ofstream(outside.file("m.yaml")) << "x: 1\n";
+  std::filesystem::create_directories(dir.path() / "repo");
+  std::filesystem::create_symlink(outside.file("m.yaml"), dir.path() / "repo" / "link.yaml");
+  const auto validate = [&](const std::string& extra) {
+    std::ofstream(dir.file("repo/pipeline.yaml")) << kValid << extra;
+    return exo::testing::run_command("cd " + dir.path().string() + "/repo && " + exo::testing::bin("exo-pipeline") +
+                                     " validate --config pipeline.yaml");
+  };
+  auto r = validate("model: {file: link.yaml}\n");
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("model.file: outside the config's folder"), std::string::npos) << r.output;
+  EXPECT_EQ(r.output.find("x: 1"), std::string::npos) << "no file content in messages";
+  r = validate("model: {file: link.yaml}\ninput_dirs: [" + outside.path().string() + "]\n");
+  EXPECT_EQ(r.output.find("outside the config's folder"), std::string::npos) << "inside input_dirs: " << r.output;
+  r = validate("model: {file: " + outside.file("m.yaml") + "}\ninput_dirs: [" + outside.path().string() + "]\n");
+  EXPECT_EQ(r.output.find("outside the config's folder"), std::string::npos) << r.output;
+}
 
 TEST(Config, ValidLoadsWithProfileAndSet) {
   exo::testing::ScratchDir dir;

@@ -368,6 +368,38 @@ TEST_F(Runner, AStageRunByHandHoldsItsFolder) {
   expect_no_temp_files();
 }
 
+/* A full disk (a tmpfs filled to the last page, mounted in a private user and mount namespace) is exit 3 with a
+   message saying so, from a stage run by hand and from the runner; no temp file stays, the outputs already
+   published stay intact, and once there is space again the run completes. */
+TEST_F(Runner, AFullDiskIsExitThreeAndLosesNothing) {
+  const auto runs = dir_.path() / "tmpfs";
+  std::filesystem::create_directories(runs);
+  const std::string R = runs.string(), copy = (dir_.path() / "copy").string();
+  const std::string pipeline = exo::testing::bin("exo-pipeline") + " run --config pipeline.yaml --runs-dir " + R;
+  const std::string by_hand = exo::testing::bin("exo-selftest") + " --config pipeline.yaml --stage b --runs-dir " + R;
+  const std::string script =
+      "set -u; mount -t tmpfs -o size=1m tmpfs " + R + " || exit 77; cd " + dir_.path().string() + "; " + pipeline +
+      " >/dev/null; echo first=$?; dd if=/dev/zero of=" + R + "/fill bs=4096 2>/dev/null; " + by_hand +
+      " 2>&1; echo by_hand=$?; " + pipeline + " --force b 2>&1; echo runner=$?; find " + R +
+      " -name '.tmp-*' -printf 'TEMP-LEFT %p\\n'; cp -a " + R + " " + copy + "; rm " + R + "/fill; " + pipeline +
+      " --force b >/dev/null; echo freed=$?";
+  std::ofstream(dir_.file("full.sh")) << script;
+  const auto r = exo::testing::run_command("unshare -rm sh " + dir_.file("full.sh") + " 2>&1");
+  if (r.exit_code == 77 || r.output.find("unshare failed") != std::string::npos)
+    GTEST_SKIP() << "no private mount namespace here: " << r.output;
+  EXPECT_NE(r.output.find("first=0"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("disk full: "), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("by_hand=3"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("the disk is full"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("runner=3"), std::string::npos) << r.output;
+  EXPECT_EQ(r.output.find("TEMP-LEFT "), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("freed=0"), std::string::npos) << r.output;
+  /* what the failed runs left: the first run's outputs, whole */
+  io::H5Reader h5(copy + "/paper/b/b.h5");
+  EXPECT_EQ(h5.read_string_attribute("/", "stage"), "b");
+  EXPECT_NE(io::read_file(copy + "/paper/b/b.txt").find("y"), std::string::npos);
+}
+
 /* A lock file that does not parse is a loud error naming it, never a silent "nothing has run". */
 TEST_F(Runner, ADamagedLockIsALoudError) {
   ASSERT_EQ(run().exit_code, 0);

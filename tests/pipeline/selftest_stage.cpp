@@ -1,6 +1,7 @@
 // exo-selftest: a test-only stage executable that exercises the runner (hashing, early cut-off, interruption,
 // failures). Each output's content is a deterministic function of its config (`selftest.<stage>`), its seed and
 // (unless `constant`) its inputs; `.h5` outputs are written through the HDF5 store with provenance.
+#include <cerrno>
 #include <chrono>
 #include <fstream>
 #include <thread>
@@ -39,7 +40,10 @@ int main(int argc, char** argv) {
       }
       /* plain outputs are staged as temp files first, published only after the (interruptible) sleep */
       auto t = std::make_unique<io::TempFile>(path);
-      std::ofstream(t->temp(), std::ios::binary) << content;
+      std::ofstream f(t->temp(), std::ios::binary);
+      f << content;
+      f.close();
+      if (!f) io::throw_write_error(path, "cannot write " + t->temp(), errno);
       pending.push_back(std::move(t));
     }
     const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(sleep_s);

@@ -132,16 +132,29 @@ TEST(JointAngleFigure, GnuplotFailureLeavesNoFile) {
 }
 
 TEST(Gnuplot, ErrorsAreReportedWithGnuplotsMessage) {
+  exo::testing::ScratchDir dir;
+  const std::string d = dir.path().string();
   try {
-    run_gnuplot("set terminal dumb\nplot sin(x) with no_such_style\n");
+    run_gnuplot("set terminal dumb\nplot sin(x) with no_such_style\n", d);
     FAIL();
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("no_such_style"), std::string::npos) << e.what();
   }
-  EXPECT_EQ(run_gnuplot("set terminal dumb\nset output '/dev/null'\nplot sin(x)\n"), "");
+  EXPECT_EQ(run_gnuplot("set terminal dumb\nset output '/dev/null'\nplot sin(x)\n", d), "");
   /* Warnings are returned, not thrown. */
-  const std::string w = run_gnuplot("set terminal dumb\nset output '/dev/null'\nplot 1\n");
+  const std::string w = run_gnuplot("set terminal dumb\nset output '/dev/null'\nplot 1\n", d);
   EXPECT_NE(w.find("empty y range"), std::string::npos) << w;
+  EXPECT_TRUE(io::list_files(d).empty()) << "the message file is removed";
+}
+
+/* While gnuplot runs, its message file is a hidden temp file in the folder it is given (the stage's folder, which
+   the runner cleans after a kill), not in the system temp folder, where a killed render used to leave it. */
+TEST(Gnuplot, TheMessageFileLivesInTheGivenFolder) {
+  exo::testing::ScratchDir dir;
+  const std::string d = dir.path().string();
+  const std::string listing = run_gnuplot("print system('ls -a " + d + "')\n", d);
+  EXPECT_NE(listing.find(".tmp-exo-gnuplot-stderr."), std::string::npos) << listing;
+  EXPECT_TRUE(io::list_files(d).empty()) << "and it is gone afterwards";
 }
 
 TEST(Gnuplot, QuotingDoublesSingleQuotes) {

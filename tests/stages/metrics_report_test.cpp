@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 
 #include "io/atomic_file.h"
@@ -74,6 +75,7 @@ class ReportStage : public ::testing::Test {
            "           inputs: [metrics/metrics.json, render/figure1.png, render/figure2.png],\n"
            "           outputs: [index.html, report.md, report.h5, metrics.json]}\n"
            "model: {file: " << EXO_SOURCE_DIR << "/data/models/h0914v3.yaml}\n"
+           "input_dirs: [" << EXO_SOURCE_DIR << "/data]\n"
            "metrics: {skip_initial: 0.5, table_alignment: gait_cycle}\n"
            "render: {skip_initial: 0.5, frames: 4}\n"
            "report: {title: synthetic report}\n";
@@ -133,6 +135,42 @@ TEST_F(ReportStage, MetricsAndReportEndToEnd) {
                               .c_str()),
               0);
   }
+}
+
+/* exo-report checks what it reads before rendering it: a metrics.json that is JSON but not exo-metrics' (a list, a
+   map without its sections), or not JSON, and figures whose bytes are not the image their name says, are input
+   errors naming the file; nothing is published. */
+TEST_F(ReportStage, ReportRefusesInputsThatAreNotWhatTheySayTheyAre) {
+  ASSERT_EQ(run().exit_code, 0);
+  const std::string metrics = dir_.file("data/runs/paper/metrics/metrics.json");
+  const std::string figure = dir_.file("data/runs/paper/render/figure1.png");
+  const std::string good_metrics = io::read_file(metrics), good_figure = io::read_file(figure);
+  const std::string report = "cd " + dir_.path().string() + " && " + exo::testing::bin("exo-report") +
+                             " --config pipeline.yaml";
+  std::filesystem::remove_all(dir_.path() / "reports");
+  const std::pair<std::string, std::string> bad_metrics[] = {
+      {"[1,2,3]", "expected exo-metrics' metrics (a map), got a sequence"},
+      {"{\"comparison\": {}}", "missing key"},
+      {"{\"table_alignment\": \"time\", \"comparison\": {\"time\": [1]}, \"falls\": {}, \"gait\": {}}",
+       "comparison.time: expected a map, got a sequence"},
+      {"table_alignment: time\n", "not valid JSON"},
+  };
+  for (const auto& [text, message] : bad_metrics) {
+    std::ofstream(metrics) << text;
+    const auto r = exo::testing::run_command(report);
+    EXPECT_EQ(r.exit_code, 2) << text << ": " << r.output;
+    EXPECT_NE(r.output.find("metrics.json"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find(message), std::string::npos) << text << ": " << r.output;
+  }
+  std::ofstream(metrics) << good_metrics;
+  std::ofstream(figure) << "GIF89a not a png";
+  auto r = exo::testing::run_command(report);
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("figure1.png: not a PNG file"), std::string::npos) << r.output;
+  EXPECT_FALSE(std::filesystem::exists(dir_.path() / "reports/paper/index.html")) << "nothing published";
+  std::ofstream(figure) << good_figure;
+  r = exo::testing::run_command(report);
+  EXPECT_EQ(r.exit_code, 0) << r.output;
 }
 
 TEST_F(ReportStage, ReportIsMarkedStaleWhenItsInputsChange) {

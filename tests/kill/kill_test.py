@@ -1,0 +1,233 @@
+#!/usr/bin/python3
+"""The kill test: the quick profile killed with SIGKILL at seeded random points, then run to the end.
+
+An uninterrupted run (A) is the reference. Then runs into fresh folders B1, B2, ... are started again and again and
+each attempt is killed after a random delay: half of the kills hit the whole process group (runner and stage die
+at once, as in a power cut), half hit the runner alone (its stage must follow it). After every kill every .h5 file
+in the run folder must open. A folder's last attempt runs to the end; then no temp file may remain and every output
+must equal A's: HDF5 datasets and attributes bit for bit (provenance and wall-clock fields aside), JSON numbers,
+CSV rows (wall-clock columns aside), other files byte for byte. Exit 0 when all of that holds over >= --kills kills.
+
+usage: kill_test.py --bin BUILD/bin --config pipeline.yaml --work DIR [--kills 20] [--seed 1] [--profile quick]
+"""
+import argparse, json, os, random, shutil, signal, subprocess, sys, time
+
+import h5py
+import numpy as np
+
+# provenance (paths, times, which build) and wall-clock values: the only fields allowed to differ
+SKIP_ATTRS = {"stage", "config_hash", "input_hashes", "seed", "git_revision", "program_version", "start_time",
+              "end_time", "config_yaml", "executable_hash"}
+SKIP_JSON = {"provenance", "wall_s", "elapsed_s", "finished"}
+TIMING_CSV = {"time/fps", "time/elapsed_s"}
+
+
+def parse_args():
+    p = argparse.ArgumentParser()
+    p.add_argument("--bin", required=True)
+    p.add_argument("--config", required=True)
+    p.add_argument("--work", required=True)
+    p.add_argument("--kills", type=int, default=20)
+    p.add_argument("--seed", type=int, default=1)
+    p.add_argument("--profile", default="quick")
+    p.add_argument("--skip-datasets", default="", help="comma-separated dataset paths (file:path) whose values "
+                   "are wall-clock measurements")
+    return p.parse_args()
+
+
+def run_cmd(args, folder):
+    return [os.path.join(args.bin, "exo-pipeline"), "run", "--profile", args.profile, "--config", args.config,
+            "--runs-dir", os.path.join(folder, "runs"), "--reports-dir", os.path.join(folder, "reports")]
+
+
+def snapshot(folder):
+    """(path, size, mtime) of every file: to tell whether an attempt made progress."""
+    out = set()
+    for d, _, files in os.walk(folder):
+        for f in files:
+            p = os.path.join(d, f)
+            try:
+                s = os.stat(p)
+                out.add((p, s.st_size, s.st_mtime_ns))
+            except FileNotFoundError:
+                pass
+    return frozenset(out)
+
+
+def check_h5_open(folder, problems):
+    n = 0
+    for d, _, files in os.walk(folder):
+        for f in files:
+            if f.endswith(".h5") and not f.startswith(".tmp-"):
+                p = os.path.join(d, f)
+                try:
+                    with h5py.File(p, "r") as h:
+                        h.visit(lambda name: None)
+                    n += 1
+                except Exception as e:  # noqa: BLE001 - any failure to open is the finding
+                    problems.append(f"{p}: does not open after a kill ({e})")
+    return n
+
+
+class Compare:
+    def __init__(self, skip_datasets):
+        self.diffs, self.files, self.datasets, self.numbers = [], 0, 0, 0
+        self.skip = set(s for s in skip_datasets.split(",") if s)
+
+    def attrs(self, path, a, b):
+        ka = {k for k in a.attrs.keys() if k not in SKIP_ATTRS}
+        kb = {k for k in b.attrs.keys() if k not in SKIP_ATTRS}
+        if ka != kb:
+            self.diffs.append(f"{path}: attribute names {sorted(ka ^ kb)}")
+        for k in ka & kb:
+            va, vb = np.asarray(a.attrs[k]), np.asarray(b.attrs[k])
+            if va.dtype != vb.dtype or va.shape != vb.shape or va.tobytes() != vb.tobytes():
+                self.diffs.append(f"{path}@{k}: {str(va)[:60]} != {str(vb)[:60]}")
+
+    def h5(self, fa, fb, rel):
+        with h5py.File(fa, "r") as A, h5py.File(fb, "r") as B:
+            na, nb = set(), set()
+            A.visit(na.add)
+            B.visit(nb.add)
+            if na != nb:
+                self.diffs.append(f"{rel}: objects only in one: {sorted(na ^ nb)[:10]}")
+            self.attrs(rel + ":/", A, B)
+            for n in sorted(na & nb):
+                oa, ob = A[n], B[n]
+                self.attrs(f"{rel}:{n}", oa, ob)
+                if isinstance(oa, h5py.Dataset):
+                    self.datasets += 1
+                    if f"{os.path.basename(rel)}:{n}" in self.skip:
+                        continue
+                    xa, xb = np.asarray(oa[()]), np.asarray(ob[()])
+                    if xa.dtype != xb.dtype or xa.shape != xb.shape or xa.tobytes() != xb.tobytes():
+                        self.diffs.append(f"{rel}:{n}: values differ")
+
+    def json(self, x, y, path):
+        if isinstance(x, dict) and isinstance(y, dict):
+            kx, ky = set(x) - SKIP_JSON, set(y) - SKIP_JSON
+            if kx != ky:
+                self.diffs.append(f"{path}: keys {sorted(kx ^ ky)}")
+            for k in kx & ky:
+                self.json(x[k], y[k], f"{path}.{k}")
+        elif isinstance(x, list) and isinstance(y, list):
+            if len(x) != len(y):
+                self.diffs.append(f"{path}: length {len(x)} vs {len(y)}")
+            for i, (u, v) in enumerate(zip(x, y)):
+                self.json(u, v, f"{path}[{i}]")
+        else:
+            self.numbers += isinstance(x, (int, float))
+            if x != y:
+                self.diffs.append(f"{path}: {x!r} != {y!r}")
+
+    def trees(self, a_root, b_root):
+        for d, _, files in os.walk(a_root):
+            for f in files:
+                fa = os.path.join(d, f)
+                rel = os.path.relpath(fa, a_root)
+                if f.startswith(".") or f.endswith((".html", ".md")) or f == "STALE.txt":
+                    continue  # locks; reports embed times and paths (their numbers are metrics.json's)
+                fb = os.path.join(b_root, rel)
+                if not os.path.exists(fb):
+                    self.diffs.append(f"{rel}: missing")
+                    continue
+                self.files += 1
+                if f.endswith(".h5") or f.endswith(".ckpt"):
+                    self.h5(fa, fb, rel)
+                elif f.endswith(".json") or f.endswith(".lock"):
+                    self.json(json.load(open(fa)), json.load(open(fb)), rel)
+                elif f.endswith(".csv"):
+                    la, lb = open(fa).read().splitlines(), open(fb).read().splitlines()
+                    hdr = la[0].split(",") if la else []
+                    skip = {i for i, h in enumerate(hdr) if h in TIMING_CSV}
+                    strip = lambda row: [c for i, c in enumerate(row.split(",")) if i not in skip]  # noqa: E731
+                    if [strip(r) for r in la] != [strip(r) for r in lb]:
+                        self.diffs.append(f"{rel}: rows differ")
+                elif open(fa, "rb").read() != open(fb, "rb").read():
+                    self.diffs.append(f"{rel}: bytes differ")
+
+
+def main():
+    args = parse_args()
+    rng = random.Random(args.seed)
+    shutil.rmtree(args.work, ignore_errors=True)
+    os.makedirs(args.work)
+    log = open(os.path.join(args.work, "kill_test.log"), "w")
+
+    def say(msg):
+        print(msg, flush=True)
+        log.write(msg + "\n")
+        log.flush()
+
+    ref = os.path.join(args.work, "A")
+    t0 = time.monotonic()
+    r = subprocess.run(run_cmd(args, ref), stdout=log, stderr=subprocess.STDOUT)
+    full_s = time.monotonic() - t0
+    if r.returncode != 0:
+        say(f"FAIL: the uninterrupted run exited {r.returncode}")
+        return 1
+    say(f"uninterrupted run: {full_s:.1f} s")
+
+    problems, kills, kinds, opened, folders = [], 0, {"group": 0, "runner": 0}, 0, 0
+    cmp = Compare(args.skip_datasets)
+    while kills < args.kills:
+        folders += 1
+        folder = os.path.join(args.work, f"B{folders}")
+        stall = 0
+        while True:
+            before = snapshot(folder)
+            delay = rng.uniform(0.2, 0.25 * full_s) + 0.5 * stall
+            kind = "group" if rng.random() < 0.5 else "runner"
+            if kills >= args.kills:
+                delay = None  # enough kills: this folder's last attempt runs to the end
+            p = subprocess.Popen(run_cmd(args, folder), stdout=log, stderr=subprocess.STDOUT, start_new_session=True)
+            try:
+                rc = p.wait(timeout=delay)
+            except subprocess.TimeoutExpired:
+                rc = None
+            if rc is not None:
+                if rc != 0:
+                    problems.append(f"{folder}: a run exited {rc} (see kill_test.log)")
+                break
+            if kind == "group":
+                os.killpg(p.pid, signal.SIGKILL)
+            else:
+                os.kill(p.pid, signal.SIGKILL)
+            p.wait()
+            if kind == "runner":
+                # the stage gets SIGTERM from the kernel (PR_SET_PDEATHSIG) and must be gone within its 5 s grace
+                deadline = time.monotonic() + 10
+                while time.monotonic() < deadline:
+                    if subprocess.run(["pgrep", "-s", str(p.pid)], capture_output=True).returncode != 0:
+                        break
+                    time.sleep(0.05)
+                else:
+                    problems.append(f"{folder}: a stage outlived its killed runner")
+                    os.killpg(p.pid, signal.SIGKILL)
+            kills += 1
+            kinds[kind] += 1
+            opened += check_h5_open(folder, problems)
+            stall = stall + 1 if snapshot(folder) == before else 0
+            say(f"kill {kills}: {kind} after {delay:.2f} s in {os.path.basename(folder)}")
+        # the folder's run finished: nothing left to do, no temp file anywhere, outputs equal A's
+        r = subprocess.run(run_cmd(args, folder), capture_output=True, text=True)
+        if r.returncode != 0 or "ran 0 stages" not in r.stdout:
+            problems.append(f"{folder}: the rerun after completion did work: {r.stdout[-300:]}")
+        for d, _, files in os.walk(folder):
+            problems += [f"{os.path.join(d, f)}: temp file left" for f in files if f.startswith(".tmp-")]
+        before = len(cmp.diffs)
+        cmp.trees(ref, folder)
+        say(f"{os.path.basename(folder)} complete: {len(cmp.diffs) - before} differences from the uninterrupted run")
+
+    for d in cmp.diffs:
+        say(f"DIFF {d}")
+    for pr in problems:
+        say(f"PROBLEM {pr}")
+    say(f"kills {kills} ({kinds['group']} process group, {kinds['runner']} runner only) in {folders} run folders; "
+        f".h5 files opened after kills {opened}; files compared {cmp.files} ({cmp.datasets} datasets, "
+        f"{cmp.numbers} JSON numbers); mismatches {len(cmp.diffs)}; problems {len(problems)}")
+    return 1 if cmp.diffs or problems else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
