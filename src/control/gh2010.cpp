@@ -233,6 +233,28 @@ ReflexState make_reflex_state(const ControllerSpec& spec) {
   return s;
 }
 
+namespace {
+constexpr std::int64_t kReflexStateTag = 0x524653;  // "RFS"
+constexpr int kReflexStateVersion = 1;
+}  // namespace
+
+void save_reflex_state(const ReflexState& state, StateWriter& out) {
+  const std::size_t b = out.begin(kReflexStateTag, kReflexStateVersion);
+  for (GaitState g : state.legs) out.put_int(static_cast<int>(g));
+  state.history.save(out);
+  out.end(b);
+}
+
+ReflexState restore_reflex_state(const ControllerSpec& spec, StateReader& in) {
+  StateReader r = in.block(kReflexStateTag, kReflexStateVersion, "controller");
+  ReflexState s = make_reflex_state(spec);
+  for (GaitState& g : s.legs)
+    g = static_cast<GaitState>(r.get_int("gait state", 0, static_cast<int>(GaitState::kUnknown)));
+  s.history.restore(r);
+  r.expect_end();
+  return s;
+}
+
 void compute_excitations(const ControllerSpec& spec, const ReflexGains& gains,
                          const ControllerInput& input, ReflexState& state,
                          std::span<double> excitations) {

@@ -127,6 +127,13 @@ struct ReflexState {
 /// A fresh state (empty history, both legs Unknown) sized for `spec`.
 ReflexState make_reflex_state(const ControllerSpec& spec);
 
+/// Appends a controller's running state as one block (core/state_vector.h): both legs' gait states and the
+/// sensor history (the delay buffers); the rest of ReflexState is scratch.
+void save_reflex_state(const ReflexState& state, StateWriter& out);
+/// A state from a save_reflex_state() block of a controller of the same spec; InputError naming the block when
+/// it does not fit.
+ReflexState restore_reflex_state(const ControllerSpec& spec, StateReader& in);
+
 /// One control step (SCONE GaitStateController::ComputeControls): records the sensors in the
 /// history, advances the gait state machine (not when `input.time` equals the previous call's time,
 /// which only replaces that sample — SCONE updates states once per successful step — unless a leg

@@ -13,6 +13,8 @@ namespace {
  */
 constexpr double kPruneSlack = 1e-3;
 constexpr std::size_t kInitialCapacity = 16;
+constexpr std::int64_t kHistoryStateTag = 0x534849;  // "SHI"
+constexpr int kHistoryStateVersion = 1;
 }  // namespace
 
 SensorHistory::SensorHistory(std::size_t channel_count, double horizon)
@@ -94,6 +96,39 @@ double SensorHistory::value_at(std::size_t channel, double time) const {
   double t1 = times_[s1];
   double w1 = (time - t0) / (t1 - t0);
   return w1 * values_[s1 * channels_ + channel] + (1.0 - w1) * values_[s0 * channels_ + channel];
+}
+
+void SensorHistory::save(StateWriter& out) const {
+  const std::size_t b = out.begin(kHistoryStateTag, kHistoryStateVersion);
+  out.put_int(static_cast<std::int64_t>(channels_));
+  out.put(horizon_);
+  out.put_int(static_cast<std::int64_t>(count_));
+  for (std::size_t i = 0; i < count_; ++i) {
+    const std::size_t s = slot(i);
+    out.put(times_[s]);
+    out.put(std::span<const double>(values_.data() + s * channels_, channels_));
+  }
+  out.end(b);
+}
+
+void SensorHistory::restore(StateReader& in) {
+  StateReader r = in.block(kHistoryStateTag, kHistoryStateVersion, "sensor history");
+  const auto channels = static_cast<std::int64_t>(channels_);
+  r.get_int("channels", channels, channels);
+  if (r.get() != horizon_) r.fail("horizon differs from the controller's");
+  const auto count = static_cast<std::size_t>(
+      r.get_int("frames", 0, static_cast<std::int64_t>(r.remaining() / (channels_ + 1))));
+  clear();
+  while (capacity_ < count) grow();
+  for (std::size_t i = 0; i < count; ++i) {
+    const double t = r.get_finite("frame time");
+    if (i > 0 && !(t > times_[i - 1])) r.fail("frame times do not increase");
+    times_[i] = t;
+    const std::span<const double> v = r.get(channels_);
+    std::copy(v.begin(), v.end(), values_.begin() + static_cast<std::ptrdiff_t>(i * channels_));
+  }
+  count_ = count;
+  r.expect_end();
 }
 
 }  // namespace exo::control

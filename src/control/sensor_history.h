@@ -7,6 +7,8 @@
 #include <span>
 #include <vector>
 
+#include "core/state_vector.h"
+
 namespace exo::control {
 
 /// Frames of `channel_count` values at increasing times; keeps only what a read back to `horizon`
@@ -27,6 +29,14 @@ class SensorHistory {
   /// frame, the oldest before the first, else w·v1 + (1 − w)·v0 between the frames around it (a
   /// frame at exactly `time` is returned as it is). Requires at least one frame.
   double value_at(std::size_t channel, double time) const;
+
+  /// Appends the frames as one block (core/state_vector.h: channel count, horizon, frame count, then each
+  /// frame's time and values, oldest first): the whole observable state, since reads and pruning depend on the
+  /// frames only, not on the ring's layout.
+  void save(StateWriter& out) const;
+  /// Replaces the frames by a save() block of a history with the same channel count and horizon (InputError
+  /// naming the block otherwise, or when its times are not finite and increasing).
+  void restore(StateReader& in);
 
   /// Values per frame.
   std::size_t channel_count() const { return channels_; }

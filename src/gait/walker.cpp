@@ -1,5 +1,6 @@
 #include "gait/walker.h"
 
+#include <algorithm>
 #include <string>
 
 #include "core/error.h"
@@ -79,6 +80,58 @@ sim::SimStatus Walker::step(std::span<const double> exo_command) {
     status_ = sim::SimStatus::kIntegratorFailure;
   }
   return status_;
+}
+
+namespace {
+constexpr std::int64_t kWalkerStateTag = 0x574B52;  // "WKR"
+constexpr int kWalkerStateVersion = 1;
+}  // namespace
+
+void Walker::save_state(StateWriter& out) const {
+  EXO_DEMAND(controller_ != nullptr, "Walker::save_state after reset");
+  const std::size_t b = out.begin(kWalkerStateTag, kWalkerStateVersion);
+  out.put_int(static_cast<std::int64_t>(gains_->values.size()));
+  out.put(gains_->values);
+  out.put_int(static_cast<std::int64_t>(excitation_.size()));
+  out.put(excitation_);
+  out.put_int(static_cast<int>(status_));
+  out.put_int(integrator_step_budget_);
+  out.put_bool(budget_exhausted_);
+  out.put(initial_com_height_);
+  out.put(initial_com_x_);
+  control::save_reflex_state(reflex_, out);
+  sim::save_state(data_, out);
+  out.end(b);
+}
+
+void Walker::restore_state(const control::ControllerSpec& controller, const control::ReflexGains& gains,
+                           StateReader& in) {
+  EXO_DEMAND(gains.values.size() == controller.layout.size(), "gains match the controller layout");
+  StateReader r = in.block(kWalkerStateTag, kWalkerStateVersion, "walker");
+  const auto ng = static_cast<std::int64_t>(gains.values.size());
+  r.get_int("gains", ng, ng);
+  const std::span<const double> g = r.get(gains.values.size());
+  if (!std::equal(g.begin(), g.end(), gains.values.begin())) r.fail("the gains differ from the saved episode's");
+  const auto nm = static_cast<std::int64_t>(model_.spec().muscles.size());
+  r.get_int("excitations", nm, nm);
+  const std::span<const double> ex = r.get(static_cast<std::size_t>(nm));
+  std::vector<double> excitation(ex.begin(), ex.end());
+  const auto status = static_cast<sim::SimStatus>(r.get_int("status", 0, 3));
+  const long budget = static_cast<long>(r.get_int("integrator_step_budget", 0, 1L << 50));
+  const bool exhausted = r.get_bool("budget_exhausted");
+  const double com_height = r.get_finite("initial_com_height"), com_x = r.get_finite("initial_com_x");
+  control::ReflexState reflex = control::restore_reflex_state(controller, r);
+  sim::restore_state(data_, r);
+  r.expect_end();
+  controller_ = &controller;
+  gains_ = &gains;
+  excitation_ = std::move(excitation);
+  status_ = status;
+  integrator_step_budget_ = budget;
+  budget_exhausted_ = exhausted;
+  initial_com_height_ = com_height;
+  initial_com_x_ = com_x;
+  reflex_ = std::move(reflex);
 }
 
 void Walker::record(Recorder& recorder) const {

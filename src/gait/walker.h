@@ -72,6 +72,18 @@ class Walker {
   /// The simulation data (integrator statistics, time).
   const sim::SimData& sim_data() const { return data_; }
 
+  /// Appends the episode's complete state as one block (core/state_vector.h): the simulation (sim::save_state),
+  /// the controller's gait states and delay buffers, the excitations computed for the next step, the status, the
+  /// integrator-step budget and the placement's COM, plus the gains (to check them on restore). The sensor
+  /// inputs are recomputed every step and are not part of it.
+  void save_state(StateWriter& out) const;
+  /// Continues the episode of a save_state() block, written by a walker on an identical model, under
+  /// `controller` and `gains` (those of the saved episode; they must outlive the walker or the next reset()):
+  /// the next step() gives exactly what the saved walker's next step() gave. InputError naming the block when it
+  /// does not fit (another version, model, controller or gains).
+  void restore_state(const control::ControllerSpec& controller, const control::ReflexGains& gains,
+                     StateReader& in);
+
   /// Appends the current sample to `recorder` (made for the model's muscles): the row rollout() records.
   void record(Recorder& recorder) const;
 

@@ -23,6 +23,7 @@
 #include <vector>
 
 #include "core/node.h"
+#include "core/state_vector.h"
 #include "core/trajectory.h"
 #include "model/model_spec.h"
 
@@ -261,6 +262,8 @@ class SimData {
  private:
   friend SimStatus reset(SimData&, const Pose&, const ResetOptions&);
   friend SimStatus step(SimData&, std::span<const double>, std::span<const double>);
+  friend void save_state(const SimData&, StateWriter&);
+  friend void restore_state(SimData&, StateReader&);
   std::unique_ptr<Impl> impl_;
   StepOutputs outputs_;
   SimStatus status_ = SimStatus::kOk;
@@ -278,6 +281,16 @@ SimStatus reset(SimData& data, const Pose& pose, const ResetOptions& options = {
 /// at the step they happen; never resets silently.
 SimStatus step(SimData& data, std::span<const double> excitations,
                std::span<const double> exo_command);
+
+/// Appends the complete state of `data` as one block (core/state_vector.h): time, q, u, z, the held controls, the
+/// control-step counter, the fall reference height, the status, the integrator statistics and the predicted next
+/// step size of an error-controlled Simbody integrator (the only integrator state that outlives a control step:
+/// its other working values are rebuilt at the start of each step) — everything the next step() depends on.
+/// restore_state() of it into a SimData of an identical Model continues bit for bit (tests/sim/sim_test.cpp).
+void save_state(const SimData& data, StateWriter& out);
+/// Restores a save_state() block (the outputs are recomputed from it); InputError naming the block when its
+/// version or its sizes do not fit this model, or a value is out of range.
+void restore_state(SimData& data, StateReader& in);
 
 /// MTU lengths and moment arms r = −dL/dq (from the Simbody Jacobian transpose of a unit tension)
 /// at `q` (kCoordinateNames order).

@@ -143,6 +143,8 @@ struct SimData::Impl {
   SimTK::Matrix mass_matrix;
   FrameJacobians frame_jacobians;
   long own_steps = 0, own_evaluations = 0;  ///< its statistics since reset.
+  /// Statistics of the episode before the last restore_state() (the integrator's own restart from 0 there).
+  long steps_offset = 0, evaluations_offset = 0;
   long step_index = 0;
   double initial_com_height = 0;
   SimTK::State scratch;  ///< evaluate_derivatives() only.
@@ -157,6 +159,7 @@ struct SimData::Impl {
   }
   /// Starts integrating from s (statistics reset).
   void initialize(const SimTK::State& s) {
+    steps_offset = evaluations_offset = 0;
     if (integ) {
       integ->initialize(s);
       integ->resetAllStatistics();

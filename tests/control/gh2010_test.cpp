@@ -10,6 +10,7 @@
 #include "core/error.h"
 #include "core/rng.h"
 #include "io/par.h"
+#include "testing/error_of.h"
 
 namespace exo::control {
 namespace {
@@ -23,15 +24,7 @@ const std::vector<std::string> kMuscles = {
 
 const std::string kInitPar = std::string(EXO_SOURCE_DIR) + "/data/params/gh2010_init.par";
 
-template <class F>
-std::string error_of(F f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "";
-}
+using exo::testing::error_of;
 
 std::vector<ParamValue> best_values(const std::vector<io::ParEntry>& entries) {
   std::vector<ParamValue> v;

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include "testing/error_of.h"
+
 namespace exo::control {
 namespace {
 
@@ -14,15 +16,7 @@ ParamLayout small_layout() {
   return l;
 }
 
-template <class F>
-std::string error_of(F f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "";
-}
+using exo::testing::error_of;
 
 TEST(Parameters, FindsByName) {
   ParamLayout l = small_layout();

@@ -2,7 +2,10 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <vector>
+
+#include "core/error.h"
 
 namespace exo::control {
 namespace {
@@ -80,6 +83,40 @@ TEST(SensorHistory, ClearEmpties) {
   EXPECT_TRUE(h.empty());
   h.record(0.0, std::vector<double>{4, 5, 6});
   EXPECT_EQ(h.value_at(2, 0.0), 6.0);
+}
+
+TEST(SensorHistory, RestoredFromItsStateReadsAndPrunesAsTheOriginal) {
+  /* a wrapped ring (frames pruned at its head) that has grown past its first capacity */
+  SensorHistory a(3, 0.1);
+  auto frame = [](int k) { return std::vector<double>{std::sin(0.3 * k), 1.0 * k, -0.5 * k}; };
+  for (int k = 0; k < 60; ++k) a.record(0.005 * k, frame(k));
+  std::vector<double> state;
+  StateWriter w(state);
+  a.save(w);
+  SensorHistory b(3, 0.1);
+  b.record(0.0, frame(7));  // whatever it held is replaced
+  StateReader r(state, "test");
+  b.restore(r);
+  EXPECT_EQ(r.remaining(), 0u);
+  ASSERT_EQ(b.frame_count(), a.frame_count());
+  EXPECT_EQ(b.oldest_time(), a.oldest_time());
+  EXPECT_EQ(b.newest_time(), a.newest_time());
+  for (int k = 60; k < 100; ++k) {
+    a.record(0.005 * k, frame(k));
+    b.record(0.005 * k, frame(k));
+    for (std::size_t c = 0; c < 3; ++c)
+      for (double d : {0.0, 0.0123, 0.05, 0.0999}) ASSERT_EQ(b.value_at(c, 0.005 * k - d), a.value_at(c, 0.005 * k - d));
+    ASSERT_EQ(b.frame_count(), a.frame_count()) << k;
+  }
+  /* another channel count or horizon, or frames out of order, are refused */
+  SensorHistory other(2, 0.1), shorter(3, 0.05);
+  StateReader r2(state, "test"), r3(state, "test");
+  EXPECT_THROW(other.restore(r2), InputError);
+  EXPECT_THROW(shorter.restore(r3), InputError);
+  std::vector<double> swapped = state;
+  std::swap(swapped[6], swapped[6 + 4]);  // the first two frame times
+  StateReader r4(swapped, "test");
+  EXPECT_THROW(b.restore(r4), InputError);
 }
 
 }  // namespace

@@ -8,20 +8,13 @@
 #include "core/error.h"
 #include "io/atomic_file.h"
 #include "testing/scratch_dir.h"
+#include "testing/error_of.h"
 
 namespace exo::io {
 namespace {
 
 /* the message of the InputError that `f` throws, or "" */
-template <class F>
-std::string error_of(F f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "";
-}
+using exo::testing::error_of;
 
 bool same_bits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
 

@@ -803,4 +803,102 @@ TEST(SimStep, SharedModelOnTwoThreadsIsBitIdenticalToSequential) {
   EXPECT_NE(a1, b1);
 }
 
+/* save_state/restore_state: a fresh SimData restored from the state after k control steps continues exactly as
+   the original, for our own fixed-step loop (the default) and for an error-controlled Simbody integrator whose
+   predicted step size outlives a control step */
+class SimRestore : public ::testing::TestWithParam<exo::sim::IntegratorKind> {};
+
+TEST_P(SimRestore, RestoredDataContinuesBitForBit) {
+  const auto spec = load_spec();
+  exo::sim::SimOptions o;
+  o.integrator = GetParam();
+  if (o.integrator == exo::sim::IntegratorKind::kSemiExplicitEuler) o.fixed_step = 2.5e-4;  // stable explicit step
+  exo::sim::Model m(spec, o);
+  const exo::sim::Pose p =
+      exo::sim::make_pose(spec, *exo::model::find_initial_state(spec, "InitStateGait10"));
+  auto inputs = [](int k, std::vector<double>& u, std::array<double, kNumExo>& cmd) {
+    for (int i = 0; i < 14; ++i) u[i] = 0.05 + 0.3 * ((k + i) % 5) / 4.0;
+    cmd = {10.0 * std::sin(0.1 * k), -5, 3, 20};
+  };
+  auto outputs = [](const exo::sim::SimData& d, std::vector<double>& out) {
+    const exo::sim::StepOutputs& s = d.outputs();
+    out.push_back(s.time);
+    out.insert(out.end(), s.observation.begin(), s.observation.end());
+    out.insert(out.end(), s.fiber_length.begin(), s.fiber_length.end());
+    out.insert(out.end(), s.activation.begin(), s.activation.end());
+    out.insert(out.end(), s.grf_r.begin(), s.grf_r.end());
+    out.insert(out.end(), s.limit_torque.begin(), s.limit_torque.end());
+    out.push_back(static_cast<double>(d.num_steps()));
+  };
+  std::vector<double> u(14);
+  std::array<double, kNumExo> cmd{};
+  for (int k_save : {0, 17}) {
+    exo::sim::SimData a(m);
+    ASSERT_EQ(exo::sim::reset(a, p), exo::sim::SimStatus::kOk);
+    for (int k = 0; k < k_save; ++k) {
+      inputs(k, u, cmd);
+      ASSERT_EQ(exo::sim::step(a, u, cmd), exo::sim::SimStatus::kOk);
+    }
+    std::vector<double> state;
+    exo::StateWriter w(state);
+    exo::sim::save_state(a, w);
+    exo::sim::SimData b(m);
+    exo::StateReader r(state, "test");
+    exo::sim::restore_state(b, r);
+    EXPECT_EQ(r.remaining(), 0u);
+    std::vector<double> ta, tb;
+    outputs(a, ta);
+    outputs(b, tb);
+    for (int k = k_save; k < k_save + 40; ++k) {
+      inputs(k, u, cmd);
+      ASSERT_EQ(exo::sim::step(a, u, cmd), exo::sim::SimStatus::kOk) << k;
+      ASSERT_EQ(exo::sim::step(b, u, cmd), exo::sim::SimStatus::kOk) << k;
+      outputs(a, ta);
+      outputs(b, tb);
+    }
+    ASSERT_EQ(ta.size(), tb.size());
+    EXPECT_EQ(std::memcmp(ta.data(), tb.data(), ta.size() * sizeof(double)), 0) << "saved after " << k_save;
+    EXPECT_EQ(b.num_evaluations(), a.num_evaluations());
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Integrators, SimRestore,
+                         ::testing::Values(exo::sim::IntegratorKind::kSemiImplicitEuler,
+                                           exo::sim::IntegratorKind::kSemiExplicitEuler2,
+                                           exo::sim::IntegratorKind::kSemiExplicitEuler),
+                         [](const auto& info) { return std::string(exo::sim::to_string(info.param)); });
+
+TEST(SimState, AStateOfAnotherSizeOrVersionIsAnInputError) {
+  const auto spec = load_spec();
+  exo::sim::Model m(spec);
+  exo::sim::SimData a(m);
+  ASSERT_EQ(exo::sim::reset(a, exo::sim::make_pose(spec, spec.initial_states.front())),
+            exo::sim::SimStatus::kOk);
+  std::vector<double> state;
+  exo::StateWriter w(state);
+  exo::sim::save_state(a, w);
+  auto restore = [&](std::vector<double> s) {
+    exo::sim::SimData b(m);
+    exo::StateReader r(s, "test");
+    exo::sim::restore_state(b, r);
+  };
+  EXPECT_NO_THROW(restore(state));
+  std::vector<double> shorter(state.begin(), state.end() - 1);
+  EXPECT_THROW(restore(shorter), exo::InputError);
+  std::vector<double> version = state;
+  version[1] = 99;
+  EXPECT_THROW(restore(version), exo::InputError);
+  std::vector<double> length = state;
+  length[2] += 1;  // the block claims more values than there are
+  EXPECT_THROW(restore(length), exo::InputError);
+  std::vector<double> nan = state;
+  nan[3 + 4 + 1] = std::numeric_limits<double>::quiet_NaN();  // q[0]
+  try {
+    restore(nan);
+    ADD_FAILURE() << "a NaN coordinate was accepted";
+  } catch (const exo::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("sim"), std::string::npos) << e.what();
+  }
+}
+
 }  // namespace
