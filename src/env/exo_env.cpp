@@ -2,8 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <stdexcept>
 
 #include "core/error.h"
+#include "core/state_vector.h"
 #include "model/kinematics.h"
 
 namespace exo::env {
@@ -13,6 +16,8 @@ constexpr int kTx = 1;
 const std::vector<std::string> kTermNames = {"velocity", "grf", "limit", "sim_failure"};
 /* the index of the simulator-failure term in kTermNames (after the three task terms) */
 constexpr std::size_t kSimFailureTerm = 3;
+constexpr std::int64_t kEnvStateTag = 0x455856;  // "EXV"
+constexpr int kEnvStateVersion = 1;
 
 bool multiple_of(double a, double b) {
   const double r = a / b;
@@ -20,6 +25,20 @@ bool multiple_of(double a, double b) {
 }
 
 }  // namespace
+
+std::string non_finite_action_message(std::span<const double> action, double time, long step) {
+  std::string m;
+  for (std::size_t j = 0; j < action.size() && j < sim::kExoCoordinateNames.size(); ++j)
+    if (!std::isfinite(action[j])) {
+      m = "action[" + std::to_string(j) + "] (" + sim::kExoCoordinateNames[j] + ") is " +
+          (std::isnan(action[j]) ? "NaN" : action[j] > 0 ? "+inf" : "-inf");
+      break;
+    }
+  if (m.empty()) m = "the action is finite";
+  char b[96];
+  std::snprintf(b, sizeof b, " at policy step %ld (t = %.3f s)", step, time);
+  return m + b;
+}
 
 std::optional<std::string> ExoEnvOptions::validate() const {
   if (!(policy_period > 0)) return "policy_period must be > 0";
@@ -138,6 +157,7 @@ std::vector<double> ExoEnv::reset(std::uint64_t seed) {
   steps_ = 0;
   fell_ = false;
   done_ = false;
+  started_ = true;
   end_status_ = sim::SimStatus::kOk;
   last_obs_ = make_observation(walker_.outputs());
   return {last_obs_.begin(), last_obs_.end()};
@@ -148,7 +168,8 @@ rl::StepResult ExoEnv::step(std::span<const double> action) {
   EXO_DEMAND(action.size() == static_cast<std::size_t>(sim::kNumExo), "4 actions");
   std::array<double, sim::kNumExo> torque{};
   for (int j = 0; j < sim::kNumExo; ++j) {
-    EXO_DEMAND(std::isfinite(action[j]), "finite actions");
+    if (!std::isfinite(action[j]))
+      throw std::runtime_error(non_finite_action_message(action, walker_.outputs().time, steps_ + 1));
     const double a = std::clamp(action[j], -1.0, 1.0);
     torque[j] = options_.action_scale * a;
   }
@@ -182,6 +203,50 @@ rl::StepResult ExoEnv::step(std::span<const double> action) {
     r.reward += weights_[i] * r.info.reward_terms[i];
   r.observation.assign(last_obs_.begin(), last_obs_.end());
   return r;
+}
+
+std::optional<std::vector<double>> ExoEnv::snapshot_state() const {
+  std::vector<double> v;
+  StateWriter w(v);
+  const std::size_t b = w.begin(kEnvStateTag, kEnvStateVersion);
+  w.put_int(substeps_);
+  w.put_int(max_steps_);
+  w.put_bool(started_);
+  w.put_int(steps_);
+  w.put_int(failures_);
+  w.put_bool(fell_);
+  w.put_bool(done_);
+  w.put_int(static_cast<int>(end_status_));
+  w.put(last_obs_);
+  if (started_) walker_.save_state(w);
+  w.end(b);
+  return v;
+}
+
+void ExoEnv::restore_state(std::span<const double> state) {
+  StateReader all(state, "exo env state");
+  StateReader r = all.block(kEnvStateTag, kEnvStateVersion, "env");
+  r.get_int("substeps", substeps_, substeps_);
+  r.get_int("max_steps", max_steps_, max_steps_);
+  const bool started = r.get_bool("started");
+  const int steps = static_cast<int>(r.get_int("steps", 0, max_steps_));
+  const long failures = static_cast<long>(r.get_int("failures", 0, 1L << 50));
+  const bool fell = r.get_bool("fell"), done = r.get_bool("done");
+  const auto status = static_cast<sim::SimStatus>(r.get_int("end_status", 0, 3));
+  std::array<double, sim::kNumObs> obs{};
+  const std::span<const double> o = r.get(obs.size());
+  std::copy(o.begin(), o.end(), obs.begin());
+  if (started) walker_.restore_state(controller_, gains_, r);
+  r.expect_end();
+  all.expect_end();
+  if (!started && !done) r.fail("an episode runs without a start");
+  started_ = started;
+  steps_ = steps;
+  failures_ = failures;
+  fell_ = fell;
+  done_ = done;
+  end_status_ = status;
+  last_obs_ = obs;
 }
 
 }  // namespace exo::env

@@ -41,6 +41,7 @@
 #include <cstdint>
 #include <map>
 #include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -86,6 +87,10 @@ std::vector<std::string> reward_term_names();
 std::array<double, 3> task_reward_terms(const sim::StepOutputs& out, double body_weight,
                                         const ExoEnvOptions& options);
 
+/// "action[2] (hip_flexion_l) is NaN at policy step 17 (t = 0.160 s)": the first non-finite component of `action`,
+/// for the errors of ExoEnv::step and of the evaluation rollouts (step: the policy step it was meant for, 1-based).
+std::string non_finite_action_message(std::span<const double> action, double time, long step);
+
 /// The 18-D observation of outputs (pelvis_tx value zeroed).
 std::array<double, sim::kNumObs> make_observation(const sim::StepOutputs& out);
 /// The same observation from recorded q and qdot rows (9 each), e.g. of expert trajectories.
@@ -104,7 +109,17 @@ class ExoEnv final : public rl::Env {
   int action_size() const override { return sim::kNumExo; }
   std::vector<std::string> reward_term_names() const override { return env::reward_term_names(); }
   std::vector<double> reset(std::uint64_t seed) override;
+  /// A non-finite action component is a std::runtime_error naming it (non_finite_action_message), never an abort.
   rl::StepResult step(std::span<const double> action) override;
+  /// The complete state (one block, core/state_vector.h): the episode clock (policy steps), the end flags and
+  /// status, the last observation, the failure count and the walker's state (simulation, integrator, controller
+  /// state machine and delay buffers). An environment has no random stream of its own: the reset seed draws
+  /// the start, and nothing after it is random.
+  std::optional<std::vector<double>> snapshot_state() const override;
+  /// Continues from snapshot_state() of an environment built from the same model, controller, gains, initial
+  /// state and options: the following steps are bit for bit those of the snapshotted environment. A state
+  /// that does not fit is an InputError naming its block (the environment must then be reset).
+  void restore_state(std::span<const double> state) override;
 
   /// The walker (current outputs, recording).
   const gait::Walker& walker() const { return walker_; }
@@ -130,7 +145,7 @@ class ExoEnv final : public rl::Env {
   model::Vec3 torso_com_{};
   int substeps_ = 2, max_steps_ = 1000, steps_ = 0;
   long failures_ = 0;
-  bool fell_ = false, done_ = true;
+  bool fell_ = false, done_ = true, started_ = false;
   sim::SimStatus end_status_ = sim::SimStatus::kOk;
   std::array<double, sim::kNumObs> last_obs_{};
   std::vector<double> weights_;  // per reward term

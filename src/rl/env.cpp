@@ -85,7 +85,11 @@ void VecEnv::restore(const VecEnvState& s) {
   obs_ = s.observations;
   for (int e = 0; e < size(); ++e) {
     if (envs_[e]->snapshot_state() && !s.env_states[e].empty()) {
-      envs_[e]->restore_state(s.env_states[e]);
+      try {
+        envs_[e]->restore_state(s.env_states[e]);
+      } catch (const InputError& err) {
+        throw InputError("venv/env_state/" + std::to_string(e), err.what());
+      }
     } else {
       const std::vector<double> first = envs_[e]->reset(episode_seed(e, episodes_[e]++));
       obs_.col(e) = Eigen::Map<const Eigen::VectorXd>(first.data(), obs_size_);

@@ -41,10 +41,12 @@ class Env {
   virtual std::vector<double> reset(std::uint64_t seed) = 0;
   /// Applies one action (size action_size()).
   virtual StepResult step(std::span<const double> action) = 0;
-  /// The complete mid-episode state as numbers, or nothing when the environment cannot provide it (then a resumed
-  /// training run restarts the episodes in progress instead of continuing them bit for bit).
+  /// The complete mid-episode state as numbers (everything the following steps depend on), or nothing when the
+  /// environment cannot provide it (then a resumed training run restarts the episodes in progress instead of
+  /// continuing them bit for bit; env::ExoEnv and rl::PointMassEnv provide it).
   virtual std::optional<std::vector<double>> snapshot_state() const { return std::nullopt; }
-  /// Restores a state from snapshot_state().
+  /// Restores a state from snapshot_state() of an environment built the same way; a state that does not fit
+  /// (another layout, version or size) is an InputError.
   virtual void restore_state(std::span<const double> state) { (void)state; }
 };
 
@@ -90,7 +92,9 @@ class VecEnv {
 
   /// Snapshot for checkpoints; env_states are empty where an environment cannot snapshot itself.
   VecEnvState snapshot() const;
-  /// Restores a snapshot; environments without a state are reset into a fresh episode (documented inexactness).
+  /// Restores a snapshot; environments without a state are reset into a fresh episode (inexact: only for an Env
+  /// that cannot snapshot itself). An environment state that does not fit is an InputError naming
+  /// "venv/env_state/<e>".
   void restore(const VecEnvState& state);
   /// True when every environment supports snapshot_state() (resume is then bit-exact).
   bool exact_resume_supported() const;

@@ -1,5 +1,8 @@
 #include "rl/trainer.h"
 
+#include <algorithm>
+#include <cfloat>
+#include <cstdint>
 #include <cmath>
 #include <cstdio>
 
@@ -85,6 +88,112 @@ std::pair<PolicyOptions, bool> decode_policy_options(const std::string& text) {
   }
   if (auto e = p.validate()) throw InputError("checkpoint policy/options", *e);
   return {p, normalize};
+}
+
+/* What the values of each snapshot array must be (checked on restore and by SnapshotPolicy, so that a checkpoint
+   whose trailer is intact but whose numbers are not is refused by name instead of producing NaN actions). */
+enum class ValueRule {
+  kFloat,          ///< finite and within float range (float parameters and Adam first moments).
+  kFloatNonNeg,    ///< the same and ≥ 0 (Adam second moments).
+  kFinite,         ///< finite (means, returns, observations).
+  kNonNegative,    ///< finite and ≥ 0 (variances, seconds).
+  kPositive,       ///< finite and > 0 (sample counts, which start at 1e-4).
+  kWholeNonNeg,    ///< a whole number ≥ 0 within 2^53 (step counters, lengths, episode numbers).
+};
+
+const std::map<std::string, ValueRule>& value_rules() {
+  using R = ValueRule;
+  static const std::map<std::string, ValueRule> rules = {
+      {"policy/params", R::kFloat},
+      {"policy/adam_m", R::kFloat},
+      {"policy/adam_v", R::kFloatNonNeg},
+      {"policy/adam_t", R::kWholeNonNeg},
+      {"obs_norm/mean", R::kFinite},
+      {"obs_norm/var", R::kNonNegative},
+      {"obs_norm/count", R::kPositive},
+      {"disc/params", R::kFloat},
+      {"disc/adam_m", R::kFloat},
+      {"disc/adam_v", R::kFloatNonNeg},
+      {"disc/adam_t", R::kWholeNonNeg},
+      {"disc_norm/mean", R::kFinite},
+      {"disc_norm/var", R::kNonNegative},
+      {"disc_norm/count", R::kPositive},
+      {"reward_norm/mean", R::kFinite},
+      {"reward_norm/var", R::kNonNegative},
+      {"reward_norm/count", R::kPositive},
+      {"reward_norm/returns", R::kFinite},
+      {"episodes/current_return", R::kFinite},
+      {"episodes/current_optimised_return", R::kFinite},
+      {"episodes/current_length", R::kWholeNonNeg},
+      {"episodes/window_returns", R::kFinite},
+      {"episodes/window_optimised_returns", R::kFinite},
+      {"episodes/window_lengths", R::kWholeNonNeg},
+      {"venv/observations", R::kFinite},
+      {"venv/episodes", R::kWholeNonNeg},
+  };
+  return rules;
+}
+
+std::string number(double v) {
+  if (std::isnan(v)) return "NaN";
+  char b[40];
+  std::snprintf(b, sizeof b, "%.17g", v);
+  return b;
+}
+
+/* Throws InputError "<source>: <name>[i] is NaN" (or the rule's problem) for the first value of v[begin, end)
+   breaking `rule`. */
+void check_values(const std::string& source, const std::string& name, const std::vector<double>& v, ValueRule rule,
+                  std::size_t begin = 0, std::size_t end = SIZE_MAX) {
+  for (std::size_t i = begin; i < std::min(end, v.size()); ++i) {
+    const double x = v[i];
+    const std::string at = name + "[" + std::to_string(i) + "]";
+    if (!std::isfinite(x)) throw InputError(source, at + " is " + number(x));
+    const char* problem = nullptr;
+    switch (rule) {
+      case ValueRule::kFloat:
+        if (std::abs(x) > FLT_MAX) problem = "outside the float range";
+        break;
+      case ValueRule::kFloatNonNeg:
+        if (std::abs(x) > FLT_MAX) problem = "outside the float range";
+        else if (x < 0) problem = "negative";
+        break;
+      case ValueRule::kFinite:
+        break;
+      case ValueRule::kNonNegative:
+        if (x < 0) problem = "negative";
+        break;
+      case ValueRule::kPositive:
+        if (!(x > 0)) problem = "not positive";
+        break;
+      case ValueRule::kWholeNonNeg:
+        if (x < 0) problem = "negative";
+        else if (x != std::floor(x) || x > 9007199254740992.0) problem = "not a whole number";
+        break;
+    }
+    if (problem) throw InputError(source, at + " = " + number(x) + " is " + problem);
+  }
+}
+
+/* The one value check of snapshot arrays: every array of `names` present in `s` against its rule; "counters" is
+   {iteration, steps, gradient steps, episodes} (whole, ≥ 0) and the seconds spent (≥ 0). */
+void check_snapshot_values(const Snapshot& s, const std::string& source, const std::vector<std::string>& names) {
+  for (const std::string& name : names) {
+    const auto it = s.arrays.find(name);
+    if (it == s.arrays.end()) continue;  // missing arrays are reported where they are read
+    if (name == "counters") {
+      check_values(source, name, it->second, ValueRule::kWholeNonNeg, 0, 4);
+      check_values(source, name, it->second, ValueRule::kNonNegative, 4);
+      continue;
+    }
+    check_values(source, name, it->second, value_rules().at(name));
+  }
+}
+
+std::vector<std::string> all_checked_arrays() {
+  std::vector<std::string> names{"counters"};
+  for (const auto& [name, rule] : value_rules()) names.push_back(name);
+  return names;
 }
 
 std::string hms(double s) {
@@ -205,19 +314,21 @@ Trainer::Trainer(const TrainerOptions& options, VecEnv& env, const ExpertData* e
   row_.values.assign(c.size(), 0.0);
 }
 
-SnapshotPolicy::SnapshotPolicy(const Snapshot& s)
+SnapshotPolicy::SnapshotPolicy(const Snapshot& s, const std::string& source)
     : policy_([&] {
         auto it = s.texts.find("policy/options");
-        if (it == s.texts.end()) throw InputError("checkpoint", "missing text \"policy/options\"");
+        if (it == s.texts.end()) throw InputError(source, "missing text \"policy/options\"");
         return decode_policy_options(it->second).first;
       }()) {
   normalize_ = decode_policy_options(s.texts.at("policy/options")).second;
+  source_ = source;
   auto arr = [&](const std::string& k, size_t n) -> const std::vector<double>& {
     auto it = s.arrays.find(k);
     if (it == s.arrays.end() || it->second.size() != n)
-      throw InputError("checkpoint", "array \"" + k + "\" is missing or has the wrong size");
+      throw InputError(source, "array \"" + k + "\" is missing or has the wrong size");
     return it->second;
   };
+  check_snapshot_values(s, source, {"policy/params", "obs_norm/mean", "obs_norm/var", "obs_norm/count"});
   const auto& p = arr("policy/params", policy_.num_params());
   params_.resize(policy_.num_params());
   for (int i = 0; i < params_.size(); ++i) params_[i] = static_cast<float>(p[i]);
@@ -481,25 +592,26 @@ Snapshot Trainer::snapshot() const {
   return s;
 }
 
-void Trainer::restore(const Snapshot& s) {
+void Trainer::restore(const Snapshot& s, const std::string& source) {
   auto text = [&](const std::string& k) -> const std::string& {
     auto it = s.texts.find(k);
-    if (it == s.texts.end()) throw InputError("checkpoint", "missing text \"" + k + "\"");
+    if (it == s.texts.end()) throw InputError(source, "missing text \"" + k + "\"");
     return it->second;
   };
   auto arr = [&](const std::string& k, long expect) -> const std::vector<double>& {
     auto it = s.arrays.find(k);
-    if (it == s.arrays.end()) throw InputError("checkpoint", "missing array \"" + k + "\"");
+    if (it == s.arrays.end()) throw InputError(source, "missing array \"" + k + "\"");
     if (expect >= 0 && static_cast<long>(it->second.size()) != expect)
-      throw InputError("checkpoint", "array \"" + k + "\": expected " + std::to_string(expect) + " values, got " +
-                                         std::to_string(it->second.size()));
+      throw InputError(source, "array \"" + k + "\": expected " + std::to_string(expect) + " values, got " +
+                                   std::to_string(it->second.size()));
     return it->second;
   };
-  if (text("format") != kFormat) throw InputError("checkpoint", "expected format " + std::string(kFormat) + ", got " + text("format"));
+  if (text("format") != kFormat) throw InputError(source, "expected format " + std::string(kFormat) + ", got " + text("format"));
   const Snapshot mine = snapshot();
   if (text("shape") != mine.texts.at("shape"))
-    throw InputError("checkpoint", "expected network/env shape \"" + mine.texts.at("shape") + "\", got \"" +
-                                       text("shape") + "\" (different configuration)");
+    throw InputError(source, "expected network/env shape \"" + mine.texts.at("shape") + "\", got \"" +
+                                 text("shape") + "\" (different configuration)");
+  check_snapshot_values(s, source, all_checked_arrays());
   auto fill = [](Eigen::VectorXf& v, const std::vector<double>& d) {
     v.resize(d.size());
     for (size_t i = 0; i < d.size(); ++i) v[i] = static_cast<float>(d[i]);
@@ -547,9 +659,13 @@ void Trainer::restore(const Snapshot& s) {
   for (double v : arr("venv/episodes", N)) vs.episodes.push_back(static_cast<std::int64_t>(v));
   for (int e = 0; e < N; ++e) vs.env_states.push_back(arr("venv/env_state/" + std::to_string(e), -1));
   if (text("venv/seed") != std::to_string(env_.seed()))
-    throw InputError("checkpoint", "expected environment seed " + std::to_string(env_.seed()) + ", got " +
-                                       text("venv/seed"));
-  env_.restore(vs);
+    throw InputError(source, "expected environment seed " + std::to_string(env_.seed()) + ", got " +
+                                 text("venv/seed"));
+  try {
+    env_.restore(vs);
+  } catch (const InputError& e) {
+    throw InputError(source, e.what());
+  }
   /* environments without a state snapshot restart their episode: their partial returns restart too */
   for (int e = 0; e < N; ++e)
     if (vs.env_states[e].empty() || !env_.env(e).snapshot_state()) {

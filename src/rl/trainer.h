@@ -98,10 +98,13 @@ struct Snapshot {
 /// evaluation without a Trainer, an environment or expert data.
 class SnapshotPolicy {
  public:
-  /// Rebuilds the actor from the snapshot's "policy/options" text and parameters; throws InputError when they
-  /// are missing or inconsistent.
-  explicit SnapshotPolicy(const Snapshot& snapshot);
+  /// Rebuilds the actor from the snapshot's "policy/options" text and parameters; throws InputError naming
+  /// `source` (the checkpoint file) when they are missing or inconsistent, or a value is unusable ("policy/params[17]
+  /// is NaN", a negative "obs_norm/var").
+  explicit SnapshotPolicy(const Snapshot& snapshot, const std::string& source = "checkpoint");
   const PolicyOptions& options() const { return policy_.options(); }
+  /// Where the snapshot came from (the checkpoint file; "checkpoint" when not said), for error messages.
+  const std::string& source() const { return source_; }
   /// Mean actions (act × B) for raw observations (obs × B); unclipped, as the environment expects.
   Eigen::MatrixXd act(const Eigen::MatrixXd& raw_obs) const;
 
@@ -110,6 +113,7 @@ class SnapshotPolicy {
   Eigen::VectorXf params_;
   RunningNormalizer normalizer_;
   bool normalize_ = true;
+  std::string source_;
   mutable ActorCritic<float>::Workspace ws_;
 };
 
@@ -133,8 +137,12 @@ class Trainer {
 
   /// Everything needed to continue bit for bit (given an environment that supports snapshots).
   Snapshot snapshot() const;
-  /// Restores a snapshot taken with the same configuration; throws InputError on a mismatch.
-  void restore(const Snapshot& snapshot);
+  /// Restores a snapshot taken with the same configuration; throws InputError naming `source` (the checkpoint
+  /// file) on a mismatch, a value that no training state can hold (NaN or float-overflowing parameters and Adam
+  /// moments, negative or non-finite variances, non-positive counts, negative or fractional counters: the array
+  /// and index are named, "policy/params[17] is NaN") or an environment state that does not fit. Environments
+  /// that snapshot themselves (all of this project's) continue their episodes bit for bit.
+  void restore(const Snapshot& snapshot, const std::string& source = "checkpoint");
 
   const ActorCritic<float>& policy() const { return policy_; }
   const Eigen::VectorXf& policy_params() const { return params_; }

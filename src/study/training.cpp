@@ -78,7 +78,7 @@ TrainingSummary train_policy(const TrainingConfig& cfg, const Subject& subject, 
     auto it = d.texts.find("stage/resume_key");
     if (it != d.texts.end() && it->second == files.resume_key) {
       d.texts.erase(it);
-      trainer.restore({d.arrays, d.texts});
+      trainer.restore({d.arrays, d.texts}, ckpt);
       out.resumed = true;
     }
   }

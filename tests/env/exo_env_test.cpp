@@ -4,11 +4,16 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <memory>
+#include <optional>
 
+#include "io/checkpoint.h"
 #include "io/par.h"
 #include "io/yaml.h"
 #include "rl/env.h"
+#include "rl/trainer.h"
+#include "testing/scratch_dir.h"
 
 namespace exo::env {
 namespace {
@@ -245,6 +250,230 @@ TEST(ExoEnv, OptionsFromConfigRejectUnknownKeys) {
   ExoEnvOptions bad;
   bad.policy_period = 0.0075;  // not a multiple of the 5 ms control step
   EXPECT_THROW(setup().make(bad), InputError);
+}
+
+/* Everything a step returns, as bytes (for memcmp): observation, reward, reward terms, termination flags. */
+void append_step(const rl::StepResult& r, std::vector<double>& out) {
+  out.insert(out.end(), r.observation.begin(), r.observation.end());
+  out.push_back(r.reward);
+  out.insert(out.end(), r.info.reward_terms.begin(), r.info.reward_terms.end());
+  out.push_back(r.terminated ? 1.0 : 0.0);
+  out.push_back(r.truncated ? 1.0 : 0.0);
+}
+
+std::array<double, 4> test_action(int k) {
+  return {0.4 * std::sin(0.37 * k), -0.3 + 0.01 * (k % 7), 0.2 * std::cos(0.11 * k), 0.05 * (k % 3)};
+}
+
+/* Steps `env` m times from policy step k0 with test_action (resetting with seed 100 + episode at an episode end,
+   as VecEnv does) and returns every step's results and the walker's excitations. */
+std::vector<double> continue_env(ExoEnv& env, int k0, int m, int* episodes_ended = nullptr) {
+  std::vector<double> out;
+  for (int k = k0; k < k0 + m; ++k) {
+    const rl::StepResult r = env.step(test_action(k));
+    append_step(r, out);
+    out.insert(out.end(), env.walker().excitations().begin(), env.walker().excitations().end());
+    out.push_back(static_cast<double>(env.steps()));
+    if (r.terminated || r.truncated) {
+      if (episodes_ended) ++*episodes_ended;
+      const std::vector<double> o = env.reset(100 + static_cast<std::uint64_t>(k));
+      out.insert(out.end(), o.begin(), o.end());
+    }
+  }
+  return out;
+}
+
+struct ResumeCase {
+  const char* name;
+  int k;                    // policy steps before the snapshot
+  int m;                    // steps after it
+  double episode_duration;  // [s]
+  sim::IntegratorKind integrator;
+};
+
+class ExoEnvResume : public ::testing::TestWithParam<ResumeCase> {};
+
+TEST_P(ExoEnvResume, RestoredIntoAFreshEnvContinuesBitForBit) {
+  const ResumeCase c = GetParam();
+  sim::SimOptions so;
+  so.integrator = c.integrator;
+  const sim::Model model(setup().spec, so);
+  ExoEnvOptions o;
+  o.episode_duration = c.episode_duration;
+  ExoEnv a(model, setup().ctrl, setup().gains, setup().init, o);
+  a.reset(31);
+  (void)continue_env(a, 0, c.k);
+  const std::optional<std::vector<double>> state = a.snapshot_state();
+  ASSERT_TRUE(state.has_value()) << "ExoEnv cannot snapshot itself: a resumed run restarts its episodes";
+  ExoEnv b(model, setup().ctrl, setup().gains, setup().init, o);  // fresh: never reset
+  b.restore_state(*state);
+  EXPECT_EQ(b.steps(), a.steps());
+  EXPECT_EQ(*b.snapshot_state(), *state);  // the restored env snapshots to the same numbers
+  int ended = 0;
+  const std::vector<double> ra = continue_env(a, c.k, c.m, &ended), rb = continue_env(b, c.k, c.m);
+  ASSERT_EQ(ra.size(), rb.size());
+  EXPECT_EQ(std::memcmp(ra.data(), rb.data(), ra.size() * sizeof(double)), 0);
+  EXPECT_EQ(a.walker().reflex_state().legs, b.walker().reflex_state().legs);
+  EXPECT_EQ(b.walker().integrator_steps(), a.walker().integrator_steps());
+  if (c.episode_duration < 1) {
+    EXPECT_GE(ended, 1) << "the case should cross an episode end";
+  }
+  /* a used environment (another episode in progress) restores the same way */
+  ExoEnv d(model, setup().ctrl, setup().gains, setup().init, o);
+  d.reset(77);
+  (void)continue_env(d, 0, 5);
+  d.restore_state(*state);
+  const std::vector<double> rd = continue_env(d, c.k, c.m);
+  ASSERT_EQ(rd.size(), ra.size());
+  EXPECT_EQ(std::memcmp(ra.data(), rd.data(), ra.size() * sizeof(double)), 0);
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Cases, ExoEnvResume,
+    ::testing::Values(ResumeCase{"right_after_reset", 0, 40, 10, sim::IntegratorKind::kSemiImplicitEuler},
+                      ResumeCase{"mid_episode", 37, 40, 10, sim::IntegratorKind::kSemiImplicitEuler},
+                      ResumeCase{"across_an_episode_end", 15, 30, 0.2, sim::IntegratorKind::kSemiImplicitEuler},
+                      ResumeCase{"error_controlled_integrator", 23, 30, 10,
+                                 sim::IntegratorKind::kSemiExplicitEuler2}),
+    [](const auto& info) { return std::string(info.param.name); });
+
+TEST(ExoEnvState, AStateThatDoesNotFitIsAnInputError) {
+  ExoEnv a = setup().make();
+  a.reset(3);
+  (void)continue_env(a, 0, 3);
+  const std::vector<double> s = *a.snapshot_state();
+  auto restore = [&](const std::vector<double>& v) {
+    ExoEnv b = setup().make();
+    b.restore_state(v);
+  };
+  EXPECT_NO_THROW(restore(s));
+  EXPECT_THROW(restore(std::vector<double>(s.begin(), s.end() - 1)), InputError);
+  std::vector<double> longer = s;
+  longer.push_back(0);
+  EXPECT_THROW(restore(longer), InputError);
+  EXPECT_THROW(restore({}), InputError);
+  std::vector<double> version = s;
+  version[1] = 2;
+  EXPECT_THROW(restore(version), InputError);
+  /* another episode length: the clock does not fit */
+  ExoEnvOptions shorter;
+  shorter.episode_duration = 5;
+  ExoEnv c = setup().make(shorter);
+  EXPECT_THROW(c.restore_state(s), InputError);
+  /* other gains: refused, naming the walker block */
+  control::ReflexGains g = setup().gains;
+  g.values[10] *= 1.01;
+  ExoEnv e(*setup().model, setup().ctrl, g, setup().init);
+  try {
+    e.restore_state(s);
+    ADD_FAILURE() << "other gains were accepted";
+  } catch (const InputError& err) {
+    EXPECT_NE(std::string(err.what()).find("walker"), std::string::npos) << err.what();
+  }
+  /* a fresh env's own state (no episode started) restores too, and then needs a reset */
+  ExoEnv f = setup().make();
+  const std::vector<double> fresh = *f.snapshot_state();
+  EXPECT_NO_THROW(restore(fresh));
+  EXPECT_LT(fresh.size(), s.size());
+}
+
+TEST(ExoEnvState, AVecEnvOfExoEnvsResumesExactly) {
+  std::vector<std::unique_ptr<rl::Env>> envs;
+  envs.push_back(std::make_unique<ExoEnv>(setup().make()));
+  rl::VecEnv venv(std::move(envs), 9, 1);
+  EXPECT_TRUE(venv.exact_resume_supported());
+}
+
+/* Training on real ExoEnvs: snapshot after iteration k → io::save_checkpoint → io::load_checkpoint → fresh
+   environments and a fresh Trainer → restore → continue gives the uninterrupted run's log rows and parameters. */
+std::vector<std::unique_ptr<rl::Env>> exo_envs(int n, const ExoEnvOptions& o) {
+  std::vector<std::unique_ptr<rl::Env>> v;
+  for (int i = 0; i < n; ++i) v.push_back(std::make_unique<ExoEnv>(setup().make(o)));
+  return v;
+}
+
+std::vector<double> without_time(const rl::LogRow& r) {
+  std::vector<double> v;
+  for (std::size_t i = 0; i < r.names.size(); ++i)
+    if (r.names[i].rfind("time/fps", 0) != 0 && r.names[i] != "time/elapsed_s") v.push_back(r.values[i]);
+  return v;
+}
+
+TEST(ExoEnvState, TrainingThroughACheckpointFileEqualsTheUninterruptedRun) {
+  ExoEnvOptions eo;
+  eo.episode_duration = 0.3;  // 30 policy steps: episodes end and start within the rollouts
+  rl::TrainerOptions o;
+  o.seed = 5;
+  o.policy.actor_hidden = {8};
+  o.policy.critic_hidden = {8};
+  o.ppo.n_steps = 24;  // not a divisor of the episode length: the snapshots hold episodes in progress
+  o.ppo.minibatch_size = 16;
+  o.ppo.n_epochs = 2;
+  o.total_steps = 5 * 2 * 24;
+  o.gail.enabled = true;
+  o.gail.discriminator.hidden = {8};
+  o.gail.discriminator.batch_size = 16;
+  o.gail.discriminator.updates_per_iteration = 2;
+  o.reward_weights = {{"disc", 1.0}, {"velocity", 1.0}};
+  o.normalize_rewards = true;
+  /* expert data: the reflex walk without torque */
+  rl::ExpertData ex;
+  {
+    ExoEnv e = setup().make();
+    std::vector<double> obs = e.reset(1);
+    ex.observations.resize(18, 50);
+    ex.next_observations.resize(18, 50);
+    for (int k = 0; k < 50; ++k) {
+      const std::vector<double> next = e.step(std::array<double, 4>{}).observation;
+      for (int i = 0; i < 18; ++i) ex.observations(i, k) = obs[i], ex.next_observations(i, k) = next[i];
+      obs = next;
+    }
+  }
+  rl::VecEnv full_env(exo_envs(2, eo), 11, 2);
+  ASSERT_TRUE(full_env.exact_resume_supported());
+  rl::Trainer full(o, full_env, &ex);
+  std::vector<std::vector<double>> full_rows;
+  full.train([&](const rl::Progress&, const rl::LogRow& row) {
+    full_rows.push_back(without_time(row));
+    return true;
+  });
+  ASSERT_EQ(full_rows.size(), 5u);
+
+  const exo::testing::ScratchDir scratch;
+  const std::string ckpt = scratch.file("checkpoint.ckpt");
+  std::vector<std::vector<double>> rows;
+  {
+    rl::VecEnv env(exo_envs(2, eo), 11, 1);
+    rl::Trainer first(o, env, &ex);
+    first.train([&](const rl::Progress& p, const rl::LogRow& row) {
+      rows.push_back(without_time(row));
+      return p.iteration < 2;
+    });
+    const rl::Snapshot s = first.snapshot();
+    io::save_checkpoint(ckpt, {s.arrays, s.texts});
+  }
+  const io::CheckpointData d = io::load_checkpoint(ckpt);
+  rl::VecEnv env(exo_envs(2, eo), 11, 2);
+  rl::Trainer second(o, env, &ex);
+  second.restore({d.arrays, d.texts});
+  EXPECT_EQ(second.iteration(), 2);
+  second.train([&](const rl::Progress&, const rl::LogRow& row) {
+    rows.push_back(without_time(row));
+    return true;
+  });
+  ASSERT_EQ(rows.size(), full_rows.size());
+  /* bit for bit, NaN included (the episode means before the first episode ends) */
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    ASSERT_EQ(rows[i].size(), full_rows[i].size());
+    EXPECT_EQ(std::memcmp(rows[i].data(), full_rows[i].data(), rows[i].size() * sizeof(double)), 0)
+        << "log row " << i;
+  }
+  EXPECT_EQ(second.policy_params(), full.policy_params());
+  EXPECT_EQ(second.discriminator_params(), full.discriminator_params());
+  auto a = second.snapshot().arrays, b = full.snapshot().arrays;
+  a["counters"].pop_back();  // wall-clock seconds
+  b["counters"].pop_back();
+  EXPECT_EQ(a, b);
 }
 
 }  // namespace

@@ -6,9 +6,13 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "core/error.h"
+#include "io/checkpoint.h"
 #include "rl/toy_envs.h"
+#include "testing/error_of.h"
+#include "testing/scratch_dir.h"
 
 namespace exo::rl {
 namespace {
@@ -332,6 +336,78 @@ TEST(Trainer, RestoreRejectsAnotherConfiguration) {
   o.policy.actor_hidden = {32};
   Trainer b(o, env);
   EXPECT_THROW(b.restore(a.snapshot()), InputError);
+}
+
+/* A checkpoint whose trailer is valid but whose numbers are not: written with io::save_checkpoint, read back with
+   io::load_checkpoint, refused on restore and by SnapshotPolicy with an InputError naming the file, the array and
+   the index, instead of NaN actions downstream. */
+struct Corruption {
+  const char* array;
+  std::size_t index;
+  double value;
+  const char* expect;  // in the message after "<array>[<index>]"
+};
+
+TEST(Trainer, CheckpointValuesAreValidatedOnLoad) {
+  VecEnv env(point_masses(2), 1, 1);
+  TrainerOptions o = small_options();
+  o.ppo.n_steps = 16;
+  o.ppo.minibatch_size = 16;
+  o.ppo.n_epochs = 1;
+  o.total_steps = 32;
+  o.gail.enabled = true;
+  o.gail.discriminator.hidden = {8};
+  o.gail.discriminator.batch_size = 8;
+  o.reward_weights = {{"disc", 1.0}, {"distance", 1.0}};
+  ExpertData ex;
+  run_episodes([](const auto& ob) { return PointMassEnv::pd_action(ob, {0.6, -0.4}); }, 2, 5000, &ex.observations,
+               &ex.next_observations);
+  Trainer tr(o, env, &ex);
+  tr.train(nullptr);
+  const Snapshot good = tr.snapshot();
+  const testing::ScratchDir scratch;
+  const std::string path = scratch.file("policy.ckpt");
+  const double nan = std::numeric_limits<double>::quiet_NaN(), inf = std::numeric_limits<double>::infinity();
+  const std::vector<Corruption> cases = {
+      {"policy/params", 17, nan, "[17] is NaN"},
+      {"policy/params", 3, 1e300, "[3] = 1.0000000000000001e+300 is outside the float range"},
+      {"policy/adam_m", 0, inf, "[0] is inf"},
+      {"policy/adam_v", 5, -1e-3, "[5] = -0.001 is negative"},
+      {"obs_norm/var", 2, -0.5, "[2] = -0.5 is negative"},
+      {"obs_norm/mean", 1, nan, "[1] is NaN"},
+      {"obs_norm/count", 0, -3, "[0] = -3 is not positive"},
+      {"disc/params", 4, nan, "[4] is NaN"},
+      {"disc_norm/var", 0, inf, "[0] is inf"},
+      {"reward_norm/var", 0, -1, "[0] = -1 is negative"},
+      {"counters", 1, 2.5, "[1] = 2.5 is not a whole number"},
+      {"counters", 0, -1, "[0] = -1 is negative"},
+      {"counters", 4, nan, "[4] is NaN"},
+      {"policy/adam_t", 0, 1.5, "[0] = 1.5 is not a whole number"},
+      {"episodes/current_length", 1, -2, "[1] = -2 is negative"},
+      {"venv/observations", 3, nan, "[3] is NaN"},
+  };
+  for (const Corruption& c : cases) {
+    Snapshot bad = good;
+    ASSERT_GT(bad.arrays.at(c.array).size(), c.index) << c.array;
+    bad.arrays.at(c.array)[c.index] = c.value;
+    io::save_checkpoint(path, {bad.arrays, bad.texts});
+    const io::CheckpointData d = io::load_checkpoint(path);  // the trailer is valid
+    const std::string want = path + ": " + c.array + c.expect;
+    VecEnv env2(point_masses(2), 1, 1);
+    Trainer fresh(o, env2, &ex);
+    EXPECT_EQ(testing::error_of([&] { fresh.restore({d.arrays, d.texts}, path); }), want);
+    const bool policy_array = std::string(c.array) == "policy/params" || std::string(c.array).rfind("obs_norm/", 0) == 0;
+    if (policy_array) {
+      EXPECT_EQ(testing::error_of([&] { SnapshotPolicy{Snapshot{d.arrays, d.texts}, path}; }), want);
+    }
+  }
+  /* the uncorrupted checkpoint restores and acts */
+  io::save_checkpoint(path, {good.arrays, good.texts});
+  const io::CheckpointData d = io::load_checkpoint(path);
+  VecEnv env3(point_masses(2), 1, 1);
+  Trainer fresh(o, env3, &ex);
+  EXPECT_NO_THROW(fresh.restore({d.arrays, d.texts}, path));
+  EXPECT_NO_THROW(SnapshotPolicy(Snapshot{d.arrays, d.texts}, path));
 }
 
 TEST(Trainer, RewardMixingUsesNamedTermsAndRejectsUnknownOnes) {
