@@ -21,8 +21,9 @@ int main(int argc, char** argv) {
         study::load_subject(root, ctx.config().base_dir, o.healthy_subject, ctx.input(o.healthy_gains));
     const std::unique_ptr<study::Subject> patient =
         study::load_subject(root, ctx.config().base_dir, o.patient_subject, ctx.input(o.patient_gains));
-    const io::CheckpointData ck = io::load_checkpoint(ctx.input(o.policy));
-    const rl::SnapshotPolicy policy(rl::Snapshot{ck.arrays, ck.texts});
+    const std::string policy_file = ctx.input(o.policy);
+    const io::CheckpointData ck = io::load_checkpoint(policy_file);
+    const rl::SnapshotPolicy policy(rl::Snapshot{ck.arrays, ck.texts}, policy_file);
     std::string h5 = ctx.output_with_extension(".h5");
     if (h5.empty()) h5 = ctx.output("rollouts.h5");
     const std::vector<study::ConditionSummary> summary = study::run_evaluation(

@@ -1,6 +1,7 @@
 #include "study/evaluation.h"
 
 #include <span>
+#include <stdexcept>
 
 #include "core/conditions.h"
 #include "core/error.h"
@@ -32,7 +33,7 @@ EvaluationOptions make_evaluation_options(const Node& section) {
 }
 
 Rollout run_rollout(const Subject& subject, const env::ExoEnvOptions& o, std::uint64_t seed,
-                    const rl::SnapshotPolicy* policy) {
+                    const rl::SnapshotPolicy* policy, const std::string& label) {
   env::ExoEnv e(*subject.model, subject.controller, subject.gains, subject.init, o);
   Rollout r;
   gait::Recorder recorder(model::muscle_names(subject.spec));
@@ -44,6 +45,15 @@ Rollout run_rollout(const Subject& subject, const env::ExoEnvOptions& o, std::ui
     if (policy) {
       for (int i = 0; i < sim::kNumObs; ++i) x(i, 0) = obs[i];
       a = policy->act(x);
+      if (!a.allFinite()) {
+        /* the observation is the environment's last valid one: a non-finite action is the policy's (its
+           checkpoint's numbers overflow), named with its rollout and step instead of stepping with it */
+        const std::string what = env::non_finite_action_message(std::span<const double>(a.data(), sim::kNumExo),
+                                                                e.walker().outputs().time, e.steps() + 1);
+        if (x.allFinite())
+          throw InputError(policy->source(), label + ": the policy's " + what + " from a finite observation");
+        throw std::runtime_error(label + ": " + what + " from a non-finite observation");
+      }
     }
     const rl::StepResult s = e.step(std::span<const double>(a.data(), sim::kNumExo));
     if (e.end_status() != sim::SimStatus::kNumericalFailure && e.end_status() != sim::SimStatus::kIntegratorFailure)
@@ -82,7 +92,8 @@ std::vector<ConditionSummary> run_evaluation(const Subject& healthy, const Subje
     for (int k = 0; k < episodes; ++k) {
       if (stop && stop()) throw StopRequested();
       const std::uint64_t episode_seed = gait::episode_seed(seed, k);
-      const Rollout r = run_rollout(*subjects[c], env, episode_seed, policies[c]);
+      const Rollout r = run_rollout(*subjects[c], env, episode_seed, policies[c],
+                                    name + " rollout " + std::to_string(k));
       const std::string group = "/" + name + "/" + io::episode_group_name(k);
       io::write_trajectory(w, group, r.trajectory);
       w.set_attribute(group, "status", std::string_view(sim::to_string(r.status)));

@@ -45,7 +45,9 @@ const std::vector<std::string>& evaluation_option_keys();
 /// Reads the `evaluation` section (unknown keys are an InputError naming the key; gains and policy required).
 EvaluationOptions make_evaluation_options(const Node& section);
 
-/// One rollout of a subject: `policy` acts every policy period (nullptr: no exo torque).
+/// One rollout of a subject: `policy` acts every policy period (nullptr: no exo torque). A non-finite action of
+/// the policy is an InputError naming the policy's checkpoint, `label` (the condition and rollout), the action
+/// component and the step; the rollout never steps with it.
 struct Rollout {
   Trajectory trajectory;  ///< seed, fell and duration set.
   bool fell = false;
@@ -53,7 +55,7 @@ struct Rollout {
   double duration = 0, speed = 0;  ///< [s], [m/s] (COM x travelled / duration).
 };
 Rollout run_rollout(const Subject& subject, const env::ExoEnvOptions& o, std::uint64_t seed,
-                    const rl::SnapshotPolicy* policy);
+                    const rl::SnapshotPolicy* policy, const std::string& label = "rollout");
 
 /// Per condition: falls, mean speed and mean duration over its rollouts.
 struct ConditionSummary {

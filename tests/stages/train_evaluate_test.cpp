@@ -3,6 +3,8 @@
 // three conditions with the same seeds.
 #include <gtest/gtest.h>
 
+#include <cstdio>
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -10,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "io/checkpoint.h"
 #include "io/hdf5.h"
 #include "io/trajectory.h"
 #include "testing/run_command.h"
@@ -50,29 +53,10 @@ TEST(TrainStage, ResumesAfterAnInterruptionAndEvaluates) {
   ASSERT_EQ(ref.exit_code, 0) << ref.output;
   const std::vector<std::string> ref_log = lines(train_dir + "/log.csv");
   ASSERT_EQ(ref_log.size(), 9u);  // header + 8 iterations
+  const io::CheckpointData ref_policy = io::load_checkpoint(train_dir + "/policy.ckpt");
   fs::remove_all(train_dir);
 
-  /* interrupted after the second checkpoint: exit 130, no published outputs, a checkpoint in work/ */
-  const std::string ckpt = train_dir + "/work/checkpoint.ckpt";
-  const auto cut = run_command("(" + bin("exo-train") + common + set + " & p=$!; n=0; while [ $n -lt 3000 ]; do "
-                               "[ -f " + train_dir + "/work/log.csv ] && [ $(wc -l < " + train_dir +
-                               "/work/log.csv) -ge 3 ] && break; sleep 0.05; n=$((n+1)); done; kill -INT $p; wait $p)");
-  EXPECT_EQ(cut.exit_code, 130) << cut.output;
-  EXPECT_FALSE(fs::exists(train_dir + "/policy.ckpt"));
-  ASSERT_TRUE(fs::exists(ckpt));
-  const std::size_t done_rows = lines(train_dir + "/work/log.csv").size() - 1;
-  ASSERT_GE(done_rows, 2u);
-  ASSERT_LT(done_rows, 8u);
-
-  const auto again = run_command(bin("exo-train") + common + set);
-  ASSERT_EQ(again.exit_code, 0) << again.output;
-  EXPECT_NE(again.output.find("resuming at iteration " + std::to_string(done_rows)), std::string::npos)
-      << again.output;
-  const std::vector<std::string> log = lines(train_dir + "/log.csv");
-  ASSERT_EQ(log.size(), ref_log.size());
-  /* identical columns; the rows before the interruption are the uninterrupted run's, bit for bit (apart from
-     the wall-clock columns fps and elapsed) */
-  EXPECT_EQ(log[0], ref_log[0]);
+  /* the log's rows apart from the wall-clock columns fps and elapsed */
   auto strip_time = [](const std::string& row) {
     std::stringstream ss(row);
     std::vector<std::string> c;
@@ -82,9 +66,62 @@ TEST(TrainStage, ResumesAfterAnInterruptionAndEvaluates) {
     for (const auto& x : c) out += x + ",";
     return out;
   };
-  for (std::size_t r = 1; r <= done_rows; ++r) EXPECT_EQ(strip_time(log[r]), strip_time(ref_log[r])) << r;
-  EXPECT_TRUE(fs::exists(train_dir + "/policy.ckpt"));
-  EXPECT_FALSE(fs::exists(train_dir + "/work"));  // the resume point is dropped once the outputs are published
+  /* a resumed run is the uninterrupted one: every log row and every array and text of policy.ckpt (the seconds
+     spent training, counters[4], aside) */
+  auto expect_uninterrupted = [&](const char* what) {
+    const std::vector<std::string> log = lines(train_dir + "/log.csv");
+    ASSERT_EQ(log.size(), ref_log.size()) << what;
+    EXPECT_EQ(log[0], ref_log[0]) << what;
+    for (std::size_t r = 1; r < log.size(); ++r) EXPECT_EQ(strip_time(log[r]), strip_time(ref_log[r])) << what << " row " << r;
+    io::CheckpointData policy = io::load_checkpoint(train_dir + "/policy.ckpt");
+    io::CheckpointData want = ref_policy;
+    policy.arrays.at("counters").pop_back();
+    want.arrays.at("counters").pop_back();
+    EXPECT_TRUE(policy.arrays == want.arrays) << what << ": policy.ckpt arrays differ";
+    for (const auto& [name, values] : want.arrays)
+      EXPECT_TRUE(policy.arrays.count(name) && policy.arrays.at(name) == values) << what << ": " << name;
+    EXPECT_EQ(policy.texts, want.texts) << what;
+    EXPECT_FALSE(fs::exists(train_dir + "/work")) << what;  // the resume point is dropped once published
+  };
+  auto wait_then_kill = [&](int rows, const char* signal, const std::string& args) {
+    return run_command("(" + bin("exo-train") + common + args + " & p=$!; n=0; while [ $n -lt 3000 ]; do "
+                       "[ -f " + train_dir + "/work/log.csv ] && [ $(wc -l < " + train_dir +
+                       "/work/log.csv) -ge " + std::to_string(rows + 1) + " ] && break; sleep 0.05; n=$((n+1)); "
+                       "done; kill -" + signal + " $p; wait $p)");
+  };
+
+  /* interrupted after the second checkpoint: exit 130, no published outputs, a checkpoint in work/ */
+  const std::string ckpt = train_dir + "/work/checkpoint.ckpt";
+  const auto cut = wait_then_kill(2, "INT", set);
+  EXPECT_EQ(cut.exit_code, 130) << cut.output;
+  EXPECT_FALSE(fs::exists(train_dir + "/policy.ckpt"));
+  ASSERT_TRUE(fs::exists(ckpt));
+  const std::size_t done_rows = lines(train_dir + "/work/log.csv").size() - 1;
+  ASSERT_GE(done_rows, 2u);
+  ASSERT_LT(done_rows, 8u);
+  const auto again = run_command(bin("exo-train") + common + set);
+  ASSERT_EQ(again.exit_code, 0) << again.output;
+  EXPECT_NE(again.output.find("resuming at iteration " + std::to_string(done_rows)), std::string::npos)
+      << again.output;
+  expect_uninterrupted("after SIGINT");
+  fs::remove_all(train_dir);
+
+  /* killed (SIGKILL) between checkpoints, which come every 3 iterations: the rerun goes back to the last one,
+     cuts the log to it and still ends as the uninterrupted run */
+  const std::string every3 = " --set training.trainer.total_steps=8192 --set training.checkpoint_every=3";
+  const auto killed = wait_then_kill(4, "KILL", every3);
+  EXPECT_NE(killed.exit_code, 0) << killed.output;
+  ASSERT_TRUE(fs::exists(ckpt));
+  const std::size_t logged = lines(train_dir + "/work/log.csv").size() - 1;
+  ASSERT_GE(logged, 4u);
+  ASSERT_LT(logged, 8u);
+  const auto at = static_cast<std::size_t>(io::load_checkpoint(ckpt).arrays.at("counters").at(0));
+  ASSERT_TRUE(at == 3 || at == 6) << at;
+  if (at == logged) std::printf("note: the kill came right after checkpoint %zu, not between two\n", at);
+  const auto rerun = run_command(bin("exo-train") + common + every3);
+  ASSERT_EQ(rerun.exit_code, 0) << rerun.output;
+  EXPECT_NE(rerun.output.find("resuming at iteration " + std::to_string(at)), std::string::npos) << rerun.output;
+  expect_uninterrupted("after SIGKILL");
 
   /* evaluate on the trained policy: 3 conditions × 2 rollouts with the same seeds */
   const auto ev = run_command(bin("exo-evaluate") + common);
@@ -112,6 +149,33 @@ TEST(TrainStage, ResumesAfterAnInterruptionAndEvaluates) {
       EXPECT_GT(max_tau, 0.0);
     else
       EXPECT_EQ(max_tau, 0.0);
+  }
+
+  /* a policy.ckpt whose trailer is valid but whose numbers are not: exit 2 (an input error) naming the file, the
+     array and the index, or the non-finite action, instead of an abort (134) */
+  const std::string policy_file = train_dir + "/policy.ckpt";
+  const io::CheckpointData good = io::load_checkpoint(policy_file);
+  struct Bad {
+    const char* array;
+    std::size_t index;
+    double value;
+    std::string expect;
+  };
+  for (const Bad& b : {Bad{"policy/params", 17, std::nan(""), "policy.ckpt: policy/params[17] is NaN"},
+                       Bad{"obs_norm/var", 4, -1.0, "policy.ckpt: obs_norm/var[4] = -1 is negative"},
+                       Bad{"policy/params", 0, 0.0, "policy.ckpt: corrected rollout 0: the policy's action["}}) {
+    io::CheckpointData bad = good;
+    if (b.value == 0.0) {
+      /* finite floats whose sums overflow: every parameter 3e38, every normalised input at its +10 clip */
+      for (double& v : bad.arrays.at("policy/params")) v = 3e38;
+      for (double& v : bad.arrays.at("obs_norm/mean")) v = -1e6;
+    } else {
+      bad.arrays.at(b.array).at(b.index) = b.value;
+    }
+    io::save_checkpoint(policy_file, bad);
+    const auto r = run_command(bin("exo-evaluate") + common);
+    EXPECT_EQ(r.exit_code, 2) << r.output;
+    EXPECT_NE(r.output.find(b.expect), std::string::npos) << r.output;
   }
 }
 

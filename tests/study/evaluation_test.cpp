@@ -2,7 +2,11 @@
 // rate from t = 0; the same seed gives the same rollout.
 #include <gtest/gtest.h>
 
+#include <limits>
+
 #include "io/yaml.h"
+#include "rl/policy.h"
+#include "rl/trainer.h"
 #include "study/evaluation.h"
 
 namespace exo::study {
@@ -30,6 +34,46 @@ TEST(Evaluation, RolloutWithoutPolicyIsTheReflexGaitAtThePolicyRate) {
   EXPECT_EQ(a.trajectory.q.values, b.trajectory.q.values);
   const Rollout c = run_rollout(*s, o, 8, nullptr);
   EXPECT_NE(a.trajectory.q.values, c.trajectory.q.values);  // seed 8 draws other start offsets
+}
+
+/* A policy whose numbers pass the checkpoint checks (finite floats) but overflow in the network: its non-finite
+   action is an InputError naming the checkpoint, the rollout, the action component and the step, not an abort. */
+TEST(Evaluation, ANonFiniteActionIsAnErrorNamingItsCause) {
+  const Node root = io::load_yaml_file(kSource + "/pipeline.yaml");
+  const auto s = load_subject(root, kSource, "patient", kSource + "/data/params/patient_tuned.par");
+  rl::PolicyOptions p;
+  p.observation_size = 18;
+  p.action_size = 4;
+  p.actor_hidden = {8};
+  p.critic_hidden = {8};
+  rl::Snapshot snap;
+  snap.texts["policy/options"] = "obs=18 act=4 activation=tanh actor=8 critic=8 std0=0.5 normalize=1";
+  const int n = rl::ActorCritic<float>(p).num_params();
+  snap.arrays["policy/params"].assign(static_cast<std::size_t>(n), 3e38);  // finite floats; their sums overflow
+  snap.arrays["obs_norm/mean"].assign(18, -1e6);  // every normalised input at the +10 clip: all sums grow
+  snap.arrays["obs_norm/var"].assign(18, 1.0);
+  snap.arrays["obs_norm/count"] = {1.0};
+  const rl::SnapshotPolicy policy(snap, "policy.ckpt");
+  env::ExoEnvOptions o;
+  o.episode_duration = 0.5;
+  try {
+    (void)run_rollout(*s, o, 7, &policy, "corrected rollout 3");
+    ADD_FAILURE() << "a non-finite action was stepped with";
+  } catch (const InputError& e) {
+    const std::string m = e.what();
+    EXPECT_EQ(m.rfind("policy.ckpt: corrected rollout 3: the policy's action[0] (hip_flexion_r) is ", 0), 0u) << m;
+    EXPECT_NE(m.find("at policy step 1 (t = 0.000 s) from a finite observation"), std::string::npos) << m;
+  }
+  /* the environment itself refuses a non-finite action with an error naming the component, never an abort */
+  env::ExoEnv e(*s->model, s->controller, s->gains, s->init, o);
+  e.reset(1);
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  try {
+    e.step(std::array<double, 4>{0.1, nan, 0.0, 0.0});
+    ADD_FAILURE() << "a NaN action was stepped with";
+  } catch (const std::runtime_error& err) {
+    EXPECT_EQ(std::string(err.what()), "action[1] (knee_angle_r) is NaN at policy step 1 (t = 0.000 s)");
+  }
 }
 
 }  // namespace
