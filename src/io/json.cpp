@@ -111,7 +111,7 @@ class TreeBuilder : public nlohmann::json_sax<Json> {
   /* trees are walked recursively (destruction, to_json, readers): bound the nesting */
   void check_depth() const {
     if (stack_.size() >= kMaxJsonDepth)
-      throw InputError(mark(), child_path(), "nested deeper than " + std::to_string(kMaxJsonDepth) + " levels");
+      throw InputError(mark(), "", "nested deeper than " + std::to_string(kMaxJsonDepth) + " levels");
   }
   std::string child_path() const {
     if (stack_.empty()) return "";

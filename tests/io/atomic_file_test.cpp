@@ -69,12 +69,15 @@ TEST(Hash, KnownVectorsAndFiles) {
   EXPECT_THROW(sha256_file(dir.file("missing")), InputError);
 }
 
+/* a write that fails is a WriteError naming the file (exit 1 in a stage, not the input-error exit 2), and not a
+   full disk unless the disk is full */
 TEST(AtomicFile, UnwritableFolderNamesTheFile) {
   try {
     write_file_atomic("/proc/definitely/not/here.txt", "x");
     FAIL();
-  } catch (const InputError& e) {
+  } catch (const WriteError& e) {
     EXPECT_NE(std::string(e.what()).find("here.txt"), std::string::npos);
+    EXPECT_FALSE(e.disk_full()) << e.what();
   }
 }
 

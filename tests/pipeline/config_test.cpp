@@ -149,7 +149,7 @@ std::vector<Case> cases() {
       /* a config reads files only inside its folder or input_dirs (and the error quotes no file content) */
       {"model_file_outside", std::string(kValid) + "model: {file: /etc/passwd}\n", "",
        "pipeline.yaml:18:15: model.file: outside the config's folder and input_dirs"},
-      {"model_file_outside_by_set", std::string(kValid) + "model: {file: nope.yaml}\n", "--set model.file=/etc/passwd",
+      {"model_file_outside_by_set", std::string(kValid) + "model: {file: pipeline.yaml}\n", "--set model.file=/etc/passwd",
        "model.file: outside the config's folder and input_dirs"},
       {"model_file_dotdot", std::string(kValid) + "model: {file: ../../../../../../../../etc/passwd}\n", "",
        "model.file: outside the config's folder"},
