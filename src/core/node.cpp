@@ -202,6 +202,14 @@ Node& Node::set(std::string_view key, Node value, SourceMark key_mark) {
   return entries_.back().value;
 }
 
+Node& Node::append(std::string key, Node value, SourceMark key_mark) {
+  if (kind_ == Kind::kNull) kind_ = Kind::kMap;
+  EXO_DEMAND(kind_ == Kind::kMap, "Node::append on a non-map");
+  value.reroot(join_path(path_, key));
+  entries_.push_back(Entry{std::move(key), std::move(key_mark), std::move(value)});
+  return entries_.back().value;
+}
+
 bool Node::erase(std::string_view key) {
   for (auto it = entries_.begin(); it != entries_.end(); ++it) {
     if (it->key == key) {

@@ -71,6 +71,9 @@ class Node {
   std::string get_string(std::string_view key, std::string_view fallback) const;
   /// Inserts or replaces `key` (turns a null node into a map). Returns the stored child.
   Node& set(std::string_view key, Node value, SourceMark key_mark = {});
+  /// Appends `key` without looking for it first: for a builder that has already checked that the key is new (the
+  /// YAML reader keeps a sorted index, so a map of n keys is read in O(n log n), where set() is O(n) per key).
+  Node& append(std::string key, Node value, SourceMark key_mark = {});
   /// Removes `key` if present; returns whether it was.
   bool erase(std::string_view key);
 

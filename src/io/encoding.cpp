@@ -15,4 +15,32 @@ std::string base64_encode(std::string_view bytes) {
   return out;
 }
 
+std::size_t first_invalid_utf8(std::string_view text) {
+  const auto* p = reinterpret_cast<const unsigned char*>(text.data());
+  const std::size_t n = text.size();
+  const auto cont = [&](std::size_t i) { return i < n && (p[i] & 0xC0) == 0x80; };
+  for (std::size_t i = 0; i < n;) {
+    const unsigned char c = p[i];
+    if (c < 0x80) {
+      ++i;
+    } else if (c >= 0xC2 && c <= 0xDF) {
+      if (!cont(i + 1)) return i;
+      i += 2;
+    } else if (c >= 0xE0 && c <= 0xEF) {
+      /* E0: no overlong (second byte >= A0); ED: no surrogates (second byte < A0) */
+      if (!cont(i + 1) || !cont(i + 2) || (c == 0xE0 && p[i + 1] < 0xA0) || (c == 0xED && p[i + 1] >= 0xA0)) return i;
+      i += 3;
+    } else if (c >= 0xF0 && c <= 0xF4) {
+      /* F0: no overlong (second byte >= 90); F4: nothing above U+10FFFF (second byte < 90) */
+      if (!cont(i + 1) || !cont(i + 2) || !cont(i + 3) || (c == 0xF0 && p[i + 1] < 0x90) ||
+          (c == 0xF4 && p[i + 1] >= 0x90))
+        return i;
+      i += 4;
+    } else {
+      return i;  // a continuation byte without a lead, C0/C1 (overlong) or F5..FF
+    }
+  }
+  return std::string_view::npos;
+}
+
 }  // namespace exo::io

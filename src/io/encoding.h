@@ -1,4 +1,5 @@
-// Text encodings for embedding binary data (figures inlined into the self-contained HTML report).
+// Text encodings: base64 for embedding binary data (figures inlined into the self-contained HTML report) and the
+// UTF-8 check every config text passes (so that no stray byte reaches a report).
 #pragma once
 
 #include <string>
@@ -8,5 +9,9 @@ namespace exo::io {
 
 /// Standard base64 (RFC 4648, with padding) of `bytes`, via OpenSSL's EVP_EncodeBlock.
 std::string base64_encode(std::string_view bytes);
+
+/// The offset of the first byte of `text` that does not begin a well-formed UTF-8 sequence (RFC 3629: no overlong
+/// forms, no surrogates, nothing above U+10FFFF, no truncated sequence), or std::string_view::npos when all is.
+std::size_t first_invalid_utf8(std::string_view text);
 
 }  // namespace exo::io

@@ -3,10 +3,13 @@
 #include <yaml-cpp/eventhandler.h>
 #include <yaml-cpp/yaml.h>
 
+#include <cstdio>
 #include <fstream>
+#include <set>
 #include <sstream>
 
 #include "io/atomic_file.h"
+#include "io/encoding.h"
 
 namespace exo::io {
 
@@ -39,14 +42,17 @@ static Node convert(const YAML::Node& y, const std::string& name, const std::str
     }
     case YAML::NodeType::Map: {
       Node n = Node::make_map(mark, path);
+      /* the duplicate-key check against a sorted index: O(log n) per key, where Node::find is a linear scan (a
+         map of n keys was O(n²)) */
+      std::set<std::string> seen;
       for (auto it = y.begin(); it != y.end(); ++it) {
         const SourceMark key_mark = mark_of(it->first.Mark(), name);
         if (!it->first.IsScalar()) throw InputError(key_mark, path, "map keys must be plain strings");
         const std::string key = it->first.Scalar();
         const std::string child_path = join_path(path, key);
         if (key == "<<") throw InputError(key_mark, child_path, "YAML merge keys are not supported");
-        if (n.find(key) != nullptr) throw InputError(key_mark, child_path, "duplicate key");
-        n.set(key, convert(it->second, name, child_path, depth + 1), key_mark);
+        if (!seen.insert(key).second) throw InputError(key_mark, child_path, "duplicate key");
+        n.append(key, convert(it->second, name, child_path, depth + 1), key_mark);
       }
       return n;
     }
@@ -56,43 +62,69 @@ static Node convert(const YAML::Node& y, const std::string& name, const std::str
 
 namespace {
 
-/* The anchor check at the parser's event level: yaml-cpp's event parser does not expand aliases, so a billion-laughs
-   file is refused before any tree is built, and a '&' or '*' inside a quoted string (a title, a JSON lock file) is
-   never mistaken for one. */
-class NoAnchors final : public YAML::EventHandler {
+/* The anchor and tag checks at the parser's event level: yaml-cpp's event parser does not expand aliases, so a
+   billion-laughs file is refused before any tree is built, and a '&' or '*' inside a quoted string (a title, a JSON
+   lock file) is never mistaken for one. A tag (!!str, !foo, a bare !) would be dropped by the tree: refused too.
+   yaml-cpp reports an untagged node as "?" (plain) or "!" (quoted), the same "!" as a bare tag, so a node also
+   counts as tagged when its text starts with '!' (an event's mark is where the node's properties begin). */
+class NoAnchorsOrTags final : public YAML::EventHandler {
  public:
-  explicit NoAnchors(const std::string& name) : name_(name) {}
+  NoAnchorsOrTags(const std::string& text, const std::string& name) : text_(text), name_(name) {}
   void OnDocumentStart(const YAML::Mark&) override {}
   void OnDocumentEnd() override {}
-  void OnNull(const YAML::Mark& m, YAML::anchor_t a) override { check(m, a); }
-  void OnAlias(const YAML::Mark& m, YAML::anchor_t) override { fail(m); }
-  void OnScalar(const YAML::Mark& m, const std::string&, YAML::anchor_t a, const std::string&) override { check(m, a); }
-  void OnSequenceStart(const YAML::Mark& m, const std::string&, YAML::anchor_t a, YAML::EmitterStyle::value) override {
-    check(m, a);
+  void OnNull(const YAML::Mark& m, YAML::anchor_t a) override { check(m, a, "?"); }
+  void OnAlias(const YAML::Mark& m, YAML::anchor_t) override { fail_anchor(m); }
+  void OnScalar(const YAML::Mark& m, const std::string& tag, YAML::anchor_t a, const std::string&) override {
+    check(m, a, tag);
+  }
+  void OnSequenceStart(const YAML::Mark& m, const std::string& tag, YAML::anchor_t a,
+                       YAML::EmitterStyle::value) override {
+    check(m, a, tag);
   }
   void OnSequenceEnd() override {}
-  void OnMapStart(const YAML::Mark& m, const std::string&, YAML::anchor_t a, YAML::EmitterStyle::value) override {
-    check(m, a);
+  void OnMapStart(const YAML::Mark& m, const std::string& tag, YAML::anchor_t a, YAML::EmitterStyle::value) override {
+    check(m, a, tag);
   }
   void OnMapEnd() override {}
 
  private:
-  void check(const YAML::Mark& m, YAML::anchor_t a) const {
-    if (a != YAML::NullAnchor) fail(m);
+  void check(const YAML::Mark& m, YAML::anchor_t a, const std::string& tag) const {
+    if (a != YAML::NullAnchor) fail_anchor(m);
+    const bool starts_with_bang = m.pos >= 0 && static_cast<std::size_t>(m.pos) < text_.size() && text_[m.pos] == '!';
+    if ((tag != "?" && tag != "!") || starts_with_bang) {
+      throw InputError(mark_of(m, name_), "", "YAML tags (" + (tag.size() > 40 ? tag.substr(0, 40) + "..." : tag) +
+                                                  ") are not supported: write the value plainly or quote it");
+    }
   }
-  [[noreturn]] void fail(const YAML::Mark& m) const {
+  [[noreturn]] void fail_anchor(const YAML::Mark& m) const {
     throw InputError(mark_of(m, name_), "", "YAML anchors and aliases are not supported");
   }
+  const std::string& text_;
   const std::string& name_;
 };
+
+/* the first byte that is not UTF-8, as a position: line and column (in bytes) */
+void require_utf8(const std::string& text, const std::string& name) {
+  const std::size_t bad = first_invalid_utf8(text);
+  if (bad == std::string::npos) return;
+  int line = 1;
+  std::size_t line_start = 0;
+  for (std::size_t i = 0; i < bad; ++i)
+    if (text[i] == '\n') ++line, line_start = i + 1;
+  char byte[8];
+  std::snprintf(byte, sizeof byte, "0x%02x", static_cast<unsigned char>(text[bad]));
+  throw InputError(SourceMark{name, line, static_cast<int>(bad - line_start) + 1}, "",
+                   std::string("not valid UTF-8 (byte ") + byte + "): config text must be UTF-8");
+}
 
 }  // namespace
 
 Node parse_yaml(const std::string& text, const std::string& name) {
+  require_utf8(text, name);
   try {
     std::istringstream in(text);
     YAML::Parser parser(in);
-    NoAnchors handler(name);
+    NoAnchorsOrTags handler(text, name);
     while (parser.HandleNextDocument(handler)) {
     }
   } catch (const YAML::Exception& e) {
@@ -111,59 +143,40 @@ Node parse_yaml(const std::string& text, const std::string& name) {
 /* config and data text files are small: 16 MiB is far past any of them */
 Node load_yaml_file(const std::string& path) { return parse_yaml(read_file(path, std::uintmax_t{16} << 20), path); }
 
-static bool needs_quotes(const Node& n) {
-  const std::string& t = n.text();
-  if (n.quoted()) return true;
-  if (t.empty()) return true;
-  if (t.find_first_of(":#{}[],&*!|>'\"%@`\n") != std::string::npos) return true;
-  if (t.front() == ' ' || t.back() == ' ' || (t.front() == '-' && !n.is_number())) return true;
-  return false;
-}
-
-static void emit(const Node& n, int indent, std::string& out) {
-  const std::string pad(static_cast<std::size_t>(indent), ' ');
-  if (n.is_map()) {
-    if (n.entries().empty()) {
-      out += " {}\n";
-      return;
-    }
-    out += '\n';
-    for (const auto& e : n.entries()) {
-      out += pad + e.key + ":";
-      if (e.value.is_scalar() || e.value.is_null()) {
-        out += ' ';
-        emit(e.value, indent + 2, out);
-      } else {
-        emit(e.value, indent + 2, out);
+/* through yaml-cpp's emitter, which quotes keys and values wherever YAML would read them otherwise (": ", " #", a
+   leading '-' or '&', ...); quoted strings stay quoted so that "12" does not come back as a number */
+static void emit(const Node& n, YAML::Emitter& out) {
+  switch (n.kind()) {
+    case Node::Kind::kNull: out << YAML::Null; break;
+    case Node::Kind::kScalar:
+      if (n.quoted()) out << YAML::DoubleQuoted;
+      out << n.text();
+      break;
+    case Node::Kind::kSequence:
+      if (n.items().empty()) out << YAML::Flow;
+      out << YAML::BeginSeq;
+      for (const Node& item : n.items()) emit(item, out);
+      out << YAML::EndSeq;
+      break;
+    case Node::Kind::kMap:
+      if (n.entries().empty()) out << YAML::Flow;
+      out << YAML::BeginMap;
+      for (const Node::Entry& e : n.entries()) {
+        out << YAML::Key << e.key << YAML::Value;
+        emit(e.value, out);
       }
-    }
-  } else if (n.is_sequence()) {
-    if (n.items().empty()) {
-      out += " []\n";
-      return;
-    }
-    out += '\n';
-    for (const Node& item : n.items()) {
-      out += pad + "-";
-      if (item.is_scalar() || item.is_null()) {
-        out += ' ';
-        emit(item, indent + 2, out);
-      } else {
-        emit(item, indent + 2, out);
-      }
-    }
-  } else if (n.is_null()) {
-    out += "null\n";
-  } else {
-    out += (needs_quotes(n) ? json_quote(n.text()) : n.text()) + "\n";
+      out << YAML::EndMap;
+      break;
   }
 }
 
 std::string to_yaml(const Node& node) {
-  std::string out;
-  emit(node, 0, out);
-  if (!out.empty() && out.front() == '\n') out.erase(0, 1);
-  return out;
+  YAML::Emitter out;
+  emit(node, out);
+  EXO_DEMAND(out.good(), "YAML emitter: " + out.GetLastError());
+  std::string text = out.c_str();
+  if (!text.empty() && text.back() != '\n') text += '\n';
+  return text;
 }
 
 }  // namespace exo::io

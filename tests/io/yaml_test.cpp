@@ -91,3 +91,88 @@ TEST(Yaml, AnchorsAreRefusedAtTheEventLevel) {
 
 }  // namespace
 }  // namespace exo::io
+
+namespace exo::io {
+namespace {
+
+std::string error_of(const std::string& text) {
+  try {
+    (void)parse_yaml(text, "t.yaml");
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "accepted";
+}
+
+/* Tags were dropped by the tree (`!!str 12` read as the number 12, `!foo x` as x): refused with line:col at the
+   parser's event level, like anchors; a '!' inside a value or a quoted string stays text. */
+TEST(Yaml, TagsAreRefusedWithTheirPosition) {
+  EXPECT_EQ(error_of("a: 1\nb: !!str 12\n").rfind("t.yaml:2:4: ", 0), 0u) << error_of("a: 1\nb: !!str 12\n");
+  EXPECT_NE(error_of("b: !!str 12\n").find("YAML tags"), std::string::npos);
+  EXPECT_EQ(error_of("x:\n  y: !foo bar\n").rfind("t.yaml:2:6: ", 0), 0u) << error_of("x:\n  y: !foo bar\n");
+  EXPECT_EQ(error_of("l: [1, ! 2]\n").rfind("t.yaml:1:8: ", 0), 0u) << error_of("l: [1, ! 2]\n");
+  EXPECT_NE(error_of("m: !!map {a: 1}\n").find("YAML tags"), std::string::npos);
+  EXPECT_NE(error_of("s: !!seq [1]\n").find("YAML tags"), std::string::npos);
+  EXPECT_NE(error_of("!!map\na: 1\n").find("YAML tags"), std::string::npos);
+  EXPECT_NE(error_of("? !k a\n: 1\n").find("YAML tags"), std::string::npos);
+  const Node ok = parse_yaml("a: \"!!str\"\nb: x!y\nc: '!foo'\n", "t.yaml");
+  EXPECT_EQ(ok.at("a").as_string(), "!!str");
+  EXPECT_EQ(ok.at("b").as_string(), "x!y");
+  EXPECT_EQ(ok.at("c").as_string(), "!foo");
+}
+
+/* Bytes that are not UTF-8 reached the HTML report from a config string: refused at load, naming the line and the
+   column of the first bad byte. */
+TEST(Yaml, NonUtf8IsRefusedWithItsPosition) {
+  EXPECT_EQ(error_of("a: 1\nreport: {title: \"ok \xff\"}\n").rfind("t.yaml:2:21: ", 0), 0u)
+      << error_of("a: 1\nreport: {title: \"ok \xff\"}\n");
+  EXPECT_NE(error_of("t: \xc0\xaf\n").find("not valid UTF-8 (byte 0xc0)"), std::string::npos);  // overlong '/'
+  EXPECT_NE(error_of("t: \xed\xa0\x80\n").find("UTF-8"), std::string::npos);                    // a surrogate
+  EXPECT_NE(error_of("t: \xf4\x90\x80\x80\n").find("UTF-8"), std::string::npos);                // > U+10FFFF
+  EXPECT_NE(error_of("t: \xe2\x82\n").find("UTF-8"), std::string::npos);                        // truncated
+  EXPECT_NE(error_of("\x80: 1\n").find("t.yaml:1:1: "), std::string::npos);                     // lone continuation
+  const Node ok = parse_yaml("t: \"Gangrehabilitation \xc3\xa4 \xe2\x86\x92 \xf0\x9f\xa6\xb5\"\n", "t.yaml");
+  EXPECT_EQ(ok.at("t").as_string(), "Gangrehabilitation \xc3\xa4 \xe2\x86\x92 \xf0\x9f\xa6\xb5");
+}
+
+/* Two trees are the same: kinds, key order, texts and whether scalars were quoted. */
+void expect_same_tree(const Node& a, const Node& b) {
+  ASSERT_EQ(a.kind(), b.kind()) << a.path();
+  EXPECT_EQ(a.text(), b.text()) << a.path();
+  EXPECT_EQ(a.quoted(), b.quoted()) << a.path() << " " << a.text();
+  ASSERT_EQ(a.entries().size(), b.entries().size()) << a.path();
+  for (std::size_t i = 0; i < a.entries().size(); ++i) {
+    EXPECT_EQ(a.entries()[i].key, b.entries()[i].key);
+    expect_same_tree(a.entries()[i].value, b.entries()[i].value);
+  }
+  ASSERT_EQ(a.items().size(), b.items().size()) << a.path();
+  for (std::size_t i = 0; i < a.items().size(); ++i) expect_same_tree(a.items()[i], b.items()[i]);
+}
+
+/* `exo-pipeline config` printed keys with ": ", "#" or a leading "-" unquoted, so its output did not parse back:
+   to_yaml goes through yaml-cpp's emitter and round-trips to the same tree. */
+TEST(Yaml, EmittedYamlRoundTripsNastyKeysAndValues) {
+  const std::string text =
+      "\"a: b\": 1\n"
+      "\"x #y\": \"v #w\"\n"
+      "\"-lead\": \"-v\"\n"
+      "\"- item\": \"? q\"\n"
+      "\"[k]\": \"{v}\"\n"
+      "\"\": \"\"\n"
+      "\"12\": \"12\"\n"
+      "\"true\": \"null\"\n"
+      "\" pad \": \" pad \"\n"
+      "\"&x *y !z %w @v `u\": \"|>\"\n"
+      "\"multi\\nline\": \"tab\\there \\\"q\\\" 'a' \\\\ \\u00e4\"\n"
+      "plain: [1, -2.5e-3, .inf, true, ~, \"\", x y, {}, [], {k: [a, {b: c}]}]\n"
+      "nested:\n  \"k: v\": {\"#\": \"-\"}\n";
+  const Node a = parse_yaml(text, "a.yaml");
+  const std::string emitted = to_yaml(a);
+  Node b;
+  ASSERT_NO_THROW(b = parse_yaml(emitted, "b.yaml")) << emitted;
+  expect_same_tree(a, b);
+  EXPECT_EQ(to_json(a), to_json(b));
+}
+
+}  // namespace
+}  // namespace exo::io
