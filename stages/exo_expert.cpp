@@ -13,12 +13,14 @@ int main(int argc, char** argv) {
     const std::string run = key.substr(7);
     const study::ExpertOptions options = study::make_expert_options(ctx.section(key), run);
     const std::string gains_file = ctx.input_with_extension(".par");
-    if (gains_file.empty()) throw InputError(ctx.spec().name + ".inputs", "exo-expert needs a gains .par input");
+    if (gains_file.empty())
+      throw InputError("stages." + ctx.spec().name + ".inputs", "exo-expert needs a gains .par input");
     const std::unique_ptr<study::Subject> subject =
         study::load_subject(ctx.config().root, ctx.config().base_dir, options.subject, gains_file);
     study::ExpertOutputs out;
     out.h5 = ctx.output_with_extension(".h5");
-    if (out.h5.empty()) throw InputError(ctx.spec().name + ".outputs", "exo-expert writes one .h5 output");
+    if (out.h5.empty())
+      throw InputError("stages." + ctx.spec().name + ".outputs", "exo-expert writes one .h5 output");
     out.sto = ctx.output_with_extension(".sto");
     out.par = ctx.output_with_extension(".par");
     out.run = run;

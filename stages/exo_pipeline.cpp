@@ -47,6 +47,8 @@ int main(int argc, char** argv) {
       const std::string a = argv[i];
       const auto value = [&]() -> std::string {
         if (i + 1 >= argc) throw exo::InputError("command line", a + " needs a value");
+        /* an empty value (--config '', --profile "$UNSET") is never meant: an error, not the default */
+        if (argv[i + 1][0] == '\0') throw exo::InputError("command line", a + " needs a non-empty value, got ''");
         return argv[++i];
       };
       if (a == "--config") opts.load.config_file = value();

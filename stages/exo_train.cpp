@@ -24,7 +24,7 @@ int main(int argc, char** argv) {
     files.policy = ctx.output_with_extension(".ckpt");
     files.log = ctx.output_with_extension(".csv");
     if (files.policy.empty() || files.log.empty())
-      throw InputError(ctx.spec().name + ".outputs", "exo-train writes one .ckpt and one .csv output");
+      throw InputError("stages." + ctx.spec().name + ".outputs", "exo-train writes one .ckpt and one .csv output");
     /* what must match for a resume: the stage's resolved config and its inputs */
     files.resume_key = ctx.provenance().config_hash;
     for (const auto& [path, hash] : ctx.provenance().input_hashes) files.resume_key += "\n" + hash;

@@ -117,7 +117,8 @@ std::string StageContext::input_named(const std::string& file_name) const {
 std::string StageContext::section_key(const std::string& prefix, const std::string& what) const {
   for (const std::string& c : spec_.config)
     if (c.rfind(prefix, 0) == 0) return c;
-  throw InputError(spec_.name + ".config", what + " needs one " + prefix + "<run> section");
+  throw InputError(SourceMark{config_.file, spec_.mark.line, spec_.mark.col}, "stages." + spec_.name + ".config",
+                   what + " needs one " + prefix + "<run> section");
 }
 
 std::function<bool()> StageContext::stop_callback() const {

@@ -8,6 +8,7 @@
 #include <fstream>
 #include <regex>
 
+#include "io/yaml.h"
 #include "pipeline/schema.h"
 #include "testing/run_command.h"
 #include "testing/scratch_dir.h"
@@ -148,6 +149,15 @@ std::vector<Case> cases() {
        "pipeline.yaml:18:18: default_profile: expected a plain name"},
       {"anchor", with_line(13, "  a: &x {value: x}"), "",
        "pipeline.yaml:13:6: YAML anchors and aliases are not supported"},
+      /* YAML tags were dropped (the value read as if untagged); bytes that are not UTF-8 reached the report */
+      {"tag", with_line(13, "  a: {value: !!str x}"), "", "pipeline.yaml:13:14: YAML tags \\(.*\\) are not supported"},
+      {"bare_tag", with_line(14, "  b: ! {value: y}"), "", "pipeline.yaml:14:6: YAML tags"},
+      {"non_utf8", with_line(13, "  a: {value: \"x\xff\"}"), "",
+       "pipeline.yaml:13:16: not valid UTF-8 \\(byte 0xff\\)"},
+      /* an empty option value was the default (--profile '') or exit 1 (--config '') */
+      {"config_empty", kValid, "--config ''", "--config needs a non-empty value"},
+      {"profile_empty", kValid, "--profile ''", "--profile needs a non-empty value"},
+      {"set_empty", kValid, "--set ''", "--set needs a non-empty value"},
   };
 }
 
@@ -155,6 +165,43 @@ INSTANTIATE_TEST_SUITE_P(Validation, MalformedConfig, ::testing::ValuesIn(cases(
                          [](const ::testing::TestParamInfo<Case>& i) {
                            return std::string(i.param.name);
                          });
+
+/* --until '' and --from '' were silently ignored (the whole graph ran): exit 2, nothing run */
+TEST(Config, EmptyStageOptionsAreErrors) {
+  exo::testing::ScratchDir dir;
+  std::ofstream(dir.file("pipeline.yaml")) << kValid;
+  for (const std::string args : {"run --until ''", "status --until ''", "run --from ''", "run --only ''",
+                                 "run --force ''", "status --config '' --until b"}) {
+    const auto r = exo::testing::run_command("cd " + dir.path().string() + " && " + exo::testing::bin("exo-pipeline") +
+                                             " " + args);
+    EXPECT_EQ(r.exit_code, 2) << args << "\n" << r.output;
+    EXPECT_NE(r.output.find("needs a non-empty value"), std::string::npos) << args << "\n" << r.output;
+  }
+  EXPECT_FALSE(std::filesystem::exists(dir.path() / "data"));
+}
+
+/* `exo-pipeline config` printed keys with ": ", "#" or a leading "-" bare: its output did not parse back. It now
+   parses to the same tree as the resolved config. */
+TEST(Config, ConfigOutputRoundTripsNastyKeysAndValues) {
+  exo::testing::ScratchDir dir;
+  std::ofstream(dir.file("pipeline.yaml"))
+      << kValid
+      << "  nasty: {selftest: {\"k: v\": {value: \"- x #y\"}, \"-lead\": {value: \"a: b\"},\n"
+         "                     \"#h\": {value: \"!x &y *z\"}, \"x #y\": {value: \"12\"}, \"[q]\": {value: \"\"},\n"
+         "                     \"? k\": {value: \"{v}\"}}}\n";
+  const auto r = exo::testing::run_command("cd " + dir.path().string() + " && " + exo::testing::bin("exo-pipeline") +
+                                           " config --profile nasty 2>/dev/null");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  LoadOptions o;
+  o.config_file = dir.file("pipeline.yaml");
+  o.profile = "nasty";
+  const Node resolved = load_pipeline_config(o).root;
+  Node again;
+  ASSERT_NO_THROW(again = io::parse_yaml(r.output, "config output")) << r.output;
+  EXPECT_EQ(to_json(again), to_json(resolved)) << r.output;
+  ASSERT_NE(again.find_path("selftest"), nullptr);
+  EXPECT_EQ(again.find_path("selftest")->at("k: v").at("value").as_string(), "- x #y");
+}
 
 TEST(Config, ValidLoadsWithProfileAndSet) {
   exo::testing::ScratchDir dir;
