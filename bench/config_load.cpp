@@ -1,6 +1,7 @@
-// bench_config_load: seconds to parse one YAML map of n keys (`k<i>: <i>`), n = 2,500 ... 40,000, and the ratio to
-// the previous n. The reader checks duplicate keys against a sorted index (O(n log n)); with a linear Node::find per
-// key it was O(n²): 20,000 keys took 2.7 s and every doubling quadrupled the time.
+// bench_config_load: seconds to parse one YAML map of n keys (`k<i>: <i>`), n = 2,500 ... 40,000,
+// and the ratio to the previous n. The reader checks duplicate keys against a sorted index (O(n log
+// n)); with a linear Node::find per key it was O(n²): 20,000 keys took 2.7 s and every doubling
+// quadrupled the time.
 //
 //   bench_config_load [--max N]
 #include <chrono>
@@ -24,7 +25,8 @@ int main(int argc, char** argv) {
     const exo::Node node = exo::io::parse_yaml(text, "bench.yaml");
     const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     if (node.size() != static_cast<std::size_t>(n)) return 1;
-    std::printf("%8ld %10.4f %8s\n", n, s, previous > 0 ? std::to_string(s / previous).substr(0, 5).c_str() : "");
+    std::printf("%8ld %10.4f %8s\n", n, s,
+                previous > 0 ? std::to_string(s / previous).substr(0, 5).c_str() : "");
     previous = s;
   }
   return 0;

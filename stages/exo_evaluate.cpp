@@ -14,9 +14,7 @@ int main(int argc, char** argv) {
     const Node& root = ctx.config().root;
     const Node& ev = ctx.section("evaluation");
     const study::EvaluationOptions o = study::make_evaluation_options(ev);
-    env::ExoEnvOptions eo = env::make_env_options(ctx.section("training.env"));
-    eo.episode_duration = o.duration;
-    if (auto err = eo.validate()) ev.fail(*err);
+    const env::ExoEnvOptions eo = study::make_evaluation_env_options(ctx.section("training.env"), o, ev);
     const std::unique_ptr<study::Subject> healthy =
         study::load_subject(root, ctx.config().base_dir, o.healthy_subject, ctx.input(o.healthy_gains));
     const std::unique_ptr<study::Subject> patient =

@@ -13,6 +13,9 @@
 #include "pipeline/study.h"
 #include "pipeline/schema.h"
 #include "pipeline/stage.h"
+#ifdef EXO_PIPELINE_STUDY_CHECK
+#include "study/check.h"
+#endif
 
 namespace {
 
@@ -69,9 +72,18 @@ int main(int argc, char** argv) {
       std::fputs(schema_markdown().c_str(), stdout);
       return kExitOk;
     }
+#ifdef EXO_PIPELINE_STUDY_CHECK
+    /* what the stages would refuse, checked now: each stage's sections through its own readers */
+    opts.load.check = exo::study::check_config;
+#endif
     const PipelineConfig cfg = load_pipeline_config(opts.load);
     if (cmd == "validate") {
-      std::printf("%s: valid (profile %s, %zu stages)\n", cfg.file.c_str(), cfg.profile.c_str(), cfg.stages.size());
+      /* a study's variants override keys (training.reward, ...): each resolved variant is checked as it will run */
+      const Study study = make_study(cfg);
+      for (const StudyVariant& v : study.variants) (void)load_variant(opts.load, v);
+      std::printf("%s: valid (profile %s, %zu stages", cfg.file.c_str(), cfg.profile.c_str(), cfg.stages.size());
+      if (!study.empty()) std::printf(", %zu study variants", study.variants.size());
+      std::printf(")\n");
       return kExitOk;
     }
     if (cmd == "config") {

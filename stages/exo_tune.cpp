@@ -16,6 +16,7 @@ int main(int argc, char** argv) {
     const std::string& base = ctx.config().base_dir;
     const study::TuningConfig config = study::make_tuning_config(ctx.section(key), key.substr(7), ctx.seed());
     const std::unique_ptr<study::Subject> subject = study::load_subject(root, base, config.subject, "");
+    study::check_free_parameters(ctx.section(key), subject->controller.layout);
     std::string start = config.start.empty() ? ctx.input_with_extension(".par") : study::config_path(base, config.start);
     const Node* ctrl_cfg = root.find("controller");
     if (start.empty() && ctrl_cfg && ctrl_cfg->find("params"))

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 #include "core/error.h"
 #include "model/kinematics.h"
@@ -36,6 +37,17 @@ std::optional<std::string> ExoEnvOptions::validate() const {
   for (const auto& [k, w] : task_weights)
     if (std::find(kTermNames.begin(), kTermNames.end(), k) == kTermNames.end())
       return "task_weights: unknown term \"" + k + "\"";
+  return std::nullopt;
+}
+
+std::optional<std::string> ExoEnvOptions::validate_for(double control_step) const {
+  if (auto err = validate()) return err;
+  if (!multiple_of(policy_period, control_step)) {
+    char buf[160];
+    std::snprintf(buf, sizeof buf, "policy_period: expected a whole multiple of the control step %g s, got %g",
+                  control_step, policy_period);
+    return std::string(buf);
+  }
   return std::nullopt;
 }
 
@@ -95,9 +107,7 @@ ExoEnv::ExoEnv(const sim::Model& model, const control::ControllerSpec& controlle
                const control::ReflexGains& gains, const model::InitialState& init,
                const ExoEnvOptions& options)
     : controller_(controller), gains_(gains), init_(init), options_(options), walker_(model) {
-  if (auto err = options_.validate()) throw InputError("env", *err);
-  if (!multiple_of(options_.policy_period, controller.control_step))
-    throw InputError("env.policy_period", "must be a multiple of the control step");
+  if (auto err = options_.validate_for(controller.control_step)) throw InputError("env", *err);
   substeps_ = static_cast<int>(std::lround(options_.policy_period / controller.control_step));
   max_steps_ = static_cast<int>(std::lround(options_.episode_duration / options_.policy_period));
   const model::ModelSpec& spec = model.spec();

@@ -70,6 +70,9 @@ struct ExoEnvOptions {
   double max_integrator_steps_per_control_step = 50;
 
   std::optional<std::string> validate() const;
+  /// validate(), then what the environment checks against its controller: policy_period a whole multiple of
+  /// `control_step` [s]. The message names the key ("policy_period: ...").
+  std::optional<std::string> validate_for(double control_step) const;
 };
 
 /// Options from a map {policy_period, episode_duration, action_scale, offset_std,

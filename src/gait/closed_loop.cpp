@@ -98,11 +98,15 @@ void compute_controller_input(const model::ModelSpec& spec, const SensorMap& map
 }
 
 control::ControllerSpec make_controller(const sim::Model& model) {
-  const std::vector<std::string> names = model::muscle_names(model.spec());
-  EXO_DEMAND(static_cast<int>(names.size()) == model.num_muscles(), "sim muscles = spec muscles");
-  control::ControllerSpec spec = control::make_gh2010v12_spec(names);
-  spec.control_step = model.options().control_step;
-  return spec;
+  EXO_DEMAND(static_cast<int>(model::muscle_names(model.spec()).size()) == model.num_muscles(),
+             "sim muscles = spec muscles");
+  return make_controller(model.spec(), model.options());
+}
+
+control::ControllerSpec make_controller(const model::ModelSpec& spec, const sim::SimOptions& options) {
+  control::ControllerSpec c = control::make_gh2010v12_spec(model::muscle_names(spec));
+  c.control_step = options.control_step;
+  return c;
 }
 
 std::array<double, sim::kNumCoords> make_offsets(const control::ControllerSpec& controller,

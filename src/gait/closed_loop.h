@@ -53,6 +53,9 @@ void compute_controller_input(const model::ModelSpec& spec, const SensorMap& map
 
 /// The GH2010v12 controller for the model's muscles (actuator order).
 control::ControllerSpec make_controller(const sim::Model& model);
+/// The same controller from the spec and options the model would be built with (no Simbody system: what config
+/// validation checks gain names and periods against).
+control::ControllerSpec make_controller(const model::ModelSpec& spec, const sim::SimOptions& options);
 
 /// How an episode starts (Walker::reset, rollout()). The placement defaults are sim::ResetOptions' own.
 struct WalkerStart {

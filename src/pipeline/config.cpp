@@ -219,6 +219,7 @@ PipelineConfig load_pipeline_config(const LoadOptions& options) {
   }
 
   resolved.erase("profiles");
+  if (options.check) options.check(resolved, cfg.base_dir);
   cfg.root = std::move(resolved);
   const fs::path runs_root =
       options.runs_root.empty() ? fs::path(cfg.base_dir) / "data" / "runs" : fs::absolute(options.runs_root);

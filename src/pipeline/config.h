@@ -2,6 +2,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -35,6 +36,10 @@ struct LoadOptions {
   std::vector<std::string> sets;              ///< "a.b.c=value" overrides, applied after the profile.
   std::string runs_root;                      ///< empty: <config dir>/data/runs.
   std::string reports_root;                   ///< empty: <config dir>/reports.
+  /// The checks of the resolved config that live above this layer (study::check_config: every stage's section
+  /// through the readers its executable calls), run after the schema and the stage graph pass, on the resolved
+  /// tree (with `stages`) and the config's folder; throws InputError. Empty: none.
+  std::function<void(const Node& root, const std::string& base_dir)> check;
 };
 
 /// A validated pipeline: the resolved config tree and the stages in run order.

@@ -152,7 +152,13 @@ SimOptions make_sim_options(const Node& node) {
     }
     key->read(e.value, o);
   }
-  if (auto err = o.validate()) node.fail(*err);
+  if (auto err = o.validate()) {
+    /* validate() says "<key>: expected ..., got ...": the error is at that key where the section sets it */
+    const std::size_t colon = err->find(": ");
+    const Node* at = colon == std::string::npos ? nullptr : node.find(err->substr(0, colon));
+    if (at != nullptr) at->fail(err->substr(colon + 2));
+    node.fail(*err);
+  }
   return o;
 }
 

@@ -31,6 +31,14 @@ EvaluationOptions make_evaluation_options(const Node& section) {
   return o;
 }
 
+env::ExoEnvOptions make_evaluation_env_options(const Node& env_section, const EvaluationOptions& o,
+                                               const Node& evaluation) {
+  env::ExoEnvOptions eo = env::make_env_options(env_section);
+  eo.episode_duration = o.duration;
+  if (auto err = eo.validate()) evaluation.fail(*err);
+  return eo;
+}
+
 Rollout run_rollout(const Subject& subject, const env::ExoEnvOptions& o, std::uint64_t seed,
                     const rl::SnapshotPolicy* policy) {
   env::ExoEnv e(*subject.model, subject.controller, subject.gains, subject.init, o);

@@ -45,6 +45,11 @@ const std::vector<std::string>& evaluation_option_keys();
 /// Reads the `evaluation` section (unknown keys are an InputError naming the key; gains and policy required).
 EvaluationOptions make_evaluation_options(const Node& section);
 
+/// The env options of the evaluation: `training.env` (`env_section`) with the episode duration replaced by the
+/// evaluation's; InputError at `evaluation` (the section) when they do not validate.
+env::ExoEnvOptions make_evaluation_env_options(const Node& env_section, const EvaluationOptions& o,
+                                               const Node& evaluation);
+
 /// One rollout of a subject: `policy` acts every policy period (nullptr: no exo torque).
 struct Rollout {
   Trajectory trajectory;  ///< seed, fell and duration set.

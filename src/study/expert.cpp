@@ -43,15 +43,24 @@ ExpertOptions make_expert_options(const Node& section, const std::string& run) {
   return o;
 }
 
+std::optional<int> record_interval(double rate, double control_step) {
+  const double steps_per_record = 1.0 / (rate * control_step);
+  if (!std::isfinite(steps_per_record)) return std::nullopt;
+  const long record_every = std::lround(steps_per_record);
+  if (record_every < 1 || record_every > 1000000000 || std::abs(steps_per_record - record_every) > 1e-9)
+    return std::nullopt;
+  return static_cast<int>(record_every);
+}
+
 ExpertSummary record_expert(const Subject& subject, const ExpertOptions& options, std::uint64_t seed,
                             const ExpertOutputs& outputs, const std::string& rate_key,
                             const std::function<bool()>& stop) {
   const control::ControllerSpec& ctrl = subject.controller;
-  const double steps_per_record = 1.0 / (options.rate * ctrl.control_step);
-  const int record_every = static_cast<int>(std::lround(steps_per_record));
-  if (record_every < 1 || std::abs(steps_per_record - record_every) > 1e-9)
+  const std::optional<int> interval = record_interval(options.rate, ctrl.control_step);
+  if (!interval)
     throw InputError(rate_key, "expected a divisor of the control rate " + fmt("%g Hz", 1 / ctrl.control_step) +
                                    ", got " + fmt("%g", options.rate));
+  const int record_every = *interval;
   auto throw_if_stopped = [&] {
     if (stop && stop()) throw StopRequested();
   };

@@ -7,6 +7,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -30,6 +31,10 @@ struct ExpertOptions {
 const std::vector<std::string>& expert_option_keys();
 /// Reads an `expert.<run>` section (unknown keys are an InputError naming the key); `run` is the default subject.
 ExpertOptions make_expert_options(const Node& section, const std::string& run);
+
+/// Control steps per recorded sample at `rate` [Hz] under a controller of period `control_step` [s], or nullopt
+/// when the rate does not divide the control rate (record_expert refuses it; config validation checks it first).
+std::optional<int> record_interval(double rate, double control_step);
 
 /// Where a recording goes (an empty path: not written) and how it is labelled.
 struct ExpertOutputs {

@@ -26,6 +26,12 @@ void read_render_options(const Node& section, FigureOptions& o) {
   o.frames = static_cast<int>(section.get_int("frames", o.frames));
 }
 
+const std::vector<std::string>& figure_files() {
+  static const std::vector<std::string> files = {"figure1.png", "figure2.png", "figure2.svg", "training_curves.png",
+                                                 "training_curves.svg"};
+  return files;
+}
+
 std::vector<FigureCondition> load_conditions(const std::string& path) {
   std::vector<FigureCondition> out;
   const io::H5Reader reader(path);

@@ -38,6 +38,10 @@ const std::vector<std::string>& render_option_keys();
 /// Reads the `render` section into `o` (unknown keys are an InputError naming the key).
 void read_render_options(const Node& section, FigureOptions& o);
 
+/// The files make_figures writes into out_dir (figure1.png, figure2.png, figure2.svg, training_curves.png,
+/// training_curves.svg): what a render stage may declare as outputs.
+const std::vector<std::string>& figure_files();
+
 /// The conditions (core/conditions.h order) found as groups of a trajectory file.
 std::vector<FigureCondition> load_conditions(const std::string& path);
 

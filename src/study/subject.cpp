@@ -16,7 +16,10 @@ model::ModelSpec load_model(const Node& root, const std::string& base_dir) {
 }
 
 model::ModelSpec load_subject_model(const Node& root, const std::string& base_dir, const std::string& subject) {
-  model::ModelSpec spec = load_model(root, base_dir);
+  return apply_config_subject(load_model(root, base_dir), root, subject);
+}
+
+model::ModelSpec apply_config_subject(const model::ModelSpec& spec, const Node& root, const std::string& subject) {
   const Node* subjects = root.find("subjects");
   const Node* s = subjects ? subjects->find(subject) : nullptr;
   if (!s) throw InputError("subjects." + subject, "no such subject in the config");

@@ -26,6 +26,10 @@ model::ModelSpec load_model(const Node& root, const std::string& base_dir);
 /// "subjects.<name>" when the config has no such subject.
 model::ModelSpec load_subject_model(const Node& root, const std::string& base_dir, const std::string& subject);
 
+/// `spec` with the named subject of the config's `subjects` applied (load_subject_model without reading the
+/// model file again); InputError "subjects.<name>" when the config has no such subject.
+model::ModelSpec apply_config_subject(const model::ModelSpec& spec, const Node& root, const std::string& subject);
+
 /// The simulation options of the config's `model.simulation` (absent: SimOptions defaults); throws InputError
 /// naming the key.
 sim::SimOptions load_sim_options(const Node& root);

@@ -32,6 +32,19 @@ TrainingConfig make_training_config(const Node& t, std::uint64_t seed) {
   c.reward = t.get_string("reward", c.reward);
   const Node* w = t.at("reward_configs").find(c.reward);
   if (!w) t.at("reward").fail("no reward configuration \"" + c.reward + "\" in training.reward_configs");
+  /* every reward configuration names the env's reward terms or disc (the discriminator); the trainer would refuse
+     another name only once the environments exist */
+  const std::vector<std::string> terms = env::reward_term_names();
+  for (const Node::Entry& config : t.at("reward_configs").entries()) {
+    if (!config.value.is_map())
+      config.value.fail("expected a map of reward term → weight, got " + config.value.describe());
+    for (const Node::Entry& e : config.value.entries()) {
+      if (e.key == "disc" || std::find(terms.begin(), terms.end(), e.key) != terms.end()) continue;
+      std::string known = "disc";
+      for (const std::string& n : terms) known += ", " + n;
+      throw InputError(e.key_mark, e.value.path(), "unknown reward term (expected one of: " + known + ")");
+    }
+  }
   /* the named reward configuration becomes the trainer's reward_weights (validated together) */
   Node trainer = t.find("trainer") ? t.at("trainer") : Node::make_map(t.mark(), t.path() + ".trainer");
   trainer.set("reward_weights", *w);

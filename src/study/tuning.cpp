@@ -62,6 +62,12 @@ TuningConfig make_tuning_config(const Node& t, const std::string& run, std::uint
   return c;
 }
 
+void check_free_parameters(const Node& section, const control::ParamLayout& layout) {
+  const Node* free = section.is_map() ? section.find("free") : nullptr;
+  if (free == nullptr || free->is_null()) return;
+  if (auto bad = tune::check_free(layout, free->as_string_vector())) free->items()[bad->index].fail(bad->what);
+}
+
 TuningSummary tune_subject(const Subject& subject, const control::ReflexGains& start_gains, TuningConfig config,
                            const std::string& start_path, const std::string& work_dir, const std::string& gains_path,
                            const std::string& h5_path, const io::Provenance& provenance,

@@ -33,6 +33,11 @@ const std::vector<std::string>& tuning_option_keys();
 /// the stage's seed (CMA-ES seed; the perturbed starts are drawn from derive_seed(seed, "tuning_offsets")).
 TuningConfig make_tuning_config(const Node& section, const std::string& run, std::uint64_t seed);
 
+/// Checks the section's `free` names against the controller's parameters `layout` (tune::check_free): an
+/// InputError at the offending item ("tuning.<run>.free[2]") with its line:col. exo-tune and config validation call
+/// it once the subject's controller is known.
+void check_free_parameters(const Node& section, const control::ParamLayout& layout);
+
 /// What the tuning and its verification reached.
 struct TuningSummary {
   tune::TuneResult result;

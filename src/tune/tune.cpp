@@ -22,6 +22,22 @@ bool finite_terms(const Evaluation& e) {
   return std::isfinite(e.terms.total);
 }
 
+}  // namespace
+
+std::optional<FreeProblem> check_free(const control::ParamLayout& layout, const std::vector<std::string>& names) {
+  std::vector<std::size_t> seen;
+  for (std::size_t k = 0; k < names.size(); ++k) {
+    const auto i = layout.find(names[k]);
+    if (!i) return FreeProblem{k, "unknown controller parameter \"" + names[k] + "\""};
+    if (std::find(seen.begin(), seen.end(), *i) != seen.end())
+      return FreeProblem{k, "parameter \"" + names[k] + "\" listed twice"};
+    seen.push_back(*i);
+  }
+  return std::nullopt;
+}
+
+namespace {
+
 /* the free parameters of a tuning run and their place in the full vector */
 struct FreeSet {
   std::vector<std::size_t> index;
@@ -43,16 +59,11 @@ FreeSet make_free_set(const control::ParamLayout& layout, const std::vector<std:
     f.upper.push_back(layout.params[i].upper);
     f.std.push_back(layout.params[i].init_std);
   };
+  if (auto bad = check_free(layout, names)) throw InputError("free[" + std::to_string(bad->index) + "]", bad->what);
   if (names.empty()) {
     for (std::size_t i = 0; i < layout.size(); ++i) add(i);
   } else {
-    for (const std::string& n : names) {
-      const auto i = layout.find(n);
-      if (!i) throw InputError("tuning.free", "unknown controller parameter \"" + n + "\"");
-      if (std::find(f.index.begin(), f.index.end(), *i) != f.index.end())
-        throw InputError("tuning.free", "parameter \"" + n + "\" listed twice");
-      add(*i);
-    }
+    for (const std::string& n : names) add(*layout.find(n));
   }
   return f;
 }

@@ -71,6 +71,14 @@ struct TuneOptions {
   std::optional<std::string> validate() const;
 };
 
+/// A problem with the names of TuneOptions::free on a layout: the index of the first bad name and what is wrong.
+struct FreeProblem {
+  std::size_t index = 0;
+  std::string what;  ///< "unknown controller parameter \"x\"" or "parameter \"x\" listed twice".
+};
+/// The first problem with `names` as the free parameters of `layout` (tune_gains throws on it), or nullopt.
+std::optional<FreeProblem> check_free(const control::ParamLayout& layout, const std::vector<std::string>& names);
+
 /// The outcome of tune_gains.
 struct TuneResult {
   control::ReflexGains gains;  ///< the best gains found (all parameters; fixed ones as given).

@@ -20,7 +20,8 @@ static Rule env_options_rule() {
 
 namespace {
 
-Rule int_list(std::string doc) { return Rule::number_list(std::move(doc), "1"); }
+/* layer widths: integers in [1, 65536], checked by rl::make_trainer_options when exo-pipeline validates */
+Rule int_list(std::string doc) { return Rule::number_list(std::move(doc) + "; integers in [1, 65536]", "1"); }
 
 Rule trainer_rule() {
   Rule p = Rule::map("actor-critic networks");
