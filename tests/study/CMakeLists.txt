@@ -6,8 +6,9 @@ endif()
 # Each options struct's key set equals its schema rule's: the two cannot drift.
 if(TARGET exo_study AND TARGET exo_pipeline)
   exo_add_test(study/options LIBS exo_study exo_pipeline)
-  # Validation with the stages' own readers (study::check_config), a case per refusal.
+  # Validation with the stages' own readers (study::check_config), named cases and a seeded fuzz of pipeline.yaml.
   exo_add_test(study/check LIBS exo_study exo_pipeline)
+  exo_add_test(study/config_fuzz LIBS exo_study exo_pipeline TIMEOUT 120)
   if(TARGET exo-pipeline)
     add_dependencies(test_study_check exo-pipeline)
   endif()
