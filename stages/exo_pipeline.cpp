@@ -80,7 +80,7 @@ int main(int argc, char** argv) {
     if (cmd == "validate") {
       /* a study's variants override keys (training.reward, ...): each resolved variant is checked as it will run */
       const Study study = make_study(cfg);
-      for (const StudyVariant& v : study.variants) (void)load_variant(opts.load, v);
+      check_variants(cfg, study, opts.load);
       std::printf("%s: valid (profile %s, %zu stages", cfg.file.c_str(), cfg.profile.c_str(), cfg.stages.size());
       if (!study.empty()) std::printf(", %zu study variants", study.variants.size());
       std::printf(")\n");
@@ -97,6 +97,7 @@ int main(int argc, char** argv) {
     }
     /* a study: every variant's graph, then the summary over variants into the profile's reports folder */
     if (cmd == "status" || opts.dry_run) {
+      check_variants(cfg, study, opts.load);
       for (const StudyVariant& v : study.variants) {
         std::printf("variant %s:\n", v.name.c_str());
         print_status(load_variant(opts.load, v), opts);

@@ -85,7 +85,34 @@ PipelineConfig load_variant(const LoadOptions& options, const StudyVariant& vari
   return load_pipeline_config(variant_load_options(options, variant));
 }
 
+void check_variants(const PipelineConfig& config, const Study& study, const LoadOptions& options) {
+  for (const StudyVariant& v : study.variants) {
+    try {
+      (void)load_variant(options, v);
+    } catch (const InputError& e) {
+      /* a --set of the variant's values: the position is the grid value's (else the grid's) */
+      const Node* grid = config.root.find_path("study.grid");
+      const Node* at = grid;
+      std::string made;
+      for (const auto& [key, value] : v.values) {
+        made += (made.empty() ? "" : ", ") + key + "=" + value;
+        const Node* values = grid ? grid->find(key) : nullptr;
+        if (values == nullptr || !(e.key() == key || e.key().rfind(key + ".", 0) == 0)) continue;
+        for (const Node& item : values->items())
+          if (item.is_scalar() && item.text() == value) at = &item;
+      }
+      std::string what = e.what();  // "<mark>: <key>: <reason>" -> "<key>: <reason>"
+      const std::string prefix = e.mark().str().empty() ? "" : e.mark().str() + ": ";
+      if (what.rfind(prefix, 0) == 0) what.erase(0, prefix.size());
+      const std::string label = "study variant " + v.name + " (" + made + "): ";
+      const bool from_set = e.mark().file.rfind("--set ", 0) == 0;
+      throw InputError(e.mark().line > 0 && !from_set ? e.mark() : at ? at->mark() : e.mark(), "", label + what);
+    }
+  }
+}
+
 int run_study(const PipelineConfig& config, const Study& study, const RunOptions& options) {
+  check_variants(config, study, options.load);
   const auto t0 = std::chrono::steady_clock::now();
   const std::size_t n = study.variants.size();
   for (std::size_t i = 0; i < n; ++i) {

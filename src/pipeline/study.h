@@ -40,8 +40,14 @@ LoadOptions variant_load_options(const LoadOptions& options, const StudyVariant&
 /// The resolved config of one variant: load_pipeline_config(variant_load_options(options, variant)).
 PipelineConfig load_variant(const LoadOptions& options, const StudyVariant& variant);
 
+/// Loads every variant (load_variant, so with options.check): a variant that does not validate is an InputError at
+/// the position of the grid value that made it ("study.grid.training.reward[1]"), naming the variant and the
+/// reason. `validate` and run_study call it first, so no variant runs before all are known to load.
+void check_variants(const PipelineConfig& config, const Study& study, const LoadOptions& options);
+
 /// Runs every variant's stage graph in order (run_pipeline with `options`, progress and ETA on options.out);
-/// stops at the first variant that fails. Returns run_pipeline's exit code (0: all ran).
+/// stops at the first variant that fails. Returns run_pipeline's exit code (0: all ran). Every variant is checked
+/// first (check_variants).
 int run_study(const PipelineConfig& config, const Study& study, const RunOptions& options);
 
 /// After a full run of `study`: the summary over its variants (report::summarise_study of each variant's

@@ -203,6 +203,22 @@ TEST(Config, ConfigOutputRoundTripsNastyKeysAndValues) {
   EXPECT_EQ(again.find_path("selftest")->at("k: v").at("value").as_string(), "- x #y");
 }
 
+/* A study ran its variants in order and loaded each only when it came to it: a bad value of the last variant was
+   found after the first had run (hours). Every variant is checked first, at the grid value's line:col. */
+TEST(Config, AStudyWithABadVariantRunsNoVariant) {
+  exo::testing::ScratchDir dir;
+  std::ofstream(dir.file("pipeline.yaml"))
+      << kValid << "  grid: {study: {grid: {selftest.a.sleep_s: [0, fast]}}}\n";
+  const auto r = exo::testing::run_command("cd " + dir.path().string() + " && " + exo::testing::bin("exo-pipeline") +
+                                           " run --profile grid");
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_TRUE(std::regex_search(r.output, std::regex("pipeline\\.yaml:18:49: study variant sleep_s-fast "
+                                                     "\\(selftest\\.a\\.sleep_s=fast\\): selftest\\.a\\.sleep_s: "
+                                                     "expected a number")))
+      << r.output;
+  EXPECT_FALSE(std::filesystem::exists(dir.path() / "data")) << "a variant ran";
+}
+
 TEST(Config, ValidLoadsWithProfileAndSet) {
   exo::testing::ScratchDir dir;
   std::ofstream(dir.file("pipeline.yaml")) << kValid;

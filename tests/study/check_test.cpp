@@ -251,6 +251,11 @@ TEST(StudyCheck, ExoPipelineValidateRunsTheChecks) {
   const auto v = exo::testing::run_command(exe + " --profile seeds");
   EXPECT_EQ(v.exit_code, 2) << v.output;
   EXPECT_NE(v.output.find("no reward configuration \"gail_tusk\""), std::string::npos) << v.output;
+  /* at the grid value that made the variant, naming the variant */
+  EXPECT_TRUE(std::regex_search(v.output, std::regex("pipeline\\.yaml:[0-9]+:[0-9]+: study variant "
+                                                     "reward-gail_tusk_seed-1 \\(training.reward=gail_tusk, "
+                                                     "training.seed=1\\): training\\.reward: ")))
+      << v.output;
   std::ofstream(dir.file("pipeline.yaml")) << project_pipeline();
   const auto ok = exo::testing::run_command(exe + " --profile seeds");
   EXPECT_EQ(ok.exit_code, 0) << ok.output;
