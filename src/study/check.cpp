@@ -270,8 +270,33 @@ class Checker {
     require_output(s, "one .h5 output (rollouts.h5)", has_output_ending(s, ".h5"));
   }
 
+  /* the rollout duration of the evaluate stage that writes one of the stage's .h5 inputs (evaluation.duration),
+     with that stage's name; nullopt when no input comes from an exo-evaluate stage */
+  std::optional<std::pair<double, std::string>> evaluated_duration(const Stage& s) const {
+    for (const std::string& in : s.inputs) {
+      const std::string producer = in.substr(0, in.find('/'));
+      const Node* p = ends_with(in, ".h5") ? root_.at("stages").find(producer) : nullptr;
+      if (p == nullptr || producer == in) continue;
+      const Stage e = read_stage(producer, *p);
+      if (e.cmd == "exo-evaluate")
+        return std::make_pair(make_evaluation_options(section(e, "evaluation")).duration, producer);
+    }
+    return std::nullopt;
+  }
+
+  /* skip_initial must leave some of the compared window: else every episode has no samples after it */
+  void check_skip_initial(const Node& section_node, double skip_initial, double window,
+                          const std::string& what) const {
+    if (skip_initial < window) return;
+    char buf[200];
+    std::snprintf(buf, sizeof buf, "expected less than %s, %g s, got %g", what.c_str(), window, skip_initial);
+    const Node* n = section_node.is_map() ? section_node.find("skip_initial") : nullptr;
+    (n ? *n : section_node).fail(buf);
+  }
+
   void check_metrics(const Stage& s) {
-    (void)make_metrics_options(section(s, "metrics"));
+    const Node& m = section(s, "metrics");
+    const MetricsOptions o = make_metrics_options(m);
     (void)model();
     const bool rollouts = std::any_of(s.inputs.begin(), s.inputs.end(), [](const std::string& in) {
       return in == "rollouts.h5" || ends_with(in, "/rollouts.h5");
@@ -281,11 +306,18 @@ class Checker {
           "exo-metrics reads an input named rollouts.h5 (inputs: " + list_of(s.inputs) + ")");
     require_output(s, "metrics.h5", has_output(s, "metrics.h5"));
     require_output(s, "metrics.json", has_output(s, "metrics.json"));
+    if (o.window > 0) {
+      check_skip_initial(m, o.skip_initial, o.window, "metrics.window");
+    } else if (const auto d = evaluated_duration(s)) {
+      check_skip_initial(m, o.skip_initial, d->first,
+                         "the rollouts' duration (evaluation.duration of stage " + d->second + ")");
+    }
   }
 
   void check_render(const Stage& s) {
+    const Node& r = section(s, "render");
     FigureOptions fo;
-    read_render_options(section(s, "render"), fo);
+    read_render_options(r, fo);
     (void)model();
     const std::vector<std::string>& made = figure_files();
     const Node& outs = s.key_node("outputs");
@@ -293,6 +325,9 @@ class Checker {
       if (std::find(made.begin(), made.end(), s.outputs[i]) == made.end())
         (outs.is_sequence() ? outs.items()[i] : outs)
             .fail("not a figure exo-render makes (" + list_of(made) + ")");
+    if (const auto d = evaluated_duration(s))
+      check_skip_initial(r, fo.skip_initial, d->first,
+                         "the rollouts' duration (evaluation.duration of stage " + d->second + ")");
   }
 
   const Node& root_;

@@ -179,6 +179,15 @@ std::vector<Case> cases() {
        "", "policy_period: 0.02",
        "training\\.env\\.policy_period: expected the period of the expert data, "
        "1/expert\\.healthy\\.rate = 0.01 s"},
+      /* the metrics and figures skip more than the rollouts last: no samples left, after the training */
+      {"metrics_skip_initial_past_the_rollouts", replaced("  skip_initial: 2\n  table_alignment",
+                                                          "  skip_initial: 12\n  table_alignment"),
+       "", "skip_initial: 12",
+       "metrics\\.skip_initial: expected less than the rollouts' duration \\(evaluation\\.duration of stage "
+       "evaluate\\), 10 s, got 12"},
+      {"quick_render_skip_initial_past_the_rollouts",
+       replaced("render: {skip_initial: 0.5}", "render: {skip_initial: 4}"), "quick", "render: {skip_initial: 4}",
+       "render\\.skip_initial: expected less than the rollouts' duration .*, 4 s, got 4"},
       /* whole sections deleted */
       {"no_training_section", without_block("training:", "# The paper's comparison"), "",
        "config: [model, subjects, controller, training]",
