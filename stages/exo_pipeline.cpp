@@ -14,6 +14,9 @@
 #include "pipeline/study.h"
 #include "pipeline/schema.h"
 #include "pipeline/stage.h"
+#ifdef EXO_PIPELINE_STUDY_CHECK
+#include "study/check.h"
+#endif
 
 namespace {
 
@@ -48,6 +51,8 @@ int main(int argc, char** argv) {
       const std::string a = argv[i];
       const auto value = [&]() -> std::string {
         if (i + 1 >= argc) throw exo::InputError("command line", a + " needs a value");
+        /* an empty value (--config '', --profile "$UNSET") is never meant: an error, not the default */
+        if (argv[i + 1][0] == '\0') throw exo::InputError("command line", a + " needs a non-empty value, got ''");
         return argv[++i];
       };
       if (a == "--config") opts.load.config_file = value();
@@ -67,10 +72,19 @@ int main(int argc, char** argv) {
       std::fputs(schema_markdown().c_str(), stdout);
       return kExitOk;
     }
+#ifdef EXO_PIPELINE_STUDY_CHECK
+    /* what the stages would refuse, checked now: each stage's sections through its own readers */
+    opts.load.check = exo::study::check_config;
+#endif
     const PipelineConfig cfg = load_pipeline_config(opts.load);
     if (cmd == "validate") {
       for (const StageSpec& s : cfg.stages) stage_executable(cfg, s, executable_dir());
-      std::printf("%s: valid (profile %s, %zu stages)\n", cfg.file.c_str(), cfg.profile.c_str(), cfg.stages.size());
+      /* a study's variants override keys (training.reward, ...): each resolved variant is checked as it will run */
+      const Study study = make_study(cfg);
+      check_variants(cfg, study, opts.load);
+      std::printf("%s: valid (profile %s, %zu stages", cfg.file.c_str(), cfg.profile.c_str(), cfg.stages.size());
+      if (!study.empty()) std::printf(", %zu study variants", study.variants.size());
+      std::printf(")\n");
       return kExitOk;
     }
     if (cmd == "config") {
@@ -84,6 +98,7 @@ int main(int argc, char** argv) {
     }
     /* a study: every variant's graph, then the summary over variants into the profile's reports folder */
     if (cmd == "status" || opts.dry_run) {
+      check_variants(cfg, study, opts.load);
       for (const StudyVariant& v : study.variants) {
         std::printf("variant %s:\n", v.name.c_str());
         print_status(load_variant(opts.load, v), opts);

@@ -58,6 +58,17 @@ std::optional<std::string> ExoEnvOptions::validate() const {
   return std::nullopt;
 }
 
+std::optional<std::string> ExoEnvOptions::validate_for(double control_step) const {
+  if (auto err = validate()) return err;
+  if (!multiple_of(policy_period, control_step)) {
+    char buf[160];
+    std::snprintf(buf, sizeof buf, "policy_period: expected a whole multiple of the control step %g s, got %g",
+                  control_step, policy_period);
+    return std::string(buf);
+  }
+  return std::nullopt;
+}
+
 const std::vector<std::string>& env_option_keys() {
   static const std::vector<std::string> keys = {"policy_period",     "episode_duration", "action_scale",
                                                 "offset_std",        "torso_min_height",
@@ -114,9 +125,7 @@ ExoEnv::ExoEnv(const sim::Model& model, const control::ControllerSpec& controlle
                const control::ReflexGains& gains, const model::InitialState& init,
                const ExoEnvOptions& options)
     : controller_(controller), gains_(gains), init_(init), options_(options), walker_(model) {
-  if (auto err = options_.validate()) throw InputError("env", *err);
-  if (!multiple_of(options_.policy_period, controller.control_step))
-    throw InputError("env.policy_period", "must be a multiple of the control step");
+  if (auto err = options_.validate_for(controller.control_step)) throw InputError("env", *err);
   substeps_ = static_cast<int>(std::lround(options_.policy_period / controller.control_step));
   max_steps_ = static_cast<int>(std::lround(options_.episode_duration / options_.policy_period));
   const model::ModelSpec& spec = model.spec();
