@@ -81,27 +81,31 @@ std::string first_component(const std::string& p) { return p.substr(0, p.find('/
 
 }  // namespace
 
-/* The input policy: every file a config names lies inside the config's folder or one of `input_dirs`, after
-   following symlinks (schema key input_dirs). */
+/* The input policy: every file a config names lies inside the config's folder or one of `input_dirs` (schema key
+   input_dirs), judged on the path as written, made absolute and with `.` and `..` resolved. A symlink inside
+   those folders is the folder owner's choice (a big data folder linked in) and is followed; a config cannot name
+   its way out with an absolute path or `..`. */
 static void check_input_locations(const PipelineConfig& cfg) {
-  std::vector<fs::path> roots;
-  std::error_code ec;
-  roots.push_back(fs::weakly_canonical(cfg.base_dir, ec));
+  const auto normal = [&](const std::string& written) {
+    return fs::absolute(fs::path(cfg.base_dir) / written).lexically_normal();
+  };
+  std::vector<fs::path> roots{normal(".")};
   if (const Node* dirs = cfg.root.find("input_dirs")) {
     for (const Node& d : dirs->items()) {
-      const fs::path p = fs::weakly_canonical(fs::path(cfg.base_dir) / d.text(), ec);
-      if (ec || !fs::is_directory(p, ec)) d.fail("no such folder: " + d.describe());
+      const fs::path p = normal(d.text());
+      std::error_code ec;
+      if (!fs::is_directory(p, ec)) d.fail("no such folder: " + d.describe());
       if (p == p.root_path()) d.fail("the file-system root cannot be an input folder");
       roots.push_back(p);
     }
   }
   const auto inside = [&](const std::string& written) {
-    std::error_code e;
-    const fs::path p = fs::weakly_canonical(fs::path(cfg.base_dir) / written, e);
-    if (e) return false;
+    const fs::path p = normal(written);
     for (const fs::path& r : roots) {
-      const auto [ri, pi] = std::mismatch(r.begin(), r.end(), p.begin(), p.end());
-      if (ri == r.end() && pi != p.end()) return true;
+      auto ri = r.begin(), pi = p.begin();
+      for (; ri != r.end() && pi != p.end() && *ri == *pi; ++ri, ++pi) {
+      }
+      if ((ri == r.end() || (ri->empty() && std::next(ri) == r.end())) && pi != p.end()) return true;
     }
     return false;
   };

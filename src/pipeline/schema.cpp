@@ -290,8 +290,8 @@ static Rule make_pipeline_schema() {
            Rule::string_list("folders, besides the config file's own, from which the config may read files (absolute "
                              "or relative to the config's folder). Every file a config names (a committed stage "
                              "input, model.file, controller.params, ...) must lie inside the config's folder or one "
-                             "of these, after following symlinks; anything else (/etc, /proc, a home folder) is "
-                             "refused at validation"));
+                             "of these, judged on the path as written with `..` resolved (a symlink inside them is "
+                             "followed); anything else (/etc, /proc, a home folder) is refused at validation"));
   root.add("stages", Rule::map_of("the stage graph, in run order", stage_rule()), true);
   Rule sections = sections_rule();
   /* a profile overrides any section key; it is checked against the same rules, without required keys */

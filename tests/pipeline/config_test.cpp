@@ -9,6 +9,7 @@
 #include <regex>
 
 #include "io/yaml.h"
+#include "io/json.h"
 #include "pipeline/schema.h"
 #include "testing/run_command.h"
 #include "testing/scratch_dir.h"
@@ -180,9 +181,10 @@ INSTANTIATE_TEST_SUITE_P(Validation, MalformedConfig, ::testing::ValuesIn(cases(
                            return std::string(i.param.name);
                          });
 
-/* A symlink inside the config's folder to a file outside is outside; a folder listed under input_dirs is inside,
-   whether the config names the file by absolute path or through `..` */
-TEST(Config, InputPolicyFollowsSymlinksAndHonoursInputDirs) {
+/* The policy judges the path as written (absolute, `..` resolved): a folder listed under input_dirs is inside,
+   whether named by absolute path or through `..`; a symlink inside the config's folder is its owner's and is
+   followed; no message quotes a file's content */
+TEST(Config, InputPolicyHonoursInputDirs) {
   exo::testing::ScratchDir dir, outside;
   std::ofstream(outside.file("m.yaml")) << "x: 1\n";
   std::filesystem::create_directories(dir.path() / "repo");
@@ -192,14 +194,16 @@ TEST(Config, InputPolicyFollowsSymlinksAndHonoursInputDirs) {
     return exo::testing::run_command("cd " + dir.path().string() + "/repo && " + exo::testing::bin("exo-pipeline") +
                                      " validate --config pipeline.yaml");
   };
-  auto r = validate("model: {file: link.yaml}\n");
+  auto r = validate("model: {file: " + outside.file("m.yaml") + "}\n");
   EXPECT_EQ(r.exit_code, 2) << r.output;
   EXPECT_NE(r.output.find("model.file: outside the config's folder"), std::string::npos) << r.output;
   EXPECT_EQ(r.output.find("x: 1"), std::string::npos) << "no file content in messages";
-  r = validate("model: {file: link.yaml}\ninput_dirs: [" + outside.path().string() + "]\n");
-  EXPECT_EQ(r.output.find("outside the config's folder"), std::string::npos) << "inside input_dirs: " << r.output;
+  r = validate("model: {file: ../../" + outside.path().filename().string() + "/m.yaml}\n");
+  EXPECT_NE(r.output.find("model.file: outside the config's folder"), std::string::npos) << r.output;
   r = validate("model: {file: " + outside.file("m.yaml") + "}\ninput_dirs: [" + outside.path().string() + "]\n");
-  EXPECT_EQ(r.output.find("outside the config's folder"), std::string::npos) << r.output;
+  EXPECT_EQ(r.output.find("outside the config's folder"), std::string::npos) << "inside input_dirs: " << r.output;
+  r = validate("model: {file: link.yaml}\n");
+  EXPECT_EQ(r.output.find("outside the config's folder"), std::string::npos) << "a link inside: " << r.output;
 }
 
 /* --until '' and --from '' were silently ignored (the whole graph ran): exit 2, nothing run */
@@ -234,7 +238,7 @@ TEST(Config, ConfigOutputRoundTripsNastyKeysAndValues) {
   const Node resolved = load_pipeline_config(o).root;
   Node again;
   ASSERT_NO_THROW(again = io::parse_yaml(r.output, "config output")) << r.output;
-  EXPECT_EQ(to_json(again), to_json(resolved)) << r.output;
+  EXPECT_EQ(io::to_json(again), io::to_json(resolved)) << r.output;
   ASSERT_NE(again.find_path("selftest"), nullptr);
   EXPECT_EQ(again.find_path("selftest")->at("k: v").at("value").as_string(), "- x #y");
 }
