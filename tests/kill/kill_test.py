@@ -10,14 +10,16 @@ CSV rows (wall-clock columns aside), other files byte for byte. Exit 0 when all 
 
 usage: kill_test.py --bin BUILD/bin --config pipeline.yaml --work DIR [--kills 20] [--seed 1] [--profile quick]
 """
-import argparse, json, os, random, shutil, signal, subprocess, sys, time
+import argparse, json, os, random, shutil, signal, struct, subprocess, sys, time
 
 import h5py
 import numpy as np
 
 # provenance (paths, times, which build) and wall-clock values: the only fields allowed to differ
 SKIP_ATTRS = {"stage", "config_hash", "input_hashes", "seed", "git_revision", "program_version", "start_time",
-              "end_time", "config_yaml", "executable_hash"}
+              "end_time", "config_yaml", "executable_hash",
+              "ceres_summary",  # Ceres' report: its timings are wall-clock
+              "gains_file"}     # the absolute path of the .par a stage read (the run folders differ)
 SKIP_JSON = {"provenance", "wall_s", "elapsed_s", "finished"}
 TIMING_CSV = {"time/fps", "time/elapsed_s"}
 
@@ -40,18 +42,15 @@ def run_cmd(args, folder):
             "--runs-dir", os.path.join(folder, "runs"), "--reports-dir", os.path.join(folder, "reports")]
 
 
-def snapshot(folder):
-    """(path, size, mtime) of every file: to tell whether an attempt made progress."""
-    out = set()
-    for d, _, files in os.walk(folder):
-        for f in files:
-            p = os.path.join(d, f)
-            try:
-                s = os.stat(p)
-                out.add((p, s.st_size, s.st_mtime_ns))
-            except FileNotFoundError:
-                pass
-    return frozenset(out)
+def snapshot(folder, profile):
+    """What an attempt achieved: the stages the lock records as finished, and the training checkpoint's bytes."""
+    done = ()
+    try:
+        done = tuple(sorted(json.load(open(os.path.join(folder, "runs", profile, "pipeline.lock")))["stages"]))
+    except (FileNotFoundError, ValueError, KeyError):
+        pass
+    ckpt = os.path.join(folder, "runs", profile, "train", "policy.ckpt")
+    return done, open(ckpt, "rb").read()[-32:] if os.path.exists(ckpt) else b""
 
 
 def check_h5_open(folder, problems):
@@ -69,6 +68,51 @@ def check_h5_open(folder, problems):
     return n
 
 
+def read_checkpoint(path):
+    """policy.ckpt (io/checkpoint.h): "EXOCKPT1", u64 counts, named arrays of IEEE doubles, named texts, SHA-256."""
+    b = open(path, "rb").read()
+    if b[:8] != b"EXOCKPT1":
+        raise ValueError(f"{path}: not a checkpoint")
+    pos = 8
+
+    def u64():
+        nonlocal pos
+        v = struct.unpack_from("<Q", b, pos)[0]
+        pos += 8
+        return v
+
+    def text():
+        nonlocal pos
+        n = u64()
+        pos += n
+        return b[pos - n:pos]
+
+    arrays, texts = {}, {}
+    for _ in range(u64()):
+        name = text().decode()
+        n = u64()
+        arrays[name] = b[pos:pos + 8 * n]
+        pos += 8 * n
+    for _ in range(u64()):
+        name = text().decode()
+        texts[name] = text()
+    return arrays, texts
+
+
+# wall-clock entries of a checkpoint: counters = [iteration, steps, gradient steps, episodes, seconds spent]
+CKPT_WALL_CLOCK = {"counters": slice(0, 32)}  # the first four counters (4 x 8 bytes) must match; the fifth is time
+
+
+def same(x, y):
+    """Bit for bit for numbers (NaN equal to the same NaN), by value for strings."""
+    xa, xb = np.asarray(x), np.asarray(y)
+    if xa.shape != xb.shape:
+        return False
+    if xa.dtype.kind in "OSU" or xb.dtype.kind in "OSU":
+        return xa.tolist() == xb.tolist()
+    return xa.dtype == xb.dtype and xa.tobytes() == xb.tobytes()
+
+
 class Compare:
     def __init__(self, skip_datasets):
         self.diffs, self.files, self.datasets, self.numbers = [], 0, 0, 0
@@ -80,9 +124,8 @@ class Compare:
         if ka != kb:
             self.diffs.append(f"{path}: attribute names {sorted(ka ^ kb)}")
         for k in ka & kb:
-            va, vb = np.asarray(a.attrs[k]), np.asarray(b.attrs[k])
-            if va.dtype != vb.dtype or va.shape != vb.shape or va.tobytes() != vb.tobytes():
-                self.diffs.append(f"{path}@{k}: {str(va)[:60]} != {str(vb)[:60]}")
+            if not same(a.attrs[k], b.attrs[k]):
+                self.diffs.append(f"{path}@{k}: {str(a.attrs[k])[:60]} != {str(b.attrs[k])[:60]}")
 
     def h5(self, fa, fb, rel):
         with h5py.File(fa, "r") as A, h5py.File(fb, "r") as B:
@@ -99,8 +142,7 @@ class Compare:
                     self.datasets += 1
                     if f"{os.path.basename(rel)}:{n}" in self.skip:
                         continue
-                    xa, xb = np.asarray(oa[()]), np.asarray(ob[()])
-                    if xa.dtype != xb.dtype or xa.shape != xb.shape or xa.tobytes() != xb.tobytes():
+                    if not same(oa[()], ob[()]):
                         self.diffs.append(f"{rel}:{n}: values differ")
 
     def json(self, x, y, path):
@@ -125,16 +167,35 @@ class Compare:
             for f in files:
                 fa = os.path.join(d, f)
                 rel = os.path.relpath(fa, a_root)
-                if f.startswith(".") or f.endswith((".html", ".md")) or f == "STALE.txt":
-                    continue  # locks; reports embed times and paths (their numbers are metrics.json's)
+                if f.startswith(".") or f.endswith((".html", ".md")) or f in ("STALE.txt", "summary.json"):
+                    continue  # locks; reports and summaries carry times and paths (their numbers come from outputs)
                 fb = os.path.join(b_root, rel)
                 if not os.path.exists(fb):
                     self.diffs.append(f"{rel}: missing")
                     continue
                 self.files += 1
-                if f.endswith(".h5") or f.endswith(".ckpt"):
+                if f.endswith(".ckpt"):
+                    (aa, ta), (ab, tb) = read_checkpoint(fa), read_checkpoint(fb)
+                    if set(aa) != set(ab) or ta != tb:
+                        self.diffs.append(f"{rel}: array names or texts differ")
+                    for name in set(aa) & set(ab):
+                        self.datasets += 1
+                        keep = CKPT_WALL_CLOCK.get(name, slice(None))
+                        if aa[name][keep] != ab[name][keep]:
+                            self.diffs.append(f"{rel}: array {name} differs")
+                elif f.endswith(".h5"):
                     self.h5(fa, fb, rel)
-                elif f.endswith(".json") or f.endswith(".lock"):
+                elif f.endswith(".lock"):
+                    # what ran and with what: stage definitions, executables, config values (the file hashes in the
+                    # lock cover provenance times and differ by design)
+                    la, lb = json.load(open(fa))["stages"], json.load(open(fb))["stages"]
+                    if set(la) != set(lb):
+                        self.diffs.append(f"{rel}: stages {sorted(set(la) ^ set(lb))}")
+                    for st in set(la) & set(lb):
+                        for key in ("definition", "exe", "config"):
+                            if la[st].get(key) != lb[st].get(key):
+                                self.diffs.append(f"{rel}: {st}.{key} differs")
+                elif f.endswith(".json"):
                     self.json(json.load(open(fa)), json.load(open(fb)), rel)
                 elif f.endswith(".csv"):
                     la, lb = open(fa).read().splitlines(), open(fb).read().splitlines()
@@ -175,8 +236,10 @@ def main():
         folder = os.path.join(args.work, f"B{folders}")
         stall = 0
         while True:
-            before = snapshot(folder)
-            delay = rng.uniform(0.2, 0.25 * full_s) + 0.5 * stall
+            before = snapshot(folder, args.profile)
+            # a kill before the running stage can finish loses that stage's work: delays grow while nothing advances,
+            # so that the kills spread over the whole pipeline instead of all hitting its first stage
+            delay = rng.uniform(0.2, 0.25 * full_s) + 1.5 * stall
             kind = "group" if rng.random() < 0.5 else "runner"
             if kills >= args.kills:
                 delay = None  # enough kills: this folder's last attempt runs to the end
@@ -194,21 +257,24 @@ def main():
             else:
                 os.kill(p.pid, signal.SIGKILL)
             p.wait()
-            if kind == "runner":
-                # the stage gets SIGTERM from the kernel (PR_SET_PDEATHSIG) and must be gone within its 5 s grace
-                deadline = time.monotonic() + 10
-                while time.monotonic() < deadline:
-                    if subprocess.run(["pgrep", "-s", str(p.pid)], capture_output=True).returncode != 0:
-                        break
-                    time.sleep(0.05)
-                else:
-                    problems.append(f"{folder}: a stage outlived its killed runner")
-                    os.killpg(p.pid, signal.SIGKILL)
+            # runner alone: the stage gets SIGTERM from the kernel (PR_SET_PDEATHSIG) and must stop within 10 s;
+            # process group: everything is already dying. Either way the next run starts once the session is empty
+            # (a stage still shutting down holds its folder's lock, and the next run would rightly refuse it).
+            deadline = time.monotonic() + 10
+            while time.monotonic() < deadline:
+                if subprocess.run(["pgrep", "-s", str(p.pid)], capture_output=True).returncode != 0:
+                    break
+                time.sleep(0.05)
+            else:
+                problems.append(f"{folder}: a stage outlived its killed runner by 10 s")
+                os.killpg(p.pid, signal.SIGKILL)
             kills += 1
             kinds[kind] += 1
             opened += check_h5_open(folder, problems)
-            stall = stall + 1 if snapshot(folder) == before else 0
-            say(f"kill {kills}: {kind} after {delay:.2f} s in {os.path.basename(folder)}")
+            after = snapshot(folder, args.profile)
+            stall = stall + 1 if after == before else 0
+            say(f"kill {kills}: {kind} after {delay:.2f} s in {os.path.basename(folder)}, "
+                f"{len(after[0])} stages finished")
         # the folder's run finished: nothing left to do, no temp file anywhere, outputs equal A's
         r = subprocess.run(run_cmd(args, folder), capture_output=True, text=True)
         if r.returncode != 0 or "ran 0 stages" not in r.stdout:
