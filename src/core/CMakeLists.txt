@@ -1,3 +1,3 @@
 exo_add_module(core
-  SOURCES error.cpp rng.cpp node.cpp trajectory.cpp progress.cpp
+  SOURCES error.cpp rng.cpp node.cpp trajectory.cpp progress.cpp eigen_blocking.cpp
   DEPS Eigen3::Eigen Threads::Threads)

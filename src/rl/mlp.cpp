@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "core/eigen_blocking.h"
 #include "core/error.h"
 
 namespace exo::rl {
@@ -19,6 +20,7 @@ template <typename T>
 Mlp<T>::Mlp(const MlpOptions& options) : options_(options), sizes_(options.sizes) {
   const auto err = options.validate();
   EXO_DEMAND(!err, err.value_or(""));
+  pin_eigen_cache_sizes();  // before any product: the first pin of a process writes Eigen's cache sizes
   for (int k = 0; k < num_layers(); ++k) {
     offsets_.push_back(num_params_);
     num_params_ += sizes_[k + 1] * sizes_[k] + sizes_[k + 1];
@@ -59,6 +61,7 @@ void scale_by_slope(Activation act, M& D, const A& a) {
 
 template <typename T>
 void Mlp<T>::init_orthogonal(T* params, Rng& rng) const {
+  pin_eigen_cache_sizes();
   for (int k = 0; k < num_layers(); ++k) {
     const int out = sizes_[k + 1], in = sizes_[k];
     const double gain = (k + 1 == num_layers()) ? options_.output_gain : options_.hidden_gain;
@@ -81,6 +84,7 @@ void Mlp<T>::init_orthogonal(T* params, Rng& rng) const {
 template <typename T>
 const typename Mlp<T>::Matrix& Mlp<T>::forward(const T* params, const Eigen::Ref<const Matrix>& X,
                                                 Workspace& ws) const {
+  pin_eigen_cache_sizes();
   EXO_DEMAND(X.rows() == input_size(), "mlp forward: input rows differ from the input width");
   const int L = num_layers();
   ws.act.resize(L + 1);
@@ -110,6 +114,7 @@ const typename Mlp<T>::Matrix& Mlp<T>::forward(const T* params, const Eigen::Ref
 
 template <typename T>
 void Mlp<T>::backward(const T* params, Workspace& ws, const Matrix& dY, T* grad, Matrix* dX) const {
+  pin_eigen_cache_sizes();
   const int L = num_layers();
   EXO_DEMAND(static_cast<int>(ws.act.size()) == L + 1, "mlp backward: no forward pass in the workspace");
   EXO_DEMAND(dY.rows() == output_size() && dY.cols() == ws.act[0].cols(), "mlp backward: dY has the wrong size");
@@ -136,6 +141,7 @@ void Mlp<T>::backward(const T* params, Workspace& ws, const Matrix& dY, T* grad,
 
 template <typename T>
 void Mlp<T>::input_gradient(const T* params, Workspace& ws, Matrix& G) const {
+  pin_eigen_cache_sizes();
   const int L = num_layers();
   EXO_DEMAND(output_size() == 1, "mlp input_gradient: needs a scalar-output network");
   EXO_DEMAND(static_cast<int>(ws.act.size()) == L + 1, "mlp input_gradient: no forward pass in the workspace");
@@ -158,6 +164,7 @@ void Mlp<T>::input_gradient(const T* params, Workspace& ws, Matrix& G) const {
 
 template <typename T>
 void Mlp<T>::input_gradient_backward(const T* params, Workspace& ws, const Matrix& H, T* grad) const {
+  pin_eigen_cache_sizes();
   const int L = num_layers();
   EXO_DEMAND(static_cast<int>(ws.u.size()) == L, "mlp input_gradient_backward: call input_gradient first");
   EXO_DEMAND(H.rows() == input_size() && H.cols() == ws.act[0].cols(), "mlp: H has the wrong size");

@@ -9,6 +9,7 @@
 #include <mutex>
 #include <thread>
 
+#include "core/eigen_blocking.h"
 #include "core/error.h"
 #include "gait/walker.h"
 #include "sim/cmaes.h"
@@ -283,6 +284,7 @@ TuneResult tune_gains(const sim::Model& model, const control::ControllerSpec& co
                       const control::ReflexGains& initial, const model::InitialState& init,
                       const TuneOptions& options) {
   if (auto err = options.validate()) throw InputError("tuning", *err);
+  pin_eigen_cache_sizes();  // Ceres's dense solvers are Eigen's (libceres.a shares Eigen's cache-size static)
   const TuneOptions o = with_duration(options);
   if (!control::gains_within_bounds(controller.layout, initial))
     throw InputError("tuning", "the initial gains are outside their bounds");
