@@ -1,6 +1,11 @@
 #include "rl/mlp.h"
 
 #include <cmath>
+#include <type_traits>
+#include <vector>
+#ifdef __AVX__
+#include <immintrin.h>
+#endif
 
 #include "core/eigen_blocking.h"
 #include "core/error.h"
@@ -55,6 +60,21 @@ void scale_by_slope(Activation act, M& D, const A& a) {
     D.array() *= T(1) - a.array().square();
   else
     D.array() *= (a.array() > T(0)).template cast<T>();
+}
+
+/* out = √x elementwise, correctly rounded in every lane. Not Eigen's .sqrt(): its float packet root is rsqrtps and
+   one Newton step (EIGEN_FAST_MATH), whose bits differ between CPU vendors and from the scalar root Eigen takes at
+   a vector's unaligned ends (docs/architecture.md, "Determinism") */
+template <typename T>
+void exact_sqrt(const T* x, T* out, int n) {
+  int i = 0;
+#ifdef __AVX__
+  if constexpr (std::is_same_v<T, float>)
+    for (; i + 8 <= n; i += 8) _mm256_storeu_ps(out + i, _mm256_sqrt_ps(_mm256_loadu_ps(x + i)));
+  else
+    for (; i + 4 <= n; i += 4) _mm256_storeu_pd(out + i, _mm256_sqrt_pd(_mm256_loadu_pd(x + i)));
+#endif
+  for (; i < n; ++i) out[i] = std::sqrt(x[i]);
 }
 
 }  // namespace
@@ -235,7 +255,11 @@ void update_adam_range(const AdamOptions& options, double lr, double grad_norm, 
   const T step = static_cast<T>(lr / c1);
   const T inv_sqrt_c2 = static_cast<T>(1.0 / std::sqrt(c2));
   const T eps = static_cast<T>(options.eps);
-  p.array() -= step * m.array() / (v.array().sqrt() * inv_sqrt_c2 + eps);
+  thread_local std::vector<T> root;  // √v, correctly rounded (exact_sqrt)
+  root.resize(static_cast<std::size_t>(n));
+  exact_sqrt(v.data(), root.data(), n);
+  const Eigen::Map<const Eigen::Array<T, Eigen::Dynamic, 1>> sqrt_v(root.data(), n);
+  p.array() -= step * m.array() / (sqrt_v * inv_sqrt_c2 + eps);
 }
 
 template <typename T>

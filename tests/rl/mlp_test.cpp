@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <vector>
 
 namespace exo::rl {
 namespace {
@@ -191,6 +192,34 @@ TEST(Adam, ClipsTheGlobalGradientNorm) {
   EXPECT_DOUBLE_EQ(norm, 5.0);
   EXPECT_NEAR(g.norm(), 1.0, 1e-6);
   EXPECT_NEAR(g[0] / g[1], 0.75, 1e-12);
+}
+
+TEST(Adam, FloatStepsRoundAsTheScalarFormula) {
+  /* every element as the scalar formula in float with a correctly rounded √ (not the CPU-specific approximate
+     packet root of EIGEN_FAST_MATH), whatever its position in a SIMD packet */
+  constexpr int n = 1001;
+  AdamOptions o;
+  o.max_grad_norm = 0;
+  AdamState<float> s;
+  Rng rng(12);
+  Eigen::VectorXf p(n), g(n);
+  for (int i = 0; i < n; ++i) p[i] = static_cast<float>(rng.normal());
+  std::vector<float> ref(p.data(), p.data() + n), m(n, 0.0f), v(n, 0.0f);
+  const float b1 = 0.9f, b2 = 0.999f;
+  for (int t = 1; t <= 3; ++t) {
+    for (int i = 0; i < n; ++i) g[i] = static_cast<float>(rng.normal() * std::exp(4 * rng.uniform(-1, 1)));
+    const Eigen::VectorXf gs = g;
+    update_adam<float>(o, 1e-3, s, p.data(), g.data(), n);
+    const float step = static_cast<float>(1e-3 / (1.0 - std::pow(0.9, t)));
+    const float inv_sqrt_c2 = static_cast<float>(1.0 / std::sqrt(1.0 - std::pow(0.999, t)));
+    const float eps = static_cast<float>(o.eps);
+    for (int i = 0; i < n; ++i) {
+      m[i] = b1 * m[i] + (1.0f - b1) * gs[i];
+      v[i] = b2 * v[i] + (1.0f - b2) * (gs[i] * gs[i]);
+      ref[i] = ref[i] - step * m[i] / (std::sqrt(v[i]) * inv_sqrt_c2 + eps);
+    }
+    for (int i = 0; i < n; ++i) ASSERT_EQ(p[i], ref[i]) << "step " << t << ", element " << i;
+  }
 }
 
 TEST(MlpOptions, ValidateNamesTheProblem) {
