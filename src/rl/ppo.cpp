@@ -164,18 +164,22 @@ PpoStats update_ppo(const ActorCritic<float>& policy, Eigen::VectorXf& params, A
   const int mbs = std::min(o.minibatch_size, n);
   const int n_mb = n / mbs;  // a ragged tail (n mod mbs samples) is left out of each epoch, as CleanRL does
   const int workers = pool.size();
-  ws.chunks.resize(workers);
-  ws.loss.resize(workers);
-  ws.grads.resize(workers);
-  ws.terms.resize(workers);
+  /* fixed chunks of samples and of parameters, whatever the number of workers */
+  const int n_chunks = (mbs + kPpoGradientChunk - 1) / kPpoGradientChunk;
+  const int np = static_cast<int>(params.size());
+  const int n_blocks = (np + kPpoNormBlock - 1) / kPpoNormBlock;
+  ws.chunks.resize(n_chunks);
+  ws.loss.resize(n_chunks);
+  ws.grads.resize(n_chunks);
+  ws.terms.resize(n_chunks);
   PpoStats stats;
   stats.learning_rate = lr;
   stats.explained_variance = explained_variance(buf.values, buf.returns);
 
   std::vector<int> perm(n);
   Eigen::VectorXf adv_mb(mbs);
-  Eigen::VectorXf total_grad(params.size());
-  std::vector<double> partial_sq(workers), partial_sq_actor(workers, 0.0), partial_sq_critic(workers, 0.0);
+  Eigen::VectorXf total_grad(np);
+  std::vector<double> block_sq(n_blocks), block_sq_actor(n_blocks, 0.0), block_sq_critic(n_blocks, 0.0);
   for (int epoch = 0; epoch < o.n_epochs && !stats.stopped_early; ++epoch) {
     ++stats.epochs;
     std::iota(perm.begin(), perm.end(), 0);
@@ -190,11 +194,10 @@ PpoStats update_ppo(const ActorCritic<float>& policy, Eigen::VectorXf& params, A
         adv_mb = ((adv_mb.cast<double>().array() - mean) / (sd + 1e-8)).cast<float>().matrix();
       }
       const double inv = 1.0 / mbs;
-      pool.run(workers, [&](int w) {
-        const int lo = static_cast<int>(static_cast<long>(mbs) * w / workers);
-        const int hi = static_cast<int>(static_cast<long>(mbs) * (w + 1) / workers);
-        PpoMinibatch<float>& c = ws.chunks[w];
-        const int cb = hi - lo;
+      pool.run(n_chunks, [&](int k) {
+        const int lo = k * kPpoGradientChunk;
+        const int cb = std::min(mbs, lo + kPpoGradientChunk) - lo;
+        PpoMinibatch<float>& c = ws.chunks[k];
         c.obs.resize(buf.observation_size, cb);
         c.actions.resize(buf.action_size, cb);
         c.old_log_probs.resize(cb);
@@ -210,58 +213,53 @@ PpoStats update_ppo(const ActorCritic<float>& policy, Eigen::VectorXf& params, A
           c.advantages[b] = adv_mb[lo + b];
           c.returns[b] = static_cast<float>(buf.returns[i]);
         }
-        ws.grads[w].setZero(params.size());
-        ws.terms[w] = cb > 0 ? compute_ppo_loss<float>(policy, params.data(), c, o, inv, ws.loss[w],
-                                                       ws.grads[w].data())
-                             : PpoLossTerms{};
+        ws.grads[k].setZero(np);
+        ws.terms[k] = compute_ppo_loss<float>(policy, params.data(), c, o, inv, ws.loss[k], ws.grads[k].data());
       });
       PpoLossTerms t;
-      for (int w = 0; w < workers; ++w) {
-        t.loss += ws.terms[w].loss;
-        t.policy_loss += ws.terms[w].policy_loss;
-        t.value_loss += ws.terms[w].value_loss;
-        t.entropy += ws.terms[w].entropy;
-        t.approx_kl += ws.terms[w].approx_kl;
-        t.clip_fraction += ws.terms[w].clip_fraction;
+      for (int k = 0; k < n_chunks; ++k) {
+        t.loss += ws.terms[k].loss;
+        t.policy_loss += ws.terms[k].policy_loss;
+        t.value_loss += ws.terms[k].value_loss;
+        t.entropy += ws.terms[k].entropy;
+        t.approx_kl += ws.terms[k].approx_kl;
+        t.clip_fraction += ws.terms[k].clip_fraction;
       }
       /* SB3: stop before the step once the policy has moved too far */
       if (o.target_kl > 0 && t.approx_kl > 1.5 * o.target_kl) {
         stats.stopped_early = true;
         break;
       }
-      /* gradient reduction and the Adam step, both split over the workers by parameter range */
-      const int np = static_cast<int>(params.size());
-      auto range = [&](int w) {
-        return std::pair<int, int>(static_cast<int>(static_cast<long>(np) * w / workers),
-                                   static_cast<int>(static_cast<long>(np) * (w + 1) / workers));
-      };
       /* the actor's parameters (with log σ) are [0, co), the critic's [co, np) */
       const int co = policy.critic_offset();
-      pool.run(workers, [&](int w) {
-        const auto [lo, hi] = range(w);
+      /* gradient reduction in chunk order and squared norms per parameter block, blocks spread over the workers */
+      pool.run(n_blocks, [&](int blk) {
+        const int lo = blk * kPpoNormBlock, hi = std::min(np, lo + kPpoNormBlock);
         auto seg = total_grad.segment(lo, hi - lo);
         seg = ws.grads[0].segment(lo, hi - lo);
-        for (int v = 1; v < workers; ++v) seg += ws.grads[v].segment(lo, hi - lo);
-        partial_sq[w] = static_cast<double>(seg.squaredNorm());
+        for (int k = 1; k < n_chunks; ++k) seg += ws.grads[k].segment(lo, hi - lo);
+        block_sq[blk] = static_cast<double>(seg.squaredNorm());
         if (o.clip_per_network) {
           const int mid = std::clamp(co, lo, hi);
-          partial_sq_actor[w] = static_cast<double>(total_grad.segment(lo, mid - lo).squaredNorm());
-          partial_sq_critic[w] = static_cast<double>(total_grad.segment(mid, hi - mid).squaredNorm());
+          block_sq_actor[blk] = static_cast<double>(total_grad.segment(lo, mid - lo).squaredNorm());
+          block_sq_critic[blk] = static_cast<double>(total_grad.segment(mid, hi - mid).squaredNorm());
         }
       });
       double sq = 0, sq_actor = 0, sq_critic = 0;
-      for (int w = 0; w < workers; ++w) {
-        sq += partial_sq[w];
-        sq_actor += partial_sq_actor[w];
-        sq_critic += partial_sq_critic[w];
+      for (int blk = 0; blk < n_blocks; ++blk) {
+        sq += block_sq[blk];
+        sq_actor += block_sq_actor[blk];
+        sq_critic += block_sq_critic[blk];
       }
       const double norm = std::sqrt(sq);  // logged as train/grad_norm either way
       const double norm_actor = o.clip_per_network ? std::sqrt(sq_actor) : norm;
       const double norm_critic = o.clip_per_network ? std::sqrt(sq_critic) : norm;
       if (adam.m.size() != np) adam.reset(np);
       ++adam.t;
+      /* the Adam step is elementwise: any split over the workers gives the same bytes */
       pool.run(workers, [&](int w) {
-        const auto [lo, hi] = range(w);
+        const int lo = static_cast<int>(static_cast<long>(np) * w / workers);
+        const int hi = static_cast<int>(static_cast<long>(np) * (w + 1) / workers);
         const int mid = std::clamp(co, lo, hi);
         update_adam_range<float>(o.adam, lr, norm_actor, adam, params.data(), total_grad.data(), lo, mid);
         update_adam_range<float>(o.adam, lr, norm_critic, adam, params.data(), total_grad.data(), mid, hi);

@@ -118,7 +118,14 @@ struct PpoStats {
   bool stopped_early = false;     ///< the KL early stop fired.
 };
 
-/// Reusable buffers of update_ppo (one loss workspace and gradient per worker).
+/// Samples per gradient chunk of update_ppo: a minibatch's gradient is the sum of its chunks' gradients taken in
+/// chunk order, so it does not depend on the number of workers (at most ⌈minibatch_size / 128⌉ of them are busy:
+/// 4 for the paper's 512; smaller chunks spend more on zeroing and summing the chunk gradients).
+inline constexpr int kPpoGradientChunk = 128;
+/// Parameters per block of the gradient's squared norm, summed in block order (same reason).
+inline constexpr int kPpoNormBlock = 16384;
+
+/// Reusable buffers of update_ppo (one loss workspace and gradient per chunk of kPpoGradientChunk samples).
 struct PpoUpdateWorkspace {
   std::vector<PpoMinibatch<float>> chunks;
   std::vector<PpoLossWorkspace<float>> loss;
@@ -127,8 +134,8 @@ struct PpoUpdateWorkspace {
 };
 
 /// n_epochs passes of shuffled minibatches over buf (after compute_gae), each an Adam step of the joint
-/// actor-critic parameters with learning rate lr. Shuffling draws from rng; the minibatch gradient is split over
-/// the pool's workers in fixed chunks (bit-identical for a given thread count).
+/// actor-critic parameters with learning rate lr. Shuffling draws from rng; the minibatch gradient is computed in
+/// fixed chunks spread over the pool's workers and summed in a fixed order: the same bytes for any thread count.
 PpoStats update_ppo(const ActorCritic<float>& policy, Eigen::VectorXf& params, AdamState<float>& adam,
                     const RolloutBuffer& buf, const PpoOptions& options, double lr, Rng& rng, WorkerPool& pool,
                     PpoUpdateWorkspace& ws);

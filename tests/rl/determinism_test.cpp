@@ -205,5 +205,12 @@ TEST(EigenBlocking, TrainingGivesTheSameBytesUnderAnyDetectedCacheSizes) {
   EXPECT_TRUE(small == large) << "training depends on the detected cache sizes";
 }
 
+TEST(ThreadCount, TrainingGivesTheSameBytesForOneTwoAndThreeThreads) {
+  const std::vector<unsigned char> one = training_bytes(1, 1);
+  ASSERT_FALSE(one.empty());
+  EXPECT_TRUE(training_bytes(2, 2) == one) << "2 threads differ from 1";
+  EXPECT_TRUE(training_bytes(3, 1) == one) << "3 threads differ from 1";
+}
+
 }  // namespace
 }  // namespace exo::rl

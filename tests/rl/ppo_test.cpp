@@ -177,30 +177,43 @@ PolicyOptions bandit_policy_options() {
   return po;
 }
 
-TEST(UpdatePpo, ImprovesTheSurrogateAndIsDeterministicPerThreadCount) {
+Eigen::VectorXf initial_params(const ActorCritic<float>& ac, std::uint64_t seed) {
+  Rng rng(seed);
+  Eigen::VectorXf p(ac.num_params());
+  ac.init(p.data(), rng);
+  return p;
+}
+
+/* update_ppo from p0 with a fresh Adam state, minibatch seed 9 and `threads` workers */
+std::pair<Eigen::VectorXf, PpoStats> run_update(const ActorCritic<float>& ac, const Eigen::VectorXf& p0,
+                                                const RolloutBuffer& buf, const PpoOptions& o, double lr,
+                                                int threads) {
+  Eigen::VectorXf p = p0;
+  AdamState<float> adam;
+  Rng rng(9);
+  WorkerPool pool(threads);
+  PpoUpdateWorkspace ws;
+  const PpoStats s = update_ppo(ac, p, adam, buf, o, lr, rng, pool, ws);
+  EXPECT_EQ(adam.t, s.gradient_steps);
+  return {p, s};
+}
+
+TEST(UpdatePpo, ImprovesTheSurrogateAndIsDeterministic) {
   ActorCritic<float> ac(bandit_policy_options());
-  Rng init(3);
-  Eigen::VectorXf p0(ac.num_params());
-  ac.init(p0.data(), init);
+  const Eigen::VectorXf p0 = initial_params(ac, 3);
   Rng data_rng(5);
   const RolloutBuffer buf = regression_buffer(data_rng, 512);
   PpoOptions o;
   o.n_epochs = 4;
   o.minibatch_size = 64;
   auto run = [&](int threads) {
-    Eigen::VectorXf p = p0;
-    AdamState<float> adam;
-    Rng rng(9);
-    WorkerPool pool(threads);
-    PpoUpdateWorkspace ws;
-    const PpoStats s = update_ppo(ac, p, adam, buf, o, 3e-4, rng, pool, ws);
+    const auto [p, s] = run_update(ac, p0, buf, o, 3e-4, threads);
     EXPECT_EQ(s.gradient_steps, 4 * 8);
-    EXPECT_EQ(adam.t, 32);
     return p;
   };
   const Eigen::VectorXf a = run(1), b = run(1), c = run(2);
-  EXPECT_EQ(a, b);                                   // same seed, same thread count → bit-identical
-  EXPECT_LT((a - c).cwiseAbs().maxCoeff(), 1e-5f);  // 2 threads: same maths, different summation order
+  EXPECT_EQ(a, b);  // same seed → bit-identical
+  EXPECT_EQ(a, c);  // and for any thread count (ThreadCountDoesNotChangeTheBytes)
   /* the surrogate of the updated policy on the same batch is better than the old one's */
   PpoMinibatch<float> mb;
   mb.obs = buf.obs;
@@ -213,6 +226,31 @@ TEST(UpdatePpo, ImprovesTheSurrogateAndIsDeterministicPerThreadCount) {
   const double before = compute_ppo_loss<float>(ac, p0.data(), mb, o, 1.0 / buf.size(), lw, nullptr).loss;
   const double after = compute_ppo_loss<float>(ac, a.data(), mb, o, 1.0 / buf.size(), lw, nullptr).loss;
   EXPECT_LT(after, before - 0.05);
+}
+
+TEST(UpdatePpo, ThreadCountDoesNotChangeTheBytes) {
+  /* minibatches of 200 = gradient chunks of 128 and 72; a norm over two parameter blocks */
+  PolicyOptions po = bandit_policy_options();
+  po.actor_hidden = {128, 128};
+  po.critic_hidden = {128};
+  ActorCritic<float> ac(po);
+  ASSERT_GT(ac.num_params(), kPpoNormBlock);
+  const Eigen::VectorXf p0 = initial_params(ac, 4);
+  Rng data_rng(6);
+  const RolloutBuffer buf = regression_buffer(data_rng, 600);
+  PpoOptions o;
+  o.n_epochs = 2;
+  o.minibatch_size = 200;
+  o.clip_per_network = true;
+  const auto [p1, s1] = run_update(ac, p0, buf, o, 1e-3, 1);
+  EXPECT_EQ(s1.gradient_steps, 2 * 3);
+  EXPECT_NE(p1, p0);
+  for (int threads : {2, 3, 5}) {
+    const auto [p, s] = run_update(ac, p0, buf, o, 1e-3, threads);
+    EXPECT_EQ(p, p1) << threads << " threads";
+    EXPECT_EQ(s.grad_norm, s1.grad_norm) << threads << " threads";
+    EXPECT_EQ(s.loss, s1.loss) << threads << " threads";
+  }
 }
 
 TEST(UpdatePpo, PerNetworkClipKeepsTheActorStepIndependentOfTheRewardScale) {
