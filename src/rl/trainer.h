@@ -53,7 +53,7 @@ struct GailOptions {
 struct TrainerOptions {
   std::uint64_t seed = 1;                   ///< master seed; every component's seed is derived from it.
   std::int64_t total_steps = 1'000'000;     ///< environment steps (all environments together) to train for.
-  int threads = 1;                          ///< workers of the PPO gradient (fixed chunks: results per count).
+  int threads = 1;                          ///< workers of the PPO gradient (results do not depend on it).
   PolicyOptions policy{};                   ///< observation/action sizes 0 = take them from the environment.
   PpoOptions ppo{};
   GailOptions gail{};

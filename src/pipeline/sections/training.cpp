@@ -66,7 +66,7 @@ Rule trainer_rule() {
   g.add("discriminator", d);
   Rule t = Rule::map("the trainer (rl/config.h)");
   t.add("total_steps", Rule::integer("environment steps, all environments together", 1, 1e12));
-  t.add("threads", Rule::integer("workers of the PPO gradient; absent: hardware threads", 1, 1024));
+  t.add("threads", Rule::integer("workers of the PPO gradient; absent: hardware threads (results do not depend on it)", 1, 1024));
   t.add("normalize_observations", Rule::boolean("running normaliser of the policy input"));
   t.add("normalize_rewards", Rule::boolean("scale rewards by the running return std"));
   t.add("reward_clip", Rule::number("clip of scaled rewards", "1", 0, 1e9, true));
@@ -91,7 +91,7 @@ Rule training_section() {
   t.add("seed", Rule::integer("training seed N (networks, actions, minibatches, discriminator, environments): "
                              "derived from the stage seed and N; absent: the stage seed itself", 0, 1e9));
   t.add("envs", Rule::integer("parallel environments", 1, 4096));
-  t.add("env_threads", Rule::integer("threads stepping the environments; 0: all cores", 0, 1024));
+  t.add("env_threads", Rule::integer("threads stepping the environments; 0: all cores (results do not depend on it)", 0, 1024));
   t.add("checkpoint_every", Rule::integer("iterations between checkpoints (resume points); 0: only at the end", 0,
                                           1e9));
   t.add("env", env_options_rule());
