@@ -24,6 +24,18 @@ endif()
 # 1e-9 rad. Without contraction every copy rounds as written (Eigen's explicit FMA intrinsics stay).
 add_compile_options(-ffp-contract=off)
 
+# Sanitizer build (`make test-sanitize`, build folder build-sanitize/): AddressSanitizer + UndefinedBehaviorSanitizer
+# on all of our code, every UB report fatal. The third-party libraries (Simbody, Ceres, HDF5, OSMesa, yaml-cpp) are
+# prebuilt and stay uninstrumented: their own bugs are not seen. The runtime options and the suppressions of what
+# those libraries keep until exit are compiled into every executable (cmake/sanitize/defaults.cpp), so tests, the
+# stage executables they start and gtest's test discovery all run with them.
+option(EXO_SANITIZE "Build with -fsanitize=address,undefined (a separate build folder)" OFF)
+if(EXO_SANITIZE)
+  # -O1 -g1 after the build type's flags: half the compile time of -O2 -g, line numbers in every report
+  add_compile_options(-O1 -g1 -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
 find_package(Eigen3 3.4 CONFIG REQUIRED)
 find_package(yaml-cpp CONFIG REQUIRED)
 find_package(HDF5 REQUIRED COMPONENTS C CXX)
@@ -167,6 +179,11 @@ function(exo_add_test path)
                        DISCOVERY_TIMEOUT 60)
 endfunction()
 
+if(EXO_SANITIZE)
+  add_library(exo_sanitize_defaults OBJECT ${PROJECT_SOURCE_DIR}/cmake/sanitize/defaults.cpp)
+  link_libraries(exo_sanitize_defaults)  # every target defined below links its object
+endif()
+
 # Every module folder with a CMakeLists.txt takes part; modules are ordered so that users come after providers.
 set(EXO_MODULE_ORDER core io model muscle contact sim control gait tune rl env metrics render study report pipeline)
 foreach(m ${EXO_MODULE_ORDER})
@@ -177,4 +194,6 @@ endforeach()
 add_subdirectory(stages)
 add_subdirectory(tools)
 add_subdirectory(tests)
-add_subdirectory(bench)
+if(NOT EXO_SANITIZE)  # timings of instrumented code mean nothing
+  add_subdirectory(bench)
+endif()

@@ -2,16 +2,18 @@
 #   make pipeline [PROFILE=quick]   all stages of pipeline.yaml (default profile: paper)
 #   make <stage>  [PROFILE=...]     that stage and what it needs
 #   make test                       build + every CTest test
+#   make test-sanitize              ASan + UBSan build in build-sanitize/ + its CTest tests (label sanitize_slow skipped)
 #   make deps                       Debian packages + a Release build of Debian's Simbody source (EXO_SIMBODY=debian: skip)
 #   make status / make dry-run      what would run, and why
 PROFILE ?=
 BUILD_DIR ?= build
+SANITIZE_DIR ?= build-sanitize
 JOBS ?= $(shell nproc)
 BIN := $(BUILD_DIR)/bin
 PROFILE_ARG := $(if $(PROFILE),--profile $(PROFILE),)
 STAGES := $(shell sed -n '/^stages:/,/^[^ \#]/s/^  \([a-z_][a-z0-9_]*\):.*/\1/p' pipeline.yaml 2>/dev/null)
 
-.PHONY: all deps configure build pipeline test status dry-run clean $(STAGES)
+.PHONY: all deps configure build pipeline test test-sanitize status dry-run clean $(STAGES)
 
 all: build
 
@@ -42,5 +44,13 @@ dry-run: build
 test: build
 	cd $(BUILD_DIR) && ctest --output-on-failure -j $(JOBS)
 
+$(SANITIZE_DIR)/CMakeCache.txt: | deps
+	cmake -S . -B $(SANITIZE_DIR) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DEXO_STRICT=ON -DEXO_SANITIZE=ON
+
+# Too slow for every CI run: the ASan + UBSan build of everything and its tests, less those labelled sanitize_slow.
+test-sanitize: $(SANITIZE_DIR)/CMakeCache.txt
+	cmake --build $(SANITIZE_DIR) -j $(JOBS)
+	cd $(SANITIZE_DIR) && ctest --output-on-failure -j $(JOBS) -LE sanitize_slow
+
 clean:
-	rm -rf $(BUILD_DIR)
+	rm -rf $(BUILD_DIR) $(SANITIZE_DIR)
