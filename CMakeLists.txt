@@ -147,7 +147,9 @@ endfunction()
 
 include(CTest)
 include(GoogleTest)
-# exo_add_test(<module>/<file> LIBS ... [LABELS ...] [TIMEOUT s]): tests/<module>/<file>_test.cpp.
+# exo_add_test(<module>/<file> LIBS ... [LABELS label] [TIMEOUT s]): tests/<module>/<file>_test.cpp. One label
+# (gtest discovery splits a list): unit, stage, slow, or unit_sanitize_slow / stage_sanitize_slow, which `ctest -L
+# unit` (a regular expression) still selects and `make test-sanitize` (-LE sanitize_slow) skips.
 function(exo_add_test path)
   cmake_parse_arguments(A "" "TIMEOUT" "LIBS;LABELS" ${ARGN})
   string(REPLACE "/" "_" tname "test_${path}")

@@ -22,5 +22,6 @@ if(TARGET exo-pipeline)
   add_test(NAME pipeline_quick_end_to_end
            COMMAND exo-pipeline run --profile quick --config ${PROJECT_SOURCE_DIR}/pipeline.yaml
                    --runs-dir ${PROJECT_BINARY_DIR}/pipeline-runs --reports-dir ${PROJECT_BINARY_DIR}/pipeline-reports)
-  set_tests_properties(pipeline_quick_end_to_end PROPERTIES LABELS stage TIMEOUT 1800)
+  # sanitize_slow: skipped by `make test-sanitize` (every stage of the quick profile; far too slow under ASan)
+  set_tests_properties(pipeline_quick_end_to_end PROPERTIES LABELS stage_sanitize_slow TIMEOUT 1800)
 endif()
