@@ -10,7 +10,14 @@ extern "C" __attribute__((used, visibility("default"))) const char* __ubsan_defa
   return "print_stacktrace=1:halt_on_error=1";
 }
 
-/* what the prebuilt, uninstrumented libraries keep until exit on purpose; never a leak of our own code */
+/* quiet about the suppressions used: tests read the output of the executables they start */
+extern "C" __attribute__((used, visibility("default"))) const char* __lsan_default_options() {
+  return "print_suppressions=0";
+}
+
+/* what the prebuilt, uninstrumented libraries keep until exit; never a leak of our own code. libOSMesa: the
+   framebuffer OSMesaMakeCurrent creates for each size stays allocated after OSMesaDestroyContext, even when the
+   context is released first (checked: 480 bytes per process, every RendererTest) */
 extern "C" __attribute__((used, visibility("default"))) const char* __lsan_default_suppressions() {
-  return "";
+  return "leak:libOSMesa.so\n";
 }
