@@ -1,7 +1,13 @@
 #include "rl/mlp.h"
 
 #include <cmath>
+#include <type_traits>
+#include <vector>
+#ifdef __AVX__
+#include <immintrin.h>
+#endif
 
+#include "core/eigen_blocking.h"
 #include "core/error.h"
 
 namespace exo::rl {
@@ -19,6 +25,7 @@ template <typename T>
 Mlp<T>::Mlp(const MlpOptions& options) : options_(options), sizes_(options.sizes) {
   const auto err = options.validate();
   EXO_DEMAND(!err, err.value_or(""));
+  pin_eigen_cache_sizes();  // before any product: the first pin of a process writes Eigen's cache sizes
   for (int k = 0; k < num_layers(); ++k) {
     offsets_.push_back(num_params_);
     num_params_ += sizes_[k + 1] * sizes_[k] + sizes_[k + 1];
@@ -55,10 +62,26 @@ void scale_by_slope(Activation act, M& D, const A& a) {
     D.array() *= (a.array() > T(0)).template cast<T>();
 }
 
+/* out = √x elementwise, correctly rounded in every lane. Not Eigen's .sqrt(): its float packet root is rsqrtps and
+   one Newton step (EIGEN_FAST_MATH), whose bits differ between CPU vendors and from the scalar root Eigen takes at
+   a vector's unaligned ends (docs/architecture.md, "Determinism") */
+template <typename T>
+void exact_sqrt(const T* x, T* out, int n) {
+  int i = 0;
+#ifdef __AVX__
+  if constexpr (std::is_same_v<T, float>)
+    for (; i + 8 <= n; i += 8) _mm256_storeu_ps(out + i, _mm256_sqrt_ps(_mm256_loadu_ps(x + i)));
+  else
+    for (; i + 4 <= n; i += 4) _mm256_storeu_pd(out + i, _mm256_sqrt_pd(_mm256_loadu_pd(x + i)));
+#endif
+  for (; i < n; ++i) out[i] = std::sqrt(x[i]);
+}
+
 }  // namespace
 
 template <typename T>
 void Mlp<T>::init_orthogonal(T* params, Rng& rng) const {
+  pin_eigen_cache_sizes();
   for (int k = 0; k < num_layers(); ++k) {
     const int out = sizes_[k + 1], in = sizes_[k];
     const double gain = (k + 1 == num_layers()) ? options_.output_gain : options_.hidden_gain;
@@ -81,6 +104,7 @@ void Mlp<T>::init_orthogonal(T* params, Rng& rng) const {
 template <typename T>
 const typename Mlp<T>::Matrix& Mlp<T>::forward(const T* params, const Eigen::Ref<const Matrix>& X,
                                                 Workspace& ws) const {
+  pin_eigen_cache_sizes();
   EXO_DEMAND(X.rows() == input_size(), "mlp forward: input rows differ from the input width");
   const int L = num_layers();
   ws.act.resize(L + 1);
@@ -110,6 +134,7 @@ const typename Mlp<T>::Matrix& Mlp<T>::forward(const T* params, const Eigen::Ref
 
 template <typename T>
 void Mlp<T>::backward(const T* params, Workspace& ws, const Matrix& dY, T* grad, Matrix* dX) const {
+  pin_eigen_cache_sizes();
   const int L = num_layers();
   EXO_DEMAND(static_cast<int>(ws.act.size()) == L + 1, "mlp backward: no forward pass in the workspace");
   EXO_DEMAND(dY.rows() == output_size() && dY.cols() == ws.act[0].cols(), "mlp backward: dY has the wrong size");
@@ -136,6 +161,7 @@ void Mlp<T>::backward(const T* params, Workspace& ws, const Matrix& dY, T* grad,
 
 template <typename T>
 void Mlp<T>::input_gradient(const T* params, Workspace& ws, Matrix& G) const {
+  pin_eigen_cache_sizes();
   const int L = num_layers();
   EXO_DEMAND(output_size() == 1, "mlp input_gradient: needs a scalar-output network");
   EXO_DEMAND(static_cast<int>(ws.act.size()) == L + 1, "mlp input_gradient: no forward pass in the workspace");
@@ -158,6 +184,7 @@ void Mlp<T>::input_gradient(const T* params, Workspace& ws, Matrix& G) const {
 
 template <typename T>
 void Mlp<T>::input_gradient_backward(const T* params, Workspace& ws, const Matrix& H, T* grad) const {
+  pin_eigen_cache_sizes();
   const int L = num_layers();
   EXO_DEMAND(static_cast<int>(ws.u.size()) == L, "mlp input_gradient_backward: call input_gradient first");
   EXO_DEMAND(H.rows() == input_size() && H.cols() == ws.act[0].cols(), "mlp: H has the wrong size");
@@ -228,7 +255,11 @@ void update_adam_range(const AdamOptions& options, double lr, double grad_norm, 
   const T step = static_cast<T>(lr / c1);
   const T inv_sqrt_c2 = static_cast<T>(1.0 / std::sqrt(c2));
   const T eps = static_cast<T>(options.eps);
-  p.array() -= step * m.array() / (v.array().sqrt() * inv_sqrt_c2 + eps);
+  thread_local std::vector<T> root;  // √v, correctly rounded (exact_sqrt)
+  root.resize(static_cast<std::size_t>(n));
+  exact_sqrt(v.data(), root.data(), n);
+  const Eigen::Map<const Eigen::Array<T, Eigen::Dynamic, 1>> sqrt_v(root.data(), n);
+  p.array() -= step * m.array() / (sqrt_v * inv_sqrt_c2 + eps);
 }
 
 template <typename T>
