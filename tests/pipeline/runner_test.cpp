@@ -334,7 +334,8 @@ TEST_F(Runner, AStageDoesNotOutliveAKilledRunner) {
    refuses to start instead of removing the first one's temp files and publishing over it. */
 TEST_F(Runner, AStageRunByHandHoldsItsFolder) {
   ASSERT_EQ(run().exit_code, 0);
-  edit("b: {value: y}", "b: {value: y2, sleep_s: 3}");
+  /* long enough that the checks below, even on a loaded machine, happen while the first copy still works */
+  edit("b: {value: y}", "b: {value: y2, sleep_s: 15}");
   const std::string by_hand = "cd " + dir_.path().string() + " && exec " + exo::testing::bin("exo-selftest") +
                               " --config pipeline.yaml --stage b";
   const pid_t first = ::fork();
