@@ -335,7 +335,7 @@ TEST_F(Runner, AStageDoesNotOutliveAKilledRunner) {
 TEST_F(Runner, AStageRunByHandHoldsItsFolder) {
   ASSERT_EQ(run().exit_code, 0);
   /* long enough that the checks below, even on a loaded machine, happen while the first copy still works */
-  edit("b: {value: y}", "b: {value: y2, sleep_s: 15}");
+  edit("b: {value: y}", "b: {value: y2, sleep_s: 6}");
   const std::string by_hand = "cd " + dir_.path().string() + " && exec " + exo::testing::bin("exo-selftest") +
                               " --config pipeline.yaml --stage b";
   const pid_t first = ::fork();
@@ -351,7 +351,7 @@ TEST_F(Runner, AStageRunByHandHoldsItsFolder) {
   for (int i = 0; i < 500 && temp.empty(); ++i) {
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
     for (const auto& e : std::filesystem::directory_iterator(dir_.path() / "data/runs/paper/b"))
-      if (e.path().filename().string().rfind(".tmp-", 0) == 0) temp = e.path().string();
+      if (e.path().filename().string().rfind(".tmp-b.txt.", 0) == 0) temp = e.path().string();  // staged for 6 s
   }
   ASSERT_FALSE(temp.empty()) << "the hand-run stage never staged its output";
   auto r = exo::testing::run_command(by_hand);
