@@ -49,9 +49,8 @@ int main(int argc, char** argv) {
         f.mime = name.substr(name.size() - 4) == ".png" ? "image/png" : "image/svg+xml";
         f.bytes = io::read_file(path);
         f.caption = report::figure_caption(name);
-        f.source = path;
-        report::check_figure(f);
         f.source = name;
+        report::check_figure(f, path);
         in.figures.push_back(f);
       }
     }

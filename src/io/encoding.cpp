@@ -1,5 +1,7 @@
 #include "io/encoding.h"
 
+#include <algorithm>
+
 #include <openssl/evp.h>
 
 #include "core/error.h"
@@ -41,6 +43,15 @@ std::size_t first_invalid_utf8(std::string_view text) {
     }
   }
   return std::string_view::npos;
+}
+
+SourceMark mark_at_offset(std::string_view text, std::size_t offset, const std::string& name) {
+  offset = std::min(offset, text.size());
+  int line = 1;
+  std::size_t line_start = 0;
+  for (std::size_t i = 0; i < offset; ++i)
+    if (text[i] == '\n') ++line, line_start = i + 1;
+  return SourceMark{name, line, static_cast<int>(offset - line_start) + 1};
 }
 
 }  // namespace exo::io

@@ -2,9 +2,11 @@
 
 #include <cmath>
 #include <nlohmann/json.hpp>
+#include <set>
 #include <vector>
 
 #include "io/atomic_file.h"
+#include "io/encoding.h"
 
 namespace exo::io {
 
@@ -53,7 +55,7 @@ Json to_value(const Node& n) {
    overflow ours. */
 class TreeBuilder : public nlohmann::json_sax<Json> {
  public:
-  explicit TreeBuilder(std::string source) : source_(std::move(source)) {}
+  TreeBuilder(std::string_view text, std::string source) : source_(std::move(source)), text_(text) {}
 
   bool null() override { return add(Node::make_null(mark(), child_path())); }
   bool boolean(bool v) override { return add(Node::make_scalar(v ? "true" : "false", false, mark(), child_path())); }
@@ -70,21 +72,20 @@ class TreeBuilder : public nlohmann::json_sax<Json> {
   bool binary(binary_t&) override { return false; }
   bool start_object(std::size_t) override {
     check_depth();
-    stack_.push_back({Node::make_map(mark(), child_path()), {}, 0});
+    stack_.push_back({Node::make_map(mark(), child_path()), {}, {}});
     return true;
   }
   bool key(string_t& k) override {
     Frame& f = stack_.back();
-    if (f.node.find(k) != nullptr) {
-      throw InputError(SourceMark{source_, 0, 0}, join_path(f.node.path(), k), "duplicate key");
-    }
+    /* as the YAML reader: a sorted index of the keys so far, then Node::append (a map of n keys in O(n log n)) */
+    if (!f.keys.insert(k).second) throw InputError(mark(), join_path(f.node.path(), k), "duplicate key");
     f.key = k;
     return true;
   }
   bool end_object() override { return close(); }
   bool start_array(std::size_t) override {
     check_depth();
-    stack_.push_back({Node::make_sequence(mark(), child_path()), {}, 0});
+    stack_.push_back({Node::make_sequence(mark(), child_path()), {}, {}});
     return true;
   }
   bool end_array() override { return close(); }
@@ -94,17 +95,17 @@ class TreeBuilder : public nlohmann::json_sax<Json> {
     const auto colon = what.find(": ");
     if (colon != std::string::npos) what = what.substr(colon + 2);
     if (what.size() > 200) what = what.substr(0, 200) + "...";
-    throw InputError(SourceMark{source_, line_of(position), col_of(position)}, "", "not valid JSON: " + what);
+    /* `position` counts the bytes read, the offending one included */
+    throw InputError(mark_at_offset(text_, position == 0 ? 0 : position - 1, source_), "", "not valid JSON: " + what);
   }
 
-  void set_text(std::string_view text) { text_ = text; }
   Node take() { return std::move(root_); }
 
  private:
   struct Frame {
     Node node;
-    std::string key;
-    std::size_t index;
+    std::string key;             ///< a map's current key.
+    std::set<std::string> keys;  ///< a map's keys so far.
   };
 
   SourceMark mark() const { return SourceMark{source_, 0, 0}; }
@@ -117,7 +118,7 @@ class TreeBuilder : public nlohmann::json_sax<Json> {
     if (stack_.empty()) return "";
     const Frame& f = stack_.back();
     if (f.node.is_map()) return join_path(f.node.path(), f.key);
-    return f.node.path() + "[" + std::to_string(f.index) + "]";
+    return f.node.path() + "[" + std::to_string(f.node.items().size()) + "]";
   }
   bool add(Node n) {
     if (stack_.empty()) {
@@ -126,10 +127,9 @@ class TreeBuilder : public nlohmann::json_sax<Json> {
     }
     Frame& f = stack_.back();
     if (f.node.is_map()) {
-      f.node.set(f.key, std::move(n));
+      f.node.append(f.key, std::move(n));
     } else {
       f.node.push_back(std::move(n));
-      ++f.index;
     }
     return true;
   }
@@ -138,17 +138,6 @@ class TreeBuilder : public nlohmann::json_sax<Json> {
     stack_.pop_back();
     return add(std::move(done));
   }
-  int line_of(std::size_t position) const {
-    int line = 1;
-    for (std::size_t i = 0; i < position && i < text_.size(); ++i) line += text_[i] == '\n';
-    return line;
-  }
-  int col_of(std::size_t position) const {
-    std::size_t start = position < text_.size() ? position : text_.size();
-    const std::size_t nl = text_.rfind('\n', start == 0 ? 0 : start - 1);
-    return static_cast<int>(nl == std::string_view::npos ? start : start - nl - 1);
-  }
-
   std::string source_;
   std::string_view text_;
   std::vector<Frame> stack_;
@@ -162,8 +151,7 @@ std::string to_json(const Node& node, int indent) {
 }
 
 Node parse_json(std::string_view text, const std::string& source) {
-  TreeBuilder builder(source);
-  builder.set_text(text);
+  TreeBuilder builder(text, source);
   Json::sax_parse(text.begin(), text.end(), &builder, nlohmann::detail::input_format_t::json, true, false);
   return builder.take();
 }

@@ -107,13 +107,9 @@ class NoAnchorsOrTags final : public YAML::EventHandler {
 void require_utf8(const std::string& text, const std::string& name) {
   const std::size_t bad = first_invalid_utf8(text);
   if (bad == std::string::npos) return;
-  int line = 1;
-  std::size_t line_start = 0;
-  for (std::size_t i = 0; i < bad; ++i)
-    if (text[i] == '\n') ++line, line_start = i + 1;
   char byte[8];
   std::snprintf(byte, sizeof byte, "0x%02x", static_cast<unsigned char>(text[bad]));
-  throw InputError(SourceMark{name, line, static_cast<int>(bad - line_start) + 1}, "",
+  throw InputError(mark_at_offset(text, bad, name), "",
                    std::string("not valid UTF-8 (byte ") + byte + "): config text must be UTF-8");
 }
 

@@ -79,6 +79,12 @@ StageSpec make_stage(const Node::Entry& e) {
 
 std::string first_component(const std::string& p) { return p.substr(0, p.find('/')); }
 
+/* The stage whose output the input `in` ("<stage>/<file>") names, or nullptr for a committed file. */
+const StageSpec* producer_of(const PipelineConfig& config, const std::string& in) {
+  const std::string producer = first_component(in);
+  return in.size() > producer.size() ? config.find_stage(producer) : nullptr;
+}
+
 }  // namespace
 
 /* The input policy: every file a config names lies inside the config's folder or one of `input_dirs` (schema key
@@ -87,7 +93,8 @@ std::string first_component(const std::string& p) { return p.substr(0, p.find('/
    its way out with an absolute path or `..`. */
 static void check_input_locations(const PipelineConfig& cfg) {
   const auto normal = [&](const std::string& written) {
-    return fs::absolute(fs::path(cfg.base_dir) / written).lexically_normal();
+    const fs::path p = fs::absolute(fs::path(cfg.base_dir) / written).lexically_normal();
+    return p.has_filename() ? p : p.parent_path();  // "/a/b/" -> "/a/b", so that roots compare element by element
   };
   std::vector<fs::path> roots{normal(".")};
   if (const Node* dirs = cfg.root.find("input_dirs")) {
@@ -101,13 +108,10 @@ static void check_input_locations(const PipelineConfig& cfg) {
   }
   const auto inside = [&](const std::string& written) {
     const fs::path p = normal(written);
-    for (const fs::path& r : roots) {
-      auto ri = r.begin(), pi = p.begin();
-      for (; ri != r.end() && pi != p.end() && *ri == *pi; ++ri, ++pi) {
-      }
-      if ((ri == r.end() || (ri->empty() && std::next(ri) == r.end())) && pi != p.end()) return true;
-    }
-    return false;
+    return std::any_of(roots.begin(), roots.end(), [&](const fs::path& r) {
+      const auto [ri, pi] = std::mismatch(r.begin(), r.end(), p.begin(), p.end());
+      return ri == r.end() && pi != p.end();
+    });
   };
   const std::string rule =
       "outside the config's folder and input_dirs: a config reads only files there (copy the file in, or list its "
@@ -115,11 +119,8 @@ static void check_input_locations(const PipelineConfig& cfg) {
   const Node& stages = cfg.root.at("stages");
   for (const StageSpec& s : cfg.stages) {
     const Node& sn = stages.at(s.name);
-    for (std::size_t i = 0; i < s.inputs.size(); ++i) {
-      const std::string producer = s.inputs[i].substr(0, s.inputs[i].find('/'));
-      if (cfg.find_stage(producer) != nullptr && s.inputs[i].size() > producer.size()) continue;
-      if (!inside(s.inputs[i])) sn.at("inputs").items()[i].fail(rule);
-    }
+    for (std::size_t i = 0; i < s.inputs.size(); ++i)
+      if (producer_of(cfg, s.inputs[i]) == nullptr && !inside(s.inputs[i])) sn.at("inputs").items()[i].fail(rule);
   }
   std::vector<const Node*> files;
   collect_input_file_nodes(cfg.root, pipeline_schema(), files);
@@ -293,9 +294,9 @@ std::string stage_dir(const PipelineConfig& config, const std::string& stage) {
 std::vector<InputRef> resolve_inputs(const PipelineConfig& config, const StageSpec& stage) {
   std::vector<InputRef> refs;
   for (const std::string& in : stage.inputs) {
-    const std::string producer = first_component(in);
-    if (config.find_stage(producer) != nullptr && in.size() > producer.size()) {
-      refs.push_back({in, producer, (fs::path(stage_dir(config, producer)) / in.substr(producer.size() + 1)).string()});
+    if (const StageSpec* producer = producer_of(config, in)) {
+      refs.push_back({in, producer->name,
+                      (fs::path(stage_dir(config, producer->name)) / in.substr(producer->name.size() + 1)).string()});
     } else {
       refs.push_back({in, "", (fs::path(config.base_dir) / in).lexically_normal().string()});
     }

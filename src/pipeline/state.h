@@ -40,7 +40,6 @@ std::string lock_path(const PipelineConfig& config);
 /// as written, strings quoted. Comments and formatting never reach it.
 std::string canonical_json(const Node& node);
 
-/// The state a stage would run with now. Inputs that do not exist yet are recorded with an empty hash.
 /// The file, beside exo-pipeline, in which the build lists the stage executables a `cmd` may name.
 inline constexpr const char* kStageListFile = "exo-stages.list";
 /// The stage executables of the build in `bin_dir` (its exo-stages.list); InputError when the list is missing.
@@ -49,6 +48,7 @@ std::vector<std::string> stage_executables(const std::string& bin_dir);
 /// stage_executables(bin_dir) and exists.
 std::string stage_executable(const PipelineConfig& config, const StageSpec& stage, const std::string& bin_dir);
 
+/// The state a stage would run with now. Inputs that do not exist yet are recorded with an empty hash.
 /// `bin_dir` holds the stage executables. Throws InputError when the executable is missing.
 StageState compute_state(const PipelineConfig& config, const StageSpec& stage, const std::string& bin_dir);
 

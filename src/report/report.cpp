@@ -345,21 +345,20 @@ void check_metrics(const Node& metrics) {
     if (!n.is_map()) n.fail("expected a map, got " + n.describe());
   }
   const Node& table = comparison.at(alignment.text());
-  if (!table.is_map()) table.fail("expected a map, got " + table.describe());
-  for (const auto& e : comparison.entries())
+  for (const auto& e : comparison.entries())  // the table's alignment among them
     if (!e.value.is_map()) e.value.fail("expected a map, got " + e.value.describe());
   for (const auto& e : table.entries())
     if (!e.value.is_map()) e.value.fail("expected a map of metrics, got " + e.value.describe());
 }
 
-void check_figure(const Figure& f) {
+void check_figure(const Figure& f, const std::string& path) {
   static constexpr char kPng[] = "\x89PNG\r\n\x1a\n";
   if (f.mime == "image/png") {
-    if (f.bytes.compare(0, 8, kPng, 8) != 0) throw InputError(f.source, "not a PNG file (no PNG signature)");
+    if (f.bytes.compare(0, 8, kPng, 8) != 0) throw InputError(path, "not a PNG file (no PNG signature)");
   } else if (f.mime == "image/svg+xml") {
-    if (f.bytes.find("<svg") == std::string::npos) throw InputError(f.source, "not an SVG file (no <svg> element)");
+    if (f.bytes.find("<svg") == std::string::npos) throw InputError(path, "not an SVG file (no <svg> element)");
   } else {
-    throw InputError(f.source, "a figure must be a PNG or an SVG");
+    throw InputError(path, "a figure must be a PNG or an SVG");
   }
 }
 

@@ -71,8 +71,8 @@ struct ReportInputs {
 /// a map. Throws InputError at the offending node (so the message names the file and key).
 void check_metrics(const Node& metrics);
 /// Checks that a figure's bytes are what its mime type says: a PNG starts with the PNG signature; an SVG has an <svg>
-/// element (figures reach the HTML only base64-encoded). Throws InputError naming `figure.source`.
-void check_figure(const Figure& figure);
+/// element (figures reach the HTML only base64-encoded). Throws InputError naming `path`, the file they came from.
+void check_figure(const Figure& figure, const std::string& path);
 
 /// Where render_html leaves room for a stale banner added later (exo-pipeline marks a report whose inputs
 /// changed after it was built).
