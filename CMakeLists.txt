@@ -43,6 +43,8 @@ find_package(HDF5 REQUIRED COMPONENTS C CXX)
 find_package(OpenSSL REQUIRED COMPONENTS Crypto)
 find_package(Threads REQUIRED)
 find_package(GTest CONFIG REQUIRED)
+# src/farm (the sweep's job farm) is the only MPI user: Debian's Open MPI (scripts/install-deps).
+find_package(MPI REQUIRED COMPONENTS C)
 # Simbody: a Release rebuild of Debian's own source package (scripts/build-simbody-release, run by `make deps`) is
 # preferred when complete (its stamp is written last): 1.9-3x faster than Debian's no-NDEBUG build (toolchain.md
 # §2.6). EXO_SIMBODY=debian in the environment, or -DEXO_SIMBODY_RELEASE_PREFIX=, keeps Debian's package.
@@ -202,7 +204,7 @@ if(EXO_SANITIZE)
 endif()
 
 # Every module folder with a CMakeLists.txt takes part; modules are ordered so that users come after providers.
-set(EXO_MODULE_ORDER core io model muscle contact sim control gait tune rl env metrics render study report pipeline)
+set(EXO_MODULE_ORDER core farm io model muscle contact sim control gait tune rl env metrics render study report pipeline)
 foreach(m ${EXO_MODULE_ORDER})
   if(EXISTS ${PROJECT_SOURCE_DIR}/src/${m}/CMakeLists.txt)
     add_subdirectory(src/${m})

@@ -31,11 +31,17 @@ stages:
     config: [model, subjects, controller, expert.patient]
     inputs: [tune_patient/gains.par]
     outputs: [patient.h5, patient.sto, gains.par]
+  sweep:
+    cmd: exo-sweep
+    desc: the reward-weight search — every point × training seed trained, validated on its own seeds, compared; MPI ranks
+    config: [model, subjects, controller, training, evaluation, metrics, sweep]
+    inputs: [tune_healthy/gains.par, tune_patient/gains.par, expert/expert.h5]
+    outputs: [sweep.h5, sweep.json, selected.json]
   train:
     cmd: exo-train
     desc: GAIL + PPO exo policy on the patient (src/env), resumable from its checkpoints; policy + SB3-style log.csv
     config: [model, subjects, controller, training]
-    inputs: [tune_patient/gains.par, expert/expert.h5]
+    inputs: [tune_patient/gains.par, expert/expert.h5, sweep/selected.json]
     outputs: [policy.ckpt, log.csv]
   evaluate:
     cmd: exo-evaluate
@@ -137,7 +143,8 @@ training:
   subject: patient
   gains: tune_patient/gains.par
   expert: expert/expert.h5
-  reward: gail                                             # the paper's Table 1
+  reward: gail                                             # the paper's Table 1; sweep_best: the sweep's selection
+  selection: sweep/selected.json                           # read only when reward is sweep_best
   reward_configs:
     gail: {disc: 10}                                       # the paper's Table 1: discriminator only
     gail_task: {velocity: 10, grf: -3, limit: -0.1, disc: 10}
@@ -177,6 +184,21 @@ evaluation:
   patient_subject: patient
   patient_gains: tune_patient/gains.par
   policy: train/policy.ckpt
+
+# The paper's reward-weight search (exo-sweep; study/sweep.h, docs/sweep.md). Every point × training seed is one
+# job: trained at `total_steps`, evaluated on *validation* seeds drawn from the sweep stage's own seed (never the
+# evaluate stage's reported seeds), compared as the metrics stage does (falls held to the window); the lowest mean
+# validation dissimilarity (time alignment: Table 1's) is selected into selected.json (training.reward: sweep_best).
+# Off in the paper profile: 15 points × 3e7 steps is weeks on 2 cores (profiles sweep_medium, sweep_cluster).
+sweep:
+  enabled: false
+  # grid (the default): velocity [0, 10], grf [0, -3], limit [0, -0.1], disc [0, 10], less the all-zero point
+  seeds: [1]
+  total_steps: 500000
+  validation: {episodes: 10}
+  alignment: time
+  checkpoint_every: 5
+  launcher: {ranks: 1}   # ranks > 1: exo-pipeline runs the stage under mpirun (README, "Sweeps over MPI")
 
 # Comparison with the healthy reference (exo-metrics; definitions in docs/metrics.md).
 metrics:
@@ -232,7 +254,18 @@ profiles:
       patient:
         start: data/params/patient_tuned.par
         reuse: true
+    # a tiny sweep (task-only, discriminator-only, the paper's best) whose selection the train stage uses
+    sweep:
+      enabled: true
+      points:
+        task: {velocity: 10, grf: -3, limit: -0.1}
+        disc: {disc: 10}
+        paper: {velocity: 10, grf: -3, limit: -0.1, disc: 10}
+      total_steps: 1024
+      checkpoint_every: 0
+      validation: {episodes: 2, duration: 2}
     training:
+      reward: sweep_best
       envs: 4
       checkpoint_every: 2
       trainer:
@@ -282,6 +315,35 @@ profiles:
         training.trainer.ppo.clip_per_network: [false, true]
         training.trainer.normalize_rewards: [false, true]
       seed_key: training.seed
+  # The medium sweep (docs/sweep.md): the default 15-point grid, training seed 1, 5e5 steps per point with the medium
+  # run's PPO settings, 2 ranks on the 2-core VM; then the final policy with the selected weights at the medium
+  # budget (training seed 1, not a sweep job), evaluated on the reported seeds: `exo-pipeline run --profile sweep_medium`.
+  sweep_medium:
+    tuning:
+      healthy: {start: data/params/healthy_tuned.par, reuse: true}
+      patient: {start: data/params/patient_tuned.par, reuse: true}
+    sweep:
+      enabled: true
+      launcher: {ranks: 2}
+    training:
+      reward: sweep_best
+      seed: 1
+      checkpoint_every: 5
+      trainer:
+        total_steps: 2000000
+        ppo: {n_steps: 1024, n_epochs: 5, minibatch_size: 512}
+  # The paper-scale sweep for a cluster: 15 points × 3 training seeds × 3e7 steps (45 jobs, one rank each; weeks on
+  # one 2-core machine). Give the machines: `exo-pipeline run --profile sweep_cluster --set
+  # sweep.launcher.hostfile=hosts` (README, "Sweeps over MPI"); the run folder must be on a shared file system.
+  sweep_cluster:
+    sweep:
+      enabled: true
+      seeds: [1, 2, 3]
+      total_steps: 30000000
+      checkpoint_every: 10
+      launcher: {ranks: 45}
+    training:
+      reward: sweep_best
   # The seeds study as first measured, before return normalisation became the default (docs/training.md): `exo-pipeline run --profile seeds_raw` (reports/seeds_raw/study.md).
   seeds_raw:
     tuning:

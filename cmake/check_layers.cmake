@@ -3,6 +3,7 @@
 # Keep this table and docs/architecture.md's the same.
 cmake_minimum_required(VERSION 3.25)
 set(uses_core "")
+set(uses_farm core)
 set(uses_io core)
 set(uses_model core)
 set(uses_muscle core)

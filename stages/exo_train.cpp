@@ -1,19 +1,29 @@
 // exo-train: GAIL + PPO on the exoskeleton environment (src/env) with the expert observations of the `expert`
 // stage (study::train_policy). The `training` section gives the trainer (rl/config.h), the env options, the
-// subject and its gains, the named reward configuration (gail | gail_task) and the checkpoint interval.
+// subject and its gains, the named reward configuration (gail | gail_task, or sweep_best: the sweep stage's selected weights) and the checkpoint interval.
 // Environments are stepped on all cores (env_threads 0 = hardware threads). Resumable: a rerun with the same
 // config and inputs continues from <stage dir>/work/ (study/training.h); SIGINT/SIGTERM save a checkpoint first.
 #include <cstdio>
 
+#include "io/json.h"
 #include "io/trajectory.h"
 #include "pipeline/stage.h"
 #include "study/episodes.h"
+#include "study/sweep.h"
 #include "study/training.h"
 
 int main(int argc, char** argv) {
   using namespace exo;
   return pipeline::run_stage_main(argc, argv, [](pipeline::StageContext& ctx) {
-    const study::TrainingConfig cfg = study::make_training_config(ctx.section("training"), ctx.seed());
+    const Node& t = ctx.section("training");
+    /* training.reward: sweep_best takes the sweep stage's selection (training.selection: sweep/selected.json) */
+    Node best;
+    if (t.get_string("reward", "") == study::kSweepBest) {
+      const std::string file = ctx.input(t.at("selection").as_string());
+      best = study::selected_weights(io::load_json_file(file), file);
+    }
+    const study::TrainingConfig cfg =
+        study::make_training_config(t, ctx.seed(), best.is_map() ? &best : nullptr);
     const std::string gains_file = ctx.input(cfg.gains), expert_file = ctx.input(cfg.expert);
     const std::unique_ptr<study::Subject> subject =
         study::load_subject(ctx.config().root, ctx.config().base_dir, cfg.subject, gains_file);

@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <chrono>
 #include <csignal>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <set>
@@ -96,6 +97,53 @@ std::vector<std::string> stage_args(const PipelineConfig& cfg, const StageSpec& 
   for (const auto& set : o.load.sets) a.push_back("--set"), a.push_back(set);
   return a;
 }
+
+/* `name` as execv needs it: a path as given, else the first executable of that name on PATH ("" if none) */
+std::string find_executable(const std::string& name) {
+  if (name.find('/') != std::string::npos) return name;
+  const char* path = std::getenv("PATH");
+  std::string dirs = path ? path : "/usr/bin:/bin";
+  std::size_t from = 0;
+  while (from <= dirs.size()) {
+    const std::size_t to = std::min(dirs.find(':', from), dirs.size());
+    const fs::path candidate = fs::path(dirs.substr(from, to - from).empty() ? "." : dirs.substr(from, to - from)) / name;
+    if (::access(candidate.c_str(), X_OK) == 0) return candidate.string();
+    from = to + 1;
+  }
+  return "";
+}
+
+}  // namespace
+
+std::vector<std::string> launcher_args(const PipelineConfig& cfg, const StageSpec& s) {
+  for (const std::string& section : s.config) {
+    const Node* l = cfg.root.find_path(section + ".launcher");
+    if (l == nullptr || !l->is_map()) continue;
+    const std::int64_t ranks = l->get_int("ranks", 1);
+    if (ranks <= 1) return {};
+    const std::string mpirun = l->get_string("mpirun", "mpirun");
+    const std::string exe = find_executable(mpirun);
+    if (exe.empty())
+      throw InputError(l->find("mpirun") ? l->at("mpirun").mark() : l->mark(), section + ".launcher.mpirun",
+                       "no executable \"" + mpirun + "\" on PATH (Open MPI's mpirun: scripts/install-deps)");
+    std::vector<std::string> a{exe};
+    /* Open MPI refuses root unless told; CI and containers run as root */
+    if (::geteuid() == 0) a.push_back("--allow-run-as-root");
+    a.push_back("-np");
+    a.push_back(std::to_string(ranks));
+    const Node* hostfile = l->find("hostfile");
+    if (hostfile != nullptr) {
+      a.push_back("--hostfile");
+      a.push_back((fs::path(cfg.base_dir) / hostfile->as_string()).lexically_normal().string());
+    }
+    /* on one machine more ranks than cores is the user's choice (a 2-core VM); with a hostfile its slots decide */
+    if (l->get_bool("oversubscribe", hostfile == nullptr)) a.push_back("--oversubscribe");
+    return a;
+  }
+  return {};
+}
+
+namespace {
 
 /* runs one stage as a child in its own process group; forwards SIGINT/SIGTERM, escalates to SIGKILL after 5 s */
 int run_child(const std::vector<std::string>& args, const std::string& cwd, int* stopped_by) {
@@ -282,7 +330,15 @@ int run_pipeline(const PipelineConfig& cfg, const RunOptions& o) {
     }
     int stopped_by = 0;
     const auto t0 = std::chrono::steady_clock::now();
-    const int rc = run_child(stage_args(cfg, s, o, (fs::path(bin) / s.cmd).string()), cfg.base_dir, &stopped_by);
+    std::vector<std::string> args = launcher_args(cfg, s);
+    const std::vector<std::string> own = stage_args(cfg, s, o, (fs::path(bin) / s.cmd).string());
+    args.insert(args.end(), own.begin(), own.end());
+    if (args.size() > own.size()) {
+      std::string prefix;
+      for (std::size_t i = 0; i < args.size() - own.size(); ++i) prefix += (i ? " " : "") + args[i];
+      std::fprintf(o.out, "%s: launched under %s\n", tag.c_str(), prefix.c_str());
+    }
+    const int rc = run_child(args, cfg.base_dir, &stopped_by);
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     if (const FolderLock after(dir, kStageLockFile); after.held()) io::remove_temp_files(dir);
     if (stopped_by != 0 || stop_signal() != 0) {

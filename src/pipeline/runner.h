@@ -26,6 +26,12 @@ struct RunOptions {
 /// input error, 130/143 interrupted).
 int run_pipeline(const PipelineConfig& config, const RunOptions& options);
 
+/// The MPI launcher a stage asks for through a `launcher` map in one of its config sections (sweep.launcher:
+/// ranks, hostfile, mpirun, oversubscribe), as the argv that goes before the stage's own: empty for ranks 1 (the
+/// default). Open MPI's options: --allow-run-as-root when running as root, --oversubscribe unless a hostfile gives
+/// the slots. InputError when the launcher executable is not found.
+std::vector<std::string> launcher_args(const PipelineConfig& config, const StageSpec& stage);
+
 /// Prints every stage with its state and reason (as run --dry-run does); returns 0.
 int print_status(const PipelineConfig& config, const RunOptions& options);
 

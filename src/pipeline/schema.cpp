@@ -273,6 +273,7 @@ static Rule sections_rule() {
   r.add("expert", expert_section());
   r.add("training", training_section());
   r.add("evaluation", evaluation_section());
+  r.add("sweep", sweep_section());
   r.add("metrics", metrics_section());
   r.add("render", render_section());
   r.add("report", report_section());

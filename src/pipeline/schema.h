@@ -79,6 +79,7 @@ Rule subjects_section();
 Rule selftest_section();
 Rule training_section();
 Rule evaluation_section();
+Rule sweep_section();
 Rule metrics_section();
 Rule report_section();
 Rule render_section();

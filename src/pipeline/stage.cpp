@@ -150,7 +150,7 @@ void StageContext::write_summary(double wall_s) const {
   io::write_file_atomic((fs::path(dir()) / "summary.json").string(), io::to_json(s, 2) + "\n");
 }
 
-int run_stage_main(int argc, char** argv, const std::function<void(StageContext&)>& body) {
+int run_stage_main(int argc, char** argv, const std::function<void(StageContext&)>& body, StageRole role) {
   install_stop_handlers();
   const std::string exe = fs::path(argv[0]).filename().string();
   LoadOptions opts;
@@ -203,6 +203,11 @@ int run_stage_main(int argc, char** argv, const std::function<void(StageContext&
     }
     const StageSpec chosen = *spec;
     StageContext ctx(std::move(cfg), chosen);
+    if (role == StageRole::kFollower) {
+      body(ctx);
+      ctx.throw_if_stopped();
+      return kExitOk;
+    }
     const FolderLock folder_lock(ctx.dir(), kStageLockFile);
     if (!folder_lock.held()) {
       std::fprintf(stderr, "%s: stage %s: %s is held by pid %s (the same stage, by hand or by a pipeline run); wait "

@@ -89,12 +89,18 @@ class StageContext {
   std::string summary_line_;
 };
 
+/// A stage process's part: the leader is the stage (it holds the stage folder's lock, removes stale temp files,
+/// checks the declared outputs and writes summary.json); a follower (the other ranks of an MPI stage, exo-sweep)
+/// only loads the same config and runs the body, touching nothing of the stage's own.
+enum class StageRole { kLeader, kFollower };
+
 /// Parses `--config FILE --profile P --stage NAME --runs-dir DIR --set k=v ...`, loads the config, runs `body`
 /// and maps the outcome to an exit code: 0 ok (summary.json written), 2 InputError, 3 a full disk (WriteError),
 /// 1 other failures (including a
 /// declared output the body did not write), 130/143 when stopped by SIGINT/SIGTERM. Without --stage, the stage
 /// is the one whose cmd is this executable's name.
-int run_stage_main(int argc, char** argv, const std::function<void(StageContext&)>& body);
+int run_stage_main(int argc, char** argv, const std::function<void(StageContext&)>& body,
+                   StageRole role = StageRole::kLeader);
 
 /// Prints a WriteError for `program` and returns its exit code: kExitDiskFull when the disk was full, else
 /// kExitFailed.

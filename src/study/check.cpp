@@ -13,6 +13,7 @@
 #include "model/model_spec.h"
 #include "study/comparison.h"
 #include "study/evaluation.h"
+#include "study/sweep.h"
 #include "study/expert.h"
 #include "study/figures.h"
 #include "study/subject.h"
@@ -76,6 +77,8 @@ class Checker {
       check_metrics(s);
     else if (s.cmd == "exo-render")
       check_render(s);
+    else if (s.cmd == "exo-sweep")
+      check_sweep(s);
   }
 
  private:
@@ -223,9 +226,49 @@ class Checker {
     require_output(s, "one .h5 output", has_output_ending(s, ".h5"));
   }
 
+  /* training.reward: sweep_best needs the sweep's selection as a declared input and a sweep that runs; the other
+     checks then run on a stand-in weight */
+  Node sweep_best_stand_in(const Stage& s, const Node& t) const {
+    Node w = Node::make_map({}, "");
+    if (t.get_string("reward", "") != kSweepBest) return w;
+    const Node* sel = t.find("selection");
+    if (sel == nullptr)
+      t.at("reward").fail(std::string(kSweepBest) + " needs training.selection: the stage input with the sweep's "
+                          "selected.json (sweep/selected.json)");
+    require_input(s, *sel, sel->as_string());
+    const Node* sweep = root_.find("sweep");
+    if (sweep == nullptr || !make_sweep_options(*sweep).enabled)
+      t.at("reward").fail(std::string(kSweepBest) + " needs a sweep, but sweep.enabled is false in this profile");
+    w.set("disc", number_node(1));
+    return w;
+  }
+
+  void check_sweep(const Stage& s) {
+    const SweepOptions o = make_sweep_options(section(s, "sweep"));
+    const Node& t = section(s, "training");
+    const Node stand_in = reward_config_node({{"disc", 1}});
+    const TrainingConfig c = make_training_config(t, 0, &stand_in);
+    check_initial_state(named_subject(t, "subject", c.subject));
+    const Node& ev = section(s, "evaluation");
+    const EvaluationOptions e = make_evaluation_options(ev);
+    const Node* env_node = t.find("env");
+    check_policy_period(env_node ? *env_node : t, c.env);
+    check_initial_state(named_subject(ev, "healthy_subject", e.healthy_subject));
+    (void)named_subject(ev, "patient_subject", e.patient_subject);
+    (void)make_metrics_options(section(s, "metrics"));
+    for (const char* out : {"sweep.h5", "sweep.json", "selected.json"})
+      require_output(s, out, has_output(s, out));
+    if (!o.enabled) return;
+    require_input(s, t.at("gains"), c.gains);
+    require_input(s, t.at("expert"), c.expert);
+    require_input(s, ev.at("healthy_gains"), e.healthy_gains);
+    require_input(s, ev.at("patient_gains"), e.patient_gains);
+  }
+
   void check_train(const Stage& s) {
     const Node& t = section(s, "training");
-    const TrainingConfig c = make_training_config(t, 0);
+    const Node stand_in = sweep_best_stand_in(s, t);
+    const TrainingConfig c = make_training_config(t, 0, stand_in.size() ? &stand_in : nullptr);
     const model::ModelSpec spec = named_subject(t, "subject", c.subject);
     check_initial_state(spec);
     const Node* env_node = t.find("env");

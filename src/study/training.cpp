@@ -22,16 +22,23 @@ int hardware_threads() { return std::max(1, static_cast<int>(std::thread::hardwa
 const std::vector<std::string>& training_option_keys() {
   static const std::vector<std::string> keys = {"subject", "gains",       "expert",           "reward", "reward_configs",
                                                 "seed",    "envs",        "env_threads",      "checkpoint_every",
-                                                "env",     "trainer"};
+                                                "env",     "trainer",     "selection"};
   return keys;
 }
 
-TrainingConfig make_training_config(const Node& t, std::uint64_t seed) {
+TrainingConfig make_training_config(const Node& t, std::uint64_t seed, const Node* weights) {
   check_keys(t, training_option_keys());
   TrainingConfig c;
   c.reward = t.get_string("reward", c.reward);
-  const Node* w = t.at("reward_configs").find(c.reward);
-  if (!w) t.at("reward").fail("no reward configuration \"" + c.reward + "\" in training.reward_configs");
+  if (t.at("reward_configs").find(kSweepBest))
+    t.at("reward_configs").at(kSweepBest).fail(std::string("\"") + kSweepBest +
+                                                "\" is reserved: the sweep stage's selected weights");
+  const Node* w = weights ? weights : t.at("reward_configs").find(c.reward);
+  if (!w && c.reward == kSweepBest)
+    t.at("reward").fail(std::string(kSweepBest) + " takes the sweep's selected weights: the stage reads them from "
+                        "training.selection (sweep/selected.json)");
+  if (!w) t.at("reward").fail("no reward configuration \"" + c.reward + "\" in training.reward_configs (or " +
+                              kSweepBest + ": the sweep's selection)");
   /* every reward configuration names the env's reward terms or disc (the discriminator); the trainer would refuse
      another name only once the environments exist */
   const std::vector<std::string> terms = env::reward_term_names();
@@ -48,6 +55,12 @@ TrainingConfig make_training_config(const Node& t, std::uint64_t seed) {
   /* the named reward configuration becomes the trainer's reward_weights (validated together) */
   Node trainer = t.find("trainer") ? t.at("trainer") : Node::make_map(t.mark(), t.path() + ".trainer");
   trainer.set("reward_weights", *w);
+  /* no disc weight: no discriminator at all (a task-only reward) */
+  if (!w->find("disc")) {
+    Node gail = trainer.find("gail") ? *trainer.find("gail") : Node::make_map(trainer.mark(), trainer.path() + ".gail");
+    gail.set("enabled", bool_node(false));
+    trainer.set("gail", gail);
+  }
   c.trainer = rl::make_trainer_options(trainer);
   /* training.seed: N picks training seed N (networks, actions, minibatches, discriminator, environments), drawn
    * apart from every evaluation seed; absent: the stage's own seed */
@@ -63,6 +76,7 @@ TrainingConfig make_training_config(const Node& t, std::uint64_t seed) {
   c.subject = t.get_string("subject", c.subject);
   c.gains = t.at("gains").as_string();
   c.expert = t.at("expert").as_string();
+  c.selection = t.get_string("selection", "");
   c.envs = static_cast<int>(t.get_int("envs", c.envs));
   c.env_threads = static_cast<int>(t.get_int("env_threads", c.env_threads));
   if (c.env_threads <= 0) c.env_threads = hardware_threads();

@@ -32,6 +32,7 @@ struct TrainingConfig {
   env::ExoEnvOptions env;
   std::string subject = "patient";
   std::string gains, expert;  ///< the declared inputs (as written) of the gains .par and the expert .h5.
+  std::string selection;      ///< the declared input (as written) of the sweep's selected.json; "" if none.
   std::string reward = "gail";
   int envs = 8;
   int env_threads = 0;        ///< resolved: hardware threads when 0 in the config.
@@ -44,8 +45,15 @@ int hardware_threads();
 
 /// The keys of the `training` section (its `trainer` and `env` maps are checked by their own readers).
 const std::vector<std::string>& training_option_keys();
-/// Resolves the `training` section (unknown keys are an InputError naming the key); `seed` is the stage's seed (training.seed: N derives training seed N from it).
-TrainingConfig make_training_config(const Node& training, std::uint64_t seed);
+/// Resolves the `training` section (unknown keys are an InputError naming the key); `seed` is the stage's seed
+/// (training.seed: N derives training seed N from it). The reward weights are the named configuration
+/// (`training.reward` in `training.reward_configs`), or `weights` when given: the sweep's point, or the sweep's
+/// selection for `training.reward: sweep_best` (which then needs them). Weights without `disc` train with no
+/// discriminator at all (trainer.gail.enabled is set false).
+TrainingConfig make_training_config(const Node& training, std::uint64_t seed, const Node* weights = nullptr);
+
+/// The reward name that takes the sweep stage's selected weights (selected.json, `training.selection`).
+inline constexpr const char* kSweepBest = "sweep_best";
 
 /// `n` environments on one walking subject.
 std::vector<std::unique_ptr<rl::Env>> make_envs(const Subject& subject, const env::ExoEnvOptions& o, int n);

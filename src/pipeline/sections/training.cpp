@@ -85,7 +85,10 @@ Rule training_section() {
   t.add("subject", Rule::string("the walking subject (a name of the subjects section; the paper: patient)"));
   t.add("gains", Rule::string("the stage input (as written in its inputs) with the subject's reflex gains (.par)"));
   t.add("expert", Rule::string("the stage input (as written) with the expert trajectories (.h5, policy rate)"));
-  t.add("reward", Rule::string("the reward configuration used (a key of reward_configs: gail, gail_task)"));
+  t.add("reward", Rule::string("the reward configuration used (a key of reward_configs: gail, gail_task), or "
+                               "sweep_best: the sweep stage's selected weights (from `selection`)"));
+  t.add("selection", Rule::string("the stage input (as written) with the sweep's selected.json (sweep/selected.json); "
+                                  "read only when reward is sweep_best"));
   t.add("reward_configs",
         Rule::map_of("named reward weights by term (velocity, grf, limit, sim_failure, disc)",
                      Rule::map_of("weight per reward term", Rule::number("weight of the term", "1"))));
