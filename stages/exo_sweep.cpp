@@ -10,7 +10,9 @@
 #include <exception>
 
 #include "farm/farm.h"
+#include "io/atomic_file.h"
 #include "io/json.h"
+#include "pipeline/folder_lock.h"
 #include "pipeline/stage.h"
 #include "study/sweep.h"
 #include "study/training.h"
@@ -66,7 +68,17 @@ int main(int argc, char** argv) {
                        sweep.jobs(), sweep.options().points.size(), sweep.options().seeds.size(),
                        sweep.options().total_steps, pending.size(), world.size(), world.size() == 1 ? "" : "s");
         const farm::FarmResult r = farm::run_jobs(
-            world, pending, [&](int job, const std::function<bool()>& stop) { sweep.run_job(job, stop); },
+            world, pending,
+            [&](int job, const std::function<bool()>& stop) {
+              /* one process per job folder, whatever launched it (a rank of an earlier sweep still at work) */
+              const std::string dir = ctx.dir() + "/jobs/" + sweep.job_label(job);
+              io::make_dirs(dir);
+              const pipeline::FolderLock lock(dir, ".job.lock");
+              if (!lock.held())
+                throw std::runtime_error("job " + sweep.job_label(job) + ": " + lock.path() + " is held by pid " +
+                                         lock.holder() + " (a rank of an earlier sweep still running?); stop it");
+              sweep.run_job(job, stop);
+            },
             ctx.stop_callback(), classify);
         if (world.rank() != 0) {
           if (r.requests > 0)

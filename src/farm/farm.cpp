@@ -4,6 +4,9 @@
 #define OMPI_SKIP_MPICXX 1
 #define MPICH_SKIP_MPICXX 1
 #include <mpi.h>
+#include <sys/prctl.h>
+#include <unistd.h>
+#include <csignal>
 
 #include <atomic>
 #include <chrono>
@@ -168,6 +171,11 @@ World::World(int& argc, char**& argv) {
   int provided = 0;
   MPI_Init_thread(&argc, &argv, MPI_THREAD_FUNNELED, &provided);
   mpi_ = true;
+  /* a rank dies with its launcher: Open MPI puts every rank in a process group of its own, so a SIGKILL of mpirun
+     (or of its process group, as the runner escalates) would leave the ranks running their jobs, unseen, into the
+     run folder a rerun then uses. The launcher stops ranks cooperatively (SIGTERM) while it lives. */
+  const pid_t parent = ::getppid();
+  if (::prctl(PR_SET_PDEATHSIG, SIGKILL) != 0 || ::getppid() != parent || parent == 1) std::_Exit(137);
   MPI_Comm_rank(MPI_COMM_WORLD, &rank_);
   MPI_Comm_size(MPI_COMM_WORLD, &size_);
   MPI_Comm local;

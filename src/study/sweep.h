@@ -104,12 +104,14 @@ class Sweep {
   /// into sweep.json as is. Returns the sweep.json tree.
   Node finish(const std::string& h5, const std::string& json, const std::string& selected, const Node& timing) const;
 
+  /// What a finished job's job.json must carry to count as finished (SHA-256 of everything its result depends
+  /// on: header comment).
+  std::string job_key(int job) const;
   /// The validation seed base: rollout k's seed is gait::episode_seed(validation_seed(), k).
   std::uint64_t validation_seed() const;
 
  private:
   std::string job_dir(int job) const;
-  std::string job_key(int job) const;
   struct Loaded;
   const Loaded& loaded() const;
 

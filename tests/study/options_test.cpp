@@ -14,6 +14,7 @@
 #include "study/evaluation.h"
 #include "study/expert.h"
 #include "study/figures.h"
+#include "study/sweep.h"
 #include "study/training.h"
 #include "study/tuning.h"
 
@@ -37,6 +38,7 @@ TEST(Options, EveryReadersKeysAreItsSchemaRulesKeys) {
   EXPECT_EQ(as_set(expert_option_keys()), schema_keys("expert"));
   EXPECT_EQ(as_set(tuning_option_keys()), schema_keys("tuning"));
   EXPECT_EQ(as_set(evaluation_option_keys()), schema_keys("evaluation"));
+  EXPECT_EQ(as_set(sweep_option_keys()), schema_keys("sweep"));
   EXPECT_EQ(as_set(metrics_option_keys()), schema_keys("metrics"));
   EXPECT_EQ(as_set(render_option_keys()), schema_keys("render"));
   EXPECT_EQ(as_set(training_option_keys()), schema_keys("training"));
@@ -106,6 +108,7 @@ TEST(Options, ReadersRejectUnknownKeysNamingThem) {
   expect_unknown_key_named([](const Node& n) { make_expert_options(n, "healthy"); }, "expert.healthy");
   expect_unknown_key_named([](const Node& n) { make_tuning_config(n, "healthy", 1); }, "tuning.healthy");
   expect_unknown_key_named([](const Node& n) { make_evaluation_options(n); }, "evaluation");
+  expect_unknown_key_named([](const Node& n) { make_sweep_options(n); }, "sweep");
   expect_unknown_key_named([](const Node& n) { make_metrics_options(n); }, "metrics");
   expect_unknown_key_named(
       [](const Node& n) {
