@@ -41,8 +41,9 @@ TEST(TrainStage, ResumesAfterAnInterruptionAndEvaluates) {
   const std::string config = alt ? alt : std::string(EXO_SOURCE_DIR) + "/pipeline.yaml";
   const std::string common =
       " --config " + config + " --profile quick --runs-dir " + runs + " --reports-dir " + runs + "/reports";
-  /* the inputs of train: the expert data and the patient's gains (--until runs a stage's ancestors only) */
-  for (const char* until : {"expert", "tune_patient"}) {
+  /* the inputs of train: the expert data, the patient's gains and the sweep's selection (the quick profile trains
+     with training.reward: sweep_best; --until runs a stage's ancestors only) */
+  for (const char* until : {"expert", "sweep"}) {
     const auto prep = run_command(bin("exo-pipeline") + " run --until " + until + common);
     ASSERT_EQ(prep.exit_code, 0) << prep.output;
   }

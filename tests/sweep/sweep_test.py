@@ -140,7 +140,6 @@ def main():
         if os.stat(j).st_mtime_ns != mtime or open(j, "rb").read() != data:
             problems.append(f"killed: the finished job {os.path.relpath(j, d)} was run again")
 
-    kill_test.SKIP_JSON.add("timing")  # sweep.json's wall-clock section
     for folder in ("mpi", killed_at):
         cmp = kill_test.Compare("")
         cmp.trees(sweep_dir("one"), sweep_dir(folder))
