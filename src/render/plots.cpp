@@ -340,6 +340,83 @@ std::string write_training_curves(const Table& log, const std::string& x_column,
   });
 }
 
+std::string make_ranked_chart_script(const RankedChart& chart, const FigureOptions& o,
+                                     const std::string& png_out, const std::string& svg_out) {
+  constexpr const char* kWhere = "ranked chart";
+  if (chart.points.empty()) throw InputError(kWhere, "expected at least one point, got none");
+  if (std::isinf(chart.reference))
+    throw InputError(kWhere, "expected a finite reference or NaN, got " + num(chart.reference));
+  /* Columns: x, mean, SD (0 where the SD is NaN: one seed has no spread to show). Points without a mean stay out of
+     the data but keep their tic, so that the x position is still the rank. */
+  std::string points, selected, paper, tics;
+  for (std::size_t i = 0; i < chart.points.size(); ++i) {
+    const RankedPoint& p = chart.points[i];
+    const std::string x = std::to_string(i + 1);
+    if (std::isinf(p.mean) || std::isinf(p.sd) || p.sd < 0) {
+      throw InputError(kWhere, p.tic + ": expected a finite or NaN mean and an SD >= 0 or NaN, got mean=" +
+                                   num(p.mean) + " sd=" + num(p.sd));
+    }
+    tics += (tics.empty() ? "" : ", ") + gnuplot_quote(p.tic) + " " + x;
+    if (std::isnan(p.mean)) continue;
+    points += x + " " + num(p.mean) + " " + num(std::isnan(p.sd) ? 0.0 : p.sd) + "\n";
+    if (p.selected) selected += x + " " + num(p.mean) + "\n";
+    if (p.paper) paper += x + " " + num(p.mean) + "\n";
+  }
+  if (points.empty()) throw InputError(kWhere, "expected at least one point with a finite mean, got none");
+  std::string head = "set encoding utf8\n$points << EOD\n" + points + "EOD\n";
+  if (!selected.empty()) head += "$selected << EOD\n" + selected + "EOD\n";
+  if (!paper.empty()) head += "$paper << EOD\n" + paper + "EOD\n";
+  std::string body = multiplot_line(1, o);
+  body += "set xrange [0.5:" + num(static_cast<double>(chart.points.size()) + 0.5) + "]\n";
+  body += "set xtics (" + tics + ") rotate by 45 right font ',9'\nset mxtics 1\n";
+  body += "set xlabel " + gnuplot_quote(chart.xlabel) + "\nset ylabel " + gnuplot_quote(chart.ylabel) + "\n";
+  body += "set grid ytics\nset key top left font ',10' spacing 1.2 box opaque\n";
+  std::string plot = "$points using 1:2:3 with yerrorbars pt 7 ps 1.2 lw 1.5 lc rgb '#1f77b4' title " +
+                     gnuplot_quote(chart.point_title);
+  if (std::isfinite(chart.reference)) {
+    plot += ", " + num(chart.reference) + " with lines dt 2 lw 2 lc rgb '#ff7f0e' title " +
+            gnuplot_quote(chart.reference_title);
+  }
+  /* open marks around the points, distinct shapes so that one point can carry both */
+  if (!selected.empty())
+    plot += ", $selected using 1:2 with points pt 6 ps 3 lw 2 lc rgb '#2ca02c' title " +
+            gnuplot_quote(chart.selected_title);
+  if (!paper.empty())
+    plot += ", $paper using 1:2 with points pt 4 ps 3.5 lw 2 lc rgb '#d62728' title " +
+            gnuplot_quote(chart.paper_title);
+  body += "plot " + plot + "\n";
+  return for_each_terminal(head, body, o, png_out, svg_out);
+}
+
+std::string write_ranked_chart(const RankedChart& chart, const FigureOptions& options) {
+  check_options(options, "ranked chart");
+  make_ranked_chart_script(chart, options, "", "");  // validates before any file is touched
+  return write_figure(options, [&](const std::string& png, const std::string& svg) {
+    return make_ranked_chart_script(chart, options, png, svg);
+  });
+}
+
+std::string make_message_script(const std::string& message, const FigureOptions& o, const std::string& png_out,
+                                const std::string& svg_out) {
+  if (message.empty()) throw InputError("message figure", "expected a message, got an empty one");
+  /* gnuplot draws a page only for a plot command: a constant outside the y range draws nothing, so the page holds
+     the label alone (no axes, no border, no key) */
+  std::string body = multiplot_line(1, o);
+  body += "unset border\nunset tics\nunset key\nunset xlabel\nunset ylabel\nunset title\n";
+  body += "set xrange [0:1]\nset yrange [0:1]\n";
+  body += "set label 1 " + gnuplot_quote(message) + " at graph 0.5, 0.5 center font ',16'\n";
+  body += "plot 2 notitle\n";
+  return for_each_terminal("set encoding utf8\n", body, o, png_out, svg_out);
+}
+
+std::string write_message_figure(const std::string& message, const FigureOptions& options) {
+  check_options(options, "message figure");
+  make_message_script(message, options, "", "");
+  return write_figure(options, [&](const std::string& png, const std::string& svg) {
+    return make_message_script(message, options, png, svg);
+  });
+}
+
 std::string run_gnuplot(const std::string& script, const std::string& work_dir, const std::string& gnuplot) {
   /* Look the program up first: writing into the pipe of a shell that found nothing would raise
    * SIGPIPE. */

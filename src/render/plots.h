@@ -1,9 +1,11 @@
 // gnuplot figures (gnuplot-iostream pipe to gnuplot-nox; toolchain.md §6): Figure 2 (joint angles
-// over the gait cycle, mean ± std band per condition) and training curves from the RL CSV log. Each
+// over the gait cycle, mean ± std band per condition), training curves from the RL CSV log, ranked points with
+// error bars (the reward-weight sweep) and text-only message figures. Each
 // figure is written as PNG (pngcairo) and SVG by one gnuplot process into hidden temp files that
 // are published atomically (io::TempFile::commit), so a reader never sees a half-written figure.
 #pragma once
 
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -85,6 +87,45 @@ std::string make_training_curves_script(const Table& log, const std::string& x_c
 std::string write_training_curves(const Table& log, const std::string& x_column,
                                   const std::vector<CurvePanel>& panels,
                                   const FigureOptions& options);
+
+/// One point of a ranked chart: a mean ± SD at x = its position in RankedChart::points (1-based).
+struct RankedPoint {
+  std::string tic;      ///< the x tic label, e.g. "v10 g-3 l0 d10".
+  double mean = 0;      ///< NaN: no point is drawn (the tic stays), e.g. a point whose every seed failed.
+  double sd = 0;        ///< error bar half-width (>= 0); NaN: no bar (one seed).
+  bool selected = false;  ///< marked as the selected point.
+  bool paper = false;     ///< marked as the paper's point.
+};
+
+/// A "ranked points with error bars" chart: points drawn in the given order (best first), each with its tic
+/// label, an optional horizontal reference line and marks for the selected and the paper's point.
+struct RankedChart {
+  std::vector<RankedPoint> points;
+  std::string xlabel;
+  std::string ylabel;
+  std::string point_title = "mean ± SD";  ///< legend text of the points.
+  double reference = NAN;                 ///< the reference line's y (NaN: no line).
+  std::string reference_title;            ///< its legend text.
+  std::string selected_title = "selected";
+  std::string paper_title = "paper";
+};
+
+/// The gnuplot script of a ranked chart. Throws InputError("ranked chart", ...) for no points, no finite mean, a
+/// negative or infinite SD, or an infinite mean.
+std::string make_ranked_chart_script(const RankedChart& chart, const FigureOptions& options,
+                                     const std::string& png_out, const std::string& svg_out);
+
+/// Writes a ranked chart like write_joint_angle_figure; returns gnuplot's warnings.
+std::string write_ranked_chart(const RankedChart& chart, const FigureOptions& options);
+
+/// The gnuplot script of a figure that holds only `message` as centred text (no axes, no data): for a figure
+/// whose data was not made, so that its file exists and says why. Throws InputError("message figure", ...) for an
+/// empty message.
+std::string make_message_script(const std::string& message, const FigureOptions& options,
+                                const std::string& png_out, const std::string& svg_out);
+
+/// Writes a message figure like write_joint_angle_figure; returns gnuplot's warnings.
+std::string write_message_figure(const std::string& message, const FigureOptions& options);
 
 /// Runs `script` through one gnuplot process (gnuplot-iostream) with its stderr captured in a hidden temp file in
 /// `work_dir` (the stage's folder, never the system temp folder: after a kill the runner removes it). Returns

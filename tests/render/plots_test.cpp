@@ -240,3 +240,111 @@ TEST(TrainingCurves, AvailablePanelsDropMissingAndEmptyColumns) {
 
 }  // namespace
 }  // namespace exo::render
+
+namespace exo::render {
+namespace {
+
+RankedChart ranked_chart() {
+  RankedChart c;
+  c.points = {{"v10 g-3 l0 d10", 7.25, 0.5, true, false},
+              {"v0 g0 l0 d10", 9, NAN, false, false},  // one seed: no bar
+              {"v0 g0 l0 d0", NAN, NAN, false, false},  // no result: a tic, no point
+              {"v10 g-3 l-0.1 d10", 12.5, 1.5, false, true}};
+  c.ylabel = "dissimilarity";
+  c.reference = 14.3;
+  c.reference_title = "pathological";
+  return c;
+}
+
+TEST(RankedChartScript, PointsInOrderWithTicsMarksAndReference) {
+  FigureOptions o;
+  const std::string s = make_ranked_chart_script(ranked_chart(), o, "a.png", "");
+  EXPECT_NE(s.find("$points << EOD\n1 7.25 0.5\n2 9 0\n4 12.5 1.5\nEOD\n"), std::string::npos) << s;
+  EXPECT_NE(s.find("$selected << EOD\n1 7.25\nEOD\n"), std::string::npos) << s;
+  EXPECT_NE(s.find("$paper << EOD\n4 12.5\nEOD\n"), std::string::npos) << s;
+  EXPECT_NE(s.find("set xtics ('v10 g-3 l0 d10' 1, 'v0 g0 l0 d10' 2, 'v0 g0 l0 d0' 3, 'v10 g-3 l-0.1 d10' 4)"),
+            std::string::npos)
+      << s;
+  EXPECT_NE(s.find("set xrange [0.5:4.5]"), std::string::npos) << s;
+  EXPECT_NE(s.find(", 14.3 with lines"), std::string::npos) << s;
+  EXPECT_EQ(s.find("svg"), std::string::npos) << "no SVG terminal without an SVG path";
+  /* no marks and no line where there is nothing to mark */
+  RankedChart plain = ranked_chart();
+  for (RankedPoint& p : plain.points) p.selected = p.paper = false;
+  plain.reference = NAN;
+  const std::string q = make_ranked_chart_script(plain, o, "a.png", "");
+  EXPECT_EQ(q.find("$selected"), std::string::npos);
+  EXPECT_EQ(q.find("$paper"), std::string::npos);
+  EXPECT_EQ(q.find("with lines"), std::string::npos);
+}
+
+TEST(RankedChartScript, BadChartsAreInputErrors) {
+  FigureOptions o;
+  RankedChart c;
+  EXPECT_THROW(make_ranked_chart_script(c, o, "a.png", ""), InputError);
+  c = ranked_chart();
+  for (RankedPoint& p : c.points) p.mean = NAN;
+  EXPECT_THROW(make_ranked_chart_script(c, o, "a.png", ""), InputError);
+  c = ranked_chart();
+  c.points[1].sd = -1;
+  EXPECT_THROW(make_ranked_chart_script(c, o, "a.png", ""), InputError);
+  c = ranked_chart();
+  c.points[0].mean = INFINITY;
+  EXPECT_THROW(make_ranked_chart_script(c, o, "a.png", ""), InputError);
+  EXPECT_THROW(make_message_script("", o, "a.png", ""), InputError);
+}
+
+/* whether some pixel is within 8 of #rrggbb in every channel (antialiased lines keep their colour at the core) */
+bool has_colour(const Image& img, int rgb) {
+  for (std::size_t i = 0; i + 3 < img.rgba.size(); i += 4)
+    if (std::abs(img.rgba[i] - (rgb >> 16)) < 8 && std::abs(img.rgba[i + 1] - ((rgb >> 8) & 0xff)) < 8 &&
+        std::abs(img.rgba[i + 2] - (rgb & 0xff)) < 8)
+      return true;
+  return false;
+}
+
+TEST(RankedChart, WritesBothFiguresWithTheMarks) {
+  exo::testing::ScratchDir dir;
+  FigureOptions o;
+  o.png_path = dir.file("r.png");
+  o.svg_path = dir.file("r.svg");
+  write_ranked_chart(ranked_chart(), o);
+  EXPECT_EQ(read_png_size(io::read_file(o.png_path), o.png_path).width, FigureOptions{}.width);
+  /* the points' blue, the reference line's orange, the selected mark's green and the paper mark's red */
+  const Image img = decode_png(io::read_file(o.png_path));
+  EXPECT_TRUE(has_colour(img, 0x1f77b4));
+  EXPECT_TRUE(has_colour(img, 0xff7f0e));
+  EXPECT_TRUE(has_colour(img, 0x2ca02c));
+  EXPECT_TRUE(has_colour(img, 0xd62728));
+  EXPECT_NE(io::read_file(o.svg_path).find("v10 g-3 l-0.1 d10"), std::string::npos);
+  /* without the marks and the line, their colours are gone */
+  RankedChart plain = ranked_chart();
+  for (RankedPoint& p : plain.points) p.selected = p.paper = false;
+  plain.reference = NAN;
+  write_ranked_chart(plain, o);
+  const Image bare = decode_png(io::read_file(o.png_path));
+  EXPECT_TRUE(has_colour(bare, 0x1f77b4));
+  EXPECT_FALSE(has_colour(bare, 0x2ca02c));
+  EXPECT_FALSE(has_colour(bare, 0xd62728));
+}
+
+TEST(MessageFigure, HoldsTheTextAndNothingElse) {
+  exo::testing::ScratchDir dir;
+  FigureOptions o;
+  o.png_path = dir.file("m.png");
+  o.svg_path = dir.file("m.svg");
+  const std::string script = make_message_script("nothing to show", o, "m.png", "");
+  EXPECT_EQ(script.find("EOD"), std::string::npos) << "no data";
+  write_message_figure("nothing to show", o);
+  EXPECT_TRUE(io::file_exists(o.png_path));
+  EXPECT_NE(io::read_file(o.svg_path).find("nothing to show"), std::string::npos);
+  /* every pixel of the PNG is white or grey text: no coloured data */
+  const Image img = decode_png(io::read_file(o.png_path));
+  for (std::size_t i = 0; i + 3 < img.rgba.size(); i += 4) {
+    ASSERT_EQ(img.rgba[i], img.rgba[i + 1]);
+    ASSERT_EQ(img.rgba[i + 1], img.rgba[i + 2]);
+  }
+}
+
+}  // namespace
+}  // namespace exo::render
