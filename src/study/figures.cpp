@@ -1,6 +1,9 @@
 #include "study/figures.h"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <utility>
 
 #include "core/conditions.h"
 #include "core/error.h"
@@ -27,8 +30,9 @@ void read_render_options(const Node& section, FigureOptions& o) {
 }
 
 const std::vector<std::string>& figure_files() {
-  static const std::vector<std::string> files = {"figure1.png", "figure2.png", "figure2.svg", "training_curves.png",
-                                                 "training_curves.svg"};
+  static const std::vector<std::string> files = {"figure1.png",         "figure2.png", "figure2.svg",
+                                                 "training_curves.png", "training_curves.svg", "sweep.png",
+                                                 "sweep.svg"};
   return files;
 }
 
@@ -138,6 +142,92 @@ Node make_figures(const model::ModelSpec& spec, std::vector<FigureCondition> con
     render::write_training_curves(log, "time/total_timesteps", panels, co);
     summary.set("training_panels", number_node(static_cast<double>(panels.size())));
   }
+  return summary;
+}
+
+const std::vector<std::string>& sweep_figure_files() {
+  static const std::vector<std::string> files = {"sweep.png", "sweep.svg"};
+  return files;
+}
+
+namespace {
+
+/* sweep.json writes a value that is not finite as null (io::to_json) */
+double number_or_nan(const Node& n) { return n.is_null() ? NAN : n.as_double(); }
+
+/* "v10 g-3 l0 d10": w_v, w_grf, w_limit, w_disc, short enough for a rotated tic */
+std::string weights_tic(const Node& weights) {
+  static const std::pair<const char*, const char*> kTerms[] = {
+      {"v", "velocity"}, {"g", "grf"}, {"l", "limit"}, {"d", "disc"}};
+  std::string tic;
+  for (const auto& [prefix, key] : kTerms) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%s%s%.4g", tic.empty() ? "" : " ", prefix, weights.at(key).as_double());
+    tic += buf;
+  }
+  return tic;
+}
+
+}  // namespace
+
+Node make_sweep_figure(const Node& sweep, const std::string& out_dir) {
+  io::make_dirs(out_dir);
+  render::FigureOptions fo;
+  fo.png_path = out_dir + "/sweep.png";
+  fo.svg_path = out_dir + "/sweep.svg";
+  Node summary = Node::make_map({}, "");
+  const bool enabled = sweep.at("enabled").as_bool();
+  summary.set("enabled", bool_node(enabled));
+  if (!enabled) {
+    /* nothing to plot: the figure says so instead of showing an empty or made-up chart */
+    fo.width = 1000;
+    fo.height = 400;
+    render::write_message_figure("No reward-weight sweep was run in this profile.", fo);
+    return summary;
+  }
+  const Node& points = sweep.at("points");
+  if (!points.is_sequence()) points.fail("expected a sequence of points, got " + points.describe());
+  const std::string selected = sweep.at("selected").at("label").as_string();
+  const Node& paper_label = sweep.at("paper").at("label");
+  const std::string paper = paper_label.is_null() ? std::string() : paper_label.as_string();
+  struct Ranked {
+    std::int64_t rank;
+    render::RankedPoint point;
+  };
+  std::vector<Ranked> ranked;
+  for (const Node& p : points.items()) {
+    const std::string label = p.at("label").as_string();
+    const Node& d = p.at("dissimilarity");
+    ranked.push_back({p.at("rank").as_int(),
+                      {weights_tic(p.at("weights")), number_or_nan(d.at("mean")), number_or_nan(d.at("sd")),
+                       label == selected, !paper.empty() && label == paper}});
+  }
+  /* best first; equal ranks keep the file's order */
+  std::stable_sort(ranked.begin(), ranked.end(), [](const Ranked& a, const Ranked& b) { return a.rank < b.rank; });
+  render::RankedChart chart;
+  for (const Ranked& r : ranked) chart.points.push_back(r.point);
+  if (std::none_of(chart.points.begin(), chart.points.end(),
+                   [](const render::RankedPoint& p) { return std::isfinite(p.mean); })) {
+    /* a sweep whose every point lacks a result has nothing to rank: said, not drawn as an empty chart */
+    fo.width = 1000;
+    fo.height = 400;
+    render::write_message_figure("No point of the reward-weight sweep has a finite validation dissimilarity.", fo);
+    summary.set("points", number_node(0));
+    return summary;
+  }
+  chart.xlabel = "point, best first (weights w_v, w_grf, w_limit, w_disc)";
+  chart.ylabel = "validation dissimilarity";
+  chart.point_title = "mean ± SD over training seeds";
+  chart.reference = number_or_nan(sweep.at("reference").at("pathological").at("dissimilarity").at("mean"));
+  chart.reference_title = "pathological (no exoskeleton)";
+  chart.selected_title = "selected";
+  chart.paper_title = "paper's weights";
+  fo.width = 1400;
+  fo.height = 700;
+  fo.title = "Reward-weight sweep: validation dissimilarity (" + sweep.at("alignment").as_string() +
+             " alignment), " + std::to_string(sweep.at("seeds").size()) + " training seed(s) per point";
+  render::write_ranked_chart(chart, fo);
+  summary.set("points", number_node(static_cast<double>(chart.points.size())));
   return summary;
 }
 

@@ -1,5 +1,6 @@
 // Figure 1 (OSMesa filmstrips of one stride per condition), Figure 2 (gnuplot joint angles over the gait cycle,
-// mean ± SD over rollouts) and the training curves: made by the render stage and the exo-figures tool.
+// mean ± SD over rollouts) and the training curves: made by the render stage and the exo-figures tool. The sweep
+// figure (the reward-weight sweep's points in rank order) from exo-sweep's sweep.json.
 //
 // Definitions: strides come from metrics::compute_gait_events on the vertical GRF (thresholds of
 // metrics::GaitEventOptions, body weight = model mass × |gravity|), ignoring the first skip_initial seconds.
@@ -38,8 +39,9 @@ const std::vector<std::string>& render_option_keys();
 /// Reads the `render` section into `o` (unknown keys are an InputError naming the key).
 void read_render_options(const Node& section, FigureOptions& o);
 
-/// The files make_figures writes into out_dir (figure1.png, figure2.png, figure2.svg, training_curves.png,
-/// training_curves.svg): what a render stage may declare as outputs.
+/// The files a render stage may declare as outputs: those make_figures writes into out_dir (figure1.png,
+/// figure2.png, figure2.svg, training_curves.png, training_curves.svg) and make_sweep_figure's (sweep.png,
+/// sweep.svg).
 const std::vector<std::string>& figure_files();
 
 /// The conditions (core/conditions.h order) found as groups of a trajectory file.
@@ -49,5 +51,17 @@ std::vector<FigureCondition> load_conditions(const std::string& path);
 /// conditions, training panels) for JSON. Throws InputError naming the file for unusable input.
 Node make_figures(const model::ModelSpec& spec, std::vector<FigureCondition> conditions,
                   const FigureOptions& options);
+
+/// The files make_sweep_figure writes into its folder (sweep.png, sweep.svg).
+const std::vector<std::string>& sweep_figure_files();
+
+/// The sweep figure from exo-sweep's sweep.json tree: every point in rank order (best first) at its mean ± SD over
+/// training seeds of the validation dissimilarity, its x tic the weights ("v10 g-3 l0 d10" for w_v, w_grf,
+/// w_limit, w_disc), the pathological reference's dissimilarity as a dashed line, the selected point and the
+/// paper's point (when it is in the grid) marked. For a disabled sweep ({enabled: false}) the figure is a text
+/// label saying that no sweep was run, no data. Writes out_dir/sweep.png and out_dir/sweep.svg; returns a summary
+/// tree (enabled, points). Throws InputError at the offending node (file and key) when a key it reads is missing
+/// or of the wrong kind; report::check_sweep checks the whole shape.
+Node make_sweep_figure(const Node& sweep, const std::string& out_dir);
 
 }  // namespace exo::study
