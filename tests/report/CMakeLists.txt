@@ -1,1 +1,2 @@
 exo_add_test(report/report LIBS exo_report)
+exo_add_test(report/sweep LIBS exo_report exo_io)
