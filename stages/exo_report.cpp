@@ -1,7 +1,9 @@
 // exo-report: reports/<profile>/{index.html, report.md, report.h5, metrics.json} from metrics.json and the figures:
 // Table 1 beside the paper's values with the relative change pathological → corrected, every alignment and
-// dissimilarity term, gait measures, the figures inlined, and a provenance appendix. The same files are also the
+// dissimilarity term, gait measures, the reward-weight sweep (when the stage reads exo-sweep's sweep.json), the
+// figures inlined, and a provenance appendix. The same files are also the
 // stage's outputs in data/runs/<profile>/report/.
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 
@@ -43,6 +45,10 @@ int main(int argc, char** argv) {
         metrics_json = io::read_file(path);
         in.metrics = io::parse_json(metrics_json, path);
         report::check_metrics(in.metrics);
+      } else if (name == "sweep.json") {
+        if (!in.sweep.is_null()) throw InputError(path, "a second sweep.json among the inputs of " + ctx.spec().name);
+        in.sweep = io::load_json_file(path);
+        report::check_sweep(in.sweep);
       } else if (name.size() > 4 && (name.substr(name.size() - 4) == ".png" || name.substr(name.size() - 4) == ".svg")) {
         report::Figure f;
         f.name = fs::path(name).stem().string();
@@ -57,6 +63,12 @@ int main(int argc, char** argv) {
     if (metrics_json.empty()) {
       throw InputError(ctx.config().file, "stage " + ctx.spec().name + " must read a metrics.json");
     }
+    /* a disabled sweep's figure only says that no sweep was run, which the section says itself: not shown */
+    if (!in.sweep.is_null() && !in.sweep.at("enabled").as_bool()) {
+      in.figures.erase(std::remove_if(in.figures.begin(), in.figures.end(),
+                                      [](const report::Figure& f) { return f.name == "sweep"; }),
+                       in.figures.end());
+    }
     /* the state of every stage, from the run folder's lock */
     const pipeline::LockFile lock = pipeline::load_lock(pipeline::lock_path(ctx.config()));
     for (const pipeline::StageSpec& s : ctx.config().stages) {
@@ -68,6 +80,7 @@ int main(int argc, char** argv) {
     io::H5Writer h5(ctx.output("report.h5"));
     h5.set_provenance(ctx.provenance());
     io::write_metric_tree(h5, "/metrics", in.metrics);
+    if (!in.sweep.is_null()) io::write_metric_tree(h5, "/sweep", report::sweep_h5_tree(in.sweep));
     for (const report::Table1Row& r : report::make_table1(in.metrics)) {
       for (std::size_t m = 0; m < 3; ++m) {
         const std::string g = "/table1/" + r.condition + "/" + report::kTable1Metrics[m];

@@ -262,5 +262,77 @@ TEST(Report, Table1AndRelativeChange) {
   EXPECT_EQ(report::html_escape("<a & \"b\">"), "&lt;a &amp; &quot;b&quot;&gt;");
 }
 
+/* The render stage draws sweep.png from a sweep.json input and the report stage adds the sweep section and the
+   figure; a disabled sweep gives the section's reason and no figure. */
+TEST_F(ReportStage, SweepFigureAndSectionEndToEnd) {
+  std::ofstream(dir_.file("pipeline.yaml"))
+      << "seed: 3\n"
+         "stages:\n"
+         "  metrics: {cmd: exo-metrics, config: [model, metrics], inputs: [rollouts.h5],\n"
+         "            outputs: [metrics.h5, metrics.json]}\n"
+         "  render: {cmd: exo-render, config: [model, render], inputs: [rollouts.h5, sweep.json],\n"
+         "           outputs: [figure2.png, sweep.png, sweep.svg]}\n"
+         "  report: {cmd: exo-report, config: [report],\n"
+         "           inputs: [metrics/metrics.json, render/figure2.png, render/sweep.png, sweep.json],\n"
+         "           outputs: [index.html, report.md, report.h5, metrics.json]}\n"
+         "model: {file: " << EXO_SOURCE_DIR << "/data/models/h0914v3.yaml}\n"
+         "input_dirs: [" << EXO_SOURCE_DIR << "/data]\n"
+         "metrics: {skip_initial: 0.5}\n"
+         "render: {skip_initial: 0.5, frames: 4}\n"
+         "report: {title: synthetic report}\n";
+  const std::string stat = R"({"mean": 1.0, "sd": 0.1, "n": 1})";
+  const auto point = [&](const char* label, int rank, const char* weights, double diss) {
+    return std::string("{\"label\": \"") + label + "\", \"rank\": " + std::to_string(rank) + ", \"weights\": " +
+           weights + ", \"dissimilarity\": {\"mean\": " + std::to_string(diss) + ", \"sd\": null, \"n\": 1}, " +
+           "\"mse\": " + stat + ", \"mae\": " + stat + ", \"speed\": " + stat +
+           ", \"falls\": {\"total\": 1, \"rollouts\": 10}, \"seeds\": [{\"seed\": 1, \"dissimilarity\": " +
+           std::to_string(diss) + "}]}";
+  };
+  std::ofstream(dir_.file("sweep.json"))
+      << R"({"enabled": true, "alignment": "time", "selection": "lowest mean validation dissimilarity",
+  "total_steps": 2000, "seeds": [1], "validation": {"episodes": 2, "duration": 4},
+  "reference": {"pathological": {"dissimilarity": {"mean": 14.3, "sd": 0.2}, "mse": {"mean": 1.1, "sd": 0.01},
+    "mae": {"mean": 2.1, "sd": 0.01}, "falls": 0, "rollouts": 10, "speed": 1.1}},
+  "points": [)" << point("p01", 2, R"({"velocity": 0, "grf": 0, "limit": 0, "disc": 10})", 9.5) << ", "
+      << point("p02", 1, R"({"velocity": 10, "grf": -3, "limit": 0, "disc": 10})", 8.25) << R"(],
+  "selected": {"label": "p02", "weights": {"velocity": 10, "grf": -3, "limit": 0, "disc": 10}},
+  "paper": {"weights": {"velocity": 10, "grf": -3, "limit": -0.1, "disc": 10}, "label": null},
+  "timing": {"wall_s": 1.5, "ranks": 1, "jobs_run": 2, "jobs_reused": 0}})";
+  auto r = run();
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_EQ(io::read_file(dir_.file("data/runs/paper/render/sweep.png")).substr(1, 3), "PNG");
+  EXPECT_NE(io::read_file(dir_.file("data/runs/paper/render/sweep.svg")).find("<svg"), std::string::npos);
+  const std::string html = io::read_file(dir_.file("reports/paper/index.html"));
+  EXPECT_NE(html.find("<h2>Reward-weight sweep</h2>"), std::string::npos);
+  EXPECT_NE(html.find("<td>1</td><td>p02 (selected)</td>"), std::string::npos) << html.substr(0, 4000);
+  EXPECT_NE(html.find("<img alt=\"sweep\" src=\"data:image/png;base64,"), std::string::npos);
+  EXPECT_NE(io::read_file(dir_.file("reports/paper/report.md")).find("![sweep](<sweep.png>)"), std::string::npos);
+  EXPECT_TRUE(io::file_exists(dir_.file("reports/paper/sweep.png")));
+  {
+    io::H5Reader h5(dir_.file("reports/paper/report.h5"));
+    EXPECT_DOUBLE_EQ(h5.read_double_attribute("/sweep/points/p02/dissimilarity", "mean"), 8.25);
+    EXPECT_EQ(h5.read_string_attribute("/sweep", "selection"), "lowest mean validation dissimilarity");
+    EXPECT_EQ(h5.read_bytes("/figures/sweep").substr(1, 3), "PNG");
+  }
+
+  /* a disabled sweep: the reason, no table, no figure (the render stage's sweep.png only says no sweep ran) */
+  std::ofstream(dir_.file("sweep.json"))
+      << R"({"enabled": false, "reason": "sweep.enabled is false in this profile"})";
+  r = run();
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_EQ(io::read_file(dir_.file("data/runs/paper/render/sweep.png")).substr(1, 3), "PNG");
+  const std::string off = io::read_file(dir_.file("reports/paper/index.html"));
+  EXPECT_NE(off.find("No reward-weight sweep was run: sweep.enabled is false in this profile"), std::string::npos);
+  EXPECT_EQ(off.find("alt=\"sweep\""), std::string::npos);
+  EXPECT_FALSE(io::H5Reader(dir_.file("reports/paper/report.h5")).exists("/figures/sweep"));
+
+  /* a sweep.json of the wrong shape stops the render stage naming the key */
+  std::ofstream(dir_.file("sweep.json")) << R"({"enabled": true, "alignment": "time"})";
+  r = exo::testing::run_command("cd " + dir_.path().string() + " && " + exo::testing::bin("exo-render") +
+                                " --config pipeline.yaml");
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("selection: missing key"), std::string::npos) << r.output;
+}
+
 }  // namespace
 }  // namespace exo
