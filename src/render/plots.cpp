@@ -370,6 +370,8 @@ std::string make_ranked_chart_script(const RankedChart& chart, const FigureOptio
   body += "set xrange [0.5:" + num(static_cast<double>(chart.points.size()) + 0.5) + "]\n";
   body += "set xtics (" + tics + ") rotate by 45 right font ',9'\nset mxtics 1\n";
   body += "set xlabel " + gnuplot_quote(chart.xlabel) + "\nset ylabel " + gnuplot_quote(chart.ylabel) + "\n";
+  /* a margin above and below, so that the best and the worst point are not drawn on the border */
+  body += "set offsets 0, 0, graph 0.05, graph 0.05\n";
   body += "set grid ytics\nset key top left font ',10' spacing 1.2 box opaque\n";
   std::string plot = "$points using 1:2:3 with yerrorbars pt 7 ps 1.2 lw 1.5 lc rgb '#1f77b4' title " +
                      gnuplot_quote(chart.point_title);

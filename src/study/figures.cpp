@@ -224,8 +224,10 @@ Node make_sweep_figure(const Node& sweep, const std::string& out_dir) {
   chart.paper_title = "paper's weights";
   fo.width = 1400;
   fo.height = 700;
+  const std::size_t seeds = sweep.at("seeds").size();
   fo.title = "Reward-weight sweep: validation dissimilarity (" + sweep.at("alignment").as_string() +
-             " alignment), " + std::to_string(sweep.at("seeds").size()) + " training seed(s) per point";
+             " alignment), " + std::to_string(seeds) + (seeds == 1 ? " training seed" : " training seeds") +
+             " per point";
   render::write_ranked_chart(chart, fo);
   summary.set("points", number_node(static_cast<double>(chart.points.size())));
   return summary;

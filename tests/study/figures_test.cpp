@@ -59,7 +59,7 @@ TEST(SweepFigure, RankedPointsAsPngAndSvg) {
   EXPECT_NE(svg.find("pathological (no exoskeleton)"), std::string::npos);
   EXPECT_NE(svg.find("selected"), std::string::npos);
   EXPECT_NE(svg.find("paper's weights"), std::string::npos);
-  EXPECT_NE(svg.find("3 training seed(s) per point"), std::string::npos);
+  EXPECT_NE(svg.find("3 training seeds per point"), std::string::npos);
 }
 
 TEST(SweepFigure, ADisabledSweepIsATextLabelOnly) {
