@@ -1,8 +1,8 @@
 // exo-report: reports/<profile>/{index.html, report.md, report.h5, metrics.json} from metrics.json and the figures:
 // Table 1 beside the paper's values with the relative change pathological → corrected, every alignment and
 // dissimilarity term, gait measures, the reward-weight sweep (when the stage reads exo-sweep's sweep.json), the
-// figures inlined, and a provenance appendix. The same files are also the
-// stage's outputs in data/runs/<profile>/report/.
+// figures inlined, and a provenance appendix. The same files are also the stage's outputs in
+// data/runs/<profile>/report/.
 #include <algorithm>
 #include <cmath>
 #include <filesystem>

@@ -145,11 +145,6 @@ Node make_figures(const model::ModelSpec& spec, std::vector<FigureCondition> con
   return summary;
 }
 
-const std::vector<std::string>& sweep_figure_files() {
-  static const std::vector<std::string> files = {"sweep.png", "sweep.svg"};
-  return files;
-}
-
 namespace {
 
 /* sweep.json writes a value that is not finite as null (io::to_json) */

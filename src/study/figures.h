@@ -52,9 +52,6 @@ std::vector<FigureCondition> load_conditions(const std::string& path);
 Node make_figures(const model::ModelSpec& spec, std::vector<FigureCondition> conditions,
                   const FigureOptions& options);
 
-/// The files make_sweep_figure writes into its folder (sweep.png, sweep.svg).
-const std::vector<std::string>& sweep_figure_files();
-
 /// The sweep figure from exo-sweep's sweep.json tree: every point in rank order (best first) at its mean ± SD over
 /// training seeds of the validation dissimilarity, its x tic the weights ("v10 g-3 l0 d10" for w_v, w_grf,
 /// w_limit, w_disc), the pathological reference's dissimilarity as a dashed line, the selected point and the

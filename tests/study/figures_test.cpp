@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <string>
+#include <vector>
 
 #include "core/error.h"
 #include "io/atomic_file.h"
@@ -44,7 +45,8 @@ TEST(SweepFigure, RankedPointsAsPngAndSvg) {
   exo::testing::ScratchDir dir;
   const Node summary = make_sweep_figure(io::parse_json(sweep_json(), "sweep.json"), dir.file("fig"));
   EXPECT_EQ(summary.at("points").as_int(), 3);
-  EXPECT_EQ(io::list_files(dir.file("fig")), sweep_figure_files()) << "both figures, no temp file left";
+  EXPECT_EQ(io::list_files(dir.file("fig")), (std::vector<std::string>{"sweep.png", "sweep.svg"}))
+      << "both figures, no temp file left";
   EXPECT_TRUE(is_png(io::read_file(dir.file("fig/sweep.png"))));
   const std::string svg = io::read_file(dir.file("fig/sweep.svg"));
   ASSERT_NE(svg.find("<svg"), std::string::npos);
