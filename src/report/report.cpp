@@ -302,15 +302,6 @@ void check_statistic(const Node& parent, const char* key, bool with_n) {
   if (with_n) expect_integer(s, "n", 0);
 }
 
-double sweep_number(const Node& n) { return n.is_number() ? n.as_double() : NAN; }
-
-Summary sweep_summary(const Node& point, const char* key) {
-  const Node& s = point.at(key);
-  const Node* n = s.find("n");
-  const int count = n && n->is_integer() ? static_cast<int>(n->as_int()) : 0;
-  return {sweep_number(s.at("mean")), sweep_number(s.at("sd")), count};
-}
-
 /* the points in rank order, best first (check_sweep made the ranks unique) */
 std::vector<const Node*> ranked_points(const Node& sweep) {
   std::vector<const Node*> points;
@@ -396,17 +387,17 @@ Table sweep_table(const Node& sweep, std::string (*text)(const std::string&)) {
     if (!paper.is_null() && label == paper.text()) point += " (paper's weights)";
     std::vector<std::string> row{std::to_string(p->at("rank").as_int()), point};
     for (const char* w : kSweepTerms) row.push_back(fmt(p->at("weights").at(w).as_double()));
-    for (const char* m : {"dissimilarity", "mse", "mae"}) row.push_back(format_summary(sweep_summary(*p, m)));
+    for (const char* m : {"dissimilarity", "mse", "mae"}) row.push_back(format_summary(summary_at(p, m)));
     const Node& falls = p->at("falls");
     row.push_back(std::to_string(falls.at("total").as_int()) + "/" + std::to_string(falls.at("rollouts").as_int()));
-    row.push_back(format_summary(sweep_summary(*p, "speed")));
+    row.push_back(format_summary(summary_at(p, "speed")));
     t.rows.push_back(row);
   }
   const Node& ref = sweep.at("reference").at("pathological");
   std::vector<std::string> row{"—", "pathological (no exoskeleton)", "—", "—", "—", "—"};
-  for (const char* m : {"dissimilarity", "mse", "mae"}) row.push_back(format_summary(sweep_summary(ref, m)));
+  for (const char* m : {"dissimilarity", "mse", "mae"}) row.push_back(format_summary(summary_at(&ref, m)));
   row.push_back(std::to_string(ref.at("falls").as_int()) + "/" + std::to_string(ref.at("rollouts").as_int()));
-  row.push_back(fmt(sweep_number(ref.at("speed"))));
+  row.push_back(fmt(number_at(&ref, "speed")));
   t.rows.push_back(row);
   return t;
 }
@@ -577,7 +568,7 @@ std::vector<TermSplit> sweep_term_splits(const Node& sweep) {
     s.term = term;
     double on = 0, off = 0;
     for (const Node& p : sweep.at("points").items()) {
-      const double d = sweep_number(p.at("dissimilarity").at("mean"));
+      const double d = number_at(&p, "dissimilarity.mean");
       if (!std::isfinite(d)) continue;
       if (p.at("weights").at(term).as_double() != 0) {
         on += d, ++s.n_on;
