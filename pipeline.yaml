@@ -57,15 +57,16 @@ stages:
     outputs: [metrics.h5, metrics.json]
   render:
     cmd: exo-render
-    desc: Figure 1 (OSMesa filmstrips), Figure 2 (joint angles over the gait cycle), training curves
+    desc: Figure 1 (OSMesa filmstrips), Figure 2 (joint angles over the gait cycle), training curves, the sweep's ranking
     config: [model, render]
-    inputs: [evaluate/rollouts.h5, train/log.csv]
-    outputs: [figure1.png, figure2.png, figure2.svg, training_curves.png, training_curves.svg]
+    inputs: [evaluate/rollouts.h5, train/log.csv, sweep/sweep.json]
+    outputs: [figure1.png, figure2.png, figure2.svg, training_curves.png, training_curves.svg, sweep.png, sweep.svg]
   report:
     cmd: exo-report
     desc: reports/<profile>/{index.html, report.md, report.h5, metrics.json} with Table 1 beside the paper
     config: [report]
-    inputs: [metrics/metrics.json, render/figure1.png, render/figure2.png, render/training_curves.png]
+    inputs: [metrics/metrics.json, render/figure1.png, render/figure2.png, render/training_curves.png, render/sweep.png,
+             sweep/sweep.json]
     outputs: [index.html, report.md, report.h5, metrics.json]
 
 model:

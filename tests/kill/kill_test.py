@@ -267,7 +267,10 @@ def main():
                 time.sleep(0.05)
             else:
                 problems.append(f"{folder}: a stage outlived its killed runner by 10 s")
-                os.killpg(p.pid, signal.SIGKILL)
+                try:
+                    os.killpg(p.pid, signal.SIGKILL)
+                except ProcessLookupError:
+                    pass  # it ended just now
             kills += 1
             kinds[kind] += 1
             opened += check_h5_open(folder, problems)
