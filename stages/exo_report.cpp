@@ -80,7 +80,12 @@ int main(int argc, char** argv) {
     io::H5Writer h5(ctx.output("report.h5"));
     h5.set_provenance(ctx.provenance());
     io::write_metric_tree(h5, "/metrics", in.metrics);
-    if (!in.sweep.is_null()) io::write_metric_tree(h5, "/sweep", report::sweep_h5_tree(in.sweep));
+    if (!in.sweep.is_null()) {
+      /* report.h5 holds results only: sweep.json's wall-clock `timing` stays in sweep.json and the text */
+      Node sweep = in.sweep;
+      sweep.erase("timing");
+      io::write_metric_tree(h5, "/sweep", report::sweep_h5_tree(sweep));
+    }
     for (const report::Table1Row& r : report::make_table1(in.metrics)) {
       for (std::size_t m = 0; m < 3; ++m) {
         const std::string g = "/table1/" + r.condition + "/" + report::kTable1Metrics[m];

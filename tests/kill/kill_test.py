@@ -20,7 +20,8 @@ SKIP_ATTRS = {"stage", "config_hash", "input_hashes", "seed", "git_revision", "p
               "end_time", "config_yaml", "executable_hash",
               "ceres_summary",  # Ceres' report: its timings are wall-clock
               "gains_file"}     # the absolute path of the .par a stage read (the run folders differ)
-SKIP_JSON = {"provenance", "wall_s", "elapsed_s", "finished", "timing"}  # timing: sweep.json's wall-clock section
+# timing: sweep.json's wall-clock section; key: a sweep job's key, which hashes its input files (provenance included)
+SKIP_JSON = {"provenance", "wall_s", "elapsed_s", "finished", "timing", "key"}
 TIMING_CSV = {"time/fps", "time/elapsed_s"}
 
 
