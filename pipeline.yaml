@@ -342,7 +342,7 @@ profiles:
       seeds: [1, 2, 3]
       total_steps: 30000000
       checkpoint_every: 10
-      launcher: {ranks: 45}
+      launcher: {ranks: 45, oversubscribe: false}   # mpirun refuses unless the hostfile or allocation has 45 slots
     training:
       reward: sweep_best
   # The seeds study as first measured, before return normalisation became the default (docs/training.md): `exo-pipeline run --profile seeds_raw` (reports/seeds_raw/study.md).

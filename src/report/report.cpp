@@ -449,7 +449,7 @@ SweepText sweep_text(const Node& sweep) {
     out.after.push_back("The sweep ran " + fmt(number_at(timing, "jobs_run"), "%.0f") + " training jobs (" +
                         fmt(number_at(timing, "jobs_reused"), "%.0f") + " reused) in " +
                         fmt(number_at(timing, "wall_s"), "%.0f") + " s on " + fmt(number_at(timing, "ranks"), "%.0f") +
-                        " ranks.");
+                        (number_at(timing, "ranks") == 1 ? " rank." : " ranks."));
   }
   return out;
 }
