@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <exception>
 
+#include "core/progress.h"
 #include "farm/farm.h"
 #include "io/atomic_file.h"
 #include "io/json.h"
@@ -67,6 +68,9 @@ int main(int argc, char** argv) {
           std::fprintf(stderr, "exo-sweep: %d jobs (%zu points × %zu seeds, %lld steps each), %zu to run, %d rank%s\n",
                        sweep.jobs(), sweep.options().points.size(), sweep.options().seeds.size(),
                        sweep.options().total_steps, pending.size(), world.size(), world.size() == 1 ? "" : "s");
+        /* the whole sweep's progress and ETA (rank 0; each job's training prints its own) */
+        Progress progress("exo-sweep", static_cast<double>(pending.size()), "jobs", stderr, 0.0);
+        int finished = 0;
         const farm::FarmResult r = farm::run_jobs(
             world, pending,
             [&](int job, const std::function<bool()>& stop) {
@@ -79,7 +83,10 @@ int main(int argc, char** argv) {
                                          lock.holder() + " (a rank of an earlier sweep still running?); stop it");
               sweep.run_job(job, stop);
             },
-            ctx.stop_callback(), classify);
+            ctx.stop_callback(), classify, 60, [&](int job, int rank) {
+              progress.update(++finished, sweep.job_label(job) + " done on rank " + std::to_string(rank));
+            });
+        if (world.rank() == 0) progress.finish();
         if (world.rank() != 0) {
           if (r.requests > 0)
             std::fprintf(stderr, "exo-sweep: rank %d ran %zu jobs; %.2f ms per answer from rank 0\n", world.rank(),

@@ -81,7 +81,8 @@ FarmResult worker(const World& world, const std::function<void(int, const std::f
 /* rank 0: dispatch to workers from the main thread, run its own jobs on a second thread */
 FarmResult leader(const World& world, const std::vector<int>& pending,
                   const std::function<void(int, const std::function<bool()>&)>& run,
-                  const std::function<bool()>& stop, const Classify& classify, double grace_s) {
+                  const std::function<bool()>& stop, const Classify& classify, double grace_s,
+                  const std::function<void(int, int)>& on_done) {
   FarmResult r;
   std::deque<int> queue(pending.begin(), pending.end());
   std::atomic<bool> halt{false};
@@ -107,10 +108,12 @@ FarmResult leader(const World& world, const std::vector<int>& pending,
     if (local_running && local_done.load()) {
       local.join();
       local_running = false;
-      if (local_outcome.kind == Outcome::Kind::kDone)
+      if (local_outcome.kind == Outcome::Kind::kDone) {
         r.jobs_here.push_back(local_job);
-      else
+        if (on_done) on_done(local_job, 0);
+      } else {
         end_with(local_outcome, local_outcome.kind == Outcome::Kind::kStopped ? grace_s : 0);
+      }
       busy = true;
     }
     if (!local_running && !ended && !queue.empty()) {
@@ -133,6 +136,7 @@ FarmResult leader(const World& world, const std::vector<int>& pending,
         MPI_Recv(status, 3, MPI_INT, st.MPI_SOURCE, kTagStatus, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
         int answer = -1;
         if (status[0] == kReady) {
+          if (status[1] >= 0 && on_done) on_done(status[1], st.MPI_SOURCE);
           if (!ended && !queue.empty()) answer = queue.front(), queue.pop_front();
         } else if (status[0] == kStopped) {
           end_with({Outcome::Kind::kStopped, 0, "", status[1], st.MPI_SOURCE}, grace_s);
@@ -200,8 +204,9 @@ void World::abort(int code) const {
 
 FarmResult run_jobs(const World& world, const std::vector<int>& pending,
                     const std::function<void(int, const std::function<bool()>&)>& run,
-                    const std::function<bool()>& stop, const Classify& classify, double grace_s) {
-  if (world.rank() == 0) return leader(world, pending, run, stop, classify, grace_s);
+                    const std::function<bool()>& stop, const Classify& classify, double grace_s,
+                    const std::function<void(int, int)>& on_done) {
+  if (world.rank() == 0) return leader(world, pending, run, stop, classify, grace_s, on_done);
   return worker(world, run, stop, classify);
 }
 

@@ -69,8 +69,10 @@ using Classify = std::function<Outcome(const std::exception_ptr&)>;
 /// then throw exo::StopRequested after saving what it can. Returns on every rank once no job runs anywhere: after
 /// all jobs, or after a failure or stop (rank 0 then tells the others to stop and waits up to `grace_s` for
 /// them; a rank that does not answer is aborted with MPI_Abort).
+/// `on_done(job, rank)`, when given, is called on rank 0's main thread as each job finishes (progress lines).
 FarmResult run_jobs(const World& world, const std::vector<int>& pending,
                     const std::function<void(int job, const std::function<bool()>& stop)>& run,
-                    const std::function<bool()>& stop, const Classify& classify, double grace_s = 60);
+                    const std::function<bool()>& stop, const Classify& classify, double grace_s = 60,
+                    const std::function<void(int job, int rank)>& on_done = nullptr);
 
 }  // namespace exo::farm

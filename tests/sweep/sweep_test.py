@@ -13,13 +13,30 @@ untouched, and resume the interrupted training from its checkpoint. Exit 0 when 
 
 usage: sweep_test.py --bin BUILD/bin --config pipeline.yaml --work DIR [--mpirun mpirun]
 """
-import argparse, glob, json, os, re, shutil, signal, subprocess, sys, time
+import argparse, fcntl, glob, json, os, re, shutil, signal, subprocess, sys, time
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "kill"))
 import kill_test  # noqa: E402  (the run-folder comparison)
 
 SETS = ["--set", "sweep.total_steps=6144", "--set", "sweep.checkpoint_every=1"]
 PROFILE = "quick"
+
+
+def wait_unlocked(sweep_dir, timeout=20):
+    locks = glob.glob(os.path.join(sweep_dir, ".stage.lock")) + glob.glob(os.path.join(sweep_dir, "jobs", "*",
+                                                                                        ".job.lock"))
+    deadline = time.monotonic() + timeout
+    for path in locks:
+        with open(path, "a") as f:
+            while True:
+                try:
+                    fcntl.flock(f, fcntl.LOCK_EX | fcntl.LOCK_NB)
+                    fcntl.flock(f, fcntl.LOCK_UN)
+                    break
+                except BlockingIOError:
+                    if time.monotonic() > deadline:
+                        raise RuntimeError(f"{path} still held {timeout} s after the kill: a rank outlived mpirun")
+                    time.sleep(0.02)
 
 
 def main():
@@ -118,6 +135,9 @@ def main():
             except ProcessLookupError:
                 break
         if killed_at:
+            # the ranks are in process groups of their own and die with mpirun (PR_SET_PDEATHSIG): wait until they
+            # have let go of the stage's and the jobs' folder locks, as a user would after a crash
+            wait_unlocked(d)
             break
         log.write(f"{folder}: the sweep finished before the kill; again\n")
     if not killed_at:
