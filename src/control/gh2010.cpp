@@ -99,7 +99,7 @@ class Builder {
   ControllerSpec& spec_;
 };
 
-void build_v12(ControllerSpec& spec) {
+void build(ControllerSpec& spec, Gh2010Variant variant) {
   Builder b(spec);
   for (const char* c : {"pelvis_tilt", "hip_flexion_r", "knee_angle_r", "ankle_angle_r",
                         "hip_flexion_l", "knee_angle_l", "ankle_angle_l"}) {
@@ -147,15 +147,19 @@ void build_v12(ControllerSpec& spec) {
   /* double support (Liftoff): constant ILPSO and GMAX excitation */
   b.constant(kLiftoff, "iliopsoas", 0.005, {0.35, -1, 1});
   b.constant(kLiftoff, "glut_max", 0.005, {-0.5, -1, 1});
-  /* swing: HFL L+, trunk lean (no KV in v12), HAM->HFL L-, HAM and GLU F+ */
-  b.length(kSwing, "iliopsoas", "iliopsoas", 0.005, {0.5, -10, 10}, {0.4, 0, 2}, false);
+  /* swing: HFL L+, trunk lean (KV: v11 and v9 only, commented out in v12), HAM->HFL L-, HAM and GLU F+. The L
+     reflexes keep negative length feedback out (allow_neg_L = 0) in v12 and v11; v9 leaves SCONE's default 1. The
+     initial means are v12's (a variant's .par file gives the gains; v11's own initial KV is 0.1). */
+  const bool neg_l = variant == Gh2010Variant::kV9;
+  b.length(kSwing, "iliopsoas", "iliopsoas", 0.005, {0.5, -10, 10}, {0.4, 0, 2}, neg_l);
   {
     ReflexSpec& r = b.add(ReflexKind::kDof, kSwing, "iliopsoas", "pelvis_tilt", 0.005);
     std::string p = Builder::prefix(r);
     r.P0 = b.par(p + "P0", {-0.105, -1, 1});
     r.KP = b.par(p + "KP", {1.15, -10, 10});
+    if (variant != Gh2010Variant::kV12) r.KV = b.par(p + "KV", {0.1, -10, 10});
   }
-  b.length(kSwing, "iliopsoas", "hamstrings", 0.005, {-5, -10, 10}, {0.85, 0, 2}, false);
+  b.length(kSwing, "iliopsoas", "hamstrings", 0.005, {-5, -10, 10}, {0.85, 0, 2}, neg_l);
   b.force(kSwing, "hamstrings", "hamstrings", 0.005, {0.35, -10, 10});
   b.force(kSwing, "glut_max", "glut_max", 0.005, {0.35, -10, 10});
 }
@@ -171,8 +175,28 @@ int find_muscle(const ControllerSpec& spec, std::string_view name) {
   return -1;
 }
 
+const char* to_string(Gh2010Variant v) {
+  switch (v) {
+    case Gh2010Variant::kV12: return "v12";
+    case Gh2010Variant::kV11: return "v11";
+    case Gh2010Variant::kV9: return "v9";
+  }
+  return "?";
+}
+
+Gh2010Variant parse_gh2010_variant(std::string_view name, std::string_view where) {
+  for (Gh2010Variant v : kAllGh2010Variants)
+    if (name == to_string(v)) return v;
+  throw InputError(where, "unknown ControllerGH2010 variant \"" + std::string(name) + "\" (known: v12, v11, v9)");
+}
+
 ControllerSpec make_gh2010v12_spec(std::span<const std::string> muscle_names) {
+  return make_gh2010_spec(muscle_names, Gh2010Variant::kV12);
+}
+
+ControllerSpec make_gh2010_spec(std::span<const std::string> muscle_names, Gh2010Variant variant) {
   ControllerSpec spec;
+  spec.variant = variant;
   spec.muscles.assign(muscle_names.begin(), muscle_names.end());
   for (std::size_t i = 0; i < spec.muscles.size(); ++i) {
     for (std::size_t j = 0; j < i; ++j) {
@@ -207,7 +231,7 @@ ControllerSpec make_gh2010v12_spec(std::span<const std::string> muscle_names) {
     spec.mirror[i] = find_muscle(spec, other);
   }
 
-  build_v12(spec);
+  build(spec, variant);
 
   spec.max_delay = 0.0;
   for (ReflexSpec& r : spec.reflexes) {

@@ -65,6 +65,21 @@ struct ReflexSpec {
   std::array<int, 2> target_muscle{-1, -1};  ///< index of the target muscle per leg (right, left).
 };
 
+/// The ControllerGH2010 variants whose parameter files SCONE publishes for H0914, each transcribed from its .scone:
+///   v12  Tutorials3/controllers/ControllerGH2010v12.scone (SCONE's Examples3 scenarios): 35 parameters.
+///   v11  Tutorials3/controllers/ControllerGH2010v11.scone: v12 plus the swing-phase pelvis-tilt velocity term
+///        KV on iliopsoas that v12 comments out (S11000.iliopsoas-pelvis_tilt.KV): 36 parameters.
+///   v9   Tutorials2/data/ControllerGH2010v9.scone and Benchmarks/230119.H0914.GH2010.D30/config.scone: v11 with
+///        the two swing length reflexes on iliopsoas (from iliopsoas and from hamstrings) at SCONE's default
+///        allow_neg_L = 1, where v11 and v12 set 0: the same 36 names, other dynamics.
+enum class Gh2010Variant { kV12, kV11, kV9 };
+/// "v12", "v11", "v9".
+const char* to_string(Gh2010Variant v);
+/// The variant named `name` ("v12" ...); InputError naming `where` and the known variants otherwise.
+Gh2010Variant parse_gh2010_variant(std::string_view name, std::string_view where);
+/// Every variant, in the order above.
+inline constexpr Gh2010Variant kAllGh2010Variants[] = {Gh2010Variant::kV12, Gh2010Variant::kV11, Gh2010Variant::kV9};
+
 /// Everything fixed about a controller: the muscle order of the model, the parameter layout and the
 /// reflex set.
 struct ControllerSpec {
@@ -80,6 +95,7 @@ struct ControllerSpec {
   double min_excitation = 0.01;  ///< clamp of the summed input [1] (SCONE min_muscle_activation).
   double max_excitation = 1.0;   ///< [1] (max_muscle_activation).
   double max_delay = 0.0;        ///< longest reflex delay [s] (sensor history horizon).
+  Gh2010Variant variant = Gh2010Variant::kV12;  ///< which ControllerGH2010 this is.
 };
 
 /// The controller for the model's muscles `muscle_names` (any order; each of hamstrings, glut_max,
@@ -88,6 +104,8 @@ struct ControllerSpec {
 /// coefficients of ControllerGH2010v12.scone, with its initial means and bounds. Throws InputError
 /// naming a missing muscle.
 ControllerSpec make_gh2010v12_spec(std::span<const std::string> muscle_names);
+/// The same for any variant (make_gh2010v12_spec is variant v12).
+ControllerSpec make_gh2010_spec(std::span<const std::string> muscle_names, Gh2010Variant variant);
 
 /// Index of a muscle by its sided name, or −1.
 int find_muscle(const ControllerSpec& spec, std::string_view name);

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <fstream>
 #include <set>
 
 #include "core/error.h"
@@ -34,8 +35,8 @@ std::vector<ParamValue> best_values(const std::vector<io::ParEntry>& entries) {
 
 /* every gain 0 (stance_load_threshold 0.2) and constant sensors: one term at a time */
 struct Rig {
-  explicit Rig(std::vector<std::string> muscles = kMuscles)
-      : spec(make_gh2010v12_spec(muscles)), state(make_reflex_state(spec)) {
+  explicit Rig(std::vector<std::string> muscles = kMuscles, Gh2010Variant variant = Gh2010Variant::kV12)
+      : spec(make_gh2010_spec(muscles, variant)), state(make_reflex_state(spec)) {
     gains.values.assign(spec.layout.size(), 0.0);
     set("stance_load_threshold", 0.2);
     sensors.assign(spec.muscles.size(), MuscleSensors{0.0, 1.0, 0.0});
@@ -328,6 +329,79 @@ TEST(Gh2010, SwingHipReflexes) {
   EXPECT_NEAR(s.u("iliopsoas_l"), 0.95 * 0.134, kTol);
   /* right leg in EarlyStance: no swing reflexes */
   EXPECT_EQ(r.u("hamstrings_r"), 0.01);
+}
+
+/* The same swing state under each variant, by hand: left leg in Swing, pelvis tilt -0.2 rad at -0.4 rad/s, iliopsoas
+   and hamstrings shorter than their L0 (negative length terms). Per-variant sources: include/gh2010.h. */
+TEST(Gh2010Variants, SwingIliopsoasByHandForEachVariant) {
+  const auto excitation = [](Gh2010Variant v) {
+    Rig r(kMuscles, v);
+    r.set("S11000.iliopsoas.KL", 0.5);
+    r.set("S11000.iliopsoas.L0", 0.46);
+    r.set("S11000.iliopsoas-pelvis_tilt.P0", -0.066);
+    r.set("S11000.iliopsoas-pelvis_tilt.KP", 0.95);
+    if (v != Gh2010Variant::kV12) r.set("S11000.iliopsoas-pelvis_tilt.KV", 0.21);
+    r.set("S11000.iliopsoas-hamstrings.KL", -5.38);
+    r.set("S11000.iliopsoas-hamstrings.L0", 0.807);
+    r.in.pelvis_tilt = {-0.2, -0.4};
+    r.m("iliopsoas_l").L = 0.3;
+    r.m("hamstrings_l").L = 0.7;
+    r.run(0.0);
+    EXPECT_EQ(r.state.legs[kLeftLeg], GaitState::kSwing);
+    return r.u("iliopsoas_l");
+  };
+  const double kp = 0.95 * (-0.066 + 0.2);               // DofReflex KP·(P0 − P)
+  const double kv = 0.21 * (0.0 + 0.4);                  // DofReflex KV·(V0 − Ṗ), V0 = 0
+  const double neg_l = 0.5 * (0.3 - 0.46) - 5.38 * (0.7 - 0.807);  // both L terms below L0
+  EXPECT_NEAR(excitation(Gh2010Variant::kV12), kp, kTol);            // no KV; allow_neg_L = 0 on both
+  EXPECT_NEAR(excitation(Gh2010Variant::kV11), kp + kv, kTol);       // + KV; allow_neg_L = 0 on both
+  EXPECT_NEAR(excitation(Gh2010Variant::kV9), kp + kv + neg_l, kTol);  // + KV; allow_neg_L = 1 (default)
+}
+
+TEST(Gh2010Variants, LayoutsDifferOnlyByTheSwingKv) {
+  const ControllerSpec v12 = make_gh2010_spec(kMuscles, Gh2010Variant::kV12);
+  for (Gh2010Variant v : {Gh2010Variant::kV11, Gh2010Variant::kV9}) {
+    const ControllerSpec s = make_gh2010_spec(kMuscles, v);
+    ASSERT_EQ(s.layout.size(), 36u) << to_string(v);
+    EXPECT_EQ(s.variant, v);
+    std::vector<std::string> names;
+    for (const ParamSpec& p : s.layout.params) names.push_back(p.name);
+    /* SCONE's order: P0, KP, KV of the swing DofReflex (the published .par files) */
+    EXPECT_EQ(names[31], "S11000.iliopsoas-pelvis_tilt.KV");
+    names.erase(names.begin() + 31);
+    for (std::size_t i = 0; i < names.size(); ++i) EXPECT_EQ(names[i], v12.layout.params[i].name) << i;
+  }
+  EXPECT_EQ(v12.layout.size(), 35u);
+  EXPECT_EQ(parse_gh2010_variant("v9", "x"), Gh2010Variant::kV9);
+  EXPECT_NE(error_of([] { parse_gh2010_variant("v10", "controller.variant"); }).find("v12, v11, v9"),
+            std::string::npos);
+}
+
+/* Every published H0914 GH2010 result file of SCONE's data tree loads completely into its variant */
+TEST(Gh2010Variants, EveryPublishedH0914ParLoadsIntoItsVariant) {
+  const std::string root = std::string(EXO_SOURCE_DIR) + "/../shared/scone_data/scone-core/";
+  const std::pair<const char*, Gh2010Variant> files[] = {
+      {"Examples3/init/H0914GaitGH2010Osim1.par", Gh2010Variant::kV11},
+      {"Examples3/init/H0914GaitGH2010Hfd3.par", Gh2010Variant::kV11},
+      {"Examples3/init/H0914GaitGH2010Hfd4.par", Gh2010Variant::kV12},
+      {"Benchmarks/230119.H0914.GH2010.D30/230119.H0914.GH2010.D30.par", Gh2010Variant::kV9},
+      {"Tutorials2/data/ResultH0914Gait10-672.par", Gh2010Variant::kV9}};
+  for (const auto& [file, variant] : files) {
+    const std::string path = root + file;
+    if (!std::ifstream(path)) GTEST_SKIP() << "no SCONE data tree at " << root;
+    const ControllerSpec spec = make_gh2010_spec(kMuscles, variant);
+    const auto entries = io::load_par_file(path);
+    EXPECT_EQ(entries.size(), spec.layout.size()) << file;
+    const ReflexGains g = make_gains(spec.layout, best_values(entries), path);
+    EXPECT_EQ(g.values.size(), spec.layout.size()) << file;
+    /* v12 refuses the 36-name files on their first unknown name */
+    if (variant != Gh2010Variant::kV12) {
+      const std::string e = error_of([&] {
+        make_gains(make_gh2010v12_spec(kMuscles).layout, best_values(entries), path);
+      });
+      EXPECT_NE(e.find("S11000.iliopsoas-pelvis_tilt.KV"), std::string::npos) << e;
+    }
+  }
 }
 
 TEST(Gh2010, DelaysPerMuscleGroup) {
