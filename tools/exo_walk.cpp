@@ -20,6 +20,7 @@
 #include "gait/measures.h"
 #include "gait/walker.h"
 #include "io/json.h"
+#include "io/par.h"
 #include "metrics/gait.h"
 #include "pipeline/config.h"
 #include "sim/sim.h"
@@ -35,11 +36,21 @@ constexpr const char* kUsage =
     "exo-walk: walk N reflex-gait starts of a pipeline.yaml subject, drawn as its expert stage draws them; JSON\n"
     "usage: exo-walk [--config pipeline.yaml] [--profile P] [--subject healthy|patient] [--params FILE.par]\n"
     "                [--seconds T] [--episodes N] [--offset-std X] [--seed-stage STAGE] [--threads K]\n"
-    "                [--initial-state NAME] [--min-velocity V] [--target-speed V]\n"
+    "                [--initial-state NAME] [--min-velocity V] [--target-speed V] [--variant auto|v12|v11|v9]\n"
     "                [--compare-subject S --compare-params FILE.par]   (episode 0's hip/knee cycle RMSE vs that "
     "gait)\n"
     "  --episodes N     N starts: 0 = the gains' own, k > 0 perturbed as the expert stage of the subject perturbs its\n"
-    "                   episode k (seed from --seed-stage, default: the exo-expert stage recording that subject)\n";
+    "                   episode k (seed from --seed-stage, default: the exo-expert stage recording that subject)\n"
+    "  --variant V      the ControllerGH2010 variant of --params (auto, the default: the one its parameter names\n"
+    "                   match, v12 or v11; v9 has v11's names and must be named)\n";
+
+/* the variant of a .par file: as named, or the one its names match */
+control::Gh2010Variant variant_of(const std::string& option, const std::string& par_file) {
+  if (option != "auto") return control::parse_gh2010_variant(option, "--variant");
+  std::vector<std::string> names;
+  for (const io::ParEntry& e : io::load_par_file(par_file)) names.push_back(e.name);
+  return control::variant_of_names(names, par_file);
+}
 
 /* the exo-expert stage that records `subject` (its expert.<run> section names it, or the run is named after it) */
 const pipeline::StageSpec* expert_stage_of(const pipeline::PipelineConfig& cfg, const std::string& subject) {
@@ -65,7 +76,7 @@ struct Episode {
 int main(int argc, char** argv) {
   try {
     std::string config = "pipeline.yaml", profile, subject = "healthy", params = "data/params/gh2010_init.par";
-    std::string init = "InitStateH0918Gait10ActA", compare_subject, compare_params, seed_stage;
+    std::string init = "InitStateH0918Gait10ActA", compare_subject, compare_params, seed_stage, variant = "auto";
     double seconds = 20, min_velocity = 1.0, target_speed = 1.2, offset_std = 0;
     int episodes = 1, threads = study::hardware_threads();
     for (int i = 1; i < argc; ++i) {
@@ -102,6 +113,8 @@ int main(int argc, char** argv) {
         compare_subject = value();
       else if (k == "--compare-params")
         compare_params = value();
+      else if (k == "--variant")
+        variant = value();
       else if (k == "--help" || k == "-h") {
         std::fputs(kUsage, stdout);
         return 0;
@@ -127,7 +140,7 @@ int main(int argc, char** argv) {
 
     const model::ModelSpec spec = study::load_subject_model(cfg.root, cfg.base_dir, subject);
     const sim::Model model(spec, study::load_sim_options(cfg.root));
-    const control::ControllerSpec ctrl = gait::make_controller(model);
+    const control::ControllerSpec ctrl = gait::make_controller(model, variant_of(variant, params));
     const control::ReflexGains gains = study::load_gains(ctrl.layout, params);
     const model::InitialState& start = study::find_init(spec, init, "--initial-state");
 
@@ -154,6 +167,7 @@ int main(int argc, char** argv) {
     auto boolean = bool_node;
     out.set("subject", str(subject));
     out.set("params", str(params));
+    out.set("variant", str(control::to_string(ctrl.variant)));
     out.set("integrator", str(sim::to_string(model.options().integrator)));
     out.set("seconds", num(seconds));
     out.set("offset_std", num(offset_std));
@@ -215,7 +229,7 @@ int main(int argc, char** argv) {
         throw InputError("--compare-subject", "needs --compare-params too (and vice versa)");
       const model::ModelSpec cspec = study::load_subject_model(cfg.root, cfg.base_dir, compare_subject);
       const sim::Model cmodel(cspec, study::load_sim_options(cfg.root));
-      const control::ControllerSpec cctrl = gait::make_controller(cmodel);
+      const control::ControllerSpec cctrl = gait::make_controller(cmodel, variant_of("auto", compare_params));
       gait::RolloutOptions ro;
       ro.duration = seconds;
       const gait::RolloutResult c =

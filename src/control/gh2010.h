@@ -107,6 +107,12 @@ ControllerSpec make_gh2010v12_spec(std::span<const std::string> muscle_names);
 /// The same for any variant (make_gh2010v12_spec is variant v12).
 ControllerSpec make_gh2010_spec(std::span<const std::string> muscle_names, Gh2010Variant variant);
 
+/// The variant a parameter file belongs to, judged by its names alone (`names`, in any order): the first of v12,
+/// v11 whose parameter names are exactly these (v9 has v11's names: only `--variant v9` or controller.variant picks
+/// it). Otherwise an InputError naming `file`, the first name no variant has (or the first one missing) and the
+/// variant that came closest (most names in common).
+Gh2010Variant variant_of_names(const std::vector<std::string>& names, const std::string& file);
+
 /// Index of a muscle by its sided name, or −1.
 int find_muscle(const ControllerSpec& spec, std::string_view name);
 

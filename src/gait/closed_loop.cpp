@@ -97,14 +97,15 @@ void compute_controller_input(const model::ModelSpec& spec, const SensorMap& map
       control::DofSensors{out.observation[kKneeL], out.observation[sim::kNumCoords + kKneeL]}};
 }
 
-control::ControllerSpec make_controller(const sim::Model& model) {
+control::ControllerSpec make_controller(const sim::Model& model, control::Gh2010Variant variant) {
   EXO_DEMAND(static_cast<int>(model::muscle_names(model.spec()).size()) == model.num_muscles(),
              "sim muscles = spec muscles");
-  return make_controller(model.spec(), model.options());
+  return make_controller(model.spec(), model.options(), variant);
 }
 
-control::ControllerSpec make_controller(const model::ModelSpec& spec, const sim::SimOptions& options) {
-  control::ControllerSpec c = control::make_gh2010v12_spec(model::muscle_names(spec));
+control::ControllerSpec make_controller(const model::ModelSpec& spec, const sim::SimOptions& options,
+                                        control::Gh2010Variant variant) {
+  control::ControllerSpec c = control::make_gh2010_spec(model::muscle_names(spec), variant);
   c.control_step = options.control_step;
   return c;
 }

@@ -51,11 +51,13 @@ void compute_controller_input(const model::ModelSpec& spec, const SensorMap& map
                               std::vector<control::MuscleSensors>& muscles,
                               control::ControllerInput& input);
 
-/// The GH2010v12 controller for the model's muscles (actuator order).
-control::ControllerSpec make_controller(const sim::Model& model);
+/// The GH2010 controller (`variant`, default v12) for the model's muscles (actuator order).
+control::ControllerSpec make_controller(const sim::Model& model,
+                                        control::Gh2010Variant variant = control::Gh2010Variant::kV12);
 /// The same controller from the spec and options the model would be built with (no Simbody system: what config
 /// validation checks gain names and periods against).
-control::ControllerSpec make_controller(const model::ModelSpec& spec, const sim::SimOptions& options);
+control::ControllerSpec make_controller(const model::ModelSpec& spec, const sim::SimOptions& options,
+                                        control::Gh2010Variant variant = control::Gh2010Variant::kV12);
 
 /// How an episode starts (Walker::reset, rollout()). The placement defaults are sim::ResetOptions' own.
 struct WalkerStart {

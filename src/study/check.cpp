@@ -188,7 +188,7 @@ class Checker {
     const Node& t = section(s, key);
     const TuningConfig c = make_tuning_config(t, key.substr(7), 0);
     const model::ModelSpec spec = named_subject(t, "subject", c.subject);
-    const control::ControllerSpec ctrl = gait::make_controller(spec, sim_options());
+    const control::ControllerSpec ctrl = gait::make_controller(spec, sim_options(), controller_variant(root_));
     check_free_parameters(t, ctrl.layout);
     check_initial_state(spec);
     /* the start gains, as exo-tune resolves them: start, else the first .par input, else

@@ -41,6 +41,17 @@ std::string controller_initial_state(const Node& root) {
               : std::string("InitStateH0918Gait10ActA");
 }
 
+control::Gh2010Variant controller_variant(const Node& root) {
+  const Node* v = root.find_path("controller.variant");
+  if (v == nullptr) return control::Gh2010Variant::kV12;
+  try {
+    return control::parse_gh2010_variant(v->as_string(), "controller.variant");
+  } catch (const InputError&) {
+    v->fail(std::string("unknown ControllerGH2010 variant ") + v->describe() + " (known: v12, v11, v9)");
+  }
+  return control::Gh2010Variant::kV12;  // not reached: fail throws
+}
+
 const model::InitialState& find_init(const model::ModelSpec& spec, const std::string& name, const std::string& key) {
   const model::InitialState* s = model::find_initial_state(spec, name);
   if (!s) throw InputError(key, "no initial state \"" + name + "\" in the model");
@@ -73,7 +84,7 @@ std::unique_ptr<Subject> load_subject(const Node& root, const std::string& base_
   s->name = subject;
   s->spec = load_subject_model(root, base_dir, subject);
   s->model = std::make_unique<sim::Model>(s->spec, sim_options);
-  s->controller = gait::make_controller(*s->model);
+  s->controller = gait::make_controller(*s->model, controller_variant(root));
   if (!gains_file.empty()) s->gains = load_gains(s->controller.layout, gains_file);
   s->init = find_init(s->spec, controller_initial_state(root), "controller.initial_state");
   return s;

@@ -37,6 +37,8 @@ sim::SimOptions load_sim_options(const Node& root);
 /// The initial state every gait episode starts from: the config's `controller.initial_state`, or
 /// InitStateH0918Gait10ActA (the state the GH2010 initial guess was optimised with).
 std::string controller_initial_state(const Node& root);
+/// The config's `controller.variant` (v12 when absent); InputError at the key for an unknown one.
+control::Gh2010Variant controller_variant(const Node& root);
 
 /// The initial state `name` of the spec (InputError naming `key` when missing).
 const model::InitialState& find_init(const model::ModelSpec& spec, const std::string& name, const std::string& key);
