@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <cstring>
+#include <fstream>
+#include <iterator>
 #include <limits>
 
 #include "core/error.h"
@@ -106,6 +108,27 @@ TEST(Par, ErrorsNameFileLineAndParameter) {
 TEST(Par, EmptyTextHasNoEntries) {
   EXPECT_TRUE(parse_par("", "e.par").empty());
   EXPECT_TRUE(parse_par("\n  \n\t\n", "e.par").empty());
+}
+
+}  // namespace
+}  // namespace exo::io
+
+namespace exo::io {
+namespace {
+
+/* SCONE's own result files, read and written again, are the same bytes (issue 16: every published H0914 GH2010 file) */
+TEST(Par, PublishedSconeFilesRoundTripByteIdentical) {
+  const std::string root = std::string(EXO_SOURCE_DIR) + "/../shared/scone_data/scone-core/";
+  for (const char* file : {"Examples3/init/H0914GaitGH2010Osim1.par", "Examples3/init/H0914GaitGH2010Hfd3.par",
+                           "Examples3/init/H0914GaitGH2010Hfd4.par",
+                           "Benchmarks/230119.H0914.GH2010.D30/230119.H0914.GH2010.D30.par",
+                           "Tutorials2/data/ResultH0914Gait10-672.par"}) {
+    std::ifstream in(root + file, std::ios::binary);
+    if (!in) GTEST_SKIP() << "no SCONE data tree at " << root;
+    const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    const std::vector<ParEntry> entries = parse_par(bytes, file);
+    EXPECT_EQ(format_par(entries), bytes) << file;
+  }
 }
 
 }  // namespace
