@@ -57,7 +57,7 @@ constexpr const char* kUsage =
     "semi_implicit_euler]\n"
     "               [--accuracy A] [--fixed-step H] [--control-step H] [--exo-limit NM] "
     "[--hip-ankle-limits]\n"
-    "               [--par|--params GAINS.par (GH2010v12 reflex controller instead of constant "
+    "               [--par|--params GAINS.par [--variant auto|v12|v11|v9] (GH2010 reflex controller instead of constant "
     "excitations)]\n"
     "               [--out traj.h5] [--sto traj.sto]\n"
     "       exo-sim [--model FILE.yaml] --pose COORD=VALUE,... --muscles\n";
@@ -77,6 +77,7 @@ struct Args {
   std::string excitation = "0.05";
   std::string exo;
   std::string initial_state = "InitStateGait10";
+  std::string variant = "auto";       ///< --variant: the ControllerGH2010 variant of --params (auto: by its names)
   bool initial_state_given = false;  ///< else, with --params, the config's controller.initial_state
   double initial_load = 0.2;
   double activation = 0.05;
@@ -113,6 +114,8 @@ Args parse_args(int argc, char** argv) {
       a.activation = parse_number(k, value(i));
     else if (k == "--subject")
       a.subject = value(i);
+    else if (k == "--variant")
+      a.variant = value(i);
     else if (k == "--par" || k == "--params")
       a.par = value(i);
     else if (k == "--config")
@@ -235,7 +238,7 @@ int simulate(const exo::model::ModelSpec& spec, const Args& a, const std::string
   std::optional<exo::control::ControllerSpec> cspec;
   exo::control::ReflexGains gains;
   if (!a.par.empty()) {
-    cspec = exo::gait::make_controller(model);
+    cspec = exo::gait::make_controller(model, exo::study::gains_variant(a.variant, a.par));
     gains = exo::study::load_gains(cspec->layout, a.par);
   }
   /* constant excitations drive SimData directly; with --params the reflex loop is gait::Walker, the

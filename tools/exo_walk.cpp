@@ -20,7 +20,6 @@
 #include "gait/measures.h"
 #include "gait/walker.h"
 #include "io/json.h"
-#include "io/par.h"
 #include "metrics/gait.h"
 #include "pipeline/config.h"
 #include "sim/sim.h"
@@ -44,13 +43,6 @@ constexpr const char* kUsage =
     "  --variant V      the ControllerGH2010 variant of --params (auto, the default: the one its parameter names\n"
     "                   match, v12 or v11; v9 has v11's names and must be named)\n";
 
-/* the variant of a .par file: as named, or the one its names match */
-control::Gh2010Variant variant_of(const std::string& option, const std::string& par_file) {
-  if (option != "auto") return control::parse_gh2010_variant(option, "--variant");
-  std::vector<std::string> names;
-  for (const io::ParEntry& e : io::load_par_file(par_file)) names.push_back(e.name);
-  return control::variant_of_names(names, par_file);
-}
 
 /* the exo-expert stage that records `subject` (its expert.<run> section names it, or the run is named after it) */
 const pipeline::StageSpec* expert_stage_of(const pipeline::PipelineConfig& cfg, const std::string& subject) {
@@ -140,7 +132,7 @@ int main(int argc, char** argv) {
 
     const model::ModelSpec spec = study::load_subject_model(cfg.root, cfg.base_dir, subject);
     const sim::Model model(spec, study::load_sim_options(cfg.root));
-    const control::ControllerSpec ctrl = gait::make_controller(model, variant_of(variant, params));
+    const control::ControllerSpec ctrl = gait::make_controller(model, study::gains_variant(variant, params));
     const control::ReflexGains gains = study::load_gains(ctrl.layout, params);
     const model::InitialState& start = study::find_init(spec, init, "--initial-state");
 
@@ -229,7 +221,7 @@ int main(int argc, char** argv) {
         throw InputError("--compare-subject", "needs --compare-params too (and vice versa)");
       const model::ModelSpec cspec = study::load_subject_model(cfg.root, cfg.base_dir, compare_subject);
       const sim::Model cmodel(cspec, study::load_sim_options(cfg.root));
-      const control::ControllerSpec cctrl = gait::make_controller(cmodel, variant_of("auto", compare_params));
+      const control::ControllerSpec cctrl = gait::make_controller(cmodel, study::gains_variant("auto", compare_params));
       gait::RolloutOptions ro;
       ro.duration = seconds;
       const gait::RolloutResult c =

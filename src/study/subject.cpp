@@ -52,6 +52,13 @@ control::Gh2010Variant controller_variant(const Node& root) {
   return control::Gh2010Variant::kV12;  // not reached: fail throws
 }
 
+control::Gh2010Variant gains_variant(const std::string& option, const std::string& par_file) {
+  if (option != "auto") return control::parse_gh2010_variant(option, "--variant");
+  std::vector<std::string> names;
+  for (const io::ParEntry& e : io::load_par_file(par_file)) names.push_back(e.name);
+  return control::variant_of_names(names, par_file);
+}
+
 const model::InitialState& find_init(const model::ModelSpec& spec, const std::string& name, const std::string& key) {
   const model::InitialState* s = model::find_initial_state(spec, name);
   if (!s) throw InputError(key, "no initial state \"" + name + "\" in the model");

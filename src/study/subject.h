@@ -39,6 +39,9 @@ sim::SimOptions load_sim_options(const Node& root);
 std::string controller_initial_state(const Node& root);
 /// The config's `controller.variant` (v12 when absent); InputError at the key for an unknown one.
 control::Gh2010Variant controller_variant(const Node& root);
+/// The variant of the gains file `par_file` as a tool's `--variant` option says: the named one, or for "auto" the
+/// one its parameter names match (control::variant_of_names). InputError naming --variant or the file.
+control::Gh2010Variant gains_variant(const std::string& option, const std::string& par_file);
 
 /// The initial state `name` of the spec (InputError naming `key` when missing).
 const model::InitialState& find_init(const model::ModelSpec& spec, const std::string& name, const std::string& key);
