@@ -377,6 +377,25 @@ TEST(Gh2010Variants, LayoutsDifferOnlyByTheSwingKv) {
             std::string::npos);
 }
 
+TEST(Gh2010Variants, AFilesNamesPickItsVariantOrNameTheFirstUnknownAndTheClosest) {
+  std::vector<std::string> names;
+  for (const ParamSpec& p : make_gh2010v12_spec(kMuscles).layout.params) names.push_back(p.name);
+  EXPECT_EQ(variant_of_names(names, "a.par"), Gh2010Variant::kV12);
+  std::reverse(names.begin(), names.end());  // any order
+  EXPECT_EQ(variant_of_names(names, "a.par"), Gh2010Variant::kV12);
+  names.push_back("S11000.iliopsoas-pelvis_tilt.KV");
+  EXPECT_EQ(variant_of_names(names, "a.par"), Gh2010Variant::kV11);  // v9 has the same names: only when named
+  names.push_back("S11000.soleus.KF");
+  const std::string e = error_of([&] { variant_of_names(names, "b.par"); });
+  EXPECT_NE(e.find("b.par"), std::string::npos) << e;
+  EXPECT_NE(e.find("unknown parameter \"S11000.soleus.KF\""), std::string::npos) << e;
+  EXPECT_NE(e.find("closest: v11, 36 of its 36 names"), std::string::npos) << e;
+  names.pop_back();
+  names.erase(std::find(names.begin(), names.end(), "S00011.vasti.KF"));
+  const std::string m = error_of([&] { variant_of_names(names, "c.par"); });
+  EXPECT_NE(m.find("missing parameter \"S00011.vasti.KF\""), std::string::npos) << m;
+}
+
 /* Every published H0914 GH2010 result file of SCONE's data tree loads completely into its variant */
 TEST(Gh2010Variants, EveryPublishedH0914ParLoadsIntoItsVariant) {
   const std::string root = std::string(EXO_SOURCE_DIR) + "/../shared/scone_data/scone-core/";

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <fstream>
 #include <string>
 
 #include "io/yaml.h"
@@ -40,6 +41,26 @@ TEST(ExoWalk, BadOptionsExit2) {
   const auto r = run_command(bin("exo-walk") + " --episodes 0");
   EXPECT_EQ(r.exit_code, 2) << r.output;
   EXPECT_NE(r.output.find("--episodes"), std::string::npos) << r.output;
+}
+
+/* SCONE's published files: the variant follows from the names (v11 here), or is told; a wrong one names the parameter */
+TEST(ExoWalk, PicksTheControllerVariantOfAParFile) {
+  const std::string src = EXO_SOURCE_DIR;
+  const std::string par = src + "/../shared/scone_data/scone-core/Examples3/init/H0914GaitGH2010Osim1.par";
+  if (!std::ifstream(par)) GTEST_SKIP() << "no SCONE data tree beside the project";
+  const std::string walk = bin("exo-walk") + " --config " + src + "/pipeline.yaml --seconds 0.5 --params " + par;
+  const auto r = run_command(walk + " 2>/dev/null");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_EQ(io::parse_yaml(r.output, "exo-walk output").at("variant").as_string(), "v11");
+  const auto v9 = run_command(walk + " --variant v9 2>/dev/null");
+  ASSERT_EQ(v9.exit_code, 0) << v9.output;
+  EXPECT_EQ(io::parse_yaml(v9.output, "exo-walk output").at("variant").as_string(), "v9");
+  const auto v12 = run_command(walk + " --variant v12");
+  EXPECT_EQ(v12.exit_code, 2) << v12.output;
+  EXPECT_NE(v12.output.find("S11000.iliopsoas-pelvis_tilt.KV"), std::string::npos) << v12.output;
+  const auto bad = run_command(walk + " --variant v10");
+  EXPECT_EQ(bad.exit_code, 2) << bad.output;
+  EXPECT_NE(bad.output.find("v12, v11, v9"), std::string::npos) << bad.output;
 }
 
 }  // namespace
