@@ -52,8 +52,7 @@ int main(int argc, char** argv) {
         for (const auto& [path, hash] : ctx.provenance().input_hashes) in.key_inputs += hash + "\n";
         const std::string h5 = ctx.output("sweep.h5"), json = ctx.output("sweep.json"),
                           selected = ctx.output("selected.json");
-        ctx.section("sweep");
-        if (!study::make_sweep_options(ctx.config().root.at("sweep")).enabled) {
+        if (!study::make_sweep_options(ctx.section("sweep")).enabled) {
           if (world.rank() == 0) study::write_disabled_sweep(h5, json, selected, ctx.provenance());
           ctx.set_summary_line("disabled in this profile (sweep.enabled: false)");
           return;

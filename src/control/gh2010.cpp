@@ -185,10 +185,17 @@ const char* to_string(Gh2010Variant v) {
   return "?";
 }
 
+std::string gh2010_variant_names() {
+  std::string s;
+  for (Gh2010Variant v : kAllGh2010Variants) s += (s.empty() ? "" : ", ") + std::string(to_string(v));
+  return s;
+}
+
 Gh2010Variant parse_gh2010_variant(std::string_view name, std::string_view where) {
   for (Gh2010Variant v : kAllGh2010Variants)
     if (name == to_string(v)) return v;
-  throw InputError(where, "unknown ControllerGH2010 variant \"" + std::string(name) + "\" (known: v12, v11, v9)");
+  throw InputError(where, "unknown ControllerGH2010 variant \"" + std::string(name) + "\" (known: " +
+                              gh2010_variant_names() + ")");
 }
 
 Gh2010Variant variant_of_names(const std::vector<std::string>& names, const std::string& file) {
@@ -197,7 +204,7 @@ Gh2010Variant variant_of_names(const std::vector<std::string>& names, const std:
     for (const char* side : kSideSuffix) muscles.push_back(std::string(base) + side);
   const std::set<std::string> have(names.begin(), names.end());
   Gh2010Variant best = Gh2010Variant::kV12;
-  std::size_t best_common = 0;
+  std::size_t best_common = 0, best_size = 0;
   std::string unknown, missing;
   for (Gh2010Variant v : {Gh2010Variant::kV12, Gh2010Variant::kV11}) {
     const ControllerSpec spec = make_gh2010_spec(muscles, v);
@@ -212,13 +219,12 @@ Gh2010Variant variant_of_names(const std::vector<std::string>& names, const std:
     }
     for (const ParamSpec& p : spec.layout.params)
       if (!have.count(p.name) && m.empty()) m = p.name;
-    if (common > best_common) best = v, best_common = common, unknown = u, missing = m;
+    if (common > best_common) best = v, best_common = common, best_size = want.size(), unknown = u, missing = m;
   }
-  const std::size_t n = make_gh2010_spec(muscles, best).layout.size();
   throw InputError(file, (unknown.empty() ? "missing parameter \"" + missing + "\""
                                           : "unknown parameter \"" + unknown + "\"") +
                              ": the file matches no ControllerGH2010 variant (closest: " + to_string(best) + ", " +
-                             std::to_string(best_common) + " of its " + std::to_string(n) + " names; " +
+                             std::to_string(best_common) + " of its " + std::to_string(best_size) + " names; " +
                              std::to_string(names.size()) + " in the file)");
 }
 

@@ -79,6 +79,8 @@ const char* to_string(Gh2010Variant v);
 Gh2010Variant parse_gh2010_variant(std::string_view name, std::string_view where);
 /// Every variant, in the order above.
 inline constexpr Gh2010Variant kAllGh2010Variants[] = {Gh2010Variant::kV12, Gh2010Variant::kV11, Gh2010Variant::kV9};
+/// "v12, v11, v9": the variants for messages.
+std::string gh2010_variant_names();
 
 /// Everything fixed about a controller: the muscle order of the model, the parameter layout and the
 /// reflex set.

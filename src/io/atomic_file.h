@@ -60,4 +60,8 @@ std::vector<std::string> remove_temp_files(const std::string& dir);
 /// The names of the regular files in a folder (not recursive, sorted); empty if the folder does not exist.
 std::vector<std::string> list_files(const std::string& dir);
 
+/// A program as execv needs it: `name` itself when it holds a '/' (if executable), else the first executable of
+/// that name in the folders of $PATH (an empty entry is the current folder); "" when there is none.
+std::string find_program(const std::string& name);
+
 }  // namespace exo::io

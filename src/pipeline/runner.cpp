@@ -98,21 +98,6 @@ std::vector<std::string> stage_args(const PipelineConfig& cfg, const StageSpec& 
   return a;
 }
 
-/* `name` as execv needs it: a path as given, else the first executable of that name on PATH ("" if none) */
-std::string find_executable(const std::string& name) {
-  if (name.find('/') != std::string::npos) return name;
-  const char* path = std::getenv("PATH");
-  std::string dirs = path ? path : "/usr/bin:/bin";
-  std::size_t from = 0;
-  while (from <= dirs.size()) {
-    const std::size_t to = std::min(dirs.find(':', from), dirs.size());
-    const fs::path candidate = fs::path(dirs.substr(from, to - from).empty() ? "." : dirs.substr(from, to - from)) / name;
-    if (::access(candidate.c_str(), X_OK) == 0) return candidate.string();
-    from = to + 1;
-  }
-  return "";
-}
-
 }  // namespace
 
 std::vector<std::string> launcher_args(const PipelineConfig& cfg, const StageSpec& s) {
@@ -122,7 +107,7 @@ std::vector<std::string> launcher_args(const PipelineConfig& cfg, const StageSpe
     const std::int64_t ranks = l->get_int("ranks", 1);
     if (ranks <= 1) return {};
     const std::string mpirun = l->get_string("mpirun", "mpirun");
-    const std::string exe = find_executable(mpirun);
+    const std::string exe = io::find_program(mpirun);
     if (exe.empty())
       throw InputError(l->find("mpirun") ? l->at("mpirun").mark() : l->mark(), section + ".launcher.mpirun",
                        "no executable \"" + mpirun + "\" on PATH (Open MPI's mpirun: scripts/install-deps)");

@@ -422,16 +422,7 @@ std::string write_message_figure(const std::string& message, const FigureOptions
 std::string run_gnuplot(const std::string& script, const std::string& work_dir, const std::string& gnuplot) {
   /* Look the program up first: writing into the pipe of a shell that found nothing would raise
    * SIGPIPE. */
-  bool found = false;
-  if (gnuplot.find('/') != std::string::npos) {
-    found = ::access(gnuplot.c_str(), X_OK) == 0;
-  } else if (const char* path = std::getenv("PATH")) {
-    std::stringstream dirs(path);
-    for (std::string d; !found && std::getline(dirs, d, ':');) {
-      found = ::access(((d.empty() ? std::string(".") : d) + "/" + gnuplot).c_str(), X_OK) == 0;
-    }
-  }
-  if (!found)
+  if (io::find_program(gnuplot).empty())
     throw InputError("gnuplot",
                      "cannot find the program \"" + gnuplot + "\" (install gnuplot-nox)");
   /* gnuplot's messages go to a hidden temp file in work_dir (never committed) instead of our stderr. */

@@ -15,14 +15,6 @@ namespace exo::study {
 
 namespace {
 
-metrics::Alignment parse_alignment(const Node& n) {
-  const std::string& s = n.as_string();
-  for (metrics::Alignment a : metrics::kAllAlignments) {
-    if (s == metrics::to_string(a)) return a;
-  }
-  n.fail("expected one of time, gait_cycle, dtw, got " + n.describe());
-}
-
 metrics::GrfNormalisation parse_grf(const Node& n) {
   const std::string& s = n.as_string();
   if (s == "standardised") return metrics::GrfNormalisation::kStandardised;
@@ -56,6 +48,14 @@ void write_named(io::H5Writer& w, const std::string& group, const std::vector<st
 }
 
 }  // namespace
+
+metrics::Alignment parse_alignment(const Node& n) {
+  const std::string& s = n.as_string();
+  for (metrics::Alignment a : metrics::kAllAlignments) {
+    if (s == metrics::to_string(a)) return a;
+  }
+  n.fail("expected one of time, gait_cycle, dtw, got " + n.describe());
+}
 
 const std::vector<std::string>& metrics_option_keys() {
   static const std::vector<std::string> keys = {"skip_initial", "window", "table_alignment", "grf_normalisation",

@@ -32,6 +32,9 @@ struct MetricsOptions {
   double dtw_band = metrics::DtwOptions{}.band_fraction;  ///< Sakoe–Chiba band fraction.
 };
 
+/// An alignment named in the config (time, gait_cycle, dtw); InputError at `n` otherwise.
+metrics::Alignment parse_alignment(const Node& n);
+
 /// The keys of MetricsOptions as written in pipeline.yaml.
 const std::vector<std::string>& metrics_option_keys();
 /// Reads the `metrics` section (unknown keys and values are an InputError naming the key).

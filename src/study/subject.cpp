@@ -44,12 +44,9 @@ std::string controller_initial_state(const Node& root) {
 control::Gh2010Variant controller_variant(const Node& root) {
   const Node* v = root.find_path("controller.variant");
   if (v == nullptr) return control::Gh2010Variant::kV12;
-  try {
-    return control::parse_gh2010_variant(v->as_string(), "controller.variant");
-  } catch (const InputError&) {
-    v->fail(std::string("unknown ControllerGH2010 variant ") + v->describe() + " (known: v12, v11, v9)");
-  }
-  return control::Gh2010Variant::kV12;  // not reached: fail throws
+  for (control::Gh2010Variant k : control::kAllGh2010Variants)
+    if (v->as_string() == control::to_string(k)) return k;
+  v->fail("unknown ControllerGH2010 variant " + v->describe() + " (known: " + control::gh2010_variant_names() + ")");
 }
 
 control::Gh2010Variant gains_variant(const std::string& option, const std::string& par_file) {

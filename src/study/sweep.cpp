@@ -19,6 +19,7 @@
 #include "io/hdf5.h"
 #include "io/json.h"
 #include "io/trajectory.h"
+#include "metrics/features.h"
 #include "rl/trainer.h"
 #include "study/comparison.h"
 #include "study/episodes.h"
@@ -97,24 +98,11 @@ double finite_weight(const Node& n) {
   return w;
 }
 
-/* mean and sample SD over finite values (SD NaN below two) */
-struct Stat {
-  double mean = NAN, sd = NAN;
-  int n = 0;
-};
+/* mean and sample SD over seeds (metrics::compute_stat); the SD of fewer than two seeds is unknown, not 0 */
+using Stat = metrics::Stat;
 Stat stat_of(const std::vector<double>& v) {
-  Stat s;
-  double sum = 0;
-  for (double x : v)
-    if (std::isfinite(x)) sum += x, ++s.n;
-  if (s.n == 0) return s;
-  s.mean = sum / s.n;
-  if (s.n > 1) {
-    double ss = 0;
-    for (double x : v)
-      if (std::isfinite(x)) ss += (x - s.mean) * (x - s.mean);
-    s.sd = std::sqrt(ss / (s.n - 1));
-  }
+  Stat s = metrics::compute_stat(v);
+  if (s.n < 2) s.sd = NAN;
   return s;
 }
 Node stat_node(const Stat& s) {
@@ -234,12 +222,7 @@ SweepOptions make_sweep_options(const Node& s) {
     o.validation_duration = v->get_double("duration", o.validation_duration);
     if (!(o.validation_duration >= 0)) v->at("duration").fail("expected a duration >= 0 (0: evaluation.duration)");
   }
-  if (const Node* a = s.find("alignment")) {
-    bool found = false;
-    for (metrics::Alignment al : metrics::kAllAlignments)
-      if (a->as_string() == metrics::to_string(al)) o.alignment = al, found = true;
-    if (!found) a->fail("expected one of time, gait_cycle, dtw, got " + a->describe());
-  }
+  if (const Node* a = s.find("alignment")) o.alignment = parse_alignment(*a);
   o.threads = static_cast<int>(s.get_int("threads", o.threads));
   if (o.threads < 0) s.at("threads").fail("expected threads >= 0 (0: this machine's threads / its ranks)");
   o.checkpoint_every = static_cast<int>(s.get_int("checkpoint_every", o.checkpoint_every));
@@ -292,17 +275,19 @@ Sweep::~Sweep() = default;
 
 std::uint64_t Sweep::validation_seed() const { return derive_seed(in_.seed, "validation"); }
 
-std::string Sweep::job_label(int job) const {
-  const std::size_t p = static_cast<std::size_t>(job) / options_.seeds.size();
-  const std::size_t s = static_cast<std::size_t>(job) % options_.seeds.size();
-  return options_.points[p].label + "_s" + std::to_string(options_.seeds[s]);
+const SweepPoint& Sweep::point_of(int job) const {
+  return options_.points[static_cast<std::size_t>(job) / options_.seeds.size()];
 }
+
+int Sweep::seed_of(int job) const { return options_.seeds[static_cast<std::size_t>(job) % options_.seeds.size()]; }
+
+std::string Sweep::job_label(int job) const { return point_of(job).label + "_s" + std::to_string(seed_of(job)); }
 
 std::string Sweep::job_dir(int job) const { return in_.dir + "/jobs/" + job_label(job); }
 
 std::string Sweep::job_key(int job) const {
-  const SweepPoint& p = options_.points[static_cast<std::size_t>(job) / options_.seeds.size()];
-  const int seed = options_.seeds[static_cast<std::size_t>(job) % options_.seeds.size()];
+  const SweepPoint& p = point_of(job);
+  const int seed = seed_of(job);
   return io::sha256_hex(key_base_ + "\njob " + job_label(job) + " " + io::to_json(weights_node(p.weights), -1) +
                         " seed " + std::to_string(seed));
 }
@@ -350,8 +335,8 @@ const Sweep::Loaded& Sweep::loaded() const {
 void Sweep::run_job(int job, const std::function<bool()>& stop) const {
   const auto t0 = std::chrono::steady_clock::now();
   const Loaded& l = loaded();
-  const SweepPoint& p = options_.points[static_cast<std::size_t>(job) / options_.seeds.size()];
-  const int seed = options_.seeds[static_cast<std::size_t>(job) % options_.seeds.size()];
+  const SweepPoint& p = point_of(job);
+  const int seed = seed_of(job);
   const std::string dir = job_dir(job), key = job_key(job), label = job_label(job);
   io::make_dirs(dir);
   io::remove_temp_files(dir);

@@ -111,6 +111,8 @@ class Sweep {
   std::uint64_t validation_seed() const;
 
  private:
+  const SweepPoint& point_of(int job) const;  // jobs run point-major: job = point × seeds + seed index
+  int seed_of(int job) const;
   std::string job_dir(int job) const;
   struct Loaded;
   const Loaded& loaded() const;
