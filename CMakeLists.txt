@@ -23,6 +23,10 @@ endif()
 # and exo-expert ran different copies of Eigen's GEMV and triangular solve and the same 20 s rollout differed by
 # 1e-9 rad. Without contraction every copy rounds as written (Eigen's explicit FMA intrinsics stay).
 add_compile_options(-ffp-contract=off)
+# Paths of the checkout and the build folder are written relative (in __FILE__ and assertion texts), so the same commit
+# built in any folder gives the same executables: the published report's freshness compares executable hashes
+# (exo-pipeline status, docs/paper-run.md).
+add_compile_options(-ffile-prefix-map=${CMAKE_SOURCE_DIR}/= -ffile-prefix-map=${CMAKE_BINARY_DIR}/=build/)
 
 # Sanitizer build (`make test-sanitize`, build folder build-sanitize/): AddressSanitizer + UndefinedBehaviorSanitizer
 # on all of our code, every UB report fatal. The third-party libraries (Simbody, Ceres, HDF5, OSMesa, yaml-cpp) are

@@ -164,7 +164,10 @@ training:
     total_steps: 30000000
     normalize_observations: true
     policy: {actor_hidden: [512, 512], critic_hidden: [512, 512], activation: tanh, initial_std: 0.5}
-    ppo: {learning_rate: 0.0003, n_steps: 2048, n_epochs: 10, minibatch_size: 512, gamma: 0.99, gae_lambda: 0.95,
+    # The paper gives the networks, the learning rate and the minibatch; rollout length and epochs are ours: 1024 steps ×
+    # 8 envs, 5 epochs, the settings of every medium-budget result (docs/training.md), at half the update cost of SB3's
+    # 2048 × 10 (docs/paper-run.md).
+    ppo: {learning_rate: 0.0003, n_steps: 1024, n_epochs: 5, minibatch_size: 512, gamma: 0.99, gae_lambda: 0.95,
           clip_range: 0.2, ent_coef: 0, vf_coef: 0.5, max_grad_norm: 0.5}
     gail:
       enabled: true
@@ -217,7 +220,12 @@ report:
   title: "exorehab: Active Gait Rehabilitation using Inverse Reinforcement Learning, reproduced"
 
 profiles:
-  paper: {}
+  # The published reproduction (reports/paper/, README "Results"; docs/paper-run.md): `make pipeline`. The reflex gains
+  # start from the committed tuned ones and are published unchanged when they walk (the `retune` profile remakes them).
+  paper:
+    tuning:
+      healthy: {start: data/params/healthy_tuned.par, reuse: true}
+      patient: {start: data/params/patient_tuned.par, reuse: true}
   # How data/params/{healthy,patient}_tuned.par were made: both subjects retuned under the default scheme
   # from the previous committed gains with the robust objective above (`exo-pipeline run --profile retune --until
   # tune_patient`, then copy data/runs/retune/tune_*/gains.par).

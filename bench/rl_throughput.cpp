@@ -1,6 +1,8 @@
 // Throughput of the learning machinery at the paper's sizes: PPO update samples/s (actor 18→512→512→4, critic
 // 18→512→512→1), discriminator (2×64, WGAN-GP) updates, per-step policy inference, on 1 and 2 threads, and the
-// projected update time of a 3e7-step run. Prints figures; not a test.
+// projected update time of a 3e7-step run. The floor: this CPU's measured GEMM peak (Eigen float, 1024³, one GEMM
+// per thread) against the update's FLOPs per sample (forward, weight and input gradients of every layer), and the
+// ratio floor / measured time. Prints figures; not a test.
 #include <time.h>
 
 #include <algorithm>
@@ -118,6 +120,51 @@ double inference_us(const ActorCritic<float>& ac, const Eigen::VectorXf& p, int 
   return seconds_since(t0) / (static_cast<double>(steps) * threads * batch) * 1e6;
 }
 
+/* GFLOP/s of Eigen's float GEMM C = A·B (m×k by k×n), best of `reps`; `threads` threads run their own GEMM at
+   once and the figure is their sum (what the worker pool's chunks can reach together) */
+double gemm_gflops(int m, int k, int n, int threads, int reps) {
+  auto one = [&](int seed) {
+    Eigen::MatrixXf a = Eigen::MatrixXf::Random(m, k), b = Eigen::MatrixXf::Random(k, n), c(m, n);
+    double best = 1e30;
+    for (int r = 0; r < reps + 1; ++r) {
+      const auto t0 = Clock::now();
+      c.noalias() = a * b;
+      const double dt = seconds_since(t0);
+      if (r > 0) best = std::min(best, dt);  // the first is the warm-up
+      a(0, 0) += 1e-3f * c(seed % m, 0);
+    }
+    return 2.0 * m * k * n / best * 1e-9;
+  };
+  std::vector<double> g(threads);
+  std::vector<std::thread> pool;
+  for (int t = 1; t < threads; ++t) pool.emplace_back([&, t] { g[t] = one(t); });
+  g[0] = one(0);
+  for (auto& t : pool) t.join();
+  double sum = 0;
+  for (double x : g) sum += x;
+  return sum;
+}
+
+/* FLOPs of one sample through one PPO epoch: actor and critic, forward (2·in·out per layer), the weight gradient
+   (2·in·out) and the input gradient (2·in·out, every layer but the first); activations, losses and Adam are left
+   out (they are not GEMM work) */
+double ppo_flops_per_sample(const PolicyOptions& po) {
+  auto net = [](std::vector<int> sizes) {
+    double f = 0;
+    for (std::size_t l = 0; l + 1 < sizes.size(); ++l) {
+      const double mac = static_cast<double>(sizes[l]) * sizes[l + 1];
+      f += 2 * mac + 2 * mac + (l > 0 ? 2 * mac : 0);
+    }
+    return f;
+  };
+  std::vector<int> actor{po.observation_size}, critic{po.observation_size};
+  for (int h : po.actor_hidden) actor.push_back(h);
+  for (int h : po.critic_hidden) critic.push_back(h);
+  actor.push_back(po.action_size);
+  critic.push_back(1);
+  return net(actor) + net(critic);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -141,26 +188,40 @@ int main(int argc, char** argv) {
               ac.num_params(), EIGEN_WORLD_VERSION, EIGEN_MAJOR_VERSION, EIGEN_MINOR_VERSION);
   std::printf("hardware threads: %u\n", std::thread::hardware_concurrency());
   constexpr double kRunSteps = 3e7;
-  constexpr int kEpochs = 10;  // PPO n_epochs default
-  constexpr int kRollout = 2048;
+  constexpr int kEpochs = 5;      // pipeline.yaml training.trainer.ppo.n_epochs
+  constexpr int kRollout = 1024;  // n_steps (per env; 8 envs: one discriminator fit per 8192 samples)
+  const double flops = ppo_flops_per_sample(po);
+  double peak[3] = {0, 0, 0};
+  std::printf("\nGEMM peak (Eigen float, C = A·B, best of 5; 2 threads: one GEMM each, summed):\n");
+  for (int th : {1, 2}) {
+    peak[th] = gemm_gflops(1024, 1024, 1024, th, 5);
+    std::printf("  1024^3, %d thread%s: %.1f GFLOP/s\n", th, th > 1 ? "s" : "", peak[th]);
+  }
+  for (int th : {1, 2}) {
+    std::printf("  the update's shape 512x512 by a 128-sample chunk, %d thread%s: %.1f GFLOP/s\n", th, th > 1 ? "s" : "",
+                gemm_gflops(512, 512, 128, th, 50));
+  }
+  std::printf("PPO update FLOPs per sample per epoch (fwd + weight grad + input grad, actor + critic): %.3f MFLOP\n",
+              flops * 1e-6);
   const int disc_updates = DiscriminatorOptions{}.updates_per_iteration;
   const double t_disc = disc_update_seconds(DiscriminatorOptions{}.batch_size, 200);
   std::printf("discriminator 18-64-64-1, WGAN-GP, batch 128+128: %.3f ms/update (%.0f samples/s)\n", t_disc * 1e3,
               256 / t_disc);
-  const double disc_run_s = kRunSteps / kRollout * disc_updates * t_disc;
+  const double disc_run_s = kRunSteps / (8.0 * kRollout) * disc_updates * t_disc;
   std::printf("\nPPO update (fwd+bwd actor+critic + Adam), samples/s per epoch pass:\n");
-  std::printf("%10s %8s %16s %22s %16s\n", "minibatch", "threads", "samples/s wall", "3e7-step run [h] wall",
-              "1-thr CPU-time");
+  std::printf("%10s %8s %16s %22s %18s %16s\n", "minibatch", "threads", "samples/s wall", "3e7-step run [h] wall",
+              "floor/measured", "1-thr CPU-time");
   for (int mb : {64, 256, 512}) {
     for (int th : {1, 2}) {
       const Rate rate = ppo_rate(ac, mb, th, n, 5);
       const double hours = (kRunSteps * kEpochs / rate.wall + disc_run_s) / 3600.0;
-      std::printf("%10d %8d %16.0f %22.2f", mb, th, rate.wall, hours);
+      std::printf("%10d %8d %16.0f %22.2f  floor ratio %.2f", mb, th, rate.wall, hours, rate.wall * flops / (peak[th] * 1e9));
       if (th == 1) std::printf(" %10.0f (%.2f h)", rate.cpu, (kRunSteps * kEpochs / rate.cpu + disc_run_s) / 3600.0);
       std::printf("%s\n", hours <= 2.5 ? "" : "  [wall > 2.5 h budget]");
     }
   }
-  std::printf("(projection: 3e7 steps x %d epochs / rate + %d D updates per %d-step iteration = %.2f h of D)\n",
+  std::printf("(projection: 3e7 steps x %d epochs / rate + %d D updates per %d-step iteration of 8 envs = %.2f h of D;\n"
+              " floor ratio = (FLOPs per sample / GEMM peak on as many threads) / measured seconds per sample)\n",
               kEpochs, disc_updates, kRollout, disc_run_s / 3600.0);
   exo::Rng rng(3);
   Eigen::VectorXf p(ac.num_params());

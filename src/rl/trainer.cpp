@@ -298,7 +298,8 @@ Trainer::Trainer(const TrainerOptions& options, VecEnv& env, const ExpertData* e
   buf_.resize(options.ppo.n_steps, env.size(), env.observation_size(), env.action_size());
   /* fixed log columns */
   auto& c = row_.names;
-  c = {"time/iterations", "time/total_timesteps", "time/fps", "time/elapsed_s", "rollout/ep_rew_mean",
+  c = {"time/iterations", "time/total_timesteps", "time/fps", "time/elapsed_s", "time/sim_s", "time/inference_s",
+       "time/disc_s", "time/ppo_s", "rollout/ep_rew_mean",
        "rollout/ep_env_rew_mean", "rollout/ep_len_mean", "rollout/episodes", "rollout/reward_mean"};
   if (options.normalize_rewards) c.push_back("rollout/reward_scale");
   for (const auto& n : names) c.push_back("rollout/r_" + n);
@@ -385,7 +386,9 @@ void Trainer::collect_rollout() {
       for (int j = 0; j < a; ++j) act(j, e) = mean(j, e) + sigma[j] * static_cast<float>(action_rng_.normal());
     const Eigen::Matrix<float, 1, Eigen::Dynamic> logp = gaussian_log_prob<float>(act, mean, log_std);
     actions = act.cast<double>();
+    const auto sim_t0 = std::chrono::steady_clock::now();
     const VecStep& s = env_.step(actions);
+    phase_s_.sim += std::chrono::duration<double>(std::chrono::steady_clock::now() - sim_t0).count();
     const int base = t * N;
     buf_.obs.middleCols(base, N) = x;
     buf_.actions.middleCols(base, N) = act;
@@ -475,19 +478,33 @@ void Trainer::relabel_rewards() {
     scale_rewards(options_.ppo.gamma, options_.reward_clip, buf_, running_returns_, return_norm_);
 }
 
+bool is_timing_column(const std::string& name) {
+  return name.rfind("time/", 0) == 0 && name != "time/iterations" && name != "time/total_timesteps";
+}
+
 const LogRow& Trainer::iterate() {
-  const auto t0 = std::chrono::steady_clock::now();
+  using Clock = std::chrono::steady_clock;
+  auto seconds_since = [](Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); };
+  const auto t0 = Clock::now();
+  phase_s_ = {};
   collect_rollout();
+  phase_s_.inference = seconds_since(t0) - phase_s_.sim;  // the rest of the rollout: normaliser, actor, critic
   DiscriminatorStats ds;
   const bool gail = disc_.has_value();
+  auto t = Clock::now();
   if (gail && options_.gail.loop_order == LoopOrder::kDiscriminatorFirst) ds = fit_discriminator();
-  relabel_rewards();
+  relabel_rewards();  // the discriminator's reward for every sample, and the mixing of the terms
+  phase_s_.disc = seconds_since(t);
+  t = Clock::now();
   compute_gae(options_.ppo.gamma, options_.ppo.gae_lambda, buf_);
   double lr = options_.ppo.learning_rate;
   if (options_.ppo.anneal_lr)
     lr *= std::max(0.0, 1.0 - static_cast<double>(steps_) / static_cast<double>(options_.total_steps));
   const PpoStats ps = update_ppo(policy_, params_, adam_, buf_, options_.ppo, lr, shuffle_rng_, pool_, ppo_ws_);
+  phase_s_.ppo = seconds_since(t);
+  t = Clock::now();
   if (gail && options_.gail.loop_order == LoopOrder::kPolicyFirst) ds = fit_discriminator();
+  phase_s_.disc += seconds_since(t);
   ++iteration_;
   steps_ += buf_.size();
   gradient_steps_ += ps.gradient_steps;
@@ -508,7 +525,7 @@ void Trainer::fill_row(const PpoStats& ps, const DiscriminatorStats* ds, double)
   std::vector<double>& v = row_.values;
   v.clear();
   v.insert(v.end(), {static_cast<double>(iteration_), static_cast<double>(steps_), last_steps_per_s_, elapsed_s_,
-                     mean(window_opt_returns_), mean(window_returns_), mean(window_lengths_),
+                     phase_s_.sim, phase_s_.inference, phase_s_.disc, phase_s_.ppo, mean(window_opt_returns_), mean(window_returns_), mean(window_lengths_),
                      static_cast<double>(episodes_done_),
                      mixed_reward_mean_});
   if (options_.normalize_rewards) v.push_back(1.0 / std::sqrt(return_norm_.var[0] + 1e-8));

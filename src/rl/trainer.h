@@ -85,6 +85,11 @@ struct Progress {
   double eta_s = 0;         ///< remaining steps / steps_per_s [s].
 };
 
+/// True for the log's wall-clock columns (time/fps, time/elapsed_s and the phase seconds time/sim_s,
+/// time/inference_s, time/disc_s, time/ppo_s), which differ between runs of one seed; every other column of
+/// log.csv is reproducible.
+bool is_timing_column(const std::string& name);
+
 /// "it 12 | 24576/1000000 steps (2.5 %) | 3120 steps/s | elapsed 0:00:08 | ETA 0:05:13 | ep_rew_mean -12.3"
 std::string format_progress(const Progress& progress, const LogRow& row);
 
@@ -193,6 +198,12 @@ class Trainer {
 
   std::int64_t iteration_ = 0, steps_ = 0, gradient_steps_ = 0, episodes_done_ = 0;
   double elapsed_s_ = 0, last_steps_per_s_ = 0, mixed_reward_mean_ = 0;
+  /* wall time of the last iteration's phases (log.csv time/sim_s ... time/ppo_s): VecEnv::step; the rest of the
+     rollout (observation normaliser, actor and critic inference, sampling); the discriminator's fit and rewards;
+     GAE and the PPO update */
+  struct PhaseSeconds {
+    double sim = 0, inference = 0, disc = 0, ppo = 0;
+  } phase_s_;
   std::vector<double> ep_return_;      // the environment's own reward, per env (rollout/ep_env_rew_mean)
   std::vector<double> ep_opt_return_;  // the reward optimised (the mixed, unnormalised r), per env
   std::vector<std::int64_t> ep_length_;

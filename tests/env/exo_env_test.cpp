@@ -395,7 +395,7 @@ std::vector<std::unique_ptr<rl::Env>> exo_envs(int n, const ExoEnvOptions& o) {
 std::vector<double> without_time(const rl::LogRow& r) {
   std::vector<double> v;
   for (std::size_t i = 0; i < r.names.size(); ++i)
-    if (r.names[i].rfind("time/fps", 0) != 0 && r.names[i] != "time/elapsed_s") v.push_back(r.values[i]);
+    if (!rl::is_timing_column(r.names[i])) v.push_back(r.values[i]);
   return v;
 }
 

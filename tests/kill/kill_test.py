@@ -22,7 +22,7 @@ SKIP_ATTRS = {"stage", "config_hash", "input_hashes", "seed", "git_revision", "p
               "gains_file"}     # the absolute path of the .par a stage read (the run folders differ)
 # timing: sweep.json's wall-clock section; key: a sweep job's key, which hashes its input files (provenance included)
 SKIP_JSON = {"provenance", "wall_s", "elapsed_s", "finished", "timing", "key"}
-TIMING_CSV = {"time/fps", "time/elapsed_s"}
+TIMING_CSV = {"time/fps", "time/elapsed_s", "time/sim_s", "time/inference_s", "time/disc_s", "time/ppo_s"}  # rl::is_timing_column
 
 
 def parse_args():

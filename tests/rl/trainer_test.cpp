@@ -195,7 +195,7 @@ TrainerOptions resume_options(LoopOrder order) {
 std::vector<double> without_time(const LogRow& r) {
   std::vector<double> v;
   for (size_t i = 0; i < r.names.size(); ++i)
-    if (r.names[i].rfind("time/fps", 0) != 0 && r.names[i] != "time/elapsed_s") v.push_back(r.values[i]);
+    if (!rl::is_timing_column(r.names[i])) v.push_back(r.values[i]);
   return v;
 }
 

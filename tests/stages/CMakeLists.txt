@@ -1,6 +1,6 @@
 # The stage executables end to end through the real runner (label `stage`).
 if(TARGET exo-train AND TARGET exo-evaluate AND TARGET exo-pipeline)
-  exo_add_test(stages/train_evaluate LIBS exo_io LABELS stage TIMEOUT 600)
+  exo_add_test(stages/train_evaluate LIBS exo_io exo_rl LABELS stage TIMEOUT 600)
   add_dependencies(test_stages_train_evaluate exo-train exo-evaluate exo-pipeline exo-tune exo-expert)
 endif()
 if(TARGET exo-tune AND TARGET exo-expert AND TARGET exo-pipeline)

@@ -15,6 +15,7 @@
 #include "io/checkpoint.h"
 #include "io/hdf5.h"
 #include "io/trajectory.h"
+#include "rl/trainer.h"
 #include "testing/run_command.h"
 #include "testing/scratch_dir.h"
 
@@ -57,12 +58,18 @@ TEST(TrainStage, ResumesAfterAnInterruptionAndEvaluates) {
   const io::CheckpointData ref_policy = io::load_checkpoint(train_dir + "/policy.ckpt");
   fs::remove_all(train_dir);
 
-  /* the log's rows apart from the wall-clock columns fps and elapsed */
-  auto strip_time = [](const std::string& row) {
+  /* the log's rows apart from the wall-clock columns (fps, elapsed, the phase seconds) */
+  auto cells = [](const std::string& row) {
     std::stringstream ss(row);
     std::vector<std::string> c;
     for (std::string x; std::getline(ss, x, ',');) c.push_back(x);
-    c[2] = c[3] = "";
+    return c;
+  };
+  const std::vector<std::string> header = cells(ref_log[0]);
+  auto strip_time = [&](const std::string& row) {
+    std::vector<std::string> c = cells(row);
+    for (std::size_t k = 0; k < c.size() && k < header.size(); ++k)
+      if (rl::is_timing_column(header[k])) c[k] = "";
     std::string out;
     for (const auto& x : c) out += x + ",";
     return out;
