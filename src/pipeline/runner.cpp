@@ -20,6 +20,7 @@
 #include "io/provenance.h"
 #include "io/yaml.h"
 #include "pipeline/folder_lock.h"
+#include "pipeline/published.h"
 #include "pipeline/stage.h"
 #include "pipeline/state.h"
 
@@ -185,55 +186,18 @@ std::string read_summary_line(const std::string& dir) {
   }
 }
 
-/* Marks published reports whose stage is no longer up to date: reports/<profile>/STALE.txt lists the reasons, and
-   every published .html output gets a visible banner at its marker (the same text as report::kStaleMarker). */
-constexpr const char* kStaleMarker = "<!--exo:stale-->";
-constexpr const char* kStaleEnd = "<!--/exo:stale-->";
-
+/* Marks published reports whose stage is no longer up to date in the run folder: reports/<profile>/STALE.txt lists
+   the reasons, and every published page gets a visible banner at its marker */
 void mark_stale_reports(const PipelineConfig& cfg, const LockFile& lock, const std::string& bin) {
   std::vector<std::string> reasons;
-  std::vector<std::string> html;
   for (const StageSpec& s : cfg.stages) {
-    std::vector<std::string> published;
-    for (const std::string& out : s.outputs) {
-      const std::string p = (fs::path(cfg.reports_dir) / out).string();
-      if (io::file_exists(p)) published.push_back(p);
-    }
-    if (published.empty()) continue;
+    bool published = false;
+    for (const std::string& out : s.outputs) published = published || io::file_exists((fs::path(cfg.reports_dir) / out).string());
+    if (!published) continue;
     const Freshness f = check_stage(cfg, s, lock, bin, {});
-    if (f.up_to_date) continue;
-    reasons.push_back(s.name + ": " + f.reason);
-    for (const std::string& p : published) {
-      if (p.size() > 5 && p.substr(p.size() - 5) == ".html") html.push_back(p);
-    }
+    if (!f.up_to_date) reasons.push_back(s.name + ": " + f.reason);
   }
-  const std::string stale_txt = (fs::path(cfg.reports_dir) / "STALE.txt").string();
-  if (reasons.empty()) {
-    std::error_code ec;
-    fs::remove(stale_txt, ec);
-    return;
-  }
-  std::string text = "This report is older than its inputs (" + io::utc_now_iso8601() + "):\n";
-  std::string banner = "<div class=\"stale\" id=\"stale\" style=\"background:#fdd;border:2px solid #c00;"
-                       "padding:1em;font-weight:bold\">STALE: this report is older than its inputs.<ul>";
-  for (const std::string& r : reasons) {
-    text += "  " + r + "\n";
-    std::string esc;
-    for (char c : r) esc += c == '<' ? std::string("&lt;") : c == '&' ? std::string("&amp;") : std::string(1, c);
-    banner += "<li>" + esc + "</li>";
-  }
-  banner += "</ul>Run <code>make pipeline</code> to bring it up to date.</div>";
-  io::write_file_atomic(stale_txt, text);
-  for (const std::string& p : html) {
-    std::string page = io::read_file(p);
-    const std::size_t at = page.find(kStaleMarker);
-    if (at == std::string::npos) continue;
-    const std::size_t from = at + std::strlen(kStaleMarker);
-    const std::size_t end = page.find(kStaleEnd, from);
-    const std::size_t to = end == std::string::npos ? from : end + std::strlen(kStaleEnd);
-    page.replace(from, to - from, banner + kStaleEnd);
-    io::write_file_atomic(p, page);
-  }
+  mark_reports(cfg, reasons, published_pages(cfg));
 }
 
 }  // namespace
@@ -257,6 +221,18 @@ int print_status(const PipelineConfig& cfg, const RunOptions& o) {
     std::fprintf(o.out, "  %-4s %-16s %s\n", verb, s.name.c_str(), reason.c_str());
   }
   std::fprintf(o.out, "%zu of %zu stages would run\n", pending.size(), cfg.stages.size());
+  const PublishedCheck pub = check_published(cfg, bin);
+  if (pub.present) {
+    const std::string where = fs::path(cfg.reports_dir).lexically_relative(cfg.base_dir).string();
+    if (pub.stale.empty()) {
+      std::fprintf(o.out, "published report %s: current (%s matches this checkout's config, inputs and executables)\n",
+                   where.c_str(), kPublishedLockFile);
+    } else {
+      std::fprintf(o.out, "published report %s: STALE (marked in its pages and STALE.txt)\n", where.c_str());
+      for (const std::string& r : pub.stale) std::fprintf(o.out, "  %s\n", r.c_str());
+    }
+    mark_reports(cfg, pub.stale, published_pages(cfg));
+  }
   return kExitOk;
 }
 
@@ -363,6 +339,8 @@ int run_pipeline(const PipelineConfig& cfg, const RunOptions& o) {
     std::fprintf(o.out, "%s: done in %.1f s%s%s\n", tag.c_str(), wall, line.empty() ? "" : " | ", line.c_str());
   }
   mark_stale_reports(cfg, lock, bin);
+  if (failures == 0 && publish_lock(cfg, lock, bin))
+    std::fprintf(o.out, "published: %s records every stage of the report\n", published_lock_path(cfg).c_str());
   std::fprintf(o.out, "ran %d stage%s, %d up to date", ran, ran == 1 ? "" : "s", skipped);
   if (failures) std::fprintf(o.out, ", %d failed", failures);
   std::fprintf(o.out, "\n");

@@ -11,6 +11,7 @@
 
 #include "io/atomic_file.h"
 #include "io/hdf5.h"
+#include "io/json.h"
 #include "io/trajectory.h"
 #include "io/yaml.h"
 #include "metrics/synthetic_walker.h"
@@ -187,6 +188,74 @@ TEST_F(ReportStage, ReportIsMarkedStaleWhenItsInputsChange) {
   ASSERT_EQ(run().exit_code, 0);
   EXPECT_EQ(io::read_file(dir_.file("reports/paper/index.html")).find("STALE"), std::string::npos);
   EXPECT_FALSE(io::file_exists(dir_.file("reports/paper/STALE.txt")));
+}
+
+/* A published report (reports/<profile>/published.lock beside it) is checked by `exo-pipeline status` without the
+   run folder, as in a fresh clone: a config change, a changed committed input and another executable mark it STALE
+   in its page, its Markdown and STALE.txt, naming the stage and the reason; undoing the change clears the mark. */
+TEST_F(ReportStage, PublishedReportIsMarkedStaleWhenConfigInputsOrCodeChange) {
+  auto r = run();
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const std::string lock = dir_.file("reports/paper/published.lock");
+  ASSERT_TRUE(io::file_exists(lock)) << r.output;
+  std::filesystem::remove_all(dir_.path() / "data/runs");  // a fresh clone has the reports, not the run folder
+  const std::string page = dir_.file("reports/paper/index.html"), md = dir_.file("reports/paper/report.md");
+  const std::string clean_page = io::read_file(page), clean_md = io::read_file(md);
+  auto status = [&] {
+    return exo::testing::run_command("cd " + dir_.path().string() + " && " + exo::testing::bin("exo-pipeline") +
+                                     " status --config pipeline.yaml");
+  };
+  auto expect_current = [&](const char* what) {
+    const auto s = status();
+    EXPECT_EQ(s.exit_code, 0) << s.output;
+    EXPECT_NE(s.output.find("published report reports/paper: current"), std::string::npos) << what << s.output;
+    EXPECT_EQ(io::read_file(page), clean_page) << what;
+    EXPECT_EQ(io::read_file(md), clean_md) << what;
+    EXPECT_FALSE(io::file_exists(dir_.file("reports/paper/STALE.txt"))) << what;
+  };
+  auto expect_stale = [&](const std::string& reason) {
+    const auto s = status();
+    EXPECT_EQ(s.exit_code, 0) << s.output;
+    EXPECT_NE(s.output.find("published report reports/paper: STALE"), std::string::npos) << s.output;
+    EXPECT_NE(s.output.find(reason), std::string::npos) << s.output;
+    const std::string html = io::read_file(page);
+    EXPECT_NE(html.find("STALE: this report is older than its inputs"), std::string::npos) << reason;
+    EXPECT_NE(html.find(reason), std::string::npos) << reason;
+    EXPECT_NE(io::read_file(md).find("> **STALE**"), std::string::npos) << reason;
+    EXPECT_NE(io::read_file(dir_.file("reports/paper/STALE.txt")).find(reason), std::string::npos) << reason;
+  };
+  expect_current("as published");
+
+  const std::string yaml = io::read_file(dir_.file("pipeline.yaml"));
+  std::string changed = yaml;
+  changed.replace(changed.find("frames: 4"), 9, "frames: 5");
+  std::ofstream(dir_.file("pipeline.yaml")) << changed;
+  expect_stale("render: config render.frames changed");
+  /* the report reads the render stage's figures: it is stale after it */
+  EXPECT_NE(io::read_file(page).find("report: after render"), std::string::npos);
+  std::ofstream(dir_.file("pipeline.yaml")) << yaml;
+  expect_current("config restored");
+
+  const std::string rollouts = io::read_file(dir_.file("rollouts.h5"));
+  write_rollouts(dir_.file("rollouts.h5"), 0.5);
+  expect_stale("metrics: input rollouts.h5 changed");
+  std::ofstream(dir_.file("rollouts.h5"), std::ios::binary) << rollouts;
+  expect_current("input restored");
+
+  /* an executable other than the one recorded: the record says another build made the report */
+  const std::string record = io::read_file(lock);
+  const Node rec = io::load_json_file(lock);
+  const std::string exe = rec.find_path("stages.metrics.exe")->as_string();
+  std::string other = record;
+  other.replace(other.find(exe), exe.size(), std::string(exe.size(), '0'));
+  std::ofstream(lock) << other;
+  expect_stale("metrics: executable exo-metrics changed");
+  std::ofstream(lock) << record;
+  expect_current("record restored");
+
+  /* a published data file that is not the recorded output */
+  std::ofstream(dir_.file("reports/paper/metrics.json"), std::ios::app) << " ";
+  expect_stale("report: published metrics.json is not the recorded output");
 }
 
 TEST_F(ReportStage, FallsAreCountedAndAHealthyFallIsReportedLoudly) {
