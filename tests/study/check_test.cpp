@@ -59,6 +59,18 @@ int line_of(const std::string& text, const std::string& needle) {
              : 1 + static_cast<int>(std::count(text.begin(), text.begin() + at, '\n'));
 }
 
+/* `text` with the paper profile's tuning overrides (the committed gains, reused) taken out, so that the top-level
+   tuning and controller sections are what the default profile runs with */
+std::string without_paper_tuning(std::string text) {
+  const std::string from =
+      "  paper:\n    tuning:\n      healthy: {start: data/params/healthy_tuned.par, reuse: true}\n"
+      "      patient: {start: data/params/patient_tuned.par, reuse: true}\n";
+  const std::size_t at = text.find(from);
+  EXPECT_NE(at, std::string::npos) << "the paper profile's tuning overrides";
+  if (at != std::string::npos) text.replace(at, from.size(), "  paper: {}\n");
+  return text;
+}
+
 /* Loads `text` as pipeline.yaml (beside a link to the project's data/) with the study's checks; the
    InputError's message, or "valid". */
 std::string validate(const exo::testing::ScratchDir& dir, const std::string& text,
@@ -202,13 +214,13 @@ std::vector<Case> cases() {
        "stages\\.render\\.config\\[1\\]: missing config section \"render\""},
       {"no_expert_section", without_block("expert:", "# GAIL"), "", "expert.healthy]",
        "stages\\.expert\\.config\\[3\\]: missing config section \"expert\\.healthy\""},
-      {"no_tuning_section", without_block("tuning:", "# Recorded"), "", "tuning.healthy]",
+      {"no_tuning_section", without_paper_tuning(without_block("tuning:", "# Recorded")), "", "tuning.healthy]",
        "stages\\.tune_healthy\\.config\\[3\\]: missing config section \"tuning\\.healthy\""},
       {"no_subjects_section", without_block("subjects:", "# The reflex"), "",
        "subject: healthy\n    duration",
        "tuning\\.healthy\\.subject: no subject \"healthy\" in the subjects section \\(defined: "
        "none\\)"},
-      {"no_controller_section", without_block("controller:", "# Reflex-gain"), "", "",
+      {"no_controller_section", without_paper_tuning(without_block("controller:", "# Reflex-gain")), "", "",
        "tuning\\.healthy: no start gains"},
       {"no_rollouts_input", replaced("inputs: [evaluate/rollouts.h5]", "inputs: [train/log.csv]"),
        "", "inputs: [train/log.csv]",
