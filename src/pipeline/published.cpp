@@ -18,26 +18,6 @@ namespace {
 
 constexpr const char* kStaleEnd = "<!--/exo:stale-->";
 
-bool ends_with(const std::string& s, const char* suffix) {
-  const std::size_t n = std::strlen(suffix);
-  return s.size() >= n && s.compare(s.size() - n, n, suffix) == 0;
-}
-
-/* the reports-folder copies of a stage's outputs */
-std::vector<std::string> published_outputs(const PipelineConfig& cfg, const StageSpec& s) {
-  std::vector<std::string> out;
-  for (const std::string& o : s.outputs) {
-    if (io::file_exists((fs::path(cfg.reports_dir) / o).string())) out.push_back(o);
-  }
-  return out;
-}
-
-std::string escape_html(const std::string& r) {
-  std::string esc;
-  for (char c : r) esc += c == '<' ? std::string("&lt;") : c == '&' ? std::string("&amp;") : std::string(1, c);
-  return esc;
-}
-
 /* replaces the marked region of `page` (after `marker`, up to and including kStaleEnd if present) by `text` */
 std::string replace_marked(const std::string& page, std::size_t marker_end, const std::string& text) {
   const std::size_t end = page.find(kStaleEnd, marker_end);
@@ -49,6 +29,14 @@ std::string replace_marked(const std::string& page, std::size_t marker_end, cons
 
 }  // namespace
 
+std::vector<std::string> published_outputs(const PipelineConfig& config, const StageSpec& stage) {
+  std::vector<std::string> out;
+  for (const std::string& o : stage.outputs) {
+    if (io::file_exists((fs::path(config.reports_dir) / o).string())) out.push_back(o);
+  }
+  return out;
+}
+
 std::string published_lock_path(const PipelineConfig& config) {
   return (fs::path(config.reports_dir) / kPublishedLockFile).string();
 }
@@ -57,7 +45,7 @@ std::vector<std::string> published_pages(const PipelineConfig& config) {
   std::vector<std::string> pages;
   for (const StageSpec& s : config.stages) {
     for (const std::string& o : published_outputs(config, s)) {
-      if (ends_with(o, ".html") || ends_with(o, ".md")) pages.push_back((fs::path(config.reports_dir) / o).string());
+      if (o.ends_with(".html") || o.ends_with(".md")) pages.push_back((fs::path(config.reports_dir) / o).string());
     }
   }
   return pages;
@@ -98,17 +86,16 @@ PublishedCheck check_published(const PipelineConfig& config, const std::string& 
       continue;
     }
     const StageState& old = it->second;
-    /* the definition, the config values and the executable, through the runner's own comparison: its first reason
-       in that order; what it says about inputs is left to the loop below, which needs no run folder */
+    /* the definition and the config values through the runner's own comparison (its first reason, in that order);
+       the executable compared here, so that a record whose state hash still matches is not taken on trust; what
+       check_stage says about inputs is left to the loop below, which needs no run folder */
     const Freshness f = check_stage(config, s, record, bin_dir, {});
-    const std::string& reason = f.reason;
-    if (reason.rfind("stage definition", 0) == 0 || reason.rfind("config ", 0) == 0 ||
-        reason.rfind("executable ", 0) == 0) {
-      fail(reason);
+    if (f.reason.rfind("stage definition", 0) == 0 || f.reason.rfind("config ", 0) == 0) {
+      fail(f.reason);
       continue;
     }
     const StageState& now = f.current;
-    if (old.exe_hash != now.exe_hash) {  // also when the record's state hash happens to match (a hand-edited record)
+    if (old.exe_hash != now.exe_hash) {
       fail("executable " + s.cmd + " changed");
       continue;
     }
@@ -131,7 +118,7 @@ PublishedCheck check_published(const PipelineConfig& config, const std::string& 
     }
     if (why.empty()) {
       for (const std::string& o : published_outputs(config, s)) {
-        if (ends_with(o, ".html") || ends_with(o, ".md")) continue;  // the pages carry the stale mark
+        if (o.ends_with(".html") || o.ends_with(".md")) continue;  // the pages carry the stale mark
         if (owner.at(o) != s.name) continue;                        // a later stage publishes a file of this name
         const auto oh = old.output_hashes.find(o);
         if (oh == old.output_hashes.end() || oh->second != io::sha256_file((fs::path(config.reports_dir) / o).string()))
@@ -160,8 +147,8 @@ void mark_reports(const PipelineConfig& config, const std::vector<std::string>& 
              "padding:1em;font-weight:bold\">STALE: this report is older than its inputs.<ul>";
     note = "\n> **STALE**: this report is older than its inputs:\n";
     for (const std::string& r : reasons) {
-      banner += "<li>" + escape_html(r) + "</li>";
-      note += "> - " + r + "\n";
+      banner += "<li>" + report::html_escape(r) + "</li>";
+      note += "> - " + report::markdown_escape(r) + "\n";
     }
     banner += "</ul>Run <code>make pipeline</code> to bring it up to date.</div>";
     note += "\n";
@@ -171,7 +158,7 @@ void mark_reports(const PipelineConfig& config, const std::vector<std::string>& 
     const std::string page = io::read_file(p);
     std::string out;
     const std::size_t at = page.find(marker);
-    if (ends_with(p, ".html")) {
+    if (p.ends_with(".html")) {
       if (at == std::string::npos) continue;
       out = replace_marked(page, at + marker.size(), banner);
     } else if (at != std::string::npos) {

@@ -42,7 +42,10 @@ PublishedCheck check_published(const PipelineConfig& config, const std::string& 
 void mark_reports(const PipelineConfig& config, const std::vector<std::string>& reasons,
                   const std::vector<std::string>& pages);
 
-/// The .html outputs of the graph's stages that are present in the reports folder.
+/// The outputs of `stage` that are present in the reports folder (their names as declared).
+std::vector<std::string> published_outputs(const PipelineConfig& config, const StageSpec& stage);
+
+/// The .html and .md outputs of the graph's stages that are present in the reports folder.
 std::vector<std::string> published_pages(const PipelineConfig& config);
 
 }  // namespace exo::pipeline

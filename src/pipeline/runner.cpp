@@ -191,9 +191,7 @@ std::string read_summary_line(const std::string& dir) {
 void mark_stale_reports(const PipelineConfig& cfg, const LockFile& lock, const std::string& bin) {
   std::vector<std::string> reasons;
   for (const StageSpec& s : cfg.stages) {
-    bool published = false;
-    for (const std::string& out : s.outputs) published = published || io::file_exists((fs::path(cfg.reports_dir) / out).string());
-    if (!published) continue;
+    if (published_outputs(cfg, s).empty()) continue;
     const Freshness f = check_stage(cfg, s, lock, bin, {});
     if (!f.up_to_date) reasons.push_back(s.name + ": " + f.reason);
   }
