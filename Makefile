@@ -5,7 +5,7 @@
 #   make test-sanitize              ASan + UBSan build in build-sanitize/ + its CTest tests (label sanitize_slow skipped)
 #   make deps                       Debian packages + a Release build of Debian's Simbody source (EXO_SIMBODY=debian: skip)
 #   make status / make dry-run      what would run, and why (read-only)
-#   make verify   [PROFILE=...]     recompute the published report from its published policy and compare every number
+#   make verify   [PROFILE=...]     recompute each published run from its published policy and compare every number
 #   make restore  [PROFILE=...]     put the published policy into the run folder (then `make pipeline` retrains nothing)
 PROFILE ?=
 BUILD_DIR ?= build
@@ -31,12 +31,13 @@ configure: $(BUILD_DIR)/CMakeCache.txt
 build: deps configure
 	cmake --build $(BUILD_DIR) -j $(JOBS)
 
-# The paper profile trains for about two hours and replaces the committed reports/paper/: say so before it starts.
+# The paper profile is the seed campaign: 11 runs of about 2 h each on 2 cores. Each publishes itself into
+# reports/paper/seeds/ as it ends; a published run is restored, not retrained. Say so before it starts.
 pipeline: build
 	@if [ -z "$(PROFILE)" ] || [ "$(PROFILE)" = paper ]; then \
-	  echo "make pipeline: the paper profile trains for about 2 h on 2 cores and then replaces reports/paper/."; \
-	  echo "  To keep the published report: $(BIN)/exo-pipeline run --reports-dir /some/other/folder"; \
-	  echo "  To check it without retraining: make verify (minutes); to refresh it: make restore, then make pipeline"; \
+	  echo "make pipeline: the paper profile is a campaign of 11 training runs of about 2 h each on 2 cores;"; \
+	  echo "  published runs (reports/paper/seeds/) are restored, not retrained; a stopped run resumes."; \
+	  echo "  Where it stands: make status. To check the published runs without training: make verify"; \
 	fi
 	$(BIN)/exo-pipeline run $(PROFILE_ARG)
 

@@ -42,8 +42,8 @@ stages:
     desc: GAIL + PPO exo policy on the patient (src/env), resumable from its checkpoints; policy + SB3-style log.csv
     config: [model, subjects, controller, training]
     inputs: [tune_patient/gains.par, expert/expert.h5, sweep/selected.json]
-    outputs: [policy.ckpt, log.csv]
-    publish: [policy.ckpt, log.csv]    # beside the report; `exo-pipeline restore` puts them back (no retraining)
+    outputs: [policy.ckpt, log.csv, snapshots.ckpt]
+    publish: [policy.ckpt, log.csv, snapshots.ckpt]  # beside the report; `exo-pipeline restore` puts them back
   evaluate:
     cmd: exo-evaluate
     desc: 10 rollouts each of healthy, pathological and corrected (policy mean action), same seeds → rollouts.h5
@@ -150,6 +150,7 @@ training:
   reward_configs:
     gail: {disc: 10}                                       # the paper's Table 1: discriminator only
     gail_task: {velocity: 10, grf: -3, limit: -0.1, disc: 10}
+    task_only: {velocity: 10, grf: -3, limit: -0.1}       # the control: the paper's task terms, no discriminator
   envs: 8
   env_threads: 0
   checkpoint_every: 10
@@ -223,10 +224,20 @@ report:
 profiles:
   # The published reproduction (reports/paper/, README "Results"; docs/paper-run.md): `make pipeline`. The reflex gains
   # start from the committed tuned ones and are published unchanged when they walk (the `retune` profile remakes them).
+  # A campaign (pipeline/campaign.h): every configuration × its training seeds at the paper's budget, each run
+  # published into reports/paper/seeds/<configuration>/seed-<N>/ as it ends, the summary over seeds in
+  # reports/paper/study.md. `exo-pipeline status` shows where it stands; `make pipeline` continues it.
   paper:
     tuning:
       healthy: {start: data/params/healthy_tuned.par, reuse: true}
       patient: {start: data/params/patient_tuned.par, reuse: true}
+    training:
+      snapshot_steps: [10000000, 20000000]    # the policy at 1e7 and 2e7 steps too: each seed's budget curve
+    study:
+      configurations:
+        gail: {set: {training.reward: gail}, seeds: [1, 2, 3, 4, 5]}             # the paper's Table 1
+        task_only: {set: {training.reward: task_only}, seeds: [1, 2, 3]}         # the control
+        gail_task: {set: {training.reward: gail_task}, seeds: [1, 2, 3]}         # the paper's best weights
   # How data/params/{healthy,patient}_tuned.par were made: both subjects retuned under the default scheme
   # from the previous committed gains with the robust objective above (`exo-pipeline run --profile retune --until
   # tune_patient`, then copy data/runs/retune/tune_*/gains.par).
@@ -288,6 +299,51 @@ profiles:
       duration: 4
     metrics: {skip_initial: 0.5}
     render: {skip_initial: 0.5}
+  # Which PPO settings to train the campaign with (docs/training.md): the paper profile's 1024 steps × 8 envs and 5
+  # epochs against SB3's 2048 × 10, gail, 3 training seeds each, at equal env steps (2e6, the medium budget) and at
+  # equal wall time (1024 × 5 for 3e6 steps: SB3's settings cost about 1.5× per step): `exo-pipeline run --profile
+  # ppo_settings` (reports/ppo_settings/study.md).
+  ppo_settings:
+    tuning:
+      healthy: {start: data/params/healthy_tuned.par, reuse: true}
+      patient: {start: data/params/patient_tuned.par, reuse: true}
+    training:
+      reward: gail
+      checkpoint_every: 5
+      trainer: {total_steps: 2000000}
+    study:
+      configurations:
+        n1024_e5: {set: {training.trainer.ppo.n_steps: 1024, training.trainer.ppo.n_epochs: 5}, seeds: [1, 2, 3]}
+        n2048_e10: {set: {training.trainer.ppo.n_steps: 2048, training.trainer.ppo.n_epochs: 10}, seeds: [1, 2, 3]}
+        n1024_e5_3e6:
+          set: {training.trainer.ppo.n_steps: 1024, training.trainer.ppo.n_epochs: 5, training.trainer.total_steps: 3000000}
+          seeds: [1, 2, 3]
+  # The campaign machinery at CI size (a minute on 2 cores; tests/stages/campaign_test.cpp): two configurations, three
+  # runs, tiny networks and budgets, snapshots at 512 and 1024 steps. `exo-pipeline run --profile quick_campaign`.
+  quick_campaign:
+    tuning:
+      healthy: {start: data/params/healthy_tuned.par, reuse: true, episodes: 1, verify_duration: 10}
+      patient: {start: data/params/patient_tuned.par, reuse: true, episodes: 1, verify_duration: 10}
+    expert:
+      healthy: {episodes: 2, duration: 4}
+      patient: {episodes: 2, duration: 4}
+    training:
+      envs: 2
+      snapshot_steps: [512, 1024]
+      trainer:
+        total_steps: 2048
+        policy: {actor_hidden: [16, 16], critic_hidden: [16, 16]}
+        ppo: {n_steps: 256, n_epochs: 2, minibatch_size: 256}
+        gail: {warmup_iterations: 1, warmup_updates: 2}
+    evaluation: {episodes: 2, duration: 4}
+    metrics:
+      skip_initial: 0.5
+    render:
+      skip_initial: 0.5
+    study:
+      configurations:
+        gail: {set: {training.reward: gail}, seeds: [1, 2]}
+        task_only: {set: {training.reward: task_only}, seeds: [1]}
   # The paper's Table 1 configuration (gail: discriminator only) and the paper's best weights (gail_task),
   # 3 training seeds each at the medium budget, every run evaluated on the same evaluation seeds; one command:
   # `exo-pipeline run --profile seeds` (each variant in data/runs/seeds/variants/<variant>/; the summary over seeds

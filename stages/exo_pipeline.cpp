@@ -2,10 +2,11 @@
 //   exo-pipeline run [--profile P] [--only S] [--from S] [--until S] [--force S] [--dry-run] [--keep-going]
 //   exo-pipeline status | validate | config | schema      (each takes --config FILE, --profile P, --set k=v)
 //   exo-pipeline restore [--profile P] [--replay-iterations K]      (pipeline/restore.h)
-//   exo-pipeline verify [--profile P] [--retrain-iterations K] [--keep]   (pipeline/verify.h)
+//   exo-pipeline verify [--profile P] [--retrain-iterations K] [--keep] [--run NAME]   (pipeline/verify.h)
 // status, run --dry-run, validate, config, schema and verify write nothing into the repository.
 // A profile with a `study` section runs every variant's graph, then writes the summary over them into
-// reports/<profile>/study.{md,json} and index.html (pipeline/study.h).
+// reports/<profile>/study.{md,json} and index.html (pipeline/study.h); status, restore and verify then cover every
+// run of the study (pipeline/campaign.h).
 #include <cstdio>
 #include <cstdlib>
 #include <set>
@@ -14,6 +15,7 @@
 
 #include "core/error.h"
 #include "io/yaml.h"
+#include "pipeline/campaign.h"
 #include "pipeline/restore.h"
 #include "pipeline/runner.h"
 #include "pipeline/state.h"
@@ -46,6 +48,9 @@ void usage(std::FILE* f) {
                "  --retrain-iterations K  also retrain K iterations from scratch and compare log.csv\n"
                "  --replay-iterations K   as for restore\n"
                "  --keep                  keep the temporary folder\n"
+               "  --run NAME              a study: only this run (gail_seed-2); default every published run\n"
+               "a study profile (study.grid or study.configurations): status lists every run (published, running,\n"
+               "  stopped, to do), run continues it, restore and verify cover every published run\n"
                "exit codes: 0 ok, 1 stage failed or run folder locked, 2 config or input error, 130/143 interrupted\n");
 }
 
@@ -66,7 +71,7 @@ int main(int argc, char** argv) {
                                                 "\" (run, status, validate, config, schema, restore, verify)");
     }
     long long replay = 12, retrain = 0;
-    std::string from;
+    std::string from, only_run;
     bool keep = false;
     const auto count = [](const std::string& flag, const std::string& v) {
       char* end = nullptr;
@@ -102,6 +107,7 @@ int main(int argc, char** argv) {
       else if (a == "--replay-iterations" && (cmd == "restore" || cmd == "verify")) replay = count(a, value());
       else if (a == "--retrain-iterations" && cmd == "verify") retrain = count(a, value());
       else if (a == "--keep" && cmd == "verify") keep = true;
+      else if (a == "--run" && cmd == "verify") only_run = value();
       else if (a == "--from" && cmd == "restore") from = value();
       else throw exo::InputError("command line", "unknown option \"" + a.substr(0, 40) + "\" for " + cmd);
       /* an option given twice is a mistake, never "the last one wins" (only the lists repeat) */
@@ -145,12 +151,15 @@ int main(int argc, char** argv) {
       std::fputs(exo::io::to_yaml(cfg.root).c_str(), stdout);
       return kExitOk;
     }
+    const Study study = make_study(cfg);
     if (cmd == "restore") {
       RestoreOptions ro;
       ro.load = opts.load;
       ro.replay_iterations = replay;
       ro.published_dir = from;
-      if (const int rc = restore_published(cfg, ro); rc != kExitOk) return rc;
+      if (!study.empty()) check_variants(cfg, study, opts.load);
+      if (const int rc = study.empty() ? restore_published(cfg, ro) : restore_study(cfg, study, ro); rc != kExitOk)
+        return rc;
       std::printf("next: exo-pipeline run --profile %s recomputes the stages after the restored ones\n",
                   cfg.profile.c_str());
       return kExitOk;
@@ -164,15 +173,20 @@ int main(int argc, char** argv) {
       vo.retrain_iterations = retrain;
       vo.replay_iterations = replay;
       vo.keep = keep;
-      return verify_published(cfg, vo);
+      if (study.empty()) {
+        if (!only_run.empty()) throw exo::InputError("command line", "--run: profile " + cfg.profile + " is no study");
+        return verify_published(cfg, vo);
+      }
+      check_variants(cfg, study, opts.load);
+      return verify_study(cfg, study, vo, only_run);
     }
-    const Study study = make_study(cfg);
     if (study.empty()) {
       if (cmd == "status") return print_status(cfg, opts);
       return run_pipeline(cfg, opts);
     }
     /* a study: every variant's graph, then the summary over variants into the profile's reports folder */
-    if (cmd == "status" || opts.dry_run) {
+    if (cmd == "status") return print_study_status(cfg, study, opts.load, stdout);
+    if (opts.dry_run) {
       check_variants(cfg, study, opts.load);
       for (const StudyVariant& v : study.variants) {
         std::printf("variant %s:\n", v.name.c_str());

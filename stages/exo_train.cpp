@@ -31,7 +31,11 @@ int main(int argc, char** argv) {
         study::make_expert_data(io::load_trajectories(expert_file), cfg.env.policy_period, expert_file);
     study::TrainingFiles files;
     files.work_dir = ctx.dir() + "/work";
-    files.policy = ctx.output_with_extension(".ckpt");
+    /* the policy: the .ckpt output that is not snapshots.ckpt (optional: the policy at training.snapshot_steps) */
+    for (const std::string& o : ctx.spec().outputs) {
+      if (o == "snapshots.ckpt") files.snapshots = ctx.output(o);
+      else if (files.policy.empty() && o.size() > 5 && o.compare(o.size() - 5, 5, ".ckpt") == 0) files.policy = ctx.output(o);
+    }
     files.log = ctx.output_with_extension(".csv");
     if (files.policy.empty() || files.log.empty())
       throw InputError("stages." + ctx.spec().name + ".outputs", "exo-train writes one .ckpt and one .csv output");

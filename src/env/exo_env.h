@@ -123,6 +123,10 @@ class ExoEnv final : public rl::Env {
   /// state and options: the following steps are bit for bit those of the snapshotted environment. A state
   /// that does not fit is an InputError naming its block (the environment must then be reset).
   void restore_state(std::span<const double> state) override;
+  /// The last observation (reset's or step's).
+  std::optional<std::vector<double>> current_observation() const override {
+    return std::vector<double>(last_obs_.begin(), last_obs_.end());
+  }
 
   /// The walker (current outputs, recording).
   const gait::Walker& walker() const { return walker_; }

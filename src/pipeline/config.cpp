@@ -301,8 +301,11 @@ PipelineConfig load_pipeline_config(const LoadOptions& options) {
     if (fs::exists(root, ec) && !fs::is_directory(root, ec))
       throw InputError(option, "expected a folder, got a file: " + root.string());
   }
-  cfg.runs_dir = (runs_root / cfg.profile).lexically_normal().string();
-  cfg.reports_dir = (reports_root / cfg.profile).lexically_normal().string();
+  const fs::path leaf = options.roots_are_folders ? fs::path(".") : fs::path(cfg.profile);
+  cfg.runs_dir = (runs_root / leaf).lexically_normal().string();
+  cfg.reports_dir = (reports_root / leaf).lexically_normal().string();
+  while (cfg.runs_dir.size() > 1 && cfg.runs_dir.back() == '/') cfg.runs_dir.pop_back();
+  while (cfg.reports_dir.size() > 1 && cfg.reports_dir.back() == '/') cfg.reports_dir.pop_back();
   return cfg;
 }
 

@@ -37,6 +37,8 @@ struct LoadOptions {
   std::vector<std::string> sets;              ///< "a.b.c=value" overrides, applied after the profile.
   std::string runs_root;                      ///< empty: <config dir>/data/runs.
   std::string reports_root;                   ///< empty: <config dir>/reports.
+  /// The roots are the run and reports folders themselves, not <root>/<profile> (a study.configurations run).
+  bool roots_are_folders = false;
   /// The checks of the resolved config that live above this layer (study::check_config: every stage's section
   /// through the readers its executable calls), run after the schema and the stage graph pass, on the resolved
   /// tree (with `stages`) and the config's folder; throws InputError. Empty: none.
@@ -51,8 +53,8 @@ struct PipelineConfig {
   std::uint64_t seed = 0;    ///< the top-level seed (after overrides).
   Node root;                 ///< the resolved config (without `profiles`).
   std::vector<StageSpec> stages;  ///< in run order (a topological order that keeps file order where it can).
-  std::string runs_dir;      ///< <runs_root>/<profile> (absolute).
-  std::string reports_dir;   ///< <reports_root>/<profile> (absolute).
+  std::string runs_dir;      ///< <runs_root>/<profile> (absolute; the root itself with roots_are_folders).
+  std::string reports_dir;   ///< <reports_root>/<profile> (absolute; likewise).
 
   /// The stage with this name, or nullptr.
   const StageSpec* find_stage(const std::string& name) const;

@@ -36,4 +36,9 @@ class FolderLock {
   std::string holder_;
 };
 
+/// Whether another process holds the lock `file` in `dir`, without creating or changing anything (a read-only
+/// question: `exo-pipeline status`): the holder's pid ("unknown" if it wrote none), or "" when the lock file does
+/// not exist, is not a regular file or is free.
+std::string lock_holder(const std::string& dir, const std::string& file);
+
 }  // namespace exo::pipeline

@@ -82,10 +82,11 @@ std::vector<std::string> stage_args(const PipelineConfig& cfg, const StageSpec& 
                                     const std::string& exe) {
   std::vector<std::string> a{exe, "--config", fs::absolute(cfg.file).string(), "--profile", cfg.profile,
                              "--stage", s.name};
-  a.push_back("--runs-dir");
-  a.push_back(fs::path(cfg.runs_dir).parent_path().string());
-  a.push_back("--reports-dir");
-  a.push_back(fs::path(cfg.reports_dir).parent_path().string());
+  /* the roots (the profile's folders below them), or a study run's folders themselves */
+  a.push_back(load.roots_are_folders ? "--run-dir" : "--runs-dir");
+  a.push_back(load.roots_are_folders ? cfg.runs_dir : fs::path(cfg.runs_dir).parent_path().string());
+  a.push_back(load.roots_are_folders ? "--report-dir" : "--reports-dir");
+  a.push_back(load.roots_are_folders ? cfg.reports_dir : fs::path(cfg.reports_dir).parent_path().string());
   for (const auto& set : load.sets) a.push_back("--set"), a.push_back(set);
   return a;
 }

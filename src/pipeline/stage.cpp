@@ -190,6 +190,10 @@ int run_stage_main(int argc, char** argv, const std::function<void(StageContext&
         opts.runs_root = value();
       } else if (a == "--reports-dir") {
         opts.reports_root = value();
+      } else if (a == "--run-dir" || a == "--report-dir") {
+        /* a study run's folders themselves (pipeline/study.h), not roots with the profile below */
+        (a == "--run-dir" ? opts.runs_root : opts.reports_root) = value();
+        opts.roots_are_folders = true;
       } else if (a == "--stop-after-iterations") {
         const std::string v = value();
         char* end = nullptr;
@@ -198,13 +202,16 @@ int run_stage_main(int argc, char** argv, const std::function<void(StageContext&
           throw InputError("command line", a + ": expected an iteration count ≥ 1, got \"" + v.substr(0, 20) + "\"");
       } else if (a == "--help" || a == "-h") {
         std::printf("usage: %s [--config pipeline.yaml] [--profile P] [--stage NAME] [--set key=value]... "
-                    "[--runs-dir DIR] [--reports-dir DIR] [--stop-after-iterations K]\n",
+                    "[--runs-dir DIR] [--reports-dir DIR] [--run-dir DIR --report-dir DIR] [--stop-after-iterations K]\n",
                     exe.c_str());
         return kExitOk;
       } else {
         throw InputError("command line", "unknown argument \"" + a + "\"");
       }
     }
+    if (opts.roots_are_folders && (!given.count("--run-dir") || !given.count("--report-dir") ||
+                                   given.count("--runs-dir") || given.count("--reports-dir")))
+      throw InputError("command line", "--run-dir and --report-dir go together, without --runs-dir or --reports-dir");
     PipelineConfig cfg = load_pipeline_config(opts);
     const StageSpec* spec = nullptr;
     if (!stage_name.empty()) {

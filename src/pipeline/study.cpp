@@ -4,10 +4,14 @@
 #include <cstdio>
 
 #include "core/error.h"
+#include "core/rng.h"
 #include "io/atomic_file.h"
 #include "io/json.h"
 #include "io/yaml.h"
-#include "report/report.h"
+#include "pipeline/published.h"
+#include "pipeline/restore.h"
+#include "pipeline/state.h"
+#include "report/study.h"
 
 namespace exo::pipeline {
 
@@ -38,12 +42,76 @@ std::string format_duration(double s) {
 
 }  // namespace
 
+namespace {
+
+/* study.configurations: each named configuration (its `set` values) × its own training seeds, in
+   <dir>/seeds/<configuration>/seed-<N>/ */
+void add_configurations(const PipelineConfig& config, const Node& configurations, Study& study) {
+  /* the seed key, like every set key, is checked where each variant loads (check_variants: a --set of an unknown
+     key is refused there) */
+  for (const auto& c : configurations.entries()) {
+    if (folder_safe(c.key) != c.key || c.key.find('.') != std::string::npos)
+      c.value.fail("expected a configuration name of letters, digits, '-' and '_'");
+    const Node* seeds = c.value.find("seeds");
+    if (seeds == nullptr || seeds->items().empty()) c.value.fail("expected seeds: a list of at least one value");
+    for (const std::string& seed : seeds->as_string_vector()) {
+      StudyVariant v;
+      v.configuration = c.key;
+      v.name = c.key + "_seed-" + folder_safe(seed);
+      v.values.emplace_back("configuration", c.key);
+      if (const Node* set = c.value.find("set"))
+        for (const auto& e : set->entries()) {
+          if (e.key == study.seed_key) e.value.fail("the seed key is given by `seeds`, not set");
+          v.sets.push_back(e.key + "=" + e.value.as_string());
+        }
+      v.values.emplace_back(study.seed_key, seed);
+      v.sets.push_back(study.seed_key + "=" + seed);
+      const std::string folder = "/seeds/" + c.key + "/seed-" + folder_safe(seed);
+      v.runs_root = config.runs_dir + folder;
+      v.reports_root = config.reports_dir + folder;
+      v.roots_are_folders = true;
+      study.variants.push_back(std::move(v));
+    }
+  }
+}
+
+/* a published run whose published stages are not up to date in its run folder (a fresh clone, or a rebuilt
+   executable) is restored from its reports folder (restore.h: a replay checks a new executable), never retrained;
+   one that cannot be restored (its config changed) is said so and then runs as any stale stage does */
+void restore_if_published(const PipelineConfig& vc, const RunOptions& ro) {
+  if (ro.dry_run || !io::file_exists(published_lock_path(vc))) return;
+  const LockFile lock = load_lock(lock_path(vc));
+  const std::string bin = executable_dir();
+  bool stale = false;
+  for (const StageSpec& s : vc.stages)
+    if (!s.publish.empty() && !check_stage(vc, s, lock, bin, {}).up_to_date) stale = true;
+  if (!stale) return;
+  RestoreOptions r;
+  r.load = ro.load;
+  r.out = ro.out;
+  try {
+    if (restore_published(vc, r) == 0) return;
+  } catch (const InputError& e) {
+    std::fprintf(ro.out, "study: the published run in %s cannot be restored (%s); it runs again\n",
+                 vc.reports_dir.c_str(), e.what());
+  }
+}
+
+}  // namespace
+
 Study make_study(const PipelineConfig& config) {
   Study study;
   const Node* s = config.root.find("study");
   if (s == nullptr || s->is_null()) return study;
   study.seed_key = s->get_string("seed_key", study.seed_key);
   const Node* grid = s->find("grid");
+  const Node* configurations = s->find("configurations");
+  if (grid != nullptr && configurations != nullptr)
+    configurations->fail("give either study.grid or study.configurations, not both");
+  if (configurations != nullptr) {
+    add_configurations(config, *configurations, study);
+    return study;
+  }
   if (grid == nullptr || grid->entries().empty()) return study;
   /* the seed key groups the variants by training seed: a key of the grid, or a config value every variant has */
   if (const Node* k = s->find("seed_key"); k && grid->find(study.seed_key) == nullptr &&
@@ -86,6 +154,7 @@ LoadOptions variant_load_options(const LoadOptions& options, const StudyVariant&
   for (const std::string& s : variant.sets) l.sets.push_back(s);
   l.runs_root = variant.runs_root;
   l.reports_root = variant.reports_root;
+  l.roots_are_folders = variant.roots_are_folders;
   return l;
 }
 
@@ -101,6 +170,13 @@ void check_variants(const PipelineConfig& config, const Study& study, const Load
       /* a --set of the variant's values: the position is the grid value's (else the grid's) */
       const Node* grid = config.root.find_path("study.grid");
       const Node* at = grid;
+      if (!v.configuration.empty()) {
+        /* the set value that made it, else the configuration */
+        at = config.root.find_path("study.configurations." + v.configuration);
+        if (const Node* set = at ? at->find("set") : nullptr)
+          for (const auto& s : set->entries())
+            if (e.key() == s.key || e.key().rfind(s.key + ".", 0) == 0) at = &s.value;
+      }
       std::string made;
       for (const auto& [key, value] : v.values) {
         made += (made.empty() ? "" : ", ") + key + "=" + value;
@@ -133,24 +209,38 @@ int run_study(const PipelineConfig& config, const Study& study, const RunOptions
     std::fflush(options.out);
     RunOptions ro = options;
     ro.load = variant_load_options(options.load, v);
-    const int rc = run_pipeline(load_pipeline_config(ro.load), ro);
+    const PipelineConfig vc = load_pipeline_config(ro.load);
+    restore_if_published(vc, ro);
+    const int rc = run_pipeline(vc, ro);
     if (rc != 0) {
       std::fprintf(options.out, "study %s: variant %s failed (exit %d); rerun to resume\n", config.profile.c_str(),
                    v.name.c_str(), rc);
       return rc;
     }
+    /* each finished run is in the summary at once (a campaign runs for days) */
+    if (options.only.empty() && options.until.empty()) write_study_summary(config, study, options.load);
   }
   return 0;
 }
 
-void write_study_summary(const PipelineConfig& cfg, const Study& study, const LoadOptions& load) {
+Node study_summary(const PipelineConfig& cfg, const Study& study, const LoadOptions& load, std::string* title) {
   std::vector<report::StudyRun> runs;
   for (const StudyVariant& v : study.variants) {
     const PipelineConfig vc = load_variant(load, v);
-    runs.push_back({v.name, v.values, io::load_json_file(stage_dir(vc, "metrics") + "/metrics.json")});
+    const std::string metrics = vc.reports_dir + "/metrics.json";
+    if (!io::file_exists(metrics)) continue;  // not run (or not finished) yet: summarised once it is
+    runs.push_back({v.name, v.values, io::load_json_file(metrics)});
   }
-  const Node summary = report::summarise_study(runs, study.seed_key);
-  const std::string title = "exorehab study \"" + cfg.profile + "\": " + std::to_string(runs.size()) + " runs";
+  if (title != nullptr) {
+    *title = "exorehab study \"" + cfg.profile + "\": " + std::to_string(runs.size()) + " runs";
+    if (runs.size() < study.variants.size()) *title += " of " + std::to_string(study.variants.size());
+  }
+  return report::summarise_study(runs, study.seed_key, derive_seed(static_cast<std::uint64_t>(cfg.root.get_int("seed", 0)), "study"));
+}
+
+void write_study_summary(const PipelineConfig& cfg, const Study& study, const LoadOptions& load) {
+  std::string title;
+  const Node summary = study_summary(cfg, study, load, &title);
   io::make_dirs(cfg.reports_dir);
   io::write_file_atomic(cfg.reports_dir + "/study.json", io::to_json(summary, 2) + "\n");
   io::write_file_atomic(cfg.reports_dir + "/study.md", report::render_study_markdown(summary, title));

@@ -18,21 +18,25 @@ namespace exo::pipeline {
 
 /// One variant of a study.
 struct StudyVariant {
-  std::string name;                                         ///< "reward-gail_seed-1": folder-safe.
+  std::string name;                                         ///< "reward-gail_seed-1" or "gail_seed-1": folder-safe.
+  std::string configuration;                                ///< study.configurations: its name; else "".
   std::vector<std::pair<std::string, std::string>> values;  ///< (config key, value as written), grid order.
   std::vector<std::string> sets;                            ///< "key=value" overrides.
   std::string runs_root;                                    ///< LoadOptions::runs_root of the variant.
+  bool roots_are_folders = false;                           ///< LoadOptions::roots_are_folders of the variant.
   std::string reports_root;                                 ///< LoadOptions::reports_root of the variant.
 };
 
 /// The study of a resolved config.
 struct Study {
-  std::vector<StudyVariant> variants;  ///< every combination, the first grid key varying slowest.
+  std::vector<StudyVariant> variants;  ///< every combination, the first grid key varying slowest; or every
+                                       ///< configuration's seeds, in the configurations' order.
   std::string seed_key = "training.seed";  ///< the replicate key.
   bool empty() const { return variants.empty(); }
 };
 
-/// The config's study (empty without a `study` section). Throws InputError for an empty value list.
+/// The config's study (empty without a `study` section). Throws InputError for an empty value list, a grid beside
+/// configurations, a configuration without seeds or one that sets the seed key.
 Study make_study(const PipelineConfig& config);
 
 /// `options` with the variant's sets, runs and reports roots (what every stage of the variant is given).
@@ -50,8 +54,12 @@ void check_variants(const PipelineConfig& config, const Study& study, const Load
 /// first (check_variants).
 int run_study(const PipelineConfig& config, const Study& study, const RunOptions& options);
 
-/// After a full run of `study`: the summary over its variants (report::summarise_study of each variant's
-/// metrics.json, replicates by study.seed_key) into <reports_dir>/study.json, study.md and index.html, atomically.
+/// The summary over the variants that have a report (report::summarise_study of the metrics.json in each variant's
+/// reports folder, replicates by study.seed_key); `title` (if given) gets "exorehab study "P": K runs [of N]".
+Node study_summary(const PipelineConfig& config, const Study& study, const LoadOptions& load, std::string* title);
+
+/// After each run of `study` (run_study) and after the whole: study_summary into <reports_dir>/study.json, study.md
+/// and index.html, atomically.
 void write_study_summary(const PipelineConfig& config, const Study& study, const LoadOptions& load);
 
 }  // namespace exo::pipeline

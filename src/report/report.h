@@ -120,26 +120,6 @@ Node sweep_h5_tree(const Node& sweep);
 /// changed after it was built).
 inline constexpr const char* kStaleMarker = "<!--exo:stale-->";
 
-/// One run of a study (pipeline/study.h): its key values and its metrics.json tree.
-struct StudyRun {
-  std::string name;                                         ///< the variant ("reward-gail_seed-1").
-  std::vector<std::pair<std::string, std::string>> values;  ///< (config key, value).
-  Node metrics;                                             ///< exo-metrics' metrics.json.
-};
-
-/// Per configuration (the values of every key but `seed_key`) and condition: Table 1's metrics under every
-/// alignment as the mean ± SD over seeds of each seed's mean over rollouts, falls summed over seeds, and walking
-/// speed and cadence (mean ± SD over seeds). As a JSON-ready tree:
-///   {seed_key, configurations: [{name, values: {key: value}, seeds: [..], runs: [..],
-///     conditions: {<condition>: {falls, rollouts, falls_per_seed: [..], walking_speed: {mean, sd, n}, cadence: ..,
-///       <alignment>: {mse: {mean, sd, n}, mae: .., dissimilarity: ..}}}}]}
-Node summarise_study(const std::vector<StudyRun>& runs, const std::string& seed_key);
-
-/// The study summary as a Markdown section (Table 1 per configuration beside the paper's values, every
-/// alignment, falls, speed and cadence) and as a self-contained HTML page.
-std::string render_study_markdown(const Node& summary, const std::string& title);
-std::string render_study_html(const Node& summary, const std::string& title);
-
 /// The self-contained HTML page (UTF-8; figures as data: URIs; no external resource of any kind).
 std::string render_html(const ReportInputs& in);
 /// The Markdown report (figures referenced by file name, next to report.md).

@@ -1,5 +1,8 @@
 #include "rl/env.h"
 
+#include <bit>
+#include <cstdint>
+
 #include "core/error.h"
 #include "core/rng.h"
 
@@ -89,6 +92,16 @@ void VecEnv::restore(const VecEnvState& s) {
         envs_[e]->restore_state(s.env_states[e]);
       } catch (const InputError& err) {
         throw InputError("venv/env_state/" + std::to_string(e), err.what());
+      }
+      /* the saved observation is the one the restored state gives, bit for bit */
+      if (const auto o = envs_[e]->current_observation()) {
+        for (int j = 0; j < obs_size_; ++j)
+          if (std::bit_cast<std::uint64_t>((*o)[static_cast<std::size_t>(j)]) !=
+              std::bit_cast<std::uint64_t>(s.observations(j, e)))
+            throw InputError("venv/observations",
+                             "environment " + std::to_string(e) + ", entry " + std::to_string(j) + ": saved " +
+                                 std::to_string(s.observations(j, e)) + ", but its restored state gives " +
+                                 std::to_string((*o)[static_cast<std::size_t>(j)]));
       }
     } else {
       const std::vector<double> first = envs_[e]->reset(episode_seed(e, episodes_[e]++));

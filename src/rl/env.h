@@ -48,6 +48,10 @@ class Env {
   /// Restores a state from snapshot_state() of an environment built the same way; a state that does not fit
   /// (another layout, version or size) is an InputError.
   virtual void restore_state(std::span<const double> state) { (void)state; }
+  /// The observation of the current state (what the last reset or step returned), where the environment keeps one:
+  /// a restored vec env checks its saved observations against it, so a checkpoint cannot feed the policy an
+  /// observation the environment never produced.
+  virtual std::optional<std::vector<double>> current_observation() const { return std::nullopt; }
 };
 
 /// Result arrays of one VecEnv::step (column e belongs to environment e).

@@ -38,6 +38,7 @@ class PointMassEnv : public Env {
   StepResult step(std::span<const double> action) override;
   std::optional<std::vector<double>> snapshot_state() const override;
   void restore_state(std::span<const double> state) override;
+  std::optional<std::vector<double>> current_observation() const override { return observation(); }
 
   /// A PD controller that brings the mass to `target` (the scripted expert of the GAIL test).
   static std::array<double, 2> pd_action(const std::vector<double>& obs, const std::array<double, 2>& target);

@@ -100,7 +100,8 @@ struct Snapshot {
 };
 
 /// What a published policy needs of a trainer's snapshot (src/rl/policy_snapshot.cpp): the format, the policy's
-/// options and parameters, the observation normaliser and the counters (iteration, steps, ...). SnapshotPolicy reads
+/// options and parameters, the observation normaliser and the counters (iteration, steps, ...; the wall time trained
+/// set to 0, so the same config gives the same bytes). SnapshotPolicy reads
 /// it as it reads a full snapshot; the optimiser, discriminator, RNG and environment state stay in the resume point.
 Snapshot policy_snapshot(const Snapshot& full);
 

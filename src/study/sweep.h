@@ -71,6 +71,8 @@ SweepOptions make_sweep_options(const Node& section);
 /// The term → weight map a training.reward_configs entry would hold for `weights` (zero weights left out, so a
 /// point without disc trains with no discriminator at all).
 Node reward_config_node(const std::vector<std::pair<std::string, double>>& weights);
+/// Every term of `weights` as a map term → weight, zeros included (sweep.json, the job keys).
+Node weights_node(const std::vector<std::pair<std::string, double>>& weights);
 
 /// What the sweep's jobs read, resolved by the stage main.
 struct SweepInputs {
@@ -116,6 +118,7 @@ class Sweep {
   std::string job_dir(int job) const;
   struct Loaded;
   const Loaded& loaded() const;
+  double validation_duration() const;  // the validation rollouts' length [s] (loaded())
 
   SweepInputs in_;
   SweepOptions options_;

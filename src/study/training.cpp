@@ -22,7 +22,7 @@ int hardware_threads() { return std::max(1, static_cast<int>(std::thread::hardwa
 const std::vector<std::string>& training_option_keys() {
   static const std::vector<std::string> keys = {"subject", "gains",       "expert",           "reward", "reward_configs",
                                                 "seed",    "envs",        "env_threads",      "checkpoint_every",
-                                                "env",     "trainer",     "selection"};
+                                                "env",     "trainer",     "selection",        "snapshot_steps"};
   return keys;
 }
 
@@ -81,6 +81,14 @@ TrainingConfig make_training_config(const Node& t, std::uint64_t seed, const Nod
   c.env_threads = static_cast<int>(t.get_int("env_threads", c.env_threads));
   if (c.env_threads <= 0) c.env_threads = hardware_threads();
   c.checkpoint_every = static_cast<int>(t.get_int("checkpoint_every", c.checkpoint_every));
+  if (const Node* n = t.find("snapshot_steps")) {
+    for (const Node& item : n->items()) {
+      const std::int64_t k = item.as_int();
+      if (k < 1 || (!c.snapshot_steps.empty() && k <= c.snapshot_steps.back()))
+        item.fail("expected ascending step counts ≥ 1, got " + item.describe());
+      c.snapshot_steps.push_back(k);
+    }
+  }
   return c;
 }
 
@@ -136,6 +144,13 @@ TrainingSummary train_policy(const TrainingConfig& cfg, const Subject& subject, 
     std::fprintf(stderr, "exo-train: resuming at iteration %lld (%lld steps)\n",
                  static_cast<long long>(trainer.iteration()), static_cast<long long>(trainer.steps()));
 
+  /* a snapshot is taken at the first iteration that reaches its step count (again, identically, after a resume
+     from before it), kept in the work folder until the run is published */
+  if (!cfg.snapshot_steps.empty() && files.snapshots.empty())
+    throw InputError("training.snapshot_steps", "the stage declares no snapshots.ckpt output to keep them in");
+  auto snapshot_file = [&](std::int64_t at) { return files.work_dir + "/snapshot-" + std::to_string(at) + ".ckpt"; };
+  std::int64_t before = trainer.steps();
+
   Progress progress("exo-train", static_cast<double>(cfg.trainer.total_steps), "steps");
   bool logged = false;
   trainer.train([&](const rl::Progress& p, const rl::LogRow& row) {
@@ -148,6 +163,13 @@ TrainingSummary train_policy(const TrainingConfig& cfg, const Subject& subject, 
     std::snprintf(extra, sizeof extra, "it %lld, %.0f steps/s, ep_len_mean %.0f, ep_rew_mean %.2f",
                   static_cast<long long>(p.iteration), p.steps_per_s, out.ep_len_mean, out.ep_rew_mean);
     progress.update(static_cast<double>(p.steps), extra);
+    for (const std::int64_t at : cfg.snapshot_steps)
+      if (before < at && at <= p.steps) {
+        rl::Snapshot s = rl::policy_snapshot(trainer.snapshot());
+        s.texts["reached"] = std::to_string(p.steps);
+        io::save_checkpoint(snapshot_file(at), {s.arrays, s.texts});
+      }
+    before = p.steps;
     if (cfg.checkpoint_every > 0 && p.iteration % cfg.checkpoint_every == 0) save();
     if (files.iteration_limit > 0 && p.iteration >= files.iteration_limit) return false;
     return !(stop && stop());
@@ -163,6 +185,21 @@ TrainingSummary train_policy(const TrainingConfig& cfg, const Subject& subject, 
   const rl::Snapshot s = rl::policy_snapshot(trainer.snapshot());
   io::save_checkpoint(files.policy, {s.arrays, s.texts});
   io::write_file_atomic(files.log, io::read_file(csv));
+  if (!files.snapshots.empty()) {
+    /* every snapshot the run reached (a run stopped early by iteration_limit reaches fewer) */
+    io::CheckpointData all;
+    std::string listed;
+    for (const std::int64_t at : cfg.snapshot_steps) {
+      if (!fs::exists(snapshot_file(at))) continue;
+      const io::CheckpointData d = io::load_checkpoint(snapshot_file(at));
+      const std::string prefix = "at_" + std::to_string(at) + "/";
+      for (const auto& [k, v] : d.arrays) all.arrays[prefix + k] = v;
+      for (const auto& [k, v] : d.texts) all.texts[prefix + k] = v;
+      listed += (listed.empty() ? "" : ",") + std::to_string(at);
+    }
+    all.texts["snapshots/steps"] = listed;
+    io::save_checkpoint(files.snapshots, all);
+  }
   /* published: the resume point has served (a rerun trains afresh, deterministically) */
   fs::remove_all(files.work_dir);
   progress.finish();

@@ -3,9 +3,10 @@
 //
 // Interruption and resume: every checkpoint_every iterations the complete trainer snapshot is saved atomically to
 // <work_dir>/checkpoint.ckpt beside <work_dir>/log.csv; a rerun whose resume key (the stage's config and input
-// hashes) is the same continues from it (log rows after the checkpoint are dropped). ExoEnv cannot snapshot a
-// Simbody state, so the episodes in progress at the checkpoint are restarted (rl::VecEnv::restore); everything
-// else — networks, optimisers, normalisers, RNG streams, step counts — continues exactly. A stop request saves a
+// hashes) is the same continues from it (log rows after the checkpoint are dropped). Everything continues
+// exactly: networks, optimisers, normalisers, RNG streams, step counts and the episodes in progress (ExoEnv's
+// snapshot_state holds the whole simulation); a checkpoint of another config, or one whose saved observations or
+// normaliser counts do not fit its own state, is refused (rl::Trainer::restore). A stop request saves a
 // checkpoint before StopRequested is thrown. The policy .ckpt and log.csv are published only at the end,
 // atomically; work_dir is then removed, so a rerun of a finished run trains afresh.
 #pragma once
@@ -37,6 +38,9 @@ struct TrainingConfig {
   int envs = 8;
   int env_threads = 0;        ///< resolved: hardware threads when 0 in the config.
   int checkpoint_every = 10;  ///< iterations.
+  /// training.snapshot_steps: the policy is also kept as it was at the first iteration that reaches each of these
+  /// step counts (ascending), for a budget curve (TrainingFiles::snapshots).
+  std::vector<std::int64_t> snapshot_steps;
   std::uint64_t seed = 0;     ///< the training seed (trainer.seed; environments: derive_seed(seed, "envs")).
 };
 
@@ -66,6 +70,10 @@ struct TrainingFiles {
   std::string resume_key;   ///< what must match for a resume (config and input hashes).
   /// Publish after this many iterations, as if they were the whole run (StageContext::iteration_limit); 0: all.
   long long iteration_limit = 0;
+  /// The published policy snapshots of TrainingConfig::snapshot_steps, one checkpoint file (rl::policy_snapshot of
+  /// each under "at_<steps>/", the text "snapshots/steps" listing them, "at_<steps>/reached" the step count it
+  /// was taken at); "" when the stage keeps none (then snapshot_steps must be empty).
+  std::string snapshots;
 };
 
 /// What a training run reached.

@@ -405,3 +405,45 @@ TEST(Schema, EveryLeafHasDocAndNumbersHaveUnits) {
 
 }  // namespace
 }  // namespace exo::pipeline
+
+/* study.configurations (the paper campaign): each configuration × its own seeds; what a campaign config must not
+   do is refused at validation, naming the place */
+TEST(Config, StudyConfigurationsAreCheckedAtValidation) {
+  exo::testing::ScratchDir dir;
+  std::filesystem::create_directory_symlink(std::string(EXO_SOURCE_DIR) + "/data", dir.path() / "data");
+  std::ifstream in(std::string(EXO_SOURCE_DIR) + "/pipeline.yaml");
+  const std::string project((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::string line = "        task_only: {set: {training.reward: task_only}, seeds: [1]}\n";
+  ASSERT_NE(project.find(line), std::string::npos);
+  const auto validate = [&](const std::string& replacement) {
+    std::string text = project;
+    text.replace(text.find(line), line.size(), replacement);
+    std::ofstream(dir.file("pipeline.yaml")) << text;
+    return exo::testing::run_command(exo::testing::bin("exo-pipeline") + " validate --config " + dir.file("pipeline.yaml") +
+                                " --profile quick_campaign");
+  };
+  const auto ok = validate(line);
+  ASSERT_EQ(ok.exit_code, 0) << ok.output;
+  EXPECT_NE(ok.output.find("3 study variants"), std::string::npos) << ok.output;
+
+  const auto seeded = validate("        task_only: {set: {training.reward: task_only, training.seed: 4}, seeds: [1]}\n");
+  EXPECT_EQ(seeded.exit_code, 2) << seeded.output;
+  EXPECT_NE(seeded.output.find("the seed key is given by `seeds`"), std::string::npos) << seeded.output;
+
+  const auto unknown = validate("        task_only: {set: {training.reward: nosuch}, seeds: [1]}\n");
+  EXPECT_EQ(unknown.exit_code, 2) << unknown.output;
+  EXPECT_NE(unknown.output.find("study variant task_only_seed-1"), std::string::npos) << unknown.output;
+  EXPECT_NE(unknown.output.find("nosuch"), std::string::npos) << unknown.output;
+
+  const auto no_seeds = validate("        task_only: {set: {training.reward: task_only}}\n");
+  EXPECT_EQ(no_seeds.exit_code, 2) << no_seeds.output;
+  EXPECT_NE(no_seeds.output.find("seeds"), std::string::npos) << no_seeds.output;
+
+  const auto named = validate("        task.only: {set: {training.reward: task_only}, seeds: [1]}\n");
+  EXPECT_EQ(named.exit_code, 2) << named.output;
+  EXPECT_NE(named.output.find("configuration name"), std::string::npos) << named.output;
+
+  const auto both = validate(line + "      grid: {training.seed: [1, 2]}\n");
+  EXPECT_EQ(both.exit_code, 2) << both.output;
+  EXPECT_NE(both.output.find("either study.grid or study.configurations"), std::string::npos) << both.output;
+}

@@ -1,2 +1,3 @@
 exo_add_test(report/report LIBS exo_report)
 exo_add_test(report/sweep LIBS exo_report exo_io)
+exo_add_test(report/statistics LIBS exo_report)

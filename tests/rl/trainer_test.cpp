@@ -408,6 +408,27 @@ TEST(Trainer, CheckpointValuesAreValidatedOnLoad) {
   Trainer fresh(o, env3, &ex);
   EXPECT_NO_THROW(fresh.restore({d.arrays, d.texts}, path));
   EXPECT_NO_THROW(SnapshotPolicy(Snapshot{d.arrays, d.texts}, path));
+
+  /* finite but absurd: an observation the environment's restored state does not give, a normaliser that has seen
+     more than was trained, options of another config (issue 31, item 9) */
+  const auto refused = [&](const Snapshot& bad) {
+    VecEnv env4(point_masses(2), 1, 1);
+    Trainer t4(o, env4, &ex);
+    return testing::error_of([&] { t4.restore(bad, path); });
+  };
+  Snapshot far = good;
+  far.arrays.at("venv/observations")[0] = -1e9;
+  EXPECT_NE(refused(far).find("venv/observations: environment 0, entry 0: saved -1000000000"), std::string::npos)
+      << refused(far);
+  Snapshot counted = good;
+  counted.arrays.at("obs_norm/count")[0] += 1000;
+  EXPECT_NE(refused(counted).find("obs_norm/count"), std::string::npos) << refused(counted);
+  EXPECT_NE(refused(counted).find("does not fit 32 steps trained"), std::string::npos) << refused(counted);
+  Snapshot other = good;
+  std::string& opts = other.texts.at("policy/options");
+  ASSERT_NE(opts.find("std0="), std::string::npos);
+  opts.replace(opts.find("std0="), 5, "std0=0.7");
+  EXPECT_NE(refused(other).find("expected policy options"), std::string::npos) << refused(other);
 }
 
 TEST(Trainer, RewardMixingUsesNamedTermsAndRejectsUnknownOnes) {

@@ -16,12 +16,18 @@ if(TARGET exo-train AND TARGET exo-report AND TARGET exo-pipeline)
   add_dependencies(test_stages_publish_verify exo-tune exo-expert exo-sweep exo-train exo-evaluate exo-metrics exo-render
                    exo-report exo-pipeline)
 endif()
-# The committed headline is what the code computes (docs/publish.md): `exo-pipeline verify` restores reports/paper/
-# (its policy, log and record) in a temporary folder, recomputes evaluate → metrics → render → report and compares
-# every number of metrics.json bit for bit. A change to the evaluation, the metrics or the report fails it until the
-# report is republished (`make restore`, `make pipeline`); a change to training, until the paper run is redone.
+# Every committed publication is what the code computes (docs/publish.md; cmake/verify_published.cmake): each is
+# restored in a temporary folder, evaluate → metrics → render → report recomputed and every number of metrics.json
+# compared bit for bit. A change to the evaluation, the metrics or the report fails it until the publication is
+# republished (`make restore`, `make pipeline`); a change to training, until the run is redone.
 if(TARGET exo-pipeline)
-  add_test(NAME published_paper_verifies
-           COMMAND exo-pipeline verify --profile paper --config ${PROJECT_SOURCE_DIR}/pipeline.yaml)
-  set_tests_properties(published_paper_verifies PROPERTIES LABELS stage TIMEOUT 900)
+  add_test(NAME published_verify
+           COMMAND ${CMAKE_COMMAND} -DPIPELINE=$<TARGET_FILE:exo-pipeline> -DSOURCE=${PROJECT_SOURCE_DIR}
+                   -P ${PROJECT_SOURCE_DIR}/cmake/verify_published.cmake)
+  set_tests_properties(published_verify PROPERTIES LABELS stage TIMEOUT 1800)
+endif()
+if(TARGET exo-train AND TARGET exo-report AND TARGET exo-pipeline)
+  exo_add_test(stages/campaign LIBS exo_io exo_pipeline LABELS stage TIMEOUT 900)
+  add_dependencies(test_stages_campaign exo-tune exo-expert exo-sweep exo-train exo-evaluate exo-metrics exo-render
+                   exo-report exo-pipeline)
 endif()

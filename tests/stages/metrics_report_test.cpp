@@ -16,6 +16,7 @@
 #include "io/yaml.h"
 #include "metrics/synthetic_walker.h"
 #include "report/report.h"
+#include "report/study.h"
 #include "testing/run_command.h"
 #include "testing/scratch_dir.h"
 
@@ -295,7 +296,7 @@ TEST(Report, StudySummaryIsMeanAndSdOverSeedsWithFallsSummed) {
   runs.push_back({"a1", {{"training.reward", "gail"}, {"training.seed", "1"}}, metrics(0.5, 0, 1.1)});
   runs.push_back({"a2", {{"training.reward", "gail"}, {"training.seed", "2"}}, metrics(0.7, 1, 1.3)});
   runs.push_back({"b1", {{"training.reward", "gail_task"}, {"training.seed", "1"}}, metrics(0.2, 3, 1.2)});
-  const Node s = report::summarise_study(runs, "training.seed");
+  const Node s = report::summarise_study(runs, "training.seed", 1);
   const auto& configs = s.at("configurations").items();
   ASSERT_EQ(configs.size(), 2u);
   EXPECT_EQ(configs[0].at("name").as_string(), "training.reward=gail");

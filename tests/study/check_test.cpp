@@ -61,7 +61,17 @@ std::string without_paper_tuning(std::string text) {
       "      patient: {start: data/params/patient_tuned.par, reuse: true}\n";
   const std::size_t at = text.find(from);
   EXPECT_NE(at, std::string::npos) << "the paper profile's tuning overrides";
-  if (at != std::string::npos) text.replace(at, from.size(), "  paper: {}\n");
+  if (at != std::string::npos) text.replace(at, from.size(), "  paper:\n");  // its other keys stay
+  return text;
+}
+
+/* `text` without the paper profile's training override (its snapshot steps), so that a missing top-level training
+   section is what validation meets */
+std::string without_paper_training(std::string text) {
+  const std::string from = "    training:\n      snapshot_steps: [10000000, 20000000]";
+  const std::size_t at = text.find(from);
+  EXPECT_NE(at, std::string::npos) << "the paper profile's training override";
+  if (at != std::string::npos) text.erase(at, text.find('\n', at + from.size()) + 1 - at);
   return text;
 }
 
@@ -177,7 +187,7 @@ std::vector<Case> cases() {
        "render\\.skip_initial: expected less than the rollouts' duration .*, 4 s, got 4"},
       /* whole sections deleted */
       /* the sweep stage is the first to read training, evaluation and metrics */
-      {"no_training_section", without_block("training:", "# The paper's comparison"), "",
+      {"no_training_section", without_paper_training(without_block("training:", "# The paper's comparison")), "",
        "config: [model, subjects, controller, training, evaluation, metrics, sweep]",
        "stages\\.sweep\\.config\\[3\\]: missing config section \"training\""},
       {"no_evaluation_section", without_block("evaluation:", "# The paper's reward-weight search"), "",

@@ -98,6 +98,11 @@ Rule training_section() {
   t.add("env_threads", Rule::integer("threads stepping the environments; 0: all cores (results do not depend on it)", 0, 1024));
   t.add("checkpoint_every", Rule::integer("iterations between checkpoints (resume points); 0: only at the end", 0,
                                           1e9));
+  t.add("snapshot_steps",
+        Rule::number_list("step counts (ascending) at which the policy is also kept, in the stage's snapshots.ckpt "
+                          "output: a budget curve from one run (without trainer.ppo.anneal_lr nothing depends on "
+                          "total_steps, so the snapshot at N steps is the policy a run of N steps publishes)",
+                          "1"));
   t.add("env", env_options_rule());
   t.add("trainer", trainer_rule());
   return t;

@@ -1,0 +1,43 @@
+# Every committed publication is what this checkout computes (docs/publish.md): for each profile under reports/ that
+# publishes (reports/<P>/published.lock, or a study's reports/<P>/seeds/<configuration>/seed-<N>/published.lock),
+# `exo-pipeline verify` restores it in a temporary folder, recomputes everything after training and compares every
+# number bit for bit. The paper profile (the headline campaign) is verified run by run with its summary; every other
+# study, its first published run and nothing more (CI time). A profile that publishes nothing is listed, not failed.
+# Run as the CTest test `published_verify`: cmake -DPIPELINE=<exo-pipeline> -DSOURCE=<source dir> -P this file.
+cmake_minimum_required(VERSION 3.25)
+file(GLOB profiles LIST_DIRECTORIES true RELATIVE "${SOURCE}/reports" "${SOURCE}/reports/*")
+set(verified 0)
+foreach(profile ${profiles})
+  set(dir "${SOURCE}/reports/${profile}")
+  if(NOT IS_DIRECTORY "${dir}")
+    continue()
+  endif()
+  file(GLOB runs LIST_DIRECTORIES false "${dir}/seeds/*/*/published.lock")
+  set(extra "")
+  if(runs AND NOT profile STREQUAL "paper")
+    list(SORT runs)
+    list(GET runs 0 first)
+    get_filename_component(seed_dir "${first}" DIRECTORY)
+    get_filename_component(seed "${seed_dir}" NAME)
+    get_filename_component(conf_dir "${seed_dir}" DIRECTORY)
+    get_filename_component(conf "${conf_dir}" NAME)
+    set(extra --run "${conf}_${seed}")
+  elseif(NOT runs AND NOT EXISTS "${dir}/published.lock")
+    message(STATUS "reports/${profile}: publishes nothing yet")
+    continue()
+  endif()
+  message(STATUS "verifying reports/${profile} ${extra}")
+  execute_process(COMMAND "${PIPELINE}" verify --profile "${profile}" --config "${SOURCE}/pipeline.yaml" ${extra}
+                  RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE out)
+  if(NOT rc EQUAL 0)
+    message(FATAL_ERROR "reports/${profile} does not verify (exit ${rc}):\n${out}")
+  endif()
+  string(REGEX MATCHALL "verified: [^\n]*" lines "${out}")
+  foreach(l ${lines})
+    message(STATUS "  ${l}")
+  endforeach()
+  math(EXPR verified "${verified} + 1")
+endforeach()
+if(verified EQUAL 0)
+  message(FATAL_ERROR "no publication under ${SOURCE}/reports to verify")
+endif()

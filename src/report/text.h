@@ -1,0 +1,40 @@
+// The report's text building blocks, shared by the run report (report.cpp), the sweep section (sweep_section.cpp)
+// and the study summary (study.cpp): numbers read from metric trees, number formatting, tables rendered as HTML and
+// Markdown, and the notes every table carries. Internal to src/report.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "core/node.h"
+#include "report/report.h"
+
+namespace exo::report {
+
+/// The number at `path` under `n` (a dotted path), NaN when absent or not a number.
+double number_at(const Node* n, const std::string& path);
+/// {mean, sd, n} of `metric` under a condition's map; NaN mean when absent.
+Summary summary_at(const Node* condition, const std::string& metric);
+/// `v` with printf format `f`; "n/a" when not finite.
+std::string fmt(double v, const char* f = "%.4g");
+
+/// Rows of a table as cells: used by both renderers.
+struct Table {
+  std::vector<std::string> header;
+  std::vector<std::vector<std::string>> rows;
+};
+
+/// The table as HTML (every cell escaped) and as Markdown (cells taken as written, '|' escaped).
+std::string html_table(const Table& t);
+std::string md_table(const Table& t);
+
+/// How falls are scored (every table that counts them says so).
+extern const char* const kFallTreatment;
+/// Why time alignment penalises a change of cadence.
+extern const char* const kCadenceNote;
+
+/// The sweep's section of the run report (sweep_section.cpp), for a sweep checked by check_sweep.
+std::string sweep_html(const Node& sweep);
+std::string sweep_markdown(const Node& sweep);
+
+}  // namespace exo::report
