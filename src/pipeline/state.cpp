@@ -241,6 +241,13 @@ Freshness check_stage(const PipelineConfig& config, const StageSpec& stage, cons
     f.reason = c;
   } else if (old.exe_hash != f.current.exe_hash) {
     f.reason = "executable " + stage.cmd + " changed";
+    f.only_executable = waiting.empty() && old.input_hashes == f.current.input_hashes;
+    for (const std::string& out : stage.outputs) {
+      const std::string p = (fs::path(stage_dir(config, stage.name)) / out).string();
+      const auto oh = old.output_hashes.find(out);
+      if (!io::file_exists(p) || oh == old.output_hashes.end() || oh->second != io::sha256_file(p))
+        f.only_executable = false;
+    }
   } else {
     for (const InputRef& in : inputs) {
       const auto oh = old.input_hashes.find(in.written);

@@ -60,6 +60,9 @@ struct Freshness {
   bool up_to_date = false;
   std::string reason;   ///< "up to date", "never run", "config training.lr changed", "input ... changed", ...
   StageState current;   ///< the state it would run with.
+  /// Stale only because its executable differs: definition, config and inputs are the recorded ones and every
+  /// output is there, as written (a rebuilt exo-train; the runner may keep it by a replay, runner.h).
+  bool only_executable = false;
 };
 
 /// Compares the current state with the lock. `pending` names stages that will rerun before this one (dry-run):

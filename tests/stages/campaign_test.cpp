@@ -7,8 +7,10 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <fstream>
 #include <set>
 #include <string>
+#include <vector>
 
 #include "core/node.h"
 #include "io/atomic_file.h"
@@ -111,6 +113,29 @@ TEST(Campaign, PublishesEachRunSummarisesVerifiesAndRestores) {
   ASSERT_EQ(again.exit_code, 0) << again.output;
   EXPECT_NE(again.output.find("restored train from"), std::string::npos) << again.output;
   EXPECT_EQ(again.output.find("train: running"), std::string::npos) << again.output;
+
+  /* a rebuilt exo-train (here: the same one with a byte appended) keeps a finished, unpublished training when it
+     replays the first iterations exactly, instead of retraining it */
+  const std::string runs2 = dir.file("runs2"), reports2 = dir.file("reports2");
+  const auto until = run_command(bin("exo-pipeline") + " run" + args(runs2, reports2) + " --until train");
+  ASSERT_EQ(until.exit_code, 0) << until.output;
+  const fs::path copy = dir.path() / "rebuilt";
+  fs::create_directories(copy / "bin");
+  fs::copy(fs::path(EXO_BINARY_DIR) / "lib", copy / "lib", fs::copy_options::recursive);
+  {
+    /* the runner and the stage executables it lists (each finds its libraries at $ORIGIN/../lib) */
+    std::ifstream list(std::string(EXO_BINARY_DIR) + "/bin/exo-stages.list");
+    std::vector<std::string> names{"exo-pipeline", "exo-stages.list"};
+    for (std::string line; std::getline(list, line);)
+      if (!line.empty()) names.push_back(line);
+    for (const std::string& n : names) fs::copy_file(fs::path(EXO_BINARY_DIR) / "bin" / n, copy / "bin" / n);
+  }
+  { std::ofstream((copy / "bin" / "exo-train").string(), std::ios::app | std::ios::binary) << '\0'; }
+  const auto kept = run_command((copy / "bin" / "exo-pipeline").string() + " run" + args(runs2, reports2));
+  ASSERT_EQ(kept.exit_code, 0) << kept.output;
+  EXPECT_NE(kept.output.find("train: kept (the first 4 iterations replayed exactly)"), std::string::npos)
+      << kept.output;
+  EXPECT_EQ(kept.output.find("train: running ("), std::string::npos) << kept.output;
 
   /* the snapshot at 1024 steps is the policy a 1024-step run publishes, array for array */
   const std::string short_runs = dir.file("short"), short_reports = dir.file("short_reports");
