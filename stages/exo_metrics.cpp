@@ -12,7 +12,8 @@
 int main(int argc, char** argv) {
   using namespace exo;
   return pipeline::run_stage_main(argc, argv, [](pipeline::StageContext& ctx) {
-    const study::MetricsOptions o = study::make_metrics_options(ctx.section("metrics"));
+    study::MetricsOptions o = study::make_metrics_options(ctx.section("metrics"));
+    o.exo_torque_limit = study::load_sim_options(ctx.config().root).exo_torque_limit;
     const Node json = study::compare_rollouts(study::load_model(ctx.config().root, ctx.config().base_dir),
                                               ctx.input_named("rollouts.h5"), o, ctx.output("metrics.h5"),
                                               ctx.provenance(), ctx.stop_callback());

@@ -134,10 +134,20 @@ EpisodeFeatures head_until(const EpisodeFeatures& e, double end) {
   return rows_of(e, 0, n);
 }
 
-/* error sums over paired rows */
+/* error sums over paired rows; *_f: the same squared errors per feature (J and Z columns) */
 struct Sums {
   double se_joint = 0, ae_joint = 0, se_trunk = 0, se_contact = 0, se_z = 0, rows = 0;
+  Eigen::RowVectorXd se_joint_f, se_z_f;
 };
+
+/* acc += v, acc starting empty */
+void accumulate(Eigen::RowVectorXd& acc, const Eigen::RowVectorXd& v) {
+  if (acc.size() == 0) {
+    acc = v;
+  } else {
+    acc += v;
+  }
+}
 
 void add_rows(Sums& s, const EpisodeFeatures& x, const EpisodeFeatures& y,
               const Eigen::RowVectorXd& sd, double weight = 1.0) {
@@ -147,6 +157,9 @@ void add_rows(Sums& s, const EpisodeFeatures& x, const EpisodeFeatures& y,
   s.se_contact += weight * (x.contact - y.contact).squaredNorm();
   s.se_z += weight * ((x.full - y.full).array().rowwise() / sd.array()).square().sum();
   s.rows += weight * static_cast<double>(x.joint.rows());
+  accumulate(s.se_joint_f, weight * (x.joint - y.joint).array().square().colwise().sum().matrix());
+  accumulate(s.se_z_f,
+             weight * ((x.full - y.full).array().rowwise() / sd.array()).square().colwise().sum().matrix());
 }
 
 /* kGaitCycle for rows without strides: each row against the reference's mean cycle at phase
@@ -171,14 +184,19 @@ void add_pair(Sums& s, const EpisodeFeatures& x, Eigen::Index i, const EpisodeFe
   s.se_contact += (x.contact.row(i) - y.contact.row(j)).squaredNorm();
   s.se_z += ((x.full.row(i) - y.full.row(j)).array() / sd.array()).square().sum();
   s.rows += 1;
+  accumulate(s.se_joint_f, (x.joint.row(i) - y.joint.row(j)).array().square().matrix());
+  accumulate(s.se_z_f, ((x.full.row(i) - y.full.row(j)).array() / sd.array()).square().matrix());
 }
 
 void finish(Comparison& c, const Sums& s) {
   c.valid = s.rows > 0;
   if (!c.valid) {
     c.mse = c.mae = c.trunk_velocity_mse = c.grf_mse = c.standardised_mse = c.dissimilarity = kNaN;
+    c.mse_by_feature.setConstant(kNaN), c.standardised_mse_by_feature.setConstant(kNaN);
     return;
   }
+  if (s.se_joint_f.size() == c.mse_by_feature.size()) c.mse_by_feature = s.se_joint_f / s.rows;
+  if (s.se_z_f.size() == c.standardised_mse_by_feature.size()) c.standardised_mse_by_feature = s.se_z_f / s.rows;
   c.mse = s.se_joint / s.rows;
   c.mae = s.ae_joint / s.rows;
   c.trunk_velocity_mse = s.se_trunk / s.rows;
@@ -285,9 +303,12 @@ Comparison compare_to_reference(const Reference& r, const Trajectory& rollout,
   normalise_contact(x, o, r.contact_stats);
   Comparison c;
   c.alignment = alignment;
+  c.mse_by_feature = Eigen::RowVectorXd::Zero(static_cast<Eigen::Index>(o.joint_features.size()));
+  c.standardised_mse_by_feature = Eigen::RowVectorXd::Zero(static_cast<Eigen::Index>(o.full_features.size()));
   c.grf_units = o.grf_normalisation == GrfNormalisation::kBodyWeight     ? "BW2"
                 : o.grf_normalisation == GrfNormalisation::kStandardised ? "1"
                                                                          : "N2";
+  c.metabolic_cost = x.time.size() > 0 ? x.metabolic_cost : kNaN;
   c.metabolic_difference = x.time.size() > 0 ? std::abs(x.metabolic_cost - r.metabolic_cost) : kNaN;
   const Eigen::RowVectorXd& sd = r.full_stats.sd;
   if (x.time.size() > 0 && std::isfinite(x.held_from))
@@ -345,6 +366,8 @@ Comparison compare_to_reference(const Reference& r, const Trajectory& rollout,
         mean_sums.se_trunk += k * s.se_trunk / s.rows;
         mean_sums.se_contact += k * s.se_contact / s.rows;
         mean_sums.se_z += k * s.se_z / s.rows;
+        accumulate(mean_sums.se_joint_f, k * s.se_joint_f / s.rows);
+        accumulate(mean_sums.se_z_f, k * s.se_z_f / s.rows);
         c.pairs += k * s.rows;
       }
       mean_sums.rows = 1;  // the sums above are already means
@@ -365,6 +388,21 @@ std::vector<NamedValue> Comparison::named() const {
           {"trunk_velocity_mse", "m2/s2", trunk_velocity_mse},
           {"grf_mse", grf_units, grf_mse},
           {"standardised_mse", "1", standardised_mse}};
+}
+
+std::vector<NamedValue> feature_breakdown(const Comparison& c, const ComparisonOptions& o) {
+  std::vector<NamedValue> out;
+  const auto add = [&](const char* term, const std::vector<Feature>& features, const Eigen::RowVectorXd& v,
+                       const std::string& units) {
+    for (std::size_t f = 0; f < features.size(); ++f) {
+      const auto i = static_cast<Eigen::Index>(f);
+      out.push_back({std::string(term) + "_" + features[f].block + "_" + features[f].column, units,
+                     i < v.size() ? v[i] : kNaN});
+    }
+  };
+  add("mse", o.joint_features, c.mse_by_feature, "rad2");
+  add("standardised_mse", o.full_features, c.standardised_mse_by_feature, "1");
+  return out;
 }
 
 ConditionComparison compare_condition(const Reference& r, const std::vector<Trajectory>& rollouts,

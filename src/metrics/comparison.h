@@ -147,11 +147,24 @@ struct Comparison {
   std::string grf_units = "BW2";    ///< units of grf_mse: "BW2", "1" or "N2".
   double standardised_mse = 0;      ///< [1]
   double dissimilarity = 0;         ///< sum of the four terms above.
+  /// C_x [W/kg], the rollout's metabolic cost behind metabolic_difference (alignment-independent; NaN when no row
+  /// is kept). Not in named(): Table 2 reports it (patient_outcomes.h).
+  double metabolic_cost = 0;
+  /// The terms of mse per joint feature (ComparisonOptions::joint_features order) [rad²] and of standardised_mse
+  /// per full feature (full_features order) [1]: the same squared errors summed per column instead of over all
+  /// columns, averaged over the same pairs (so each sums to mse / standardised_mse up to rounding). NaN when
+  /// invalid. Not in named(): feature_breakdown() names them.
+  Eigen::RowVectorXd mse_by_feature;
+  Eigen::RowVectorXd standardised_mse_by_feature;
 
   /// The values as a named list (mse, mae, dissimilarity, metabolic_difference, trunk_velocity_mse,
   /// grf_mse, standardised_mse) with units.
   std::vector<NamedValue> named() const;
 };
+
+/// The per-feature terms of `c` named "mse_<block>_<column>" (rad2) for each joint feature, then
+/// "standardised_mse_<block>_<column>" (1) for each full feature of `options`.
+std::vector<NamedValue> feature_breakdown(const Comparison& c, const ComparisonOptions& options);
 
 /// The distances of `rollout` from `reference` under `alignment`.
 Comparison compare_to_reference(const Reference& reference, const Trajectory& rollout,

@@ -29,28 +29,6 @@ double mean_of(const std::vector<double>& v) {
   return s / static_cast<double>(v.size());
 }
 
-double symmetry_index(double r, double l) {
-  if (!std::isfinite(r) || !std::isfinite(l)) return kNaN;
-  if (r + l == 0) return r == l ? 0.0 : kNaN;
-  return 200.0 * std::abs(r - l) / std::abs(r + l);
-}
-
-/* mean over strides of x (time × F) resampled at `points` per stride; empty if no stride */
-RowMatrix mean_cycle(const Eigen::VectorXd& time, const RowMatrix& x,
-                     const std::vector<Stride>& strides, int points) {
-  RowMatrix sum, tmp;
-  for (const Stride& s : strides) {
-    interpolate_rows(time, x, cycle_instants(s, points), tmp);
-    if (sum.size() == 0) {
-      sum = tmp;
-    } else {
-      sum += tmp;
-    }
-  }
-  if (!strides.empty()) sum /= static_cast<double>(strides.size());
-  return sum;
-}
-
 /* mean over strides of max − min of each column of the resampled stride */
 Eigen::RowVectorXd mean_rom(const Eigen::VectorXd& time, const RowMatrix& x,
                             const std::vector<Stride>& strides, int points) {
@@ -65,6 +43,27 @@ Eigen::RowVectorXd mean_rom(const Eigen::VectorXd& time, const RowMatrix& x,
 }
 
 }  // namespace
+
+double symmetry_index(double r, double l) {
+  if (!std::isfinite(r) || !std::isfinite(l)) return kNaN;
+  if (r + l == 0) return r == l ? 0.0 : kNaN;
+  return 200.0 * std::abs(r - l) / std::abs(r + l);
+}
+
+RowMatrix mean_cycle(const Eigen::VectorXd& time, const RowMatrix& x,
+                     const std::vector<Stride>& strides, int points) {
+  RowMatrix sum, tmp;
+  for (const Stride& s : strides) {
+    interpolate_rows(time, x, cycle_instants(s, points), tmp);
+    if (sum.size() == 0) {
+      sum = tmp;
+    } else {
+      sum += tmp;
+    }
+  }
+  if (!strides.empty()) sum /= static_cast<double>(strides.size());
+  return sum;
+}
 
 std::optional<std::string> GaitOptions::validate() const {
   if (!(body_mass > 0 && std::isfinite(body_mass)))

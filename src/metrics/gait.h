@@ -83,6 +83,14 @@ struct GaitMetrics {
   std::vector<NamedValue> named() const;
 };
 
+/// Symmetry index 200·|r − l| / (r + l) [%]; 0 when both are 0, NaN when either is not finite.
+double symmetry_index(double r, double l);
+
+/// Mean over `strides` of the rows of `x` (sampled at `time`) resampled at `points` instants per stride
+/// (cycle_instants): points × x.cols(); empty when there is no stride.
+RowMatrix mean_cycle(const Eigen::VectorXd& time, const RowMatrix& x,
+                     const std::vector<Stride>& strides, int points);
+
 /// The gait measures of `t` (needs q, grf_r, grf_l, metabolic_power). Throws InputError for invalid
 /// options or missing blocks.
 GaitMetrics compute_gait_metrics(const Trajectory& t, const GaitOptions& options);

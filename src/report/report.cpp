@@ -229,6 +229,7 @@ std::string render_html(const ReportInputs& in) {
   h += "<h2>Table 1</h2>\n<p>Alignment: <b>" + html_escape(alignment_of(in.metrics)) + "</b>. " +
        html_escape(kDefinitions) + "</p>\n<p>" + html_escape(kFallTreatment) + " " + html_escape(kCadenceNote) +
        "</p>\n" + html_table(table1(in));
+  h += table2_html(in.metrics, alignment_of(in.metrics));
   h += "<h2>All alignments and dissimilarity terms</h2>\n" + html_table(alignments_table(in));
   h += "<h2>Gait measures</h2>\n" + html_table(gait_table(in));
   if (!in.sweep.is_null()) h += sweep_html(in.sweep);
@@ -267,6 +268,7 @@ std::string render_markdown(const ReportInputs& in) {
   if (const std::string w = reference_warning(in.metrics); !w.empty()) m += "> **HEALTHY REFERENCE**: " + e(w) + "\n\n";
   m += "## Table 1\n\nAlignment: **" + alignment_of(in.metrics) + "**. " + kDefinitions + "\n\n" +
        kFallTreatment + " " + kCadenceNote + "\n\n" + md_table(table1(in));
+  m += table2_markdown(in.metrics, alignment_of(in.metrics));
   m += "\n## All alignments and dissimilarity terms\n\n" + md_table(alignments_table(in));
   m += "\n## Gait measures\n\n" + md_table(gait_table(in));
   if (!in.sweep.is_null()) m += sweep_markdown(in.sweep);
@@ -294,6 +296,20 @@ void check_metrics(const Node& metrics) {
     if (!e.value.is_map()) e.value.fail("expected a map, got " + e.value.describe());
   for (const auto& e : table.entries())
     if (!e.value.is_map()) e.value.fail("expected a map of metrics, got " + e.value.describe());
+  /* Table 2 and the feature breakdown (absent from metrics of older builds): maps of conditions' maps */
+  const auto check_conditions = [](const Node& n) {
+    if (!n.is_map()) n.fail("expected a map of conditions, got " + n.describe());
+    for (const auto& e : n.entries())
+      if (!e.value.is_map()) e.value.fail("expected a map of metrics, got " + e.value.describe());
+  };
+  if (const Node* t2 = metrics.find("table2")) {
+    if (!t2->is_map()) t2->fail("expected a map, got " + t2->describe());
+    check_conditions(t2->at("conditions"));
+  }
+  if (const Node* b = metrics.find("feature_breakdown")) {
+    if (!b->is_map()) b->fail("expected a map of alignments, got " + b->describe());
+    for (const auto& e : b->entries()) check_conditions(e.value);
+  }
 }
 
 void check_figure(const Figure& f, const std::string& path) {

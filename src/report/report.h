@@ -1,7 +1,7 @@
-// The reproduction's report as documents: Table 1 beside the paper's values, the alternative alignments, gait
-// measures, the reward-weight sweep (when the report reads one), figures and a provenance appendix, rendered as
-// self-contained HTML (figures inlined, no external references) and as Markdown. Pure functions of their inputs;
-// src/io writes the files.
+// The reproduction's report as documents: Table 1 beside the paper's values, Table 2 (what the exoskeleton does for
+// the patient, and which features carry the MSE), the alternative alignments, gait measures, the reward-weight sweep
+// (when the report reads one), figures and a provenance appendix, rendered as self-contained HTML (figures inlined,
+// no external references) and as Markdown. Pure functions of their inputs; src/io writes the files.
 #pragma once
 
 #include <array>
@@ -71,7 +71,8 @@ struct ReportInputs {
 
 /// Checks that `metrics` has exo-metrics' shape before anything is rendered from it: a map with a
 /// `table_alignment` string naming a map under `comparison`, and maps `falls` and `gait`, each condition under them
-/// a map. Throws InputError at the offending node (so the message names the file and key).
+/// a map; where present, `table2.conditions` and each alignment of `feature_breakdown` are maps of conditions'
+/// maps. Throws InputError at the offending node (so the message names the file and key).
 void check_metrics(const Node& metrics);
 /// Checks that a figure's bytes are what its mime type says: a PNG starts with the PNG signature; an SVG has an <svg>
 /// element (figures reach the HTML only base64-encoded). Throws InputError naming `path`, the file they came from.

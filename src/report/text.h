@@ -1,6 +1,6 @@
-// The report's text building blocks, shared by the run report (report.cpp), the sweep section (sweep_section.cpp)
-// and the study summary (study.cpp): numbers read from metric trees, number formatting, tables rendered as HTML and
-// Markdown, and the notes every table carries. Internal to src/report.
+// The report's text building blocks, shared by the run report (report.cpp), Table 2 (table2.cpp), the sweep section
+// (sweep_section.cpp) and the study summary (study.cpp): numbers read from metric trees, number formatting, tables
+// rendered as HTML and Markdown, and the notes every table carries. Internal to src/report.
 #pragma once
 
 #include <string>
@@ -32,6 +32,10 @@ std::string md_table(const Table& t);
 extern const char* const kFallTreatment;
 /// Why time alignment penalises a change of cadence.
 extern const char* const kCadenceNote;
+
+/// Table 2 and the per-feature breakdown at `alignment` (table2.cpp); empty when `metrics` has no `table2`.
+std::string table2_html(const Node& metrics, const std::string& alignment);
+std::string table2_markdown(const Node& metrics, const std::string& alignment);
 
 /// The sweep's section of the run report (sweep_section.cpp), for a sweep checked by check_sweep.
 std::string sweep_html(const Node& sweep);

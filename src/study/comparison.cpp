@@ -10,6 +10,7 @@
 #include "io/hdf5.h"
 #include "io/trajectory.h"
 #include "metrics/gait.h"
+#include "metrics/patient_outcomes.h"
 
 namespace exo::study {
 
@@ -45,6 +46,45 @@ void write_named(io::H5Writer& w, const std::string& group, const std::vector<st
     entry.set("rollouts", values);
     json.set(summary[m].name, entry);
   }
+}
+
+/* Table 2 of every condition under /table2 and json `table2`, from the conditions' gait measures and their
+ * time-aligned comparisons (the metabolic cost C) */
+void write_table2(io::H5Writer& w, const std::vector<std::pair<std::string, std::vector<Trajectory>>>& conditions,
+                  const std::vector<metrics::ConditionGait>& gait,
+                  const std::vector<metrics::ConditionComparison>& time_aligned, const std::vector<Trajectory>& walked,
+                  const metrics::PatientOptions& popt, Node& json) {
+  const metrics::CycleReference reference = metrics::make_cycle_reference(walked, popt.gait);
+  Node table = Node::make_map({}, "");
+  table.set("torque_limit", exact_number_node(popt.torque_limit));
+  table.set("limit_tolerance", exact_number_node(popt.limit_tolerance));
+  Node coordinates = Node::make_sequence({}, "");
+  for (const std::string& c : popt.exo_coordinates) coordinates.push_back(string_node(c));
+  table.set("exo_coordinates", coordinates);
+  Node by_condition = Node::make_map({}, "");
+  for (std::size_t c = 0; c < conditions.size(); ++c) {
+    std::vector<std::vector<metrics::NamedValue>> rows;
+    for (std::size_t k = 0; k < conditions[c].second.size(); ++k)
+      rows.push_back(metrics::compute_patient_outcomes(conditions[c].second[k], gait[c].rollouts[k],
+                                                       time_aligned[c].rollouts[k].metabolic_cost, reference, popt)
+                         .named(popt));
+    Node entry = Node::make_map({}, "");
+    write_named(w, "/table2/" + conditions[c].first, rows, metrics::summarise(rows), entry);
+    by_condition.set(conditions[c].first, entry);
+  }
+  table.set("conditions", by_condition);
+  w.set_attribute("/table2", "torque_limit", popt.torque_limit);
+  json.set("table2", table);
+}
+
+/* the per-feature MSE and standardised-MSE terms of one condition under one alignment */
+Node write_breakdown(io::H5Writer& w, const std::string& group, const metrics::ConditionComparison& cc,
+                     const metrics::ComparisonOptions& copt) {
+  std::vector<std::vector<metrics::NamedValue>> rows;
+  for (const auto& r : cc.rollouts) rows.push_back(metrics::feature_breakdown(r, copt));
+  Node entry = Node::make_map({}, "");
+  write_named(w, group, rows, metrics::summarise(rows), entry);
+  return entry;
 }
 
 }  // namespace
@@ -160,11 +200,12 @@ Node compare_rollouts(const model::ModelSpec& spec, const std::string& rollouts_
     w.set_attribute("/", name + "_falls", static_cast<std::int64_t>(k));
   }
   json.set("falls", falls);
-  Node comparison = Node::make_map({}, "");
+  Node comparison = Node::make_map({}, ""), breakdown = Node::make_map({}, "");
+  std::vector<metrics::ConditionComparison> time_aligned;
   Progress progress("metrics", 3.0 * static_cast<double>(conditions.size()), "comparisons");
   double done = 0;
   for (metrics::Alignment a : metrics::kAllAlignments) {
-    Node by_condition = Node::make_map({}, "");
+    Node by_condition = Node::make_map({}, ""), breakdown_by_condition = Node::make_map({}, "");
     for (const auto& [name, episodes] : conditions) {
       if (stop && stop()) throw StopRequested();
       const metrics::ConditionComparison cc = metrics::compare_condition(reference, episodes, a);
@@ -173,14 +214,19 @@ Node compare_rollouts(const model::ModelSpec& spec, const std::string& rollouts_
       Node entry = Node::make_map({}, "");
       write_named(w, std::string("/comparison/") + metrics::to_string(a) + "/" + name, rows, cc.summary, entry);
       by_condition.set(name, entry);
+      breakdown_by_condition.set(
+          name, write_breakdown(w, std::string("/feature_breakdown/") + metrics::to_string(a) + "/" + name, cc, copt));
+      if (a == metrics::Alignment::kTime) time_aligned.push_back(cc);
       progress.update(++done);
     }
     comparison.set(metrics::to_string(a), by_condition);
+    breakdown.set(metrics::to_string(a), breakdown_by_condition);
   }
   json.set("comparison", comparison);
   Node gait = Node::make_map({}, "");
+  std::vector<metrics::ConditionGait> gaits;
   for (const auto& [name, episodes] : conditions) {
-    const metrics::ConditionGait cg = metrics::compute_condition_gait(episodes, gopt);
+    const metrics::ConditionGait& cg = gaits.emplace_back(metrics::compute_condition_gait(episodes, gopt));
     std::vector<std::vector<metrics::NamedValue>> rows;
     for (const auto& g : cg.rollouts) rows.push_back(g.named());
     Node entry = Node::make_map({}, "");
@@ -189,6 +235,12 @@ Node compare_rollouts(const model::ModelSpec& spec, const std::string& rollouts_
     w.set_attribute("/gait/" + name, "rollouts", static_cast<std::int64_t>(episodes.size()));
   }
   json.set("gait", gait);
+  json.set("feature_breakdown", breakdown);
+  metrics::PatientOptions popt;
+  popt.gait = gopt;
+  popt.exo_coordinates.assign(sim::kExoCoordinateNames.begin(), sim::kExoCoordinateNames.end());
+  popt.torque_limit = options.exo_torque_limit;
+  write_table2(w, conditions, gaits, time_aligned, walked, popt, json);
   progress.finish();
   w.commit();
   return json;

@@ -3,6 +3,10 @@
 // alignments (definitions in src/metrics/comparison.h and docs/metrics.md), plus gait measures per condition —
 // into metrics.h5 (per rollout and mean ± SD) and the metrics.json tree.
 //
+// Also Table 2 (metrics/patient_outcomes.h: metabolic cost, the exoskeleton's work and torque per driven joint,
+// symmetry, gait-cycle RMSE per joint, kinematics) per condition under `table2`, and the per-feature terms of the
+// MSE and the standardised MSE per alignment and condition under `feature_breakdown` (docs/metrics.md).
+//
 // The fixed comparison window: `window`, else the evaluation's episode duration (rollouts.h5 root attribute
 // `duration`), else the longest episode; a rollout that fell is held to it. The reference is the healthy rollouts
 // that walked the whole window; a healthy fall is reported loudly (stderr and the tree's `reference.warning`).
@@ -16,6 +20,7 @@
 #include "io/provenance.h"
 #include "metrics/comparison.h"
 #include "model/model_spec.h"
+#include "sim/sim.h"
 
 namespace exo::study {
 
@@ -30,6 +35,10 @@ struct MetricsOptions {
   metrics::Alignment table_alignment = metrics::Alignment::kTime;  ///< fills Table 1.
   metrics::GrfNormalisation grf_normalisation = metrics::GrfNormalisation::kBodyWeight;
   double dtw_band = metrics::DtwOptions{}.band_fraction;  ///< Sakoe–Chiba band fraction.
+  /// Table 2's torque limit [N·m]: the sim's clamp of the exoskeleton's torque. Not a `metrics` key: the metrics
+  /// stage sets it from `model.simulation.exo_torque_limit` (load_sim_options); make_metrics_options leaves the
+  /// SimOptions default.
+  double exo_torque_limit = sim::SimOptions{}.exo_torque_limit;
 };
 
 /// An alignment named in the config (time, gait_cycle, dtw); InputError at `n` otherwise.

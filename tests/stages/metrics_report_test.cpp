@@ -32,6 +32,24 @@ std::string format_exact(double v) {
   return buf;
 }
 
+/* the corrected gait's exoskeleton: 50 N·m (the limit) at the right hip for 1 s <= t < 2 s, else 10 N·m; 0 at the
+ * other joints */
+void add_exo_torque(Trajectory& t) {
+  t.exo_torque = make_block("N*m", {"hip_flexion_r", "knee_angle_r", "hip_flexion_l", "knee_angle_l"}, t.samples());
+  for (Eigen::Index k = 0; k < t.samples(); ++k) t.exo_torque.values(k, 0) = t.time[k] >= 1 && t.time[k] < 2 ? 50 : 10;
+}
+
+/* the share of samples at the limit that add_exo_torque gives an episode of `duration`, from `skip` s on */
+double limit_share(double duration, double skip) {
+  WalkerSpec s;
+  s.duration = duration;
+  const Trajectory t = make_walker(s);
+  int kept = 0, at = 0;
+  for (Eigen::Index k = 0; k < t.samples(); ++k)
+    if (t.time[k] >= skip) ++kept, at += t.time[k] >= 1 && t.time[k] < 2;
+  return static_cast<double>(at) / kept;
+}
+
 void write_rollouts(const std::string& path, double corrected_knee, bool with_falls = false) {
   io::H5Writer w(path);
   io::Provenance p;
@@ -52,6 +70,7 @@ void write_rollouts(const std::string& path, double corrected_knee, bool with_fa
       const bool falls = with_falls && ((c == "healthy" && i == 1) || (c == "pathological" && i == 2));
       if (falls) s.duration = c == "healthy" ? 3.0 : 1.5;
       Trajectory t = make_walker(s);
+      if (c == "corrected") add_exo_torque(t);
       t.seed = i;
       t.fell = falls;
       t.duration = s.duration;
@@ -105,10 +124,58 @@ TEST_F(ReportStage, MetricsAndReportEndToEnd) {
   }
   EXPECT_NEAR(m.find_path("gait.healthy.walking_speed.mean")->as_double(), 1.21, 0.02);
 
+  /* Table 2 for every condition: the exoskeleton's figures (none in healthy and pathological), the gait measures
+   * it reuses, and the per-feature breakdown */
+  EXPECT_EQ(m.find_path("table2.torque_limit")->as_double(), 50.0) << "model.simulation.exo_torque_limit";
+  for (const char* c : {"healthy", "pathological", "corrected"}) {
+    const Node* t2 = m.find_path(std::string("table2.conditions.") + c);
+    ASSERT_NE(t2, nullptr) << c;
+    EXPECT_EQ(t2->find_path("metabolic_cost.n")->as_int(), 3) << c;
+    EXPECT_EQ(t2->find_path("cost_of_transport.mean")->as_double(),
+              m.find_path(std::string("gait.") + c + ".cost_of_transport.mean")->as_double())
+        << c;
+    EXPECT_EQ(t2->find_path("stride_time.mean")->as_double(),
+              m.find_path(std::string("gait.") + c + ".stride_time.mean")->as_double())
+        << c;
+    EXPECT_GT(t2->find_path("rmse_knee.n")->as_int(), 0) << c;
+    const double share = t2->find_path("exo_hip_flexion_r_limit_fraction.mean")->as_double();
+    const double peak = t2->find_path("exo_hip_flexion_r_peak_abs_torque.mean")->as_double();
+    if (std::string(c) == "corrected") {
+      EXPECT_NEAR(share, limit_share(4.0, 0.5), 1e-12);
+      EXPECT_EQ(peak, 50.0);
+      EXPECT_NE(t2->find_path("exo_hip_flexion_r_positive_work.mean")->as_double(), 0.0);
+    } else {
+      EXPECT_EQ(share, 0.0) << c;
+      EXPECT_EQ(peak, 0.0) << c;
+    }
+    EXPECT_EQ(t2->find_path("exo_knee_angle_l_peak_abs_torque.mean")->as_double(), 0.0) << c;
+    const Node* b = m.find_path(std::string("feature_breakdown.gait_cycle.") + c);
+    ASSERT_NE(b, nullptr) << c;
+    EXPECT_NE(b->find("mse_q_knee_angle_r"), nullptr);
+    EXPECT_NE(b->find("standardised_mse_qdot_knee_angle_r"), nullptr);
+  }
+  /* the knee amplitude is what changed: the knee RMSE orders the conditions as Table 1 does */
+  const double knee_patho = m.find_path("table2.conditions.pathological.rmse_knee.mean")->as_double();
+  const double knee_corrected = m.find_path("table2.conditions.corrected.rmse_knee.mean")->as_double();
+  EXPECT_LT(knee_corrected, knee_patho);
+  EXPECT_GT(m.find_path("feature_breakdown.gait_cycle.pathological.mse_q_knee_angle_r.mean")->as_double(),
+            m.find_path("feature_breakdown.gait_cycle.pathological.mse_q_hip_flexion_r.mean")->as_double());
+
   const std::string html = io::read_file(dir_.file("reports/paper/index.html"));
   EXPECT_NE(html.find("synthetic report"), std::string::npos);
   EXPECT_NE(html.find("1.09 ± 0.012"), std::string::npos) << "paper values beside ours";
   EXPECT_NE(html.find("change patho → corrected"), std::string::npos);
+  const std::size_t table1_at = html.find("<h2>Table 1</h2>"), table2_at = html.find("<h2>Table 2");
+  ASSERT_NE(table2_at, std::string::npos) << "Table 2 in the report";
+  EXPECT_LT(table1_at, table2_at) << "after Table 1";
+  EXPECT_LT(table2_at, html.find("<h2>All alignments")) << "before the other sections";
+  EXPECT_NE(html.find("exo hip_flexion_r: share of samples at the torque limit"), std::string::npos);
+  EXPECT_NE(html.find("gait-cycle RMSE vs healthy: knee [deg]"), std::string::npos);
+  EXPECT_NE(html.find("Which features carry the change (gait_cycle alignment)"), std::string::npos);
+  const std::string md = io::read_file(dir_.file("reports/paper/report.md"));
+  EXPECT_NE(md.find("## Table 2: what the exoskeleton does for the patient"), std::string::npos);
+  EXPECT_LT(md.find("## Table 1"), md.find("## Table 2"));
+  EXPECT_NE(md.find("| peak knee flexion in swing [deg] |"), std::string::npos);
   for (const char* external : {"http://", "https://", "<link", "<script", "src=\"/", "src=\"file:", "@import"}) {
     EXPECT_EQ(html.find(external), std::string::npos) << "external reference " << external;
   }
@@ -124,6 +191,8 @@ TEST_F(ReportStage, MetricsAndReportEndToEnd) {
   EXPECT_DOUBLE_EQ(h5.read_double_attribute("/table1/pathological/mse", "mean"), patho_mse);
   EXPECT_DOUBLE_EQ(h5.read_double_attribute("/table1/corrected/dissimilarity", "paper_mean"), 6.89);
   EXPECT_EQ(h5.read_matrix("/metrics/comparison/time/corrected/mse").rows, 3u);
+  EXPECT_EQ(h5.read_matrix("/metrics/table2/conditions/corrected/exo_hip_flexion_r_limit_fraction").rows, 3u);
+  EXPECT_EQ(h5.read_matrix("/metrics/feature_breakdown/gait_cycle/healthy/mse_q_knee_angle_r").rows, 3u);
   EXPECT_EQ(h5.read_bytes("/figures/figure1").substr(1, 3), "PNG");
   if (std::system("/usr/bin/python3 -c 'import h5py' 2>/dev/null") == 0) {
     const std::string py = dir_.file("check.py");
