@@ -1,5 +1,5 @@
 // Small command-line helpers of the stand-alone tools (tools/: exo-sim, exo-walk, exo-render-pose,
-// exo-figures): numbers and "name=value,..." lists with InputError messages naming the option,
+// exo-figures) and of the stage and pipeline command lines: numbers and "name=value,..." lists with InputError messages naming the option,
 // and the exit-2-on-InputError wrapper.
 #pragma once
 
@@ -32,6 +32,18 @@ inline int parse_int(const std::string& key, const std::string& text) {
   auto r = std::from_chars(text.data(), e, v);
   if (text.empty() || r.ec != std::errc() || r.ptr != e)
     throw InputError(key, "expected an integer, got \"" + text + "\"");
+  return v;
+}
+
+/// A whole count in [min, max] written in decimal digits (an iteration count on a command line); throws
+/// InputError("command line", "<flag>: expected an iteration count <min>..<max>, got ...").
+inline long long parse_count(const std::string& flag, const std::string& text, long long min, long long max) {
+  long long v = 0;
+  const char* e = text.data() + text.size();
+  auto r = std::from_chars(text.data(), e, v);
+  if (text.empty() || r.ec != std::errc() || r.ptr != e || v < min || v > max)
+    throw InputError("command line", flag + ": expected an iteration count " + std::to_string(min) + ".." +
+                                         std::to_string(max) + ", got \"" + text.substr(0, 20) + "\"");
   return v;
 }
 

@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 
 namespace exo {
@@ -33,13 +34,19 @@ std::string Progress::format_duration(double s) {
   return buf;
 }
 
+double Progress::eta_s(double elapsed, double done, double total, double resumed_at) {
+  /* the rate of this process's own work: a resumed run did resumed_at units before it started */
+  const double here = done - resumed_at;
+  return here > 0 ? std::max(0.0, elapsed * (total - done) / here) : NAN;
+}
+
 std::string Progress::line(double done, std::string_view extra) const {
   const double t = elapsed_s();
   const double frac = total_ > 0 ? std::min(1.0, done / total_) : 0.0;
-  const double eta = frac > 0 ? t * (1 - frac) / frac : NAN;
+  const double eta = eta_s(t, done, total_, resumed_at_);
   char buf[256];
   std::snprintf(buf, sizeof buf, "%s %3.0f%% %.6g/%.6g %s, %s elapsed, ETA %s", label_.c_str(), 100 * frac, done,
-                total_, unit_.c_str(), format_duration(t).c_str(), frac > 0 ? format_duration(eta).c_str() : "?");
+                total_, unit_.c_str(), format_duration(t).c_str(), std::isfinite(eta) ? format_duration(eta).c_str() : "?");
   std::string s = buf;
   if (!extra.empty()) {
     s += " | ";

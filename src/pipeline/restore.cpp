@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <filesystem>
 
+#include "core/bits.h"
 #include "core/error.h"
 #include "core/log_columns.h"
 #include "io/atomic_file.h"
@@ -41,11 +42,6 @@ std::string first_config_difference(const std::map<std::string, std::string>& pu
     ++a, ++b;
   }
   return {};
-}
-
-bool same_bits(double a, double b) {
-  if (std::isnan(a) && std::isnan(b)) return true;
-  return std::bit_cast<std::uint64_t>(a) == std::bit_cast<std::uint64_t>(b);
 }
 
 std::string number_text(double v) {

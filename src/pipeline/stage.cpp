@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <set>
 
+#include "core/cli.h"
 #include "io/atomic_file.h"
 #include "io/hash.h"
 #include "io/json.h"
@@ -195,11 +196,7 @@ int run_stage_main(int argc, char** argv, const std::function<void(StageContext&
         (a == "--run-dir" ? opts.runs_root : opts.reports_root) = value();
         opts.roots_are_folders = true;
       } else if (a == "--stop-after-iterations") {
-        const std::string v = value();
-        char* end = nullptr;
-        iteration_limit = std::strtoll(v.c_str(), &end, 10);
-        if (v.empty() || *end != '\0' || iteration_limit < 1 || iteration_limit > 1000000000)
-          throw InputError("command line", a + ": expected an iteration count ≥ 1, got \"" + v.substr(0, 20) + "\"");
+        iteration_limit = cli::parse_count(a, value(), 1, 1000000000);
       } else if (a == "--help" || a == "-h") {
         std::printf("usage: %s [--config pipeline.yaml] [--profile P] [--stage NAME] [--set key=value]... "
                     "[--runs-dir DIR] [--reports-dir DIR] [--run-dir DIR --report-dir DIR] [--stop-after-iterations K]\n",

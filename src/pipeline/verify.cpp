@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <filesystem>
 
+#include "core/bits.h"
 #include "core/error.h"
 #include "io/atomic_file.h"
 #include "io/json.h"
@@ -33,7 +34,18 @@ void compare_rec(const Node& a, const Node& b, const std::string& key, JsonCompa
   };
   if (a.kind() != b.kind()) return differ();
   if (a.is_map()) {
-    if (a.entries().size() != b.entries().size()) return differ();
+    if (a.entries().size() != b.entries().size()) {
+      /* name the first key one side has and the other lacks */
+      const Node& more = a.entries().size() > b.entries().size() ? a : b;
+      const Node& less = &more == &a ? b : a;
+      for (const auto& e : more.entries())
+        if (less.find(e.key) == nullptr) {
+          c.difference = (key.empty() ? e.key : key + "." + e.key) + ": only the " +
+                         (&more == &a ? "published" : "recomputed") + " one has it";
+          return;
+        }
+      return differ();
+    }
     for (std::size_t i = 0; i < a.entries().size(); ++i) {
       const auto& ea = a.entries()[i];
       const auto& eb = b.entries()[i];
@@ -52,7 +64,7 @@ void compare_rec(const Node& a, const Node& b, const std::string& key, JsonCompa
     const bool na = !a.quoted() && a.is_number(), nb = !b.quoted() && b.is_number();
     if (na != nb) return differ();
     if (na) {
-      if (std::bit_cast<std::uint64_t>(a.as_double()) != std::bit_cast<std::uint64_t>(b.as_double())) return differ();
+      if (!same_bits(a.as_double(), b.as_double())) return differ();
       ++c.numbers;
     } else if (a.text() != b.text() || a.quoted() != b.quoted()) {
       return differ();

@@ -1,8 +1,7 @@
 #include "rl/env.h"
 
-#include <bit>
-#include <cstdint>
 
+#include "core/bits.h"
 #include "core/error.h"
 #include "core/rng.h"
 
@@ -96,8 +95,7 @@ void VecEnv::restore(const VecEnvState& s) {
       /* the saved observation is the one the restored state gives, bit for bit */
       if (const auto o = envs_[e]->current_observation()) {
         for (int j = 0; j < obs_size_; ++j)
-          if (std::bit_cast<std::uint64_t>((*o)[static_cast<std::size_t>(j)]) !=
-              std::bit_cast<std::uint64_t>(s.observations(j, e)))
+          if (!same_bits((*o)[static_cast<std::size_t>(j)], s.observations(j, e)))
             throw InputError("venv/observations",
                              "environment " + std::to_string(e) + ", entry " + std::to_string(j) + ": saved " +
                                  std::to_string(s.observations(j, e)) + ", but its restored state gives " +

@@ -6,7 +6,7 @@ namespace exo::rl {
 
 WorkerPool::WorkerPool(int threads) {
   EXO_DEMAND(threads >= 1, "worker pool: expected at least one thread");
-  for (int w = 1; w < threads; ++w) threads_.emplace_back([this, w] { work(w); });
+  for (int w = 1; w < threads; ++w) threads_.emplace_back([this] { work(); });
 }
 
 WorkerPool::~WorkerPool() {
@@ -18,7 +18,7 @@ WorkerPool::~WorkerPool() {
   for (auto& t : threads_) t.join();
 }
 
-void WorkerPool::run_share(int /*worker*/) {
+void WorkerPool::run_share() {
   for (int k = next_.fetch_add(1, std::memory_order_relaxed); k < n_; k = next_.fetch_add(1, std::memory_order_relaxed)) {
     try {
       (*fn_)(k);
@@ -29,7 +29,7 @@ void WorkerPool::run_share(int /*worker*/) {
   }
 }
 
-void WorkerPool::work(int worker) {
+void WorkerPool::work() {
   long seen = 0;
   for (;;) {
     {
@@ -38,7 +38,7 @@ void WorkerPool::work(int worker) {
       if (stop_) return;
       seen = generation_;
     }
-    run_share(worker);
+    run_share();
     {
       std::lock_guard<std::mutex> lock(mutex_);
       if (--pending_ == 0) done_cv_.notify_one();
@@ -62,7 +62,7 @@ void WorkerPool::run(int n, const std::function<void(int)>& fn) {
     ++generation_;
   }
   start_cv_.notify_all();
-  run_share(0);
+  run_share();
   {
     std::unique_lock<std::mutex> lock(mutex_);
     done_cv_.wait(lock, [&] { return pending_ == 0; });

@@ -30,8 +30,8 @@ class WorkerPool {
   void run(int n, const std::function<void(int)>& fn);
 
  private:
-  void work(int worker);
-  void run_share(int worker);
+  void work();
+  void run_share();
 
   std::vector<std::thread> threads_;
   std::mutex mutex_;

@@ -152,6 +152,7 @@ TrainingSummary train_policy(const TrainingConfig& cfg, const Subject& subject, 
   std::int64_t before = trainer.steps();
 
   Progress progress("exo-train", static_cast<double>(cfg.trainer.total_steps), "steps");
+  progress.resume_from(static_cast<double>(trainer.steps()));
   bool logged = false;
   trainer.train([&](const rl::Progress& p, const rl::LogRow& row) {
     log.append(row.values);

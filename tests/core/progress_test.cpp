@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdio>
 #include <string>
 
@@ -29,6 +30,15 @@ TEST(Progress, PlainStreamGetsPeriodicLinesAndAFinalLine) {
   EXPECT_NE(s.find("| best 1.5"), std::string::npos);
   EXPECT_EQ(std::count(s.begin(), s.end(), '\n'), 1);
   std::fclose(f);
+}
+
+TEST(Progress, EtaCountsOnlyThisProcesssWork) {
+  /* 10 of 100 done in 60 s: 90 left at the same rate is 540 s */
+  EXPECT_DOUBLE_EQ(Progress::eta_s(60, 10, 100, 0), 540);
+  /* resumed at 90: 5 done here in 60 s, 5 left -> 60 s (not 60 · 5 / 95) */
+  EXPECT_DOUBLE_EQ(Progress::eta_s(60, 95, 100, 90), 60);
+  EXPECT_TRUE(std::isnan(Progress::eta_s(3, 90, 100, 90)));  // nothing done here yet
+  EXPECT_EQ(Progress::eta_s(60, 100, 100, 0), 0);
 }
 
 TEST(Progress, FormatsDurations) {
