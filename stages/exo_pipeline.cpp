@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "core/cli.h"
 #include "core/error.h"
 #include "io/yaml.h"
 #include "pipeline/campaign.h"
@@ -73,14 +74,7 @@ int main(int argc, char** argv) {
     long long replay = 12, retrain = 0;
     std::string from, only_run;
     bool keep = false;
-    const auto count = [](const std::string& flag, const std::string& v) {
-      char* end = nullptr;
-      const long long k = std::strtoll(v.c_str(), &end, 10);
-      if (v.empty() || *end != '\0' || k < 0 || k > 1000000)
-        throw exo::InputError("command line", flag + ": expected an iteration count 0..1000000, got \"" +
-                                                  v.substr(0, 20) + "\"");
-      return k;
-    };
+    const auto count = [](const std::string& flag, const std::string& v) { return exo::cli::parse_count(flag, v, 0, 1000000); };
     std::set<std::string> seen;
     for (int i = 2; i < argc; ++i) {
       const std::string a = argv[i];
