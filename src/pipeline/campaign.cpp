@@ -1,9 +1,11 @@
 #include "pipeline/campaign.h"
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 
 #include "core/error.h"
+#include "core/progress.h"
 #include "io/atomic_file.h"
 #include "io/csv_log.h"
 #include "io/json.h"
@@ -26,9 +28,11 @@ std::string training_progress(const PipelineConfig& vc) {
     std::string out = s.name + ": ";
     try {
       const io::CsvTable t = io::read_csv_log(log);
-      double steps = NAN;
-      for (std::size_t c = 0; c < t.columns.size(); ++c)
-        if (t.columns[c] == "time/total_timesteps" && !t.rows.empty()) steps = t.rows.back()[c];
+      double steps = NAN, fps = NAN;
+      for (std::size_t c = 0; c < t.columns.size() && !t.rows.empty(); ++c) {
+        if (t.columns[c] == "time/total_timesteps") steps = t.rows.back()[c];
+        if (t.columns[c] == "time/fps") fps = t.rows.back()[c];
+      }
       out += "iteration " + std::to_string(t.rows.size());
       const Node* total = vc.root.find_path("training.trainer.total_steps");
       if (std::isfinite(steps) && total != nullptr) {
@@ -36,6 +40,8 @@ std::string training_progress(const PipelineConfig& vc) {
         char buf[96];
         std::snprintf(buf, sizeof buf, " (%.0f of %.0f steps, %.0f %%)", steps, n, 100.0 * steps / n);
         out += buf;
+        /* at the last logged iteration's rate */
+        if (std::isfinite(fps) && fps > 0) out += ", ETA " + Progress::format_duration(std::max(0.0, n - steps) / fps);
       }
     } catch (const InputError&) {
       out += "a resume point (its log is being written)";
