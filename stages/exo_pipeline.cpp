@@ -71,7 +71,7 @@ int main(int argc, char** argv) {
       throw exo::InputError("command line", "unknown command \"" + cmd.substr(0, 40) +
                                                 "\" (run, status, validate, config, schema, restore, verify)");
     }
-    long long replay = 12, retrain = 0;
+    long long replay = kReplayIterations, retrain = 0;
     std::string from, only_run;
     bool keep = false;
     const auto count = [](const std::string& flag, const std::string& v) { return exo::cli::parse_count(flag, v, 0, 1000000); };

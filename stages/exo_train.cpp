@@ -34,7 +34,7 @@ int main(int argc, char** argv) {
     /* the policy: the .ckpt output that is not snapshots.ckpt (optional: the policy at training.snapshot_steps) */
     for (const std::string& o : ctx.spec().outputs) {
       if (o == "snapshots.ckpt") files.snapshots = ctx.output(o);
-      else if (files.policy.empty() && o.size() > 5 && o.compare(o.size() - 5, 5, ".ckpt") == 0) files.policy = ctx.output(o);
+      else if (files.policy.empty() && o.ends_with(".ckpt")) files.policy = ctx.output(o);
     }
     files.log = ctx.output_with_extension(".csv");
     if (files.policy.empty() || files.log.empty())

@@ -301,11 +301,12 @@ PipelineConfig load_pipeline_config(const LoadOptions& options) {
     if (fs::exists(root, ec) && !fs::is_directory(root, ec))
       throw InputError(option, "expected a folder, got a file: " + root.string());
   }
-  const fs::path leaf = options.roots_are_folders ? fs::path(".") : fs::path(cfg.profile);
-  cfg.runs_dir = (runs_root / leaf).lexically_normal().string();
-  cfg.reports_dir = (reports_root / leaf).lexically_normal().string();
-  while (cfg.runs_dir.size() > 1 && cfg.runs_dir.back() == '/') cfg.runs_dir.pop_back();
-  while (cfg.reports_dir.size() > 1 && cfg.reports_dir.back() == '/') cfg.reports_dir.pop_back();
+  /* a study run's folders are the roots themselves */
+  const auto folder = [&](const fs::path& root) {
+    return (options.roots_are_folders ? root : root / cfg.profile).lexically_normal().string();
+  };
+  cfg.runs_dir = folder(runs_root);
+  cfg.reports_dir = folder(reports_root);
   return cfg;
 }
 

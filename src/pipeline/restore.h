@@ -21,11 +21,15 @@
 
 namespace exo::pipeline {
 
+/// Iterations retrained to accept another executable of a published or finished training (restore, verify and the
+/// runner's keep-by-replay use the one value).
+inline constexpr long long kReplayIterations = 12;
+
 /// How a restore runs.
 struct RestoreOptions {
   LoadOptions load;              ///< the config, profile, --set and folders (runs_root: where to restore into).
   std::string published_dir;     ///< the published folder to restore from; empty: the config's reports folder.
-  long long replay_iterations = 12;  ///< iterations retrained when the executable differs (0: refuse instead).
+  long long replay_iterations = kReplayIterations;  ///< iterations retrained when the executable differs (0: refuse instead).
   std::FILE* out = stdout;       ///< progress and the outcome.
 };
 

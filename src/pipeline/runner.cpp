@@ -97,8 +97,6 @@ std::vector<std::string> stage_args(const PipelineConfig& cfg, const StageSpec& 
    replayed (a `publish` list with a .csv: the train stage), is kept when the new executable retrains its first
    kReplayIterations iterations exactly as the recorded log has them (restore.h): a rebuild for a change elsewhere
    never costs a two-hour retraining. Otherwise it reruns as any stale stage does. */
-constexpr long long kReplayIterations = 12;
-
 bool keep_by_replay(const PipelineConfig& cfg, const StageSpec& s, const Freshness& f, LockFile& lock,
                     const RunOptions& o, const std::string& tag) {
   if (!f.only_executable || s.publish.empty()) return false;

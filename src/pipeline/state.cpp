@@ -199,6 +199,23 @@ static std::string describe_changes(const char* what, const std::map<std::string
   return s;
 }
 
+namespace {
+
+/* why a stage's outputs are not the ones its record wrote ("output X missing", "... changed since it was written"),
+   "" when every one is there as written */
+std::string outputs_as_written(const PipelineConfig& config, const StageSpec& stage, const StageState& old) {
+  for (const std::string& out : stage.outputs) {
+    const std::string p = (fs::path(stage_dir(config, stage.name)) / out).string();
+    if (!io::file_exists(p)) return "output " + out + " missing";
+    const auto oh = old.output_hashes.find(out);
+    if (oh == old.output_hashes.end() || oh->second != io::sha256_file(p))
+      return "output " + out + " changed since it was written";
+  }
+  return "";
+}
+
+}  // namespace
+
 Freshness check_stage(const PipelineConfig& config, const StageSpec& stage, const LockFile& lock,
                       const std::string& bin_dir, const std::set<std::string>& pending) {
   Freshness f;
@@ -215,17 +232,9 @@ Freshness check_stage(const PipelineConfig& config, const StageSpec& stage, cons
   }
   const StageState& old = it->second;
   if (old.hash == f.current.hash) {
-    for (const std::string& out : stage.outputs) {
-      const std::string p = (fs::path(stage_dir(config, stage.name)) / out).string();
-      if (!io::file_exists(p)) {
-        f.reason = "output " + out + " missing";
-        return f;
-      }
-      const auto oh = old.output_hashes.find(out);
-      if (oh == old.output_hashes.end() || oh->second != io::sha256_file(p)) {
-        f.reason = "output " + out + " changed since it was written";
-        return f;
-      }
+    if (std::string why = outputs_as_written(config, stage, old); !why.empty()) {
+      f.reason = std::move(why);
+      return f;
     }
     if (!waiting.empty()) {
       f.reason = "after " + waiting + " reruns";
@@ -241,13 +250,8 @@ Freshness check_stage(const PipelineConfig& config, const StageSpec& stage, cons
     f.reason = c;
   } else if (old.exe_hash != f.current.exe_hash) {
     f.reason = "executable " + stage.cmd + " changed";
-    f.only_executable = waiting.empty() && old.input_hashes == f.current.input_hashes;
-    for (const std::string& out : stage.outputs) {
-      const std::string p = (fs::path(stage_dir(config, stage.name)) / out).string();
-      const auto oh = old.output_hashes.find(out);
-      if (!io::file_exists(p) || oh == old.output_hashes.end() || oh->second != io::sha256_file(p))
-        f.only_executable = false;
-    }
+    f.only_executable = waiting.empty() && old.input_hashes == f.current.input_hashes &&
+                        outputs_as_written(config, stage, old).empty();
   } else {
     for (const InputRef& in : inputs) {
       const auto oh = old.input_hashes.find(in.written);

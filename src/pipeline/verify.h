@@ -10,6 +10,7 @@
 
 #include "core/node.h"
 #include "pipeline/config.h"
+#include "pipeline/restore.h"
 
 namespace exo::pipeline {
 
@@ -17,7 +18,7 @@ namespace exo::pipeline {
 struct VerifyOptions {
   LoadOptions load;                  ///< config, profile and --set; its runs and reports roots are replaced.
   long long retrain_iterations = 0;  ///< > 0: also retrain this many iterations and compare the log.
-  long long replay_iterations = 12;  ///< the restore's replay when an executable differs (restore.h).
+  long long replay_iterations = kReplayIterations;  ///< the restore's replay when an executable differs (restore.h).
   bool keep = false;                 ///< keep the temporary folder (its path is printed).
   std::FILE* out = stdout;
 };
