@@ -2,7 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <bit>
 #include <cmath>
+#include <cstdint>
 #include <vector>
 
 namespace exo::rl {
@@ -161,6 +163,27 @@ TEST(Mlp, FloatAndDoubleAgree) {
   const Md yd = nd.forward(p.data(), X, wd);
   const Eigen::MatrixXf yf = nf.forward(pf.data(), X.cast<float>(), wf);
   EXPECT_LT((yd - yf.cast<double>()).cwiseAbs().maxCoeff(), 1e-5);
+}
+
+/* the trainer runs each environment's actor and critic on its own column, on the worker that steps it: the bits
+   must equal those of one batched pass over the ≤ 8 columns a rollout step evaluates */
+TEST(Mlp, OneColumnAtATimeEqualsTheBatchBitForBit) {
+  Rng rng(4);
+  for (const Activation act : {Activation::kTanh, Activation::kRelu}) {
+    MlpOptions o{{18, 512, 512, 4}, act};
+    Mlp<float> net(o);
+    Eigen::VectorXf p(net.num_params());
+    net.init_orthogonal(p.data(), rng);
+    for (const int batch : {1, 3, 8}) {
+      const Eigen::MatrixXf X = random_matrix(18, batch, rng).cast<float>();
+      Mlp<float>::Workspace ws_batch, ws_col;
+      const Eigen::MatrixXf Y = net.forward(p.data(), X, ws_batch);
+      for (int j = 0; j < batch; ++j) {
+        const Eigen::MatrixXf y = net.forward(p.data(), X.col(j), ws_col);
+        for (int i = 0; i < Y.rows(); ++i) EXPECT_EQ(std::bit_cast<std::uint32_t>(y(i, 0)), std::bit_cast<std::uint32_t>(Y(i, j)));
+      }
+    }
+  }
 }
 
 TEST(Adam, TwoStepsMatchHandComputedValues) {
