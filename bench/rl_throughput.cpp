@@ -15,8 +15,11 @@
 #include "rl/discriminator.h"
 #include "rl/policy.h"
 #include "rl/ppo.h"
+#include "floor.h"
 
 using namespace exo::rl;
+using exo::bench::gemm_gflops;
+using exo::bench::ppo_flops_per_sample;
 using Clock = std::chrono::steady_clock;
 
 namespace {
@@ -118,51 +121,6 @@ double inference_us(const ActorCritic<float>& ac, const Eigen::VectorXf& p, int 
   (void)keep;
   for (auto& t : pool) t.join();
   return seconds_since(t0) / (static_cast<double>(steps) * threads * batch) * 1e6;
-}
-
-/* GFLOP/s of Eigen's float GEMM C = A·B (m×k by k×n), best of `reps`; `threads` threads run their own GEMM at
-   once and the figure is their sum (what the worker pool's chunks can reach together) */
-double gemm_gflops(int m, int k, int n, int threads, int reps) {
-  auto one = [&](int seed) {
-    Eigen::MatrixXf a = Eigen::MatrixXf::Random(m, k), b = Eigen::MatrixXf::Random(k, n), c(m, n);
-    double best = 1e30;
-    for (int r = 0; r < reps + 1; ++r) {
-      const auto t0 = Clock::now();
-      c.noalias() = a * b;
-      const double dt = seconds_since(t0);
-      if (r > 0) best = std::min(best, dt);  // the first is the warm-up
-      a(0, 0) += 1e-3f * c(seed % m, 0);
-    }
-    return 2.0 * m * k * n / best * 1e-9;
-  };
-  std::vector<double> g(threads);
-  std::vector<std::thread> pool;
-  for (int t = 1; t < threads; ++t) pool.emplace_back([&, t] { g[t] = one(t); });
-  g[0] = one(0);
-  for (auto& t : pool) t.join();
-  double sum = 0;
-  for (double x : g) sum += x;
-  return sum;
-}
-
-/* FLOPs of one sample through one PPO epoch: actor and critic, forward (2·in·out per layer), the weight gradient
-   (2·in·out) and the input gradient (2·in·out, every layer but the first); activations, losses and Adam are left
-   out (they are not GEMM work) */
-double ppo_flops_per_sample(const PolicyOptions& po) {
-  auto net = [](std::vector<int> sizes) {
-    double f = 0;
-    for (std::size_t l = 0; l + 1 < sizes.size(); ++l) {
-      const double mac = static_cast<double>(sizes[l]) * sizes[l + 1];
-      f += 2 * mac + 2 * mac + (l > 0 ? 2 * mac : 0);
-    }
-    return f;
-  };
-  std::vector<int> actor{po.observation_size}, critic{po.observation_size};
-  for (int h : po.actor_hidden) actor.push_back(h);
-  for (int h : po.critic_hidden) critic.push_back(h);
-  actor.push_back(po.action_size);
-  critic.push_back(1);
-  return net(actor) + net(critic);
 }
 
 }  // namespace
