@@ -43,15 +43,9 @@ void VecEnv::reset() {
 
 const VecStep& VecEnv::step(const Eigen::MatrixXd& actions) {
   EXO_DEMAND(actions.rows() == act_size_ && actions.cols() == size(), "vec env: actions have the wrong size");
-  return step([&](int e, Eigen::VectorXd& a) { a = actions.col(e); });
-}
-
-const VecStep& VecEnv::step(const ChooseAction& choose) {
   const int k = static_cast<int>(term_names_.size());
   pool_.run(size(), [&](int e) {
-    Eigen::VectorXd a(act_size_);
-    choose(e, a);
-    EXO_DEMAND(a.size() == act_size_, "vec env: the chosen action has the wrong size");
+    const Eigen::VectorXd a = actions.col(e);
     StepResult r = envs_[e]->step(std::span<const double>(a.data(), a.size()));
     EXO_DEMAND(static_cast<int>(r.observation.size()) == obs_size_, "vec env: step returned the wrong observation size");
     EXO_DEMAND(static_cast<int>(r.info.reward_terms.size()) == k, "vec env: step returned the wrong number of terms");

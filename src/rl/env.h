@@ -3,7 +3,6 @@
 
 #include <Eigen/Dense>
 #include <cstdint>
-#include <functional>
 #include <memory>
 #include <optional>
 #include <span>
@@ -83,7 +82,6 @@ class VecEnv {
   int action_size() const { return act_size_; }
   const std::vector<std::string>& reward_term_names() const { return term_names_; }
   std::uint64_t seed() const { return seed_; }
-  int threads() const { return pool_.size(); }
   Env& env(int e) { return *envs_[e]; }
 
   /// Restarts every environment from episode 0.
@@ -92,11 +90,6 @@ class VecEnv {
   const Eigen::MatrixXd& observations() const { return obs_; }
   /// Steps every environment with its column of `actions` (act × N).
   const VecStep& step(const Eigen::MatrixXd& actions);
-  /// Chooses and steps at once: the worker that steps environment e first calls choose(e, action), which writes
-  /// environment e's action (act × 1, sized) from observations().col(e); so the policy of one environment runs
-  /// while another one steps. choose must touch only environment e's own slots (it runs on any worker).
-  using ChooseAction = std::function<void(int, Eigen::VectorXd&)>;
-  const VecStep& step(const ChooseAction& choose);
 
   /// The seed of episode k of environment e.
   std::uint64_t episode_seed(int e, std::int64_t k) const;

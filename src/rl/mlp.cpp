@@ -1,5 +1,6 @@
 #include "rl/mlp.h"
 
+#include <algorithm>
 #include <cmath>
 #include <type_traits>
 #include <vector>
@@ -77,6 +78,83 @@ void exact_sqrt(const T* x, T* out, int n) {
   for (; i < n; ++i) out[i] = std::sqrt(x[i]);
 }
 
+/* A = W·X for a few columns (X: in × B), reading W once for all of them, with the bits of Eigen 3.4's column-major
+   matrix-vector product (general_matrix_vector_product, GeneralMatrixVector.h) taken one column at a time,
+   A.col(b) = W * X.col(b). Per entry that product is: the depth in blocks (all of it below 128 columns or for one
+   row, else 16, or 4 for a stride of 32000 bytes or more); in each block c = pmadd(w, x, c) from 0 on the rows its full or half
+   packets cover, c += w·x on the rows left over; then a += c, a from 0. Tested against Eigen bit for bit
+   (mlp_test.cpp, SmallBatchForwardHasTheBitsOfEigensMatrixVectorProduct). */
+template <typename T>
+void small_batch_product(const Eigen::Map<const Eigen::Matrix<T, Eigen::Dynamic, Eigen::Dynamic>>& W,
+                         const Eigen::Matrix<T, Eigen::Dynamic, Eigen::Dynamic>& X,
+                         Eigen::Matrix<T, Eigen::Dynamic, Eigen::Dynamic>& A) {
+  namespace ei = Eigen::internal;
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wignored-attributes"  // Eigen's packet types as template arguments
+  using Packet = typename ei::packet_traits<T>::type;
+  using Half = typename ei::unpacket_traits<Packet>::half;
+  constexpr Eigen::Index kP = ei::unpacket_traits<Packet>::size, kH = ei::unpacket_traits<Half>::size;
+#pragma GCC diagnostic pop
+  const Eigen::Index rows = W.rows(), depth = W.cols(), ld = W.outerStride(), B = X.cols();
+  EXO_DEMAND(X.rows() == depth, "mlp: small-batch product of the wrong shape");
+  /* one row is Eigen's inner product instead (ProductEvaluators.h: "fallback to inner product"): one sequential sum
+     over the whole depth */
+  const Eigen::Index block = depth < 128 || rows == 1
+                                 ? depth
+                                 : (ld * static_cast<Eigen::Index>(sizeof(T)) < 32000 ? 16 : 4);
+  const Eigen::Index full_rows = rows / kP * kP;
+  const Eigen::Index packet_rows = full_rows + (kH < kP && rows - full_rows >= kH ? kH : 0);
+  A.setZero(rows, B);
+  const T* w = W.data();
+  const T* x = X.data();
+  T* a = A.data();
+  /* blocks of the depth outermost: one block of W is a contiguous strip of columns that stays in L1 while every
+     row packet reads it; the blocks' sums reach a in block order, as in Eigen's loop. A tile is RP packets of rows
+     by NB columns, compile-time counts, so that its RP·NB accumulators stay in registers and enough independent
+     pmadd chains run at once to hide their latency */
+  auto tile = [&](auto zero, auto rp, auto nb, Eigen::Index r, Eigen::Index b0, Eigen::Index j2, Eigen::Index jend) {
+    using Pk = decltype(zero);
+    constexpr int RP = decltype(rp)::value, NB = decltype(nb)::value;
+    constexpr Eigen::Index kS = ei::unpacket_traits<Pk>::size;
+    Pk c[RP][NB];
+    for (int i = 0; i < RP; ++i)
+      for (int b = 0; b < NB; ++b) c[i][b] = zero;
+    for (Eigen::Index j = j2; j < jend; ++j) {
+      Pk wj[RP];
+      for (int i = 0; i < RP; ++i) wj[i] = ei::ploadu<Pk>(w + j * ld + r + i * kS);
+      for (int b = 0; b < NB; ++b) {
+        const Pk xb = ei::pset1<Pk>(x[(b0 + b) * depth + j]);
+        for (int i = 0; i < RP; ++i) c[i][b] = ei::pmadd(wj[i], xb, c[i][b]);
+      }
+    }
+    for (int b = 0; b < NB; ++b)
+      for (int i = 0; i < RP; ++i) {
+        T* ab = a + (b0 + b) * rows + r + i * kS;
+        ei::pstoreu(ab, ei::padd(ei::ploadu<Pk>(ab), c[i][b]));
+      }
+  };
+  using One = std::integral_constant<int, 1>;
+  auto packet_rows_of = [&](auto rp, auto nb, Eigen::Index b0, Eigen::Index j2, Eigen::Index jend) {
+    constexpr int RP = decltype(rp)::value;
+    Eigen::Index r = 0;
+    for (; r + RP * kP <= full_rows; r += RP * kP) tile(ei::pset1<Packet>(T(0)), rp, nb, r, b0, j2, jend);
+    for (; r < full_rows; r += kP) tile(ei::pset1<Packet>(T(0)), One{}, nb, r, b0, j2, jend);
+    if (packet_rows > full_rows) tile(ei::pset1<Half>(T(0)), One{}, nb, full_rows, b0, j2, jend);
+  };
+  for (Eigen::Index j2 = 0; j2 < depth; j2 += block) {
+    const Eigen::Index jend = std::min(j2 + block, depth);
+    Eigen::Index b0 = 0;
+    for (; b0 + 4 <= B; b0 += 4) packet_rows_of(std::integral_constant<int, 3>{}, std::integral_constant<int, 4>{}, b0, j2, jend);
+    for (; b0 < B; ++b0) packet_rows_of(std::integral_constant<int, 8>{}, One{}, b0, j2, jend);
+    for (Eigen::Index r = packet_rows; r < rows; ++r)
+      for (Eigen::Index b = 0; b < B; ++b) {
+        T c(0);
+        for (Eigen::Index j = j2; j < jend; ++j) c += w[j * ld + r] * x[b * depth + j];
+        a[b * rows + r] += c;
+      }
+  }
+}
+
 }  // namespace
 
 template <typename T>
@@ -116,8 +194,9 @@ const typename Mlp<T>::Matrix& Mlp<T>::forward(const T* params, const Eigen::Ref
     Matrix& A = ws.act[k + 1];
     A.resize(out, X.cols());
     if (X.cols() <= kGemvColumns) {
-      /* matrix-vector products: a GEMM would repack W on every call, which dominates for a few columns */
-      for (Eigen::Index j = 0; j < X.cols(); ++j) A.col(j).noalias() = W * ws.act[k].col(j);
+      /* matrix-vector products, W read once for all columns: a GEMM would repack W on every call, which dominates
+         for a few columns */
+      small_batch_product<T>(W, ws.act[k], A);
     } else {
       A.noalias() = W * ws.act[k];
     }

@@ -153,10 +153,8 @@ void Trainer::collect_rollout() {
   raw_next_obs_.resize(n, T * N);
   terms_.resize(K, T * N);
   env_rewards_.resize(T * N);
-  Eigen::MatrixXf x, mean(a, N), value(1, N), act(a, N), noise(a, N);
-  env_ws_.resize(static_cast<std::size_t>(N));
-  std::vector<double> policy_s(static_cast<std::size_t>(N), 0.0);  // per env: its actor and critic [s]
-  double step_s = 0;                                               // wall time of the fused steps [s]
+  Eigen::MatrixXf x, mean(a, N), value(1, N), act(a, N);
+  Eigen::MatrixXd actions(a, N);
   const Eigen::VectorXf log_std = policy_.log_std(params_.data());
   const Eigen::VectorXf sigma = log_std.array().exp();
   auto normalize = [&](const Eigen::MatrixXd& raw, Eigen::MatrixXf& out) {
@@ -169,23 +167,20 @@ void Trainer::collect_rollout() {
     const Eigen::MatrixXd obs = env_.observations();
     if (options_.normalize_observations) obs_norm_.update(obs);
     normalize(obs, x);
-    /* the noise in the order one sequential loop draws it, so the actions never depend on the worker count */
-    for (int e = 0; e < N; ++e)
-      for (int j = 0; j < a; ++j) noise(j, e) = static_cast<float>(action_rng_.normal());
-    /* each environment's actor and critic run on the worker that then steps it: one column at a time, the same
-       matrix-vector products as a batch of ≤ 8 columns (Mlp::forward), so the bits equal a batched pass */
-    const auto step_t0 = std::chrono::steady_clock::now();
-    const VecStep& s = env_.step([&](int e, Eigen::VectorXd& action) {
-      const auto t_e = std::chrono::steady_clock::now();
-      ActorCritic<float>::Workspace& ws = env_ws_[static_cast<std::size_t>(e)];
-      mean.col(e) = policy_.mean_action(params_.data(), x.col(e), ws);
-      value(0, e) = policy_.value(params_.data(), x.col(e), ws)(0, 0);
-      for (int j = 0; j < a; ++j) act(j, e) = mean(j, e) + sigma[j] * noise(j, e);
-      action = act.col(e).cast<double>();
-      policy_s[static_cast<std::size_t>(e)] +=
-          std::chrono::duration<double>(std::chrono::steady_clock::now() - t_e).count();
+    /* the actor and the critic at once, one on each worker, each over all environments (Mlp::forward reads the
+       weights once for ≤ 8 columns) */
+    pool_.run(2, [&](int k) {
+      if (k == 0)
+        mean = policy_.mean_action(params_.data(), x, net_ws_);
+      else
+        value = policy_.value(params_.data(), x, net_ws_);
     });
-    step_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - step_t0).count();
+    for (int e = 0; e < N; ++e)
+      for (int j = 0; j < a; ++j) act(j, e) = mean(j, e) + sigma[j] * static_cast<float>(action_rng_.normal());
+    actions = act.cast<double>();
+    const auto sim_t0 = std::chrono::steady_clock::now();
+    const VecStep& s = env_.step(actions);
+    phase_s_.sim += std::chrono::duration<double>(std::chrono::steady_clock::now() - sim_t0).count();
     const Eigen::Matrix<float, 1, Eigen::Dynamic> logp = gaussian_log_prob<float>(act, mean, log_std);
     const int base = t * N;
     buf_.obs.middleCols(base, N) = x;
@@ -231,12 +226,6 @@ void Trainer::collect_rollout() {
   normalize(env_.observations(), x);
   const Eigen::MatrixXf last = policy_.value(params_.data(), x, net_ws_);
   for (int e = 0; e < N; ++e) buf_.last_values[e] = last(0, e);
-  /* the fused steps' wall time split by CPU time: the actor and critic's share (their CPU seconds spread over the
-     workers) counts as inference, the rest as simulation */
-  double policy_total = 0;
-  for (double t : policy_s) policy_total += t;
-  const double policy_wall = std::min(step_s, policy_total / std::max(1, std::min(N, env_.threads())));
-  phase_s_.sim = step_s - policy_wall;
 }
 
 DiscriminatorStats Trainer::fit_discriminator() {

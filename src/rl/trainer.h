@@ -193,7 +193,6 @@ class Trainer {
   PpoUpdateWorkspace ppo_ws_;
   Discriminator<float>::Workspace disc_ws_;
   mutable ActorCritic<float>::Workspace net_ws_;
-  std::vector<ActorCritic<float>::Workspace> env_ws_;  // one per environment: the rollout's per-env forward passes
 
   std::vector<int> term_index_;        // env term index per weighted term (−1 = disc)
   std::vector<double> term_weight_;
@@ -205,10 +204,9 @@ class Trainer {
 
   std::int64_t iteration_ = 0, steps_ = 0, gradient_steps_ = 0, episodes_done_ = 0;
   double elapsed_s_ = 0, last_steps_per_s_ = 0, mixed_reward_mean_ = 0;
-  /* wall time of the last iteration's phases (log.csv time/sim_s ... time/ppo_s): VecEnv::step less the actor and
-     critic passes that run inside it (their CPU time over the workers); the rest of the rollout (observation
-     normaliser, actor and critic inference, sampling); the discriminator's fit and rewards; GAE and the PPO
-     update */
+  /* wall time of the last iteration's phases (log.csv time/sim_s ... time/ppo_s): VecEnv::step; the rest of the
+     rollout (observation normaliser, actor and critic inference, sampling); the discriminator's fit and rewards;
+     GAE and the PPO update */
   struct PhaseSeconds {
     double sim = 0, inference = 0, disc = 0, ppo = 0;
   } phase_s_;

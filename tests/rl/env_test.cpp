@@ -74,33 +74,6 @@ TEST(VecEnv, ResultsDoNotDependOnTheThreadCount) {
   }
 }
 
-TEST(VecEnv, ChoosingOnTheWorkersEqualsSteppingWithActions) {
-  PointMassOptions o;
-  o.horizon = 7;
-  VecEnv given(point_masses(5, o), 42, 1), chosen(point_masses(5, o), 42, 3);
-  for (int t = 0; t < 30; ++t) {
-    const Eigen::MatrixXd a = actions_at(t, 5);
-    const Eigen::MatrixXd obs_before = chosen.observations();
-    std::vector<int> calls(5, 0);
-    const VecStep s1 = given.step(a);
-    const VecStep s2 = chosen.step([&](int e, Eigen::VectorXd& action) {
-      ++calls[static_cast<std::size_t>(e)];
-      EXPECT_EQ(chosen.observations().col(e), obs_before.col(e));  // chosen from the observation before the step
-      action = a.col(e);
-    });
-    EXPECT_EQ(calls, std::vector<int>(5, 1));
-    EXPECT_EQ(given.observations(), chosen.observations());
-    EXPECT_EQ(s1.rewards, s2.rewards);
-    EXPECT_EQ(s1.terminated, s2.terminated);
-  }
-}
-
-TEST(VecEnvDeathTest, AChosenActionOfTheWrongSizeIsAProgrammingError) {
-  GTEST_FLAG_SET(death_test_style, "threadsafe");
-  VecEnv venv(point_masses(2), 1, 1);
-  EXPECT_DEATH(venv.step([](int, Eigen::VectorXd& action) { action.resize(1); }), "chosen action has the wrong size");
-}
-
 TEST(VecEnv, AutoResetsWithDerivedSeedsAndKeepsTheFinalObservation) {
   PointMassOptions o;
   o.horizon = 2;

@@ -4,6 +4,7 @@
 
 #include <bit>
 #include <cmath>
+#include <cstring>
 #include <cstdint>
 #include <vector>
 
@@ -184,6 +185,52 @@ TEST(Mlp, OneColumnAtATimeEqualsTheBatchBitForBit) {
       }
     }
   }
+}
+
+/* Mlp::forward evaluates ≤ 8 columns with its own kernel (W read once for all columns); each entry must keep the
+   bits of Eigen's matrix-vector product of one column, the product the trainer's networks were trained with */
+template <typename T>
+void expect_small_batch_bits_of_gemv(const std::vector<int>& sizes, int batch, Rng& rng) {
+  using M = typename Mlp<T>::Matrix;
+  using V = typename Mlp<T>::Vector;
+  Mlp<T> net(MlpOptions{sizes});
+  V p(net.num_params());
+  for (int i = 0; i < p.size(); ++i) p[i] = static_cast<T>(rng.normal());
+  const M X = random_matrix(sizes[0], batch, rng).template cast<T>();
+  typename Mlp<T>::Workspace ws;
+  const M Y = net.forward(p.data(), X, ws);
+  M ref = X;
+  int offset = 0;
+  for (std::size_t k = 0; k + 1 < sizes.size(); ++k) {
+    const int out = sizes[k + 1], in = sizes[k];
+    Eigen::Map<const M> W(p.data() + offset, out, in);
+    Eigen::Map<const V> b(p.data() + offset + out * in, out);
+    offset += out * in + out;
+    M next(out, batch);
+    for (int j = 0; j < batch; ++j) next.col(j).noalias() = W * ref.col(j);  // Eigen's GEMV, one column
+    next.colwise() += b;
+    if (k + 2 < sizes.size()) next = next.array().tanh().matrix();
+    ref = next;
+  }
+  ASSERT_EQ(Y.rows(), ref.rows());
+  for (int j = 0; j < batch; ++j)
+    for (int i = 0; i < Y.rows(); ++i) {
+      EXPECT_EQ(std::memcmp(&Y(i, j), &ref(i, j), sizeof(T)), 0)
+          << "sizes " << ::testing::PrintToString(sizes) << ", batch " << batch << ", entry (" << i << ", " << j
+          << "): " << Y(i, j) << " against " << ref(i, j);
+      if (std::memcmp(&Y(i, j), &ref(i, j), sizeof(T)) != 0) return;
+    }
+}
+
+TEST(Mlp, SmallBatchForwardHasTheBitsOfEigensMatrixVectorProduct) {
+  Rng rng(12);
+  const std::vector<std::vector<int>> shapes{{18, 512, 512, 4}, {18, 512, 512, 1}, {18, 64, 64, 1}, {7, 13, 130, 3},
+                                             {127, 9, 5},       {5, 200, 7, 2},    {128, 6, 1},     {3, 20, 12, 5}};
+  for (const auto& sizes : shapes)
+    for (int batch = 1; batch <= 8; ++batch) {
+      expect_small_batch_bits_of_gemv<float>(sizes, batch, rng);
+      expect_small_batch_bits_of_gemv<double>(sizes, batch, rng);
+    }
 }
 
 TEST(Adam, TwoStepsMatchHandComputedValues) {
