@@ -195,7 +195,10 @@ void Trainer::collect_rollout() {
       buf_.truncated[i] = s.truncated[e];
       buf_.bootstrap_values[i] = 0.0;
       const bool done = s.terminated[e] || s.truncated[e];
-      raw_next_obs_.col(i) = done ? Eigen::VectorXd(s.final_observations.col(e)) : Eigen::VectorXd(env_.observations().col(e));
+      if (done)
+        raw_next_obs_.col(i) = s.final_observations.col(e);
+      else
+        raw_next_obs_.col(i) = env_.observations().col(e);
       terms_.col(i) = s.reward_terms.col(e);
       env_rewards_[i] = s.rewards[e];
       ep_return_[e] += s.rewards[e];

@@ -2,6 +2,8 @@
 if(Simbody_FOUND AND TARGET exo_model AND TARGET exo_muscle AND TARGET exo_contact)
   exo_add_module(sim
     SOURCES sim.cpp
+            state_io.cpp
+            queries.cpp
             options.cpp
             forces.cpp
             build_system.cpp

@@ -1,8 +1,9 @@
 // The public API of src/sim on the built System (sim.h): Model and SimData, reset (fibre
-// equilibrium and pelvis height), step, the outputs of each step, muscle geometry, and the state
-// queries for tests and profiling (energy, applied forces, linearization, derivatives). The forces
-// are in forces.cpp, the System's construction in build_system.cpp, the time integration in
-// integrators.cpp, the option names and parsing in options.cpp.
+// equilibrium and pelvis height), step and the outputs of each step.
+// The state as numbers (save/restore) is in state_io.cpp, the queries for tests and profiling (muscle geometry,
+// energy, applied forces, linearization, derivatives) in queries.cpp, the forces in forces.cpp, the System's
+// construction in build_system.cpp, the time integration in integrators.cpp, the option names and parsing in
+// options.cpp.
 #include "sim/sim.h"
 
 #include <algorithm>
@@ -61,8 +62,6 @@ double Model::total_mass() const {
 double Model::body_weight() const { return impl_->weight; }
 
 /* ---------------------------------------------------------------- SimData */
-
-namespace {
 
 Vector& upd_controls(const Model::Impl& m, State& s) {
   return SimTK::Value<Vector>::updDowncast(
@@ -152,6 +151,8 @@ void fill_outputs(const Model::Impl& m, const State& s, StepOutputs& o) {
     o.metabolic_total += o.metabolic_power[i];
   }
 }
+
+namespace {
 
 /* Total vertical contact force [N] at state s (realized to Velocity inside). */
 double vertical_grf(const Model::Impl& m, const State& s) {
@@ -303,180 +304,6 @@ SimStatus step(SimData& data, std::span<const double> excitations,
       data.outputs_.com_position[1] < m.options.fall_com_fraction * d.initial_com_height)
     data.status_ = SimStatus::kFell;
   return data.status_;
-}
-
-namespace {
-
-constexpr std::int64_t kSimStateTag = 0x53494D;  // "SIM"
-constexpr int kSimStateVersion = 1;
-
-/* Simbody's error-controlled integrators carry their predicted next step size from one control step to the next
-   (everything else they hold is rebuilt at the start of a step: Integrator::reinitialize after the controls
-   change); the fixed-step SemiExplicitEulerIntegrator and our own loops carry nothing. */
-bool error_controlled(const SimData::Impl& d) {
-  return d.integ && d.own_model->options.integrator != IntegratorKind::kSemiExplicitEuler;
-}
-
-}  // namespace
-
-void save_state(const SimData& data, StateWriter& w) {
-  const SimData::Impl& d = *data.impl_;
-  const Model::Impl& m = *d.own_model;
-  const State& s = d.state();
-  const int nc = static_cast<int>(m.muscles.size()) + kNumExo;
-  const std::size_t b = w.begin(kSimStateTag, kSimStateVersion);
-  w.put_int(s.getNQ());
-  w.put_int(s.getNU());
-  w.put_int(s.getNZ());
-  w.put_int(nc);
-  w.put(s.getTime());
-  w.put(std::span<const double>(raw(s.getQ()), static_cast<std::size_t>(s.getNQ())));
-  w.put(std::span<const double>(raw(s.getU()), static_cast<std::size_t>(s.getNU())));
-  w.put(std::span<const double>(raw(s.getZ()), static_cast<std::size_t>(s.getNZ())));
-  w.put(std::span<const double>(m.controls(s), static_cast<std::size_t>(nc)));
-  w.put_int(d.step_index);
-  w.put(d.initial_com_height);
-  w.put_int(static_cast<int>(data.status_));
-  w.put_int(data.num_steps());
-  w.put_int(data.num_evaluations());
-  w.put(error_controlled(d) ? d.integ->getPredictedNextStepSize() : 0.0);
-  w.end(b);
-}
-
-void restore_state(SimData& data, StateReader& in) {
-  SimData::Impl& d = *data.impl_;
-  const Model::Impl& m = *d.own_model;
-  StateReader r = in.block(kSimStateTag, kSimStateVersion, "sim");
-  State s = m.default_state;
-  const int nq = s.getNQ(), nu = s.getNU(), nz = s.getNZ();
-  const int nc = static_cast<int>(m.muscles.size()) + kNumExo;
-  r.get_int("nq", nq, nq);
-  r.get_int("nu", nu, nu);
-  r.get_int("nz", nz, nz);
-  r.get_int("controls", nc, nc);
-  s.setTime(r.get_finite("time"));
-  auto copy = [&](std::span<const double> from, double* to) { std::copy(from.begin(), from.end(), to); };
-  copy(r.get(static_cast<std::size_t>(nq)), raw(s.updQ()));
-  copy(r.get(static_cast<std::size_t>(nu)), raw(s.updU()));
-  if (nz > 0) copy(r.get(static_cast<std::size_t>(nz)), raw(s.updZ()));
-  copy(r.get(static_cast<std::size_t>(nc)), raw(upd_controls(m, s)));
-  const long step_index = static_cast<long>(r.get_int("step_index", 0, 1L << 40));
-  const double com_height = r.get_finite("initial_com_height");
-  const auto status = static_cast<SimStatus>(r.get_int("status", 0, 3));
-  const long steps = static_cast<long>(r.get_int("integrator_steps", 0, 1L << 50));
-  const long evaluations = static_cast<long>(r.get_int("evaluations", 0, 1L << 50));
-  const double predicted = r.get();
-  r.expect_end();
-  if (status == SimStatus::kOk && !state_is_sane(m, s)) r.fail("q, u or z is not finite or beyond max_speed");
-  const bool restart_step = error_controlled(d);
-  if (restart_step && !(predicted > 0 && predicted <= std::min(m.options.max_step, m.options.control_step)))
-    r.fail("predicted step size out of range");
-  try {
-    if (restart_step) d.integ->setInitialStepSize(predicted);
-    d.initialize(s);
-    if (restart_step) d.integ->setInitialStepSize(-1);  // a later reset() starts as a fresh one does
-  } catch (const std::exception&) {
-    r.fail("the integrator refuses the restored state");
-  }
-  d.step_index = step_index;
-  d.initial_com_height = com_height;
-  d.steps_offset = steps;
-  d.evaluations_offset = evaluations;
-  data.status_ = status;
-  fill_outputs(m, d.state(), data.outputs_);
-}
-
-MuscleGeometry muscle_geometry(const Model& model, const std::array<double, kNumCoords>& qv) {
-  const Model::Impl& m = model.impl();
-  std::lock_guard<std::mutex> lock(m.mutex);  // the Model's own System: one thread at a time
-  State s = m.default_state;
-  for (int i = 0; i < kNumCoords; ++i) s.updQ()[m.q_index[i]] = qv[i];
-  m.system.realize(s, Stage::Position);
-  MuscleGeometry g;
-  SimTK::Vector_<SpatialVec> F(m.matter.getNumBodies());
-  Vector f;
-  Vec3 pts[kMaxPathPoints];
-  Transform X[kMaxBodies];
-  m.body_transforms(s, X);
-  for (std::size_t i = 0; i < m.muscles.size(); ++i) {
-    const MuscleData& md = m.muscles[i];
-    m.path_points(X, static_cast<int>(i), pts);
-    MuscleGeometry::Entry e;
-    e.muscle = md.name;
-    F.setToZero();
-    /* Unit tension: generalized force = Jᵀ F = −dL/dq = the moment arm. */
-    for (std::size_t k = 0; k + 1 < md.points.size(); ++k) {
-      const Vec3 dv = pts[k + 1] - pts[k];
-      e.mtu_length += dv.norm();
-      const Vec3 fv = dv / dv.norm();
-      const MobilizedBodyIndex b0 = md.points[k].body, b1 = md.points[k + 1].body;
-      add_point_force(F, b0, m.matter.getMobilizedBody(b0).getBodyTransform(s).p(), pts[k], fv);
-      add_point_force(F, b1, m.matter.getMobilizedBody(b1).getBodyTransform(s).p(), pts[k + 1],
-                      -fv);
-    }
-    m.matter.multiplyBySystemJacobianTranspose(s, F, f);
-    e.coordinates = md.crossed;
-    for (int ci : md.crossed_index) e.moment_arms.push_back(f[m.u_index[ci]]);
-    g.muscles.push_back(std::move(e));
-  }
-  return g;
-}
-
-double mechanical_energy(const SimData& data) {
-  const Model::Impl& m = *data.impl().own_model;
-  const State& s = data.impl().state();
-  m.system.realize(s, Stage::Dynamics);
-  return m.system.calcEnergy(s);
-}
-
-std::array<double, 6> applied_force(const SimData& data, const std::string& body) {
-  const Model::Impl& m = *data.impl().own_model;
-  auto it = m.body_index.find(body);
-  if (it == m.body_index.end()) throw InputError("applied_force", "unknown body " + body);
-  const State& s = data.impl().state();
-  m.system.realize(s, Stage::Dynamics);
-  const SpatialVec& f = m.system.getRigidBodyForces(s, Stage::Dynamics)[it->second];
-  return {f[0][0], f[0][1], f[0][2], f[1][0], f[1][1], f[1][2]};
-}
-
-Linearization linearize(const SimData& data) {
-  const Model::Impl& m = *data.impl().own_model;
-  const State& s = data.impl().state();
-  m.system.realize(s, Stage::Acceleration);
-  SimData::Impl::FrameJacobians frames;
-  DenseMatrix D;
-  damping_matrix(m, s, frames, D);
-  SimTK::Matrix M;
-  m.matter.calcM(s, M);
-  Linearization l;
-  const double* ud = raw(s.getUDot());
-  for (int i = 0; i < kNumCoords; ++i) {
-    l.accelerations[i] = ud[m.u_index[i]];
-    for (int j = 0; j < kNumCoords; ++j) {
-      l.mass_matrix[i * kNumCoords + j] = M(m.u_index[i], m.u_index[j]);
-      l.damping[i * kNumCoords + j] = D(int(m.u_index[i]), int(m.u_index[j]));
-    }
-  }
-  return l;
-}
-
-double evaluate_derivatives(SimData& data) {
-  const Model::Impl& m = *data.impl().own_model;
-  State& s = data.impl().scratch;
-  if (s.getNumSubsystems() == 0) s = data.impl().state();
-  s.updQ();  // invalidates Stage::Position, as an integrator stage does
-  m.system.realize(s, Stage::Acceleration);
-  double sum = 0;
-  const Vector& ud = s.getUDot();
-  for (int i = 0; i < ud.size(); ++i) sum += ud[i];
-  return sum;
-}
-
-void set_speeds(SimData& data, const std::array<double, kNumCoords>& u) {
-  const Model::Impl& m = *data.impl().own_model;
-  State& s = data.impl().upd_state();
-  for (int i = 0; i < kNumCoords; ++i) s.updU()[m.u_index[i]] = u[i];
-  data.impl().reinitialize(Stage::Velocity);
 }
 
 }  // namespace exo::sim

@@ -197,6 +197,13 @@ void add_custom_forces(Model::Impl& m);
 /// invalid options or a spec without H0914's structure.
 void build_system(Model::Impl& m, const model::ModelSpec& spec, const SimOptions& options);
 
+/* ---------------------------------------------------------------- sim.cpp */
+
+/// The controls vector (excitations, then exo torques) in s's discrete variable.
+Vector& upd_controls(const Model::Impl& m, State& s);
+/// The outputs of state s (realized to Velocity inside) into o.
+void fill_outputs(const Model::Impl& m, const State& s, StepOutputs& o);
+
 /* ---------------------------------------------------------------- integrators.cpp */
 
 /// The Simbody integrator of m.options.integrator; null for our own fixed-step loops.
