@@ -415,7 +415,9 @@ void check_config(const Node& root, const std::string& base_dir) {
   try {
     for (const Node::Entry& e : stages->entries()) checker.check_stage(read_stage(e.key, e.value));
   } catch (const InputError& e) {
-    if (e.mark().line > 0) throw;
+    /* a mark that names its source is kept: a file's line:col, or a `--set key=value` argument
+       (no line; its key's and value's nodes carry it), which is not to be blamed on the file */
+    if (!e.mark().str().empty()) throw;
     /* a reader that names only a key path ("subjects.x", "controller.initial_state"): the position
        is the key's in this config, else its nearest ancestor's; the message keeps the reader's
        words */
@@ -426,8 +428,8 @@ void check_config(const Node& root, const std::string& base_dir) {
     if (!key.empty() && what.rfind(key + ": ", 0) == 0) what.erase(0, key.size() + 2);
     const Node& at = nearest(root, key);
     SourceMark mark = at.mark();
-    if (mark.line == 0) mark = root.mark();
-    if (mark.line == 0) mark = SourceMark{mark.file, 1, 1};
+    if (mark.str().empty()) mark = root.mark();
+    if (mark.line == 0 && mark.file == root.mark().file) mark = SourceMark{mark.file, 1, 1};
     throw InputError(mark, key, what);
   }
 }

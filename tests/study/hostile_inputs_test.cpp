@@ -6,6 +6,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <filesystem>
 #include <fstream>
@@ -117,6 +118,27 @@ TEST_F(Hostile, LongValuesAndDeepNestingGiveShortPreciseMessages) {
     EXPECT_NE(m.find("nesting deeper than 64 levels"), std::string::npos) << m.substr(0, 600);
     EXPECT_EQ(m.find("bad file"), std::string::npos) << m.substr(0, 600);
   }
+}
+
+TEST_F(Hostile, AScalingIsBlamedOnTheSetThatMadeItOrOnItsKeyInTheFile) {
+  /* from --set: the argument, key and value, is named, never a position in pipeline.yaml (was pipeline.yaml:4:1) */
+  const std::string set = "subjects.healthy.muscles.nosuchmuscle.optimal_fiber_length=0.5";
+  std::string m = validate({set});
+  EXPECT_EQ(m.rfind("--set " + set + ": subjects.healthy.muscles.nosuchmuscle: matches no muscle", 0), 0u) << m;
+  EXPECT_EQ(m.find("pipeline.yaml"), std::string::npos) << m;
+  /* from the file: the muscle key's own line:col */
+  const std::string key = "      hamstrings: {optimal_fiber_length: 0.8}";
+  const std::size_t at = text_.find(key);
+  ASSERT_NE(at, std::string::npos);
+  std::string text = text_;
+  text.replace(at, key.size(), "      nosuchmuscle: {optimal_fiber_length: 0.8}");
+  const long line = std::count(text.begin(), text.begin() + static_cast<long>(at), '\n') + 1;
+  m = study::validate(dir_, text, "quick");
+  EXPECT_EQ(m.rfind(dir_.file("pipeline.yaml") + ":" + std::to_string(line) +
+                        ":7: subjects.patient.muscles.nosuchmuscle: matches no muscle",
+                    0),
+            0u)
+      << m;
 }
 
 TEST(QuoteToken, QuotesOnlyShortKeyLikeWords) {
