@@ -1,7 +1,7 @@
 #include "io/hdf5.h"
 
 #include <H5Cpp.h>
-#include <sys/syscall.h>
+#include <fcntl.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -19,6 +19,9 @@
 namespace exo::io {
 
 namespace {
+
+/* how the in-memory file grows */
+constexpr std::size_t kCoreIncrement = std::size_t{4} << 20;
 
 /* silence the C library's error-stack printing once; we report through exceptions */
 void quiet_hdf5() {
@@ -43,33 +46,32 @@ std::string parent_of(const std::string& path) {
 
 }  // namespace
 
+/* The file is built in memory (HDF5's core driver, no backing store) and written to disk by the writer itself at
+   commit, into the temp file it created at construction. HDF5 never sees a disk error: its 1.10 library cannot
+   close a file whose flush failed (the metadata cache stays in a half-flushed state, "slist already enabled"), and
+   the failed close frees the file but leaves it registered, so the next close (the C++ object's destructor, or the
+   library's shutdown at exit) was SIGSEGV in H5F__close. A full disk is now one failed write() of the image. */
 struct H5Writer::Impl {
   TempFile temp;
-  std::optional<H5::H5File> file;
+  int fd = -1;  ///< the temp file on disk, created first, written at commit.
+  std::unique_ptr<H5::H5File> file;
   Provenance provenance;
-  bool has_provenance = false, sunk = false;
+  bool has_provenance = false;
   explicit Impl(const std::string& final_path) : temp(final_path) {}
-
-  /* A file that will not be published (a write or flush failed, or an exception left the writer). A close that
-     fails on a full disk (of the file, or of a dataset flushing its chunks) frees the object but leaves it
-     registered, and HDF5's shutdown at exit closes it again (SIGSEGV in H5F__close_cb). So before anything of the
-     file is closed, its descriptor is pointed at an anonymous in-memory file: whatever the closes still write lands
-     there, they succeed and nothing stays registered. The temp file on disk goes with `temp`. Idempotent. */
-  void sink() noexcept {
-    void* handle = nullptr;
-    if (!file || std::exchange(sunk, true) || H5Fget_vfd_handle(file->getId(), H5P_DEFAULT, &handle) < 0 || !handle)
-      return;
-    const int mem = static_cast<int>(::syscall(SYS_memfd_create, "exo-h5-abandoned", 0u));
-    if (mem >= 0) ::dup2(mem, *static_cast<int*>(handle)), ::close(mem);
+  ~Impl() {
+    if (fd >= 0) ::close(fd);
   }
-  void abandon() noexcept {  // sink(), then the one close
+
+  /* A file that will not be published: its one close (in memory). A close that still failed (an HDF5-internal
+     error) leaves the object to the library rather than closing it twice. Idempotent. */
+  void abandon() noexcept {
     if (!file) return;
-    sink();
     try {
       file->close();
+      file.reset();
     } catch (...) {
+      (void)file.release();
     }
-    file.reset();
   }
 
   bool exists(const std::string& p) {
@@ -109,16 +111,22 @@ struct H5Writer::Impl {
 
 H5Writer::H5Writer(const std::string& path) : path_(path), impl_(std::make_unique<Impl>(path)) {
   quiet_hdf5();
+  /* the temp file first (a new file, O_EXCL|O_NOFOLLOW: a link planted at its name is not followed), so that a
+     folder that cannot take it fails before any work */
+  impl_->fd = ::open(impl_->temp.temp().c_str(), O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0644);
+  if (impl_->fd < 0) throw_write_error(path, "cannot create HDF5 file " + impl_->temp.temp(), errno);
   try {
-    /* a new file (O_EXCL): a link planted at the temp name is not followed */
-    impl_->file.emplace(impl_->temp.temp(), H5F_ACC_EXCL);
+    H5::FileAccPropList access;
+    access.setCore(kCoreIncrement, false);  // in memory only: commit() writes the image
+    impl_->file = std::make_unique<H5::H5File>(impl_->temp.temp(), H5F_ACC_TRUNC, H5::FileCreatPropList::DEFAULT,
+                                               access);
   } catch (const H5::Exception& e) {
-    throw_write_error(path, "cannot create HDF5 file " + impl_->temp.temp() + " (" + e.getDetailMsg() + ")", errno);
+    throw std::runtime_error(path + ": cannot create the HDF5 file in memory (" + e.getDetailMsg() + ")");
   }
 }
 
 H5Writer::~H5Writer() {
-  if (impl_) impl_->abandon();  // never committed: nothing of it is published
+  if (impl_) impl_->abandon();  // never committed: nothing of it is published (the temp file goes with `temp`)
 }
 
 void H5Writer::set_provenance(const Provenance& p) {
@@ -130,7 +138,6 @@ void H5Writer::create_group(const std::string& group) {
   try {
     impl_->ensure_group(group);
   } catch (const H5::Exception& e) {
-    impl_->sink();
     throw_write_error(path_, "cannot create group " + group + " (" + e.getDetailMsg() + ")", errno);
   }
 }
@@ -138,7 +145,6 @@ void H5Writer::create_group(const std::string& group) {
 static void write_dataset(H5Writer::Impl& impl, const std::string& file_path, const std::string& path,
                           int rank, const hsize_t* dims, const H5::PredType& mem_type, const void* data,
                           std::string_view units, const std::vector<std::string>& columns) {
-  std::optional<H5::DataSet> ds;  // outside the try: closed only after a failure has sunk the file
   try {
     impl.ensure_group(parent_of(path));
     H5::DSetCreatPropList props;
@@ -148,20 +154,17 @@ static void write_dataset(H5Writer::Impl& impl, const std::string& file_path, co
     props.setShuffle();
     props.setDeflate(4);
     H5::DataSpace space(rank, dims);
-    ds = impl.file->createDataSet(path, mem_type, space, props);
-    if (dims[0] > 0 && (rank == 1 || dims[1] > 0)) ds->write(data, mem_type);
+    H5::DataSet ds = impl.file->createDataSet(path, mem_type, space, props);
+    if (dims[0] > 0 && (rank == 1 || dims[1] > 0)) ds.write(data, mem_type);
     const H5::StrType st = utf8_type();
-    ds->createAttribute("units", st, H5::DataSpace(H5S_SCALAR)).write(st, std::string(units));
+    ds.createAttribute("units", st, H5::DataSpace(H5S_SCALAR)).write(st, std::string(units));
     if (!columns.empty()) {
       std::vector<const char*> ptrs;
       for (const auto& c : columns) ptrs.push_back(c.c_str());
       const hsize_t n = ptrs.size();
-      ds->createAttribute("columns", st, H5::DataSpace(1, &n)).write(st, ptrs.data());
+      ds.createAttribute("columns", st, H5::DataSpace(1, &n)).write(st, ptrs.data());
     }
-    /* its chunks reach the disk here, where a failure can still sink the file, not in the close */
-    if (H5Dflush(ds->getId()) < 0) throw H5::DataSetIException("H5Dflush", "cannot flush the dataset");
   } catch (const H5::Exception& e) {
-    impl.sink();
     throw_write_error(file_path, "cannot write dataset " + path + " (" + e.getDetailMsg() + ")", errno);
   }
 }
@@ -196,7 +199,6 @@ void H5Writer::set_attribute(const std::string& object, const std::string& name,
     const H5::StrType st = utf8_type();
     obj->createAttribute(name, st, H5::DataSpace(H5S_SCALAR)).write(st, std::string(value));
   } catch (const H5::Exception& e) {
-    impl_->sink();
     throw_write_error(path_, "cannot write attribute " + object + "@" + name + " (" + e.getDetailMsg() + ")", errno);
   }
 }
@@ -211,7 +213,6 @@ static void set_numeric_attribute(H5Writer::Impl& impl, const std::string& file_
     if (obj->attrExists(name)) obj->removeAttr(name);
     obj->createAttribute(name, type, H5::DataSpace(H5S_SCALAR)).write(type, &value);
   } catch (const H5::Exception& e) {
-    impl.sink();
     throw_write_error(file_path, "cannot write attribute " + object + "@" + name + " (" + e.getDetailMsg() + ")", errno);
   }
 }
@@ -241,22 +242,29 @@ void H5Writer::commit() {
     set_attribute("/", "end_time", p.end_time);
     set_attribute("/", "config_yaml", p.config_yaml);
   }
+  /* the finished image, out of memory; then the in-memory file is closed (nothing of it touches the disk) */
+  std::string image;
   try {
     impl_->file->flush(H5F_SCOPE_GLOBAL);
-  } catch (const H5::Exception& e) {
-    /* a full disk: the file is given up (closed once, cleanly), its temp file goes with the writer */
-    const int saved = errno;
-    impl_->abandon();
-    throw_write_error(path_, "cannot write the HDF5 file (" + e.getDetailMsg() + ")", saved);
-  }
-  try {  // everything is written: the close writes nothing more that a full disk could refuse
+    const ssize_t size = H5Fget_file_image(impl_->file->getId(), nullptr, 0);
+    if (size < 0) throw H5::FileIException("H5Fget_file_image", "cannot size the file image");
+    image.resize(static_cast<std::size_t>(size));
+    if (H5Fget_file_image(impl_->file->getId(), image.data(), image.size()) != size)
+      throw H5::FileIException("H5Fget_file_image", "cannot copy the file image");
     impl_->file->close();
     impl_->file.reset();
   } catch (const H5::Exception& e) {
-    const int saved = errno;
-    impl_->file.reset();
-    throw_write_error(path_, "cannot close the HDF5 file (" + e.getDetailMsg() + ")", saved);
+    throw std::runtime_error(path_ + ": cannot finish the HDF5 file in memory (" + e.getDetailMsg() + ")");
   }
+  /* the one write to disk: a full disk fails here, and the temp file goes with the writer */
+  for (std::size_t done = 0; done < image.size();) {
+    const ssize_t n = ::write(impl_->fd, image.data() + done, image.size() - done);
+    if (n < 0 && errno == EINTR) continue;
+    if (n < 0) throw_write_error(path_, "cannot write the HDF5 file", errno);
+    done += static_cast<std::size_t>(n);
+  }
+  const int fd = std::exchange(impl_->fd, -1);
+  if (::close(fd) != 0) throw_write_error(path_, "cannot close the HDF5 file", errno);
   impl_->temp.commit();
 }
 
@@ -418,32 +426,6 @@ std::vector<std::string> H5Reader::read_columns(const std::string& path) const {
     }
     return cols;
   });
-}
-
-void write_metric_tree(H5Writer& w, const std::string& group, const Node& n) {
-  /* metric entries {mean, sd, n, units, rollouts: [...]} become a dataset with attributes */
-  if (n.is_map() && n.find("rollouts") && n.find("mean")) {
-    std::vector<double> v;
-    for (const Node& x : n.at("rollouts").items()) v.push_back(x.is_number() ? x.as_double() : NAN);
-    w.write_vector(group, v, n.get_string("units", ""));
-    for (const char* k : {"mean", "sd"}) {
-      const Node* x = n.find(k);
-      w.set_attribute(group, k, x && x->is_number() ? x->as_double() : NAN);
-    }
-    w.set_attribute(group, "n", static_cast<std::int64_t>(n.get_double("n", 0)));
-    return;
-  }
-  if (n.is_map()) {
-    for (const auto& e : n.entries()) write_metric_tree(w, group + "/" + e.key, e.value);
-  } else if (n.is_scalar()) {
-    const std::string parent = group.substr(0, group.find_last_of('/'));
-    const std::string name = group.substr(group.find_last_of('/') + 1);
-    if (n.is_number()) {
-      w.set_attribute(parent.empty() ? "/" : parent, name, n.as_double());
-    } else {
-      w.set_attribute(parent.empty() ? "/" : parent, name, n.text());
-    }
-  }
 }
 
 }  // namespace exo::io

@@ -21,8 +21,10 @@ struct Matrix {
 };
 
 /// Writes one HDF5 file atomically. Paths are absolute within the file ("/episode_000/q"); missing groups are
-/// created. Nothing is visible at the final path until commit(); destroying an uncommitted writer removes the
-/// temp file. All methods throw InputError naming the file and object on failure.
+/// created. The constructor creates the temp file on disk (a folder that cannot take it fails before any work);
+/// the file is built in memory and commit() writes it there in one piece (a full disk is a WriteError from
+/// commit(), disk_full()). Nothing is visible at the final path until commit(); destroying an uncommitted writer
+/// removes the temp file. Methods throw an error naming the file and object on failure.
 class H5Writer {
  public:
   explicit H5Writer(const std::string& path);
@@ -46,7 +48,7 @@ class H5Writer {
   void set_attribute(const std::string& object, const std::string& name, std::string_view value);
   void set_attribute(const std::string& object, const std::string& name, double value);
   void set_attribute(const std::string& object, const std::string& name, std::int64_t value);
-  /// Closes, fsyncs and renames the file into place.
+  /// Writes the file's image into the temp file, fsyncs it and renames it into place.
   void commit();
 
   const std::string& path() const { return path_; }

@@ -110,14 +110,49 @@ bool write_proc(const char* file, const std::string& text) {
   return static_cast<bool>(f);
 }
 
+/* Writes one file as a stage does: a few big datasets that do not compress, or many small ones in groups with
+   attributes (metrics.h5's shape, where a full disk stops HDF5 inside a metadata flush). */
+void write_big(const std::string& path) {
+  H5Writer w(path);
+  w.set_provenance(sample_provenance());
+  std::vector<double> v(100000);  // 800 KB that do not compress
+  for (std::size_t i = 0; i < v.size(); ++i) v[i] = std::sin(static_cast<double>(i) * 1.7) * 1e3 + 1e-7 * i;
+  w.write_matrix("/x", v.size(), 1, v.data(), "1");
+  w.write_matrix("/y", v.size(), 1, v.data(), "1");
+  w.commit();
+}
+
+void write_many_small(const std::string& path) {
+  H5Writer w(path);
+  w.set_provenance(sample_provenance());
+  for (int g = 0; g < 40; ++g) {
+    const std::string group = "/comparison/condition_" + std::to_string(g);
+    for (int d = 0; d < 8; ++d) {
+      std::vector<double> v(3);
+      for (std::size_t i = 0; i < v.size(); ++i) v[i] = std::sin(g * 31.0 + d * 7.0 + static_cast<double>(i));
+      const std::string ds = group + "/metric_" + std::to_string(d);
+      w.write_vector(ds, v, "rad");
+      w.set_attribute(ds, "mean", v[0]);
+      w.set_attribute(ds, "n", std::int64_t{3});
+    }
+    w.set_attribute(group, "label", "condition " + std::to_string(g));
+  }
+  w.commit();
+}
+
 /* A disk that fills up mid-file (a tmpfs of a few pages, mounted in a private user and mount namespace): an error
    naming the file, nothing crashes, no temp file stays behind and the destination is not created. The child ends
    as a stage's main ends, with exit() and so with HDF5's library shutdown (H5close at exit): a file or a dataset
    whose write, flush or close failed must not be left registered for the shutdown to close a second time (that
-   was SIGSEGV in H5F__close_cb, exit 139 instead of the stage's 3). Sizes from one page to past the first dataset,
-   so that the failure comes at the create, in a dataset's chunks and at the final flush. */
+   was SIGSEGV in H5F__close_cb, exit 139 instead of the stage's 3). Sizes from one page to past the whole file,
+   so that the failure comes at the create and at every point of the data (the many small datasets: every page;
+   HDF5 1.10.8 cannot close a file whose metadata flush failed, so a close after such a failure freed the file
+   and the writer's destructor closed it again: SIGSEGV at 8 KiB). */
 TEST(H5, AFullDiskIsAnErrorNotACrash) {
-  for (const int kib : {4, 8, 16, 64, 256, 600}) {
+  std::vector<std::pair<int, void (*)(const std::string&)>> cases;
+  for (const int kib : {4, 8, 16, 64, 256, 600, 2000}) cases.emplace_back(kib, write_big);
+  for (int kib = 4; kib <= 200; kib += 4) cases.emplace_back(kib, write_many_small);
+  for (const auto& [kib, write] : cases) {
     testing::ScratchDir dir;
     const std::string mnt = dir.file("disk"), path = mnt + "/big.h5";
     std::filesystem::create_directories(mnt);
@@ -135,15 +170,11 @@ TEST(H5, AFullDiskIsAnErrorNotACrash) {
       if (::mount("tmpfs", mnt.c_str(), "tmpfs", 0, ("size=" + std::to_string(kib) + "k").c_str()) != 0) _exit(77);
       int code = 11;  // no error at all: the disk did not fill
       try {
-        H5Writer w(path);
-        w.set_provenance(sample_provenance());
-        std::vector<double> v(100000);  // 800 KB that do not compress
-        for (std::size_t i = 0; i < v.size(); ++i) v[i] = std::sin(static_cast<double>(i) * 1.7) * 1e3 + 1e-7 * i;
-        w.write_matrix("/x", v.size(), 1, v.data(), "1");
-        w.write_matrix("/y", v.size(), 1, v.data(), "1");
-        w.commit();
+        write(path);
+        code = std::filesystem::exists(path) ? 10 : 16;  // it fitted (10), or was not published (16)
       } catch (const WriteError& e) {
         code = std::string(e.what()).find("big.h5") != std::string::npos && e.disk_full() ? 0 : 12;
+        if (std::filesystem::exists(path)) code = 15;
       } catch (const std::exception&) {
         code = 13;
       }
@@ -151,15 +182,18 @@ TEST(H5, AFullDiskIsAnErrorNotACrash) {
       for (const auto& e : std::filesystem::directory_iterator(mnt))
         temp_left |= e.path().filename().string().rfind(".tmp-", 0) == 0;
       if (temp_left) code = 14;
-      if (std::filesystem::exists(path)) code = 15;
       std::exit(code);  // atexit handlers and HDF5's shutdown run, as at the end of main
     }
     int status = 0;
     ::waitpid(pid, &status, 0);
     ASSERT_TRUE(WIFEXITED(status)) << kib << " KiB: killed by signal " << (WIFSIGNALED(status) ? WTERMSIG(status) : 0);
     if (WEXITSTATUS(status) == 77) GTEST_SKIP() << "no private mount namespace here";
-    EXPECT_EQ(WEXITSTATUS(status), 0) << kib << " KiB (11: no error, 12: not a disk-full error naming the file, "
-                                             "13: another error, 14: a temp file left, 15: the file published)";
+    /* the big file fits only the largest disk; the small one fits from some size on */
+    const bool fits = WEXITSTATUS(status) == 10 && (write == write_many_small || kib == 2000);
+    EXPECT_TRUE(WEXITSTATUS(status) == 0 || fits)
+        << kib << " KiB: exit " << WEXITSTATUS(status)
+        << " (10: it fitted, 11: no error, 12: not a disk-full error naming the file, 13: another error, 14: a temp "
+           "file left, 15: the file published after an error, 16: no error and nothing published)";
   }
 }
 
