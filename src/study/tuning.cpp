@@ -89,6 +89,8 @@ TuningSummary tune_subject(const Subject& subject, const control::ReflexGains& s
   /* c-cmaes writes actparcmaes.par into its working directory (src/sim/cmaes.h): the run folder, not the cwd */
   io::make_real_dir(work_dir);
   o.work_dir = work_dir;
+  /* tuning.h5's temp file before the tuning: a folder that cannot take it fails now, not after it */
+  io::H5Writer w(h5_path);
   TuningSummary out;
   out.result = tune::tune_gains(*subject.model, ctrl, start_gains, subject.init, o);
   const tune::TuneResult& r = out.result;
@@ -110,8 +112,6 @@ TuningSummary tune_subject(const Subject& subject, const control::ReflexGains& s
   if (target > 0 && tol > 0 && std::abs(v_speed - target) > tol)
     throw std::runtime_error("speed " + fmt("%.3f", v_speed) + " m/s outside " + fmt("%.2f ± %.2f", target, tol));
 
-  save_gains(ctrl.layout, r.gains, gains_path);
-  io::H5Writer w(h5_path);
   w.set_provenance(provenance);
   w.write_vector("/gains", r.gains.values, "1");
   std::string joined;
@@ -128,6 +128,7 @@ TuningSummary tune_subject(const Subject& subject, const control::ReflexGains& s
   w.set_attribute("/", "verify_duration", v.end_time);
   io::write_trajectory(w, "/verification", v.trajectory);
   w.commit();
+  save_gains(ctrl.layout, r.gains, gains_path);
   return out;
 }
 
