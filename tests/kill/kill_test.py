@@ -1,16 +1,19 @@
 #!/usr/bin/python3
 """The kill test: the quick profile killed with SIGKILL at seeded random points, then run to the end.
 
-An uninterrupted run (A) is the reference. Then runs into fresh folders B1, B2, ... are started again and again and
+An uninterrupted run (A) is the reference, made from a second clone: a copy of the config and its data/ folder at
+another path (the clone/ folder of --work), so that an absolute path leaking into an output differs between A and the
+others. Then runs of the config as given into fresh folders B1, B2, ... are started again and again and
 each attempt is killed after a random delay: half of the kills hit the whole process group (runner and stage die
 at once, as in a power cut), half hit the runner alone (its stage must follow it). After every kill every .h5 file
 in the run folder must open. A folder's last attempt runs to the end; then no temp file may remain and every output
 must equal A's: HDF5 datasets and attributes bit for bit (provenance and wall-clock fields aside), JSON numbers,
-CSV rows (wall-clock columns aside), other files byte for byte. Exit 0 when all of that holds over >= --kills kills.
+CSV rows (wall-clock columns aside), the report's text (report.md, index.html) with only its named provenance fields
+masked, other files byte for byte. Exit 0 when all of that holds over >= --kills kills.
 
 usage: kill_test.py --bin BUILD/bin --config pipeline.yaml --work DIR [--kills 20] [--seed 1] [--profile quick]
 """
-import argparse, json, os, random, shutil, signal, struct, subprocess, sys, time
+import argparse, json, os, random, re, shutil, signal, struct, subprocess, sys, time
 
 import h5py
 import numpy as np
@@ -18,10 +21,17 @@ import numpy as np
 # provenance (paths, times, which build) and wall-clock values: the only fields allowed to differ
 SKIP_ATTRS = {"stage", "config_hash", "input_hashes", "seed", "git_revision", "program_version", "start_time",
               "end_time", "config_yaml", "executable_hash",
-              "ceres_summary",  # Ceres' report: its timings are wall-clock
-              "gains_file"}     # the absolute path of the .par a stage read (the run folders differ)
+              "ceres_summary"}  # Ceres' report: its timings are wall-clock
 # timing: sweep.json's wall-clock section; key: a sweep job's key, which hashes its input files (provenance included)
 SKIP_JSON = {"provenance", "wall_s", "elapsed_s", "finished", "timing", "key"}
+# the report's text: the provenance fields that differ between runs by design, each replaced by its name. `built`: when
+# the report stage ran; in the Provenance section, `input hash`: the hashes of the report's input files, which hold
+# their own provenance times (their data is compared file by file), and `finished`: when each stage finished (the
+# Stages table, from the run's lock)
+REPORT_BUILT = re.compile(r"(built )\d{4}-\d\d-\d\dT\d\d:\d\d:\d\dZ")
+REPORT_FINISHED = re.compile(r"(finished )\d{4}-\d\d-\d\dT\d\d:\d\d:\d\dZ")
+REPORT_INPUT_HASH = re.compile(r"\b[0-9a-f]{64}\b")
+PROVENANCE_HEADINGS = ("\n## Provenance\n", "<h2>Provenance</h2>")
 TIMING_CSV = {"time/fps", "time/elapsed_s", "time/sim_s", "time/inference_s", "time/disc_s", "time/ppo_s"}  # rl::is_timing_column
 
 
@@ -38,9 +48,19 @@ def parse_args():
     return p.parse_args()
 
 
-def run_cmd(args, folder):
-    return [os.path.join(args.bin, "exo-pipeline"), "run", "--profile", args.profile, "--config", args.config,
+def run_cmd(args, folder, config=None):
+    return [os.path.join(args.bin, "exo-pipeline"), "run", "--profile", args.profile, "--config", config or args.config,
             "--runs-dir", os.path.join(folder, "runs"), "--reports-dir", os.path.join(folder, "reports")]
+
+
+def make_clone(config, dest):
+    """A second clone of the config: the file and its folder's data/ (without data/runs/, the generated run folders)
+    copied to `dest`; returns the copy's config path."""
+    src = os.path.dirname(os.path.abspath(config))
+    os.makedirs(dest)
+    shutil.copy2(config, dest)
+    shutil.copytree(os.path.join(src, "data"), os.path.join(dest, "data"), ignore=shutil.ignore_patterns("runs"))
+    return os.path.join(dest, os.path.basename(config))
 
 
 def snapshot(folder, profile):
@@ -102,6 +122,18 @@ def read_checkpoint(path):
 
 # wall-clock entries of a checkpoint: counters = [iteration, steps, gradient steps, episodes, seconds spent]
 CKPT_WALL_CLOCK = {"counters": slice(0, 32)}  # the first four counters (4 x 8 bytes) must match; the fifth is time
+
+
+def mask_report(text, rel, diffs):
+    """report.md or index.html with its named provenance fields masked (REPORT_BUILT, REPORT_FINISHED,
+    REPORT_INPUT_HASH)."""
+    text, n = REPORT_BUILT.subn(r"\1<built>", text)
+    heading = max(text.find(h) for h in PROVENANCE_HEADINGS)
+    if n == 0 or heading < 0:
+        diffs.append(f"{rel}: no `built` field or Provenance section to mask (the report's layout changed)")
+        return text
+    provenance = REPORT_FINISHED.sub(r"\1<finished>", REPORT_INPUT_HASH.sub("<input hash>", text[heading:]))
+    return text[:heading] + provenance
 
 
 def same(x, y):
@@ -168,8 +200,8 @@ class Compare:
             for f in files:
                 fa = os.path.join(d, f)
                 rel = os.path.relpath(fa, a_root)
-                if f.startswith(".") or f.endswith((".html", ".md")) or f in ("STALE.txt", "summary.json"):
-                    continue  # locks; reports and summaries carry times and paths (their numbers come from outputs)
+                if f.startswith(".") or f in ("STALE.txt", "summary.json"):
+                    continue  # locks; a stage's summary.json is its log (wall time, rates, what a rerun reused)
                 fb = os.path.join(b_root, rel)
                 if not os.path.exists(fb):
                     self.diffs.append(f"{rel}: missing")
@@ -205,6 +237,15 @@ class Compare:
                     strip = lambda row: [c for i, c in enumerate(row.split(",")) if i not in skip]  # noqa: E731
                     if [strip(r) for r in la] != [strip(r) for r in lb]:
                         self.diffs.append(f"{rel}: rows differ")
+                elif f in ("report.md", "index.html"):
+                    ta = mask_report(open(fa, encoding="utf-8").read(), rel, self.diffs)
+                    tb = mask_report(open(fb, encoding="utf-8").read(), rel, self.diffs)
+                    if ta != tb:
+                        la, lb = ta.splitlines(), tb.splitlines()
+                        i = next((k for k, (u, v) in enumerate(zip(la, lb)) if u != v), min(len(la), len(lb)))
+                        self.diffs.append(f"{rel}: text differs at line {i + 1}: "
+                                          f"{(la[i] if i < len(la) else '')[:120]!r} != "
+                                          f"{(lb[i] if i < len(lb) else '')[:120]!r}")
                 elif open(fa, "rb").read() != open(fb, "rb").read():
                     self.diffs.append(f"{rel}: bytes differ")
 
@@ -222,13 +263,14 @@ def main():
         log.flush()
 
     ref = os.path.join(args.work, "A")
+    clone = make_clone(args.config, os.path.join(args.work, "clone"))
     t0 = time.monotonic()
-    r = subprocess.run(run_cmd(args, ref), stdout=log, stderr=subprocess.STDOUT)
+    r = subprocess.run(run_cmd(args, ref, clone), stdout=log, stderr=subprocess.STDOUT)
     full_s = time.monotonic() - t0
     if r.returncode != 0:
         say(f"FAIL: the uninterrupted run exited {r.returncode}")
         return 1
-    say(f"uninterrupted run: {full_s:.1f} s")
+    say(f"uninterrupted run (config copied to {clone}): {full_s:.1f} s")
 
     problems, kills, kinds, opened, folders = [], 0, {"group": 0, "runner": 0}, 0, 0
     cmp = Compare(args.skip_datasets)

@@ -371,8 +371,7 @@ TEST_F(Runner, AStageRunByHandHoldsItsFolder) {
 
 /* A full disk (a tmpfs filled to the last page, mounted in a private user and mount namespace) is exit 3 with a
    message saying so, from a stage run by hand and from the runner; no temp file stays, the outputs already
-   published stay intact, and once there is space again the run completes. (The project's own stages, each one
-   that writes HDF5 at its create and at its write: tests/stages/full_disk_test.cpp.) */
+   published stay intact, and once there is space again the run completes (every real HDF5 stage: stages/full_disk). */
 TEST_F(Runner, AFullDiskIsExitThreeAndLosesNothing) {
   const auto runs = dir_.path() / "tmpfs";
   std::filesystem::create_directories(runs);
