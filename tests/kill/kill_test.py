@@ -25,10 +25,12 @@ SKIP_ATTRS = {"stage", "config_hash", "input_hashes", "seed", "git_revision", "p
 # timing: sweep.json's wall-clock section; key: a sweep job's key, which hashes its input files (provenance included)
 SKIP_JSON = {"provenance", "wall_s", "elapsed_s", "finished", "timing", "key"}
 # the report's text: the provenance fields that differ between runs by design, each replaced by its name. `built`: when
-# the report stage ran; in the Provenance section, `input hash`: the hashes of the report's input files, which hold
-# their own provenance times (their data is compared file by file), and `finished`: when each stage finished (the
-# Stages table, from the run's lock)
+# the report stage ran; `git`: the source revision (git_revision; "+dirty" changes with any edit of the checkout while
+# the test runs); in the Provenance section, `input hash`: the hashes of the report's input files, which hold their
+# own provenance times (their data is compared file by file), and `finished`: when each stage finished (the Stages
+# table, from the run's lock)
 REPORT_BUILT = re.compile(r"(built )\d{4}-\d\d-\d\dT\d\d:\d\d:\d\dZ")
+REPORT_GIT = re.compile(r"(git |git revision \| |<td>git revision</td><td>)[0-9a-f]{40}(\+dirty)?")
 REPORT_FINISHED = re.compile(r"(finished )\d{4}-\d\d-\d\dT\d\d:\d\d:\d\dZ")
 REPORT_INPUT_HASH = re.compile(r"\b[0-9a-f]{64}\b")
 PROVENANCE_HEADINGS = ("\n## Provenance\n", "<h2>Provenance</h2>")
@@ -125,9 +127,10 @@ CKPT_WALL_CLOCK = {"counters": slice(0, 32)}  # the first four counters (4 x 8 b
 
 
 def mask_report(text, rel, diffs):
-    """report.md or index.html with its named provenance fields masked (REPORT_BUILT, REPORT_FINISHED,
+    """report.md or index.html with its named provenance fields masked (REPORT_BUILT, REPORT_GIT, REPORT_FINISHED,
     REPORT_INPUT_HASH)."""
     text, n = REPORT_BUILT.subn(r"\1<built>", text)
+    text = REPORT_GIT.sub(r"\1<git>", text)
     heading = max(text.find(h) for h in PROVENANCE_HEADINGS)
     if n == 0 or heading < 0:
         diffs.append(f"{rel}: no `built` field or Provenance section to mask (the report's layout changed)")
