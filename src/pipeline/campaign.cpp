@@ -28,11 +28,21 @@ std::string training_progress(const PipelineConfig& vc) {
     std::string out = s.name + ": ";
     try {
       const io::CsvTable t = io::read_csv_log(log);
-      double steps = NAN, fps = NAN;
-      for (std::size_t c = 0; c < t.columns.size() && !t.rows.empty(); ++c) {
-        if (t.columns[c] == "time/total_timesteps") steps = t.rows.back()[c];
-        if (t.columns[c] == "time/fps") fps = t.rows.back()[c];
+      /* the rate over the last 20 iterations' training time: one slow iteration barely moves it */
+      constexpr std::size_t kRateRows = 20;
+      auto column = [&](const char* name) {
+        const auto it = std::find(t.columns.begin(), t.columns.end(), name);
+        return it == t.columns.end() || t.rows.empty() ? -1 : static_cast<int>(it - t.columns.begin());
+      };
+      const int c_steps = column("time/total_timesteps"), c_elapsed = column("time/elapsed_s");
+      const double steps = c_steps < 0 ? NAN : t.rows.back()[c_steps];
+      double fps = NAN;
+      if (c_steps >= 0 && c_elapsed >= 0 && t.rows.size() > 1) {
+        const auto& first = t.rows[t.rows.size() - 1 - std::min(kRateRows, t.rows.size() - 1)];
+        const double dt = t.rows.back()[c_elapsed] - first[c_elapsed], ds = steps - first[c_steps];
+        if (dt > 0 && ds > 0) fps = ds / dt;
       }
+      if (const int c_fps = column("time/fps"); !std::isfinite(fps) && c_fps >= 0) fps = t.rows.back()[c_fps];
       out += "iteration " + std::to_string(t.rows.size());
       const Node* total = vc.root.find_path("training.trainer.total_steps");
       if (std::isfinite(steps) && total != nullptr) {
@@ -40,7 +50,7 @@ std::string training_progress(const PipelineConfig& vc) {
         char buf[96];
         std::snprintf(buf, sizeof buf, " (%.0f of %.0f steps, %.0f %%)", steps, n, 100.0 * steps / n);
         out += buf;
-        /* at the last logged iteration's rate */
+        /* at the rate of the last logged iterations */
         if (std::isfinite(fps) && fps > 0) out += ", ETA " + Progress::format_duration(std::max(0.0, n - steps) / fps);
       }
     } catch (const InputError&) {

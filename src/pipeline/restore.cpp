@@ -200,4 +200,23 @@ int restore_published(const PipelineConfig& cfg, const RestoreOptions& o) {
   return kExitOk;
 }
 
+void restore_stale_published(const PipelineConfig& vc, const RunOptions& ro) {
+  if (ro.dry_run || !io::file_exists(published_lock_path(vc))) return;
+  const LockFile lock = load_lock(lock_path(vc));
+  const std::string bin = executable_dir();
+  bool stale = false;
+  for (const StageSpec& s : vc.stages)
+    if (!s.publish.empty() && !check_stage(vc, s, lock, bin, {}).up_to_date) stale = true;
+  if (!stale) return;
+  RestoreOptions r;
+  r.load = ro.load;
+  r.out = ro.out;
+  try {
+    if (restore_published(vc, r) == 0) return;
+  } catch (const InputError& e) {
+    std::fprintf(ro.out, "restore: the published run in %s cannot be restored (%s); it runs again\n",
+                 vc.reports_dir.c_str(), e.what());
+  }
+}
+
 }  // namespace exo::pipeline

@@ -18,6 +18,7 @@
 #include <string>
 
 #include "pipeline/config.h"
+#include "pipeline/runner.h"
 
 namespace exo::pipeline {
 
@@ -36,6 +37,12 @@ struct RestoreOptions {
 /// Restores every published stage of `config` into its run folder as above. Returns kExitOk, kExitFailed when a
 /// stage it runs fails, or throws InputError naming the first difference (or a missing or tampered published file).
 int restore_published(const PipelineConfig& config, const RestoreOptions& options);
+
+/// Before a run: a published run (published.lock in the config's reports folder) whose published stages are not up
+/// to date in its run folder (a fresh clone, or a rebuilt executable) is restored as restore_published does (a
+/// replay checks a new executable) instead of being retrained. One that cannot be restored (its config changed) is
+/// said so on options.out and then runs as any stale stage does. Nothing for a dry run.
+void restore_stale_published(const PipelineConfig& config, const RunOptions& options);
 
 /// What a replay found.
 struct Replay {

@@ -278,6 +278,9 @@ int print_status(const PipelineConfig& cfg, const RunOptions& o) {
 
 int run_pipeline(const PipelineConfig& cfg, const RunOptions& o) {
   if (o.dry_run) return print_status(cfg, o);
+  /* a whole run restores a published result instead of retraining it; a run of chosen or forced stages (also the
+     restore's own runs of the stages upstream of a published one) takes the stages as they are */
+  if (o.only.empty() && o.force.empty()) restore_stale_published(cfg, o);
   const Selection sel = select(cfg, o);
   install_stop_handlers();
   FolderLock run_lock(cfg.runs_dir, kRunLockFile);

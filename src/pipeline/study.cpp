@@ -75,28 +75,6 @@ void add_configurations(const PipelineConfig& config, const Node& configurations
   }
 }
 
-/* a published run whose published stages are not up to date in its run folder (a fresh clone, or a rebuilt
-   executable) is restored from its reports folder (restore.h: a replay checks a new executable), never retrained;
-   one that cannot be restored (its config changed) is said so and then runs as any stale stage does */
-void restore_if_published(const PipelineConfig& vc, const RunOptions& ro) {
-  if (ro.dry_run || !io::file_exists(published_lock_path(vc))) return;
-  const LockFile lock = load_lock(lock_path(vc));
-  const std::string bin = executable_dir();
-  bool stale = false;
-  for (const StageSpec& s : vc.stages)
-    if (!s.publish.empty() && !check_stage(vc, s, lock, bin, {}).up_to_date) stale = true;
-  if (!stale) return;
-  RestoreOptions r;
-  r.load = ro.load;
-  r.out = ro.out;
-  try {
-    if (restore_published(vc, r) == 0) return;
-  } catch (const InputError& e) {
-    std::fprintf(ro.out, "study: the published run in %s cannot be restored (%s); it runs again\n",
-                 vc.reports_dir.c_str(), e.what());
-  }
-}
-
 }  // namespace
 
 Study make_study(const PipelineConfig& config) {
@@ -210,8 +188,7 @@ int run_study(const PipelineConfig& config, const Study& study, const RunOptions
     RunOptions ro = options;
     ro.load = variant_load_options(options.load, v);
     const PipelineConfig vc = load_pipeline_config(ro.load);
-    restore_if_published(vc, ro);
-    const int rc = run_pipeline(vc, ro);
+    const int rc = run_pipeline(vc, ro);  // restores a published run instead of retraining it
     if (rc != 0) {
       std::fprintf(options.out, "study %s: variant %s failed (exit %d); rerun to resume\n", config.profile.c_str(),
                    v.name.c_str(), rc);
