@@ -22,6 +22,7 @@
 #include "io/provenance.h"
 #include "io/yaml.h"
 #include "pipeline/folder_lock.h"
+#include "pipeline/keep.h"
 #include "pipeline/published.h"
 #include "pipeline/stage.h"
 #include "pipeline/state.h"
@@ -91,42 +92,6 @@ std::vector<std::string> stage_args(const PipelineConfig& cfg, const StageSpec& 
   a.push_back(load.roots_are_folders ? cfg.reports_dir : fs::path(cfg.reports_dir).parent_path().string());
   for (const auto& set : load.sets) a.push_back("--set"), a.push_back(set);
   return a;
-}
-
-/* A finished stage that is stale only because its executable was rebuilt (f.only_executable), and whose log can be
-   replayed (a `publish` list with a .csv: the train stage), is kept when the new executable retrains its first
-   kReplayIterations iterations exactly as the recorded log has them (restore.h): a rebuild for a change elsewhere
-   never costs a two-hour retraining. Otherwise it reruns as any stale stage does. */
-bool keep_by_replay(const PipelineConfig& cfg, const StageSpec& s, const Freshness& f, LockFile& lock,
-                    const RunOptions& o, const std::string& tag) {
-  if (!f.only_executable || s.publish.empty()) return false;
-  PipelineConfig own = cfg;  // the stage's own folder in the role of the published one
-  own.reports_dir = stage_dir(cfg, s.name);
-  std::fprintf(o.out, "%s: %s; replaying %lld iterations to keep its finished run\n", tag.c_str(), f.reason.c_str(),
-               kReplayIterations);
-  std::fflush(o.out);
-  Replay r;
-  try {
-    const io::TempFolder scratch("replay");
-    r = replay_published_log(own, s, o.load, kReplayIterations, scratch.path(), o.out);
-  } catch (const InputError& e) {
-    std::fprintf(o.out, "%s: the replay could not run (%s); running the stage\n", tag.c_str(), e.what());
-    return false;
-  }
-  if (!r.difference.empty()) {
-    std::fprintf(o.out, "%s: the new executable trains differently (%s); running the stage\n", tag.c_str(),
-                 r.difference.c_str());
-    return false;
-  }
-  StageState kept = lock.stages.at(s.name);
-  kept.exe_hash = f.current.exe_hash;
-  kept.hash = f.current.hash;
-  kept.restored = "executable " + f.current.exe_hash.substr(0, 12) + " reproduced the first " +
-                  std::to_string(r.rows) + " iterations of its log exactly; kept " + io::utc_now_iso8601();
-  lock.stages[s.name] = kept;
-  save_lock(lock_path(cfg), lock);
-  std::fprintf(o.out, "%s: kept (the first %zu iterations replayed exactly)\n", tag.c_str(), r.rows);
-  return true;
 }
 
 }  // namespace
@@ -318,7 +283,7 @@ int run_pipeline(const PipelineConfig& cfg, const RunOptions& o) {
       ++skipped;
       continue;
     }
-    if (!forced && keep_by_replay(cfg, s, f, lock, o, tag)) {
+    if (!forced && (keep_by_replay(cfg, s, f, lock, o, tag) || keep_by_rerun(cfg, s, f, lock, o, tag))) {
       ++skipped;
       continue;
     }

@@ -179,12 +179,14 @@ std::string make_joint_angle_script(const std::vector<JointCurve>& curves, const
     head += "EOD\n";
   }
   std::string body = multiplot_line(static_cast<int>(joints.size()), o);
+  /* the key below the first panel's plot, outside every curve; the same bottom margin everywhere keeps the
+     plots one size */
   body += "set xrange [" + num(xmin) + ":" + num(xmax) +
           "]\nset xlabel 'gait cycle [%]'\n"
-          "set ylabel 'angle [deg]'\nset grid\n";
+          "set ylabel 'angle [deg]'\nset grid\nset bmargin 6\n";
   for (std::size_t p = 0; p < joints.size(); ++p) {
     body += "set title " + gnuplot_quote(joints[p]) + "\n";
-    body += p == 0 ? "set key top left font ',9' spacing 1.1\n" : "unset key\n";
+    body += p == 0 ? "set key below horizontal font ',9'\n" : "unset key\n";
     std::string bands, lines;
     for (std::size_t c = 0; c < curves.size(); ++c) {
       if (curves[c].joint != joints[p]) continue;
@@ -193,7 +195,7 @@ std::string make_joint_angle_script(const std::vector<JointCurve>& curves, const
                                                  : curves[c].colour);
       const std::string block = "$c" + std::to_string(c);
       bands += block + " using 1:2:3 with filledcurves fc rgb " + col +
-               " fs transparent solid 0.25 noborder notitle, ";
+               " fs transparent solid 0.35 noborder notitle, ";
       lines += block + " using 1:4 with lines lc rgb " + col + " lw 2 title " +
                gnuplot_quote(curves[c].condition) + ", ";
     }
@@ -219,6 +221,9 @@ std::vector<CurvePanel> default_training_panels() {
       {"episode length (mean)", {"rollout/ep_len_mean"}, "steps"},
       {"discriminator accuracy", {"disc/accuracy_expert", "disc/accuracy_policy"}, "accuracy"},
       {"discriminator loss", {"disc/loss"}, "loss"},
+      {"discriminator output D (mean)", {"disc/d_expert", "disc/d_policy"}, "D"},
+      {"discriminator gradient penalty", {"disc/penalty"}, "penalty"},
+      {"PPO gradient norm (mean, before clipping)", {"train/grad_norm"}, "L2 norm"},
   };
 }
 
@@ -279,8 +284,10 @@ std::string make_training_curves_script(const Table& log, const std::string& x_c
   }
   head += "EOD\n";
   std::string body = multiplot_line(static_cast<int>(panels.size()), o);
+  /* a key never covers data: below the plot of a panel with several curves (every panel keeps the same bottom
+     margin, so the plots stay the same size), none where the title names the one curve */
   body += "set xlabel " + gnuplot_quote(x_column) +
-          "\nset grid\nset key top left font ',9'\n"
+          "\nset grid\nset bmargin 6\n"
           "set autoscale xfix\n";
   /* At most 5 x tick intervals, labelled exactly with SI prefixes ("500k", "1.5M"): gnuplot's
      '%.0s%c' rounds 1.5M to "2M", so the labels are written here. */
@@ -305,6 +312,7 @@ std::string make_training_curves_script(const Table& log, const std::string& x_c
   for (const CurvePanel& p : panels) {
     body += "set title " + gnuplot_quote(p.title.empty() ? p.columns[0] : p.title) + "\n";
     body += "set ylabel " + gnuplot_quote(p.ylabel) + "\n";
+    body += p.columns.size() > 1 ? "set key below horizontal font ',9'\n" : "unset key\n";
     std::string plot;
     for (std::size_t i = 0; i < p.columns.size(); ++i) {
       plot += std::string(i ? ", " : "") +

@@ -65,8 +65,9 @@ struct CurvePanel {
   std::string ylabel;  ///< y axis label (empty: none).
 };
 
-/// The panels the report shows by default: episode reward mean, episode length, discriminator
-/// accuracies, discriminator loss (columns of rl::Trainer's log).
+/// The panels the report shows by default (columns of rl::Trainer's log): episode reward mean, episode length,
+/// discriminator accuracies, loss, outputs D on expert and policy samples, gradient penalty, and the PPO
+/// gradient norm.
 std::vector<CurvePanel> default_training_panels();
 
 /// The panels restricted to the columns that `log` has with at least one finite value; panels left

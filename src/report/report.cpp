@@ -331,7 +331,10 @@ std::string figure_caption(const std::string& name) {
     return "Figure 2: hip, knee and ankle angles (both legs) and pelvis tilt over the gait cycle, mean ± SD over "
            "rollouts; healthy blue, pathological orange, corrected green.";
   }
-  if (name.rfind("training", 0) == 0) return "Training curves from the training log.";
+  if (name.rfind("training", 0) == 0)
+    return "Training curves from the training log (log.csv). The discriminator's accuracy is the fraction of expert "
+           "and of policy samples it classifies correctly, D its mean output on each (1: expert); an accuracy "
+           "near 1 on both means it still tells the policy's samples from the expert's.";
   if (name.rfind("sweep", 0) == 0) {
     return "Reward-weight sweep: each point's validation dissimilarity (corrected vs healthy), mean ± SD over "
            "training seeds, best first, labelled by its weights (v = w_v, g = w_grf, l = w_limit, d = w_disc); the "

@@ -126,7 +126,15 @@ Node make_figures(const model::ModelSpec& spec, std::vector<FigureCondition> con
     render::FigureOptions fo;
     fo.png_path = out_dir + "/figure2.png";
     fo.svg_path = out_dir + "/figure2.svg";
-    fo.title = "Joint angles over the gait cycle (mean ± SD over rollouts)";
+    /* the band is ± 1 SD over rollouts; where the rollouts agree it is thinner than the line, so the title says
+       how wide it gets */
+    double widest = 0;
+    for (const render::JointCurve& c : curves)
+      for (double sd : c.std_dev) widest = std::max(widest, sd);
+    char sd_text[32];
+    std::snprintf(sd_text, sizeof sd_text, "%.2g", widest);
+    fo.title = std::string("Joint angles over the gait cycle: mean over rollouts, band ± 1 SD (largest SD ") +
+               sd_text + "°)";
     render::write_joint_angle_figure(curves, fo);
   }
   summary.set("conditions", made);
@@ -138,7 +146,7 @@ Node make_figures(const model::ModelSpec& spec, std::vector<FigureCondition> con
     render::FigureOptions co;
     co.png_path = out_dir + "/training_curves.png";
     co.svg_path = out_dir + "/training_curves.svg";
-    co.height = 400;
+    co.height = 360 * static_cast<int>((panels.size() + 3) / 4);  // 4 panels a row (FigureOptions::columns)
     render::write_training_curves(log, "time/total_timesteps", panels, co);
     summary.set("training_panels", number_node(static_cast<double>(panels.size())));
   }

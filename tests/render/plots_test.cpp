@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "core/error.h"
@@ -53,6 +54,9 @@ TEST(JointAngleScript, DataBlocksColoursAndBands) {
   EXPECT_NE(s.find("lc rgb '#ff7f0e' lw 2 title 'pathological'"), std::string::npos);
   EXPECT_NE(s.find("lc rgb '#2ca02c' lw 2 title 'corrected'"), std::string::npos);
   EXPECT_NE(s.find("with filledcurves fc rgb '#1f77b4'"), std::string::npos);
+  /* the key below the first panel's plot, never inside one */
+  EXPECT_NE(s.find("set key below"), std::string::npos);
+  EXPECT_EQ(s.find("set key top"), std::string::npos);
   /* Datablock row of curve 0 at x = 25: x, mean - std, mean + std, mean. */
   const double m = 10 * std::sin(2 * kPi * 25 / 100);
   /* to_chars prints the shortest round-trip form: re-parsing gives the exact doubles back. */
@@ -181,12 +185,12 @@ TEST(TrainingCurves, FromACsvLog) {
   o.svg_path = dir.file("curves.svg");
   o.width = 1000;
   o.height = 400;
-  const std::string s = make_training_curves_script(table, "time/total_timesteps",
-                                                    default_training_panels(), o, "a.png", "");
+  const std::vector<CurvePanel> panels = find_available_panels(table, default_training_panels());
+  const std::string s = make_training_curves_script(table, "time/total_timesteps", panels, o, "a.png", "");
   EXPECT_NE(s.find("$log using 1:5 with lines"),
             std::string::npos);                 // accuracy_expert is block column 5
   EXPECT_NE(s.find("NaN"), std::string::npos);  // the missing loss value
-  write_training_curves(table, "time/total_timesteps", default_training_panels(), o);
+  write_training_curves(table, "time/total_timesteps", panels, o);
   const PngSize size = read_png_size(io::read_file(o.png_path));
   EXPECT_EQ(size.width, 1000);
   EXPECT_EQ(size.height, 400);
@@ -199,6 +203,35 @@ TEST(TrainingCurves, FromACsvLog) {
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("disc/r1"), std::string::npos);
   }
+}
+
+/* a key never covers data: below the plot of a panel with several curves, none for a panel of one curve, never
+   inside a plot; every panel the same bottom margin */
+TEST(TrainingCurves, KeysSitBelowThePlotsNeverInside) {
+  io::CsvTable log;
+  log.columns = {"time/total_timesteps", "disc/accuracy_expert", "disc/accuracy_policy", "disc/loss"};
+  for (int i = 1; i <= 20; ++i) log.rows.push_back({100.0 * i, 0.9, 0.1 * (i % 7), 1.0 / i});
+  FigureOptions o;
+  const std::string s = make_training_curves_script(
+      log, "time/total_timesteps",
+      {{"accuracy", {"disc/accuracy_expert", "disc/accuracy_policy"}, ""}, {"loss", {"disc/loss"}, ""}}, o,
+      "a.png", "");
+  const std::size_t acc = s.find("set title 'accuracy'"), loss = s.find("set title 'loss'");
+  ASSERT_NE(acc, std::string::npos);
+  ASSERT_NE(loss, std::string::npos);
+  EXPECT_NE(s.substr(acc, loss - acc).find("set key below"), std::string::npos);
+  EXPECT_NE(s.substr(loss).find("unset key"), std::string::npos);
+  for (const char* inside : {"key top", "key bottom", "key left", "key right", "key inside"})
+    EXPECT_EQ(s.find(inside), std::string::npos) << inside;
+  EXPECT_NE(s.find("set bmargin"), std::string::npos);
+}
+
+TEST(TrainingCurves, DefaultPanelsShowTheDiscriminatorsOutputsPenaltyAndGradientNorm) {
+  std::vector<std::string> columns;
+  for (const CurvePanel& p : default_training_panels())
+    for (const std::string& c : p.columns) columns.push_back(c);
+  for (const char* c : {"disc/d_expert", "disc/d_policy", "disc/penalty", "train/grad_norm"})
+    EXPECT_NE(std::find(columns.begin(), columns.end(), c), columns.end()) << c;
 }
 
 TEST(TrainingCurves, StepTicksAreLabelledExactly) {

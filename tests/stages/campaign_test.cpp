@@ -130,12 +130,21 @@ TEST(Campaign, PublishesEachRunSummarisesVerifiesAndRestores) {
       if (!line.empty()) names.push_back(line);
     for (const std::string& n : names) fs::copy_file(fs::path(EXO_BINARY_DIR) / "bin" / n, copy / "bin" / n);
   }
-  { std::ofstream((copy / "bin" / "exo-train").string(), std::ios::app | std::ios::binary) << '\0'; }
+  /* exo-tune and exo-expert rebuilt too: their stages, quick to run, are rerun in a scratch folder and kept when
+     the data is the same, so the training downstream of them is not stale by its inputs */
+  for (const char* rebuilt : {"exo-train", "exo-tune", "exo-expert"})
+    std::ofstream((copy / "bin" / rebuilt).string(), std::ios::app | std::ios::binary) << '\0';
   const auto kept = run_command((copy / "bin" / "exo-pipeline").string() + " run" + args(runs2, reports2));
   ASSERT_EQ(kept.exit_code, 0) << kept.output;
   EXPECT_NE(kept.output.find("train: kept (the first 4 iterations replayed exactly)"), std::string::npos)
       << kept.output;
-  EXPECT_EQ(kept.output.find("train: running ("), std::string::npos) << kept.output;
+  for (const char* stage : {"tune_healthy", "expert", "tune_patient", "patient"})
+    EXPECT_NE(kept.output.find(std::string(stage) + ": kept (a rerun gave the same data)"), std::string::npos)
+        << stage << "\n" << kept.output;
+  /* (the replay's own scratch run prints "running (never run)" for the stages upstream of train) */
+  for (const char* stage : {"train", "tune_healthy", "expert"})
+    EXPECT_EQ(kept.output.find(std::string(stage) + ": running (executable"), std::string::npos)
+        << stage << "\n" << kept.output;
 
   /* the snapshot at 1024 steps is the policy a 1024-step run publishes, array for array */
   const std::string short_runs = dir.file("short"), short_reports = dir.file("short_reports");

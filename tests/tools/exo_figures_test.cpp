@@ -61,7 +61,7 @@ TEST(FiguresStage, WritesFigure1Figure2AndTrainingCurves) {
   EXPECT_EQ(f2.width, 1600);
   EXPECT_EQ(f2.height, 800);
   EXPECT_EQ(io::read_file(dir.file("figs/figure2.svg")).rfind("<?xml", 0), 0u);
-  EXPECT_EQ(read_png_size(io::read_file(dir.file("figs/training_curves.png"))).height, 400);
+  EXPECT_EQ(read_png_size(io::read_file(dir.file("figs/training_curves.png"))).height, 360);  // one row of panels
   EXPECT_EQ(io::list_files(dir.file("figs")),
             (std::vector<std::string>{"figure1.png", "figure2.png", "figure2.svg",
                                       "training_curves.png", "training_curves.svg"}));
