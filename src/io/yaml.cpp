@@ -17,6 +17,8 @@ namespace exo::io {
 constexpr int kMaxYamlDepth = 64;
 
 static SourceMark mark_of(const YAML::Mark& m, const std::string& name) {
+  /* a command-line value ("--set key=value") is one line: the override itself says where, a "1:1" would not */
+  if (name.rfind("--set ", 0) == 0) return SourceMark{name, 0, 0};
   /* yaml-cpp marks are 0-based; ours are 1-based */
   return SourceMark{name, m.line >= 0 ? m.line + 1 : 0, m.column >= 0 ? m.column + 1 : 0};
 }

@@ -133,6 +133,9 @@ std::vector<Case> cases() {
        "profiles: profile \"nope\" is not defined \\(defined: paper, quick\\)"},
       {"set_wrong_type", kValid, "--set selftest.a.sleep_s=3e7x",
        "selftest.a.sleep_s: expected a number"},
+      /* an override is named as given, without a "1:1" of its own one-line text */
+      {"set_named_without_position", kValid, "--set selftest.a.sleep_s=3e7x",
+       "--set selftest\\.a\\.sleep_s=3e7x: selftest\\.a\\.sleep_s: expected a number"},
       {"set_unknown_key", kValid, "--set selftest.a.nope=1", "selftest.a.nope: unknown key"},
       {"set_stage_graph", kValid, "--set stages.a.cmd=x", "--set overrides config sections"},
       {"top_level_not_map", "- a\n- b\n", "", "pipeline.yaml:1:1: expected a map at the top level"},
