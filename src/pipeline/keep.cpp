@@ -13,6 +13,21 @@ namespace exo::pipeline {
 
 namespace fs = std::filesystem;
 
+namespace {
+
+/* the lock's record of a kept stage: as it was run, with the new executable and how it was found to agree */
+void record_kept(const PipelineConfig& cfg, const StageSpec& s, const Freshness& f, LockFile& lock,
+                 const std::string& how) {
+  StageState kept = lock.stages.at(s.name);
+  kept.exe_hash = f.current.exe_hash;
+  kept.hash = f.current.hash;
+  kept.restored = "executable " + f.current.exe_hash.substr(0, 12) + " " + how + "; kept " + io::utc_now_iso8601();
+  lock.stages[s.name] = kept;
+  save_lock(lock_path(cfg), lock);
+}
+
+}  // namespace
+
 /* keep.h. The replay retrains kReplayIterations iterations (restore.h) */
 bool keep_by_replay(const PipelineConfig& cfg, const StageSpec& s, const Freshness& f, LockFile& lock,
                     const RunOptions& o, const std::string& tag) {
@@ -35,13 +50,7 @@ bool keep_by_replay(const PipelineConfig& cfg, const StageSpec& s, const Freshne
                  r.difference.c_str());
     return false;
   }
-  StageState kept = lock.stages.at(s.name);
-  kept.exe_hash = f.current.exe_hash;
-  kept.hash = f.current.hash;
-  kept.restored = "executable " + f.current.exe_hash.substr(0, 12) + " reproduced the first " +
-                  std::to_string(r.rows) + " iterations of its log exactly; kept " + io::utc_now_iso8601();
-  lock.stages[s.name] = kept;
-  save_lock(lock_path(cfg), lock);
+  record_kept(cfg, s, f, lock, "reproduced the first " + std::to_string(r.rows) + " iterations of its log exactly");
   std::fprintf(o.out, "%s: kept (the first %zu iterations replayed exactly)\n", tag.c_str(), r.rows);
   return true;
 }
@@ -83,13 +92,7 @@ bool keep_by_rerun(const PipelineConfig& cfg, const StageSpec& s, const Freshnes
     std::fprintf(o.out, "%s: the rerun could not run (%s); running the stage\n", tag.c_str(), e.what());
     return false;
   }
-  StageState kept = recorded->second;
-  kept.exe_hash = f.current.exe_hash;
-  kept.hash = f.current.hash;
-  kept.restored = "executable " + f.current.exe_hash.substr(0, 12) + " gave the same data in a rerun; kept " +
-                  io::utc_now_iso8601();
-  lock.stages[s.name] = kept;
-  save_lock(lock_path(cfg), lock);
+  record_kept(cfg, s, f, lock, "gave the same data in a rerun");
   std::fprintf(o.out, "%s: kept (a rerun gave the same data)\n", tag.c_str());
   return true;
 }

@@ -9,7 +9,6 @@
 #include "io/json.h"
 #include "io/yaml.h"
 #include "pipeline/published.h"
-#include "pipeline/restore.h"
 #include "pipeline/state.h"
 #include "report/study.h"
 
