@@ -44,12 +44,24 @@ stages:
     inputs: [tune_patient/gains.par, expert/expert.h5, sweep/selected.json]
     outputs: [policy.ckpt, log.csv, snapshots.ckpt]
     publish: [policy.ckpt, log.csv, snapshots.ckpt]  # beside the report; `exo-pipeline restore` puts them back
+  tune_pd:
+    cmd: exo-tune-pd
+    desc: the non-learning baseline pd_tracking — PD gains tracking the healthy gait cycle, CMA-ES on validation seeds
+    config: [model, subjects, controller, training.env, evaluation, metrics, pd_tracking]
+    inputs: [tune_healthy/gains.par, tune_patient/gains.par, expert/expert.h5]
+    outputs: [pd_tracking.h5]
   evaluate:
     cmd: exo-evaluate
-    desc: 10 rollouts each of healthy, pathological and corrected (policy mean action), same seeds → rollouts.h5
+    desc: 10 rollouts each of healthy, pathological, corrected (policy mean action) and pd_tracking, same seeds → rollouts.h5
     config: [model, subjects, controller, training.env, evaluation]
-    inputs: [tune_healthy/gains.par, tune_patient/gains.par, train/policy.ckpt]
+    inputs: [tune_healthy/gains.par, tune_patient/gains.par, train/policy.ckpt, tune_pd/pd_tracking.h5]
     outputs: [rollouts.h5]
+  robustness:
+    cmd: exo-robustness
+    desc: walks the policy never trained on — 30 s, 4× start offsets, ±10 % BW pushes — falls, per-block Table 1, recovery
+    config: [model, subjects, controller, training.env, evaluation, metrics]
+    inputs: [tune_healthy/gains.par, tune_patient/gains.par, train/policy.ckpt, tune_pd/pd_tracking.h5]
+    outputs: [robustness.h5, robustness.json]
   metrics:
     cmd: exo-metrics
     desc: MSE, MAE and dissimilarity of every condition vs healthy (time, gait-cycle, DTW) + gait measures
@@ -190,6 +202,19 @@ evaluation:
   patient_subject: patient
   patient_gains: tune_patient/gains.par
   policy: train/policy.ckpt
+  pd_tracking: tune_pd/pd_tracking.h5
+  # walks the policy never trained on (exo-robustness; study/robustness.h): 30 s, 4× the start offsets, ±10 % body
+  # weight pushes on the torso for 0.2 s at a seeded time in [3, 7] s
+  robustness: {episodes: 10, long_duration: 30, block: 10, offset_scale: 4, push_fraction: 0.1, push_duration: 0.2,
+               push_earliest: 3, push_latest: 7}
+
+# The non-learning baseline (exo-tune-pd; study/pd_tuning.h, docs/metrics.md "pd_tracking"): the exo's four motors
+# track the healthy mean gait cycle (expert data) with PD torques, each leg's phase from the patient's own heel
+# strikes, ±50 N·m; the four gains (hip, knee) tuned by CMA-ES for Table 1's dissimilarity on validation seeds.
+pd_tracking:
+  expert: expert/expert.h5
+  episodes: 4
+  max_evaluations: 240
 
 # The paper's reward-weight search (exo-sweep; study/sweep.h, docs/sweep.md). Every point × training seed is one
 # job: trained at `total_steps`, evaluated on *validation* seeds drawn from the sweep stage's own seed (never the
@@ -297,6 +322,8 @@ profiles:
     evaluation:
       episodes: 2
       duration: 4
+      robustness: {episodes: 1, long_duration: 6, block: 3, push_earliest: 2, push_latest: 2.5, recovery_pre_window: 1}
+    pd_tracking: {episodes: 2, max_evaluations: 16}
     metrics: {skip_initial: 0.5}
     render: {skip_initial: 0.5}
   # Which PPO settings to train the campaign with (docs/training.md): the paper profile's 1024 steps × 8 envs and 5
@@ -335,7 +362,11 @@ profiles:
         policy: {actor_hidden: [16, 16], critic_hidden: [16, 16]}
         ppo: {n_steps: 256, n_epochs: 2, minibatch_size: 256}
         gail: {warmup_iterations: 1, warmup_updates: 2}
-    evaluation: {episodes: 2, duration: 4}
+    evaluation:
+      episodes: 2
+      duration: 4
+      robustness: {episodes: 1, long_duration: 6, block: 3, push_earliest: 2, push_latest: 2.5, recovery_pre_window: 1}
+    pd_tracking: {episodes: 1, max_evaluations: 8}
     metrics:
       skip_initial: 0.5
     render:

@@ -14,6 +14,8 @@ const std::vector<Stage>& stages() {
       {"exo-sweep", study::check_sweep, nullptr, run_sweep},
       {"exo-train", study::check_train, study::run_train, nullptr},
       {"exo-evaluate", study::check_evaluate, study::run_evaluate, nullptr},
+      {"exo-tune-pd", study::check_tune_pd, study::run_tune_pd, nullptr},
+      {"exo-robustness", study::check_robustness, study::run_robustness, nullptr},
       {"exo-metrics", study::check_metrics, study::run_metrics, nullptr},
       {"exo-render", study::check_render,
        [](pipeline::StageContext& ctx) { study::run_render(ctx, report::check_sweep); }, nullptr},

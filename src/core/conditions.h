@@ -12,8 +12,9 @@ namespace exo {
 
 /// Which subject walks in a condition.
 enum class ConditionSubject { kHealthy, kPatient };
-/// What drives the exoskeleton: nothing (no exo torque), or the trained policy's mean action.
-enum class ConditionDrive { kNone, kPolicy };
+/// What drives the exoskeleton: nothing (no exo torque), the trained policy's mean action, or the non-learning
+/// baseline's PD tracking of the healthy gait cycle (control/pd_tracking.h).
+enum class ConditionDrive { kNone, kPolicy, kPdTracking };
 
 /// One condition: its name (the rollouts.h5 group, metrics.json key and figure legend), subject and drive.
 struct Condition {
@@ -23,10 +24,12 @@ struct Condition {
   const char* description;  ///< one line, for documents.
 };
 
-inline constexpr std::array<Condition, 3> kConditionTable = {{
+inline constexpr std::array<Condition, 4> kConditionTable = {{
     {"healthy", ConditionSubject::kHealthy, ConditionDrive::kNone, "the healthy subject, no exoskeleton"},
     {"pathological", ConditionSubject::kPatient, ConditionDrive::kNone, "the patient, no exoskeleton"},
     {"corrected", ConditionSubject::kPatient, ConditionDrive::kPolicy, "the patient with the trained exoskeleton policy"},
+    {"pd_tracking", ConditionSubject::kPatient, ConditionDrive::kPdTracking,
+     "the patient with the exoskeleton tracking the healthy gait cycle (PD, phase from heel strikes)"},
 }};
 
 namespace conditions_detail {

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <stdexcept>
 
 #include "core/error.h"
@@ -156,6 +157,9 @@ std::vector<double> ExoEnv::reset(std::uint64_t seed) {
   fell_ = false;
   done_ = false;
   started_ = true;
+  push_.reset();
+  push_impulse_ = 0;
+  push_applied_from_ = std::numeric_limits<double>::quiet_NaN();
   end_status_ = sim::SimStatus::kOk;
   last_obs_ = make_observation(walker_.outputs());
   return {last_obs_.begin(), last_obs_.end()};
@@ -172,7 +176,10 @@ rl::StepResult ExoEnv::step(std::span<const double> action) {
     torque[j] = options_.action_scale * a;
   }
   sim::SimStatus st = sim::SimStatus::kOk;
-  for (int s = 0; s < substeps_ && st == sim::SimStatus::kOk; ++s) st = walker_.step(torque);
+  for (int s = 0; s < substeps_ && st == sim::SimStatus::kOk; ++s) {
+    if (push_) apply_push();
+    st = walker_.step(torque);
+  }
   ++steps_;
   rl::StepResult r;
   r.info.reward_terms.assign(kTermNames.size(), 0.0);
@@ -201,6 +208,21 @@ rl::StepResult ExoEnv::step(std::span<const double> action) {
     r.reward += weights_[i] * r.info.reward_terms[i];
   r.observation.assign(last_obs_.begin(), last_obs_.end());
   return r;
+}
+
+void ExoEnv::schedule_push(const Push& push) {
+  EXO_DEMAND(started_ && !done_, "ExoEnv::schedule_push in an episode (after reset)");
+  EXO_DEMAND(std::isfinite(push.start) && std::isfinite(push.force) && push.duration >= 0, "a finite push");
+  push_ = push;
+}
+
+void ExoEnv::apply_push() {
+  const double t = walker_.outputs().time, tol = 1e-9;
+  const bool on = t >= push_->start - tol && t < push_->start + push_->duration - tol;
+  walker_.set_external_force({on ? push_->force : 0.0, 0.0, 0.0});
+  if (!on) return;
+  if (!std::isfinite(push_applied_from_)) push_applied_from_ = t;
+  push_impulse_ += push_->force * controller_.control_step;
 }
 
 std::optional<std::vector<double>> ExoEnv::snapshot_state() const {

@@ -116,6 +116,14 @@ std::array<double, sim::kNumObs> make_observation(const sim::StepOutputs& out);
 /// The same observation from recorded q and qdot rows (9 each), e.g. of expert trajectories.
 std::array<double, sim::kNumObs> expert_observation(const double* q, const double* qdot);
 
+/// A push on the torso for robustness evaluations (never in training): a horizontal force [N] (+: forward, along
+/// ground x) at the torso COM over the episode times [start, start + duration) [s]. The env applies it per control
+/// step: on every control step that begins at t with start <= t < start + duration (1e-9 s tolerance, so a start on
+/// the control-step grid is exact), so its impulse is force × the control steps covered × the control step.
+struct Push {
+  double start = 0, duration = 0, force = 0;
+};
+
 /// The exoskeleton environment. The model, controller, gains and initial state are shared (not
 /// owned) and must outlive the environment; one Model may serve many environments on different
 /// threads.
@@ -145,6 +153,14 @@ class ExoEnv final : public rl::Env {
     return std::vector<double>(last_obs_.begin(), last_obs_.end());
   }
 
+  /// Applies `push` in the current episode (until the next reset(), which clears it). The state of a pushed
+  /// episode cannot be snapshotted (sim::save_state demands no held force).
+  void schedule_push(const Push& push);
+  /// The impulse the episode's push has applied so far [N·s] (∑ force × control step over the pushed steps) and
+  /// the episode time of the first pushed control step (NaN before it).
+  double push_impulse() const { return push_impulse_; }
+  double push_applied_from() const { return push_applied_from_; }
+
   /// The walker (current outputs, recording).
   const gait::Walker& walker() const { return walker_; }
   /// Policy steps since reset, the maximum per episode, and simulation failures since construction.
@@ -173,6 +189,9 @@ class ExoEnv final : public rl::Env {
   sim::SimStatus end_status_ = sim::SimStatus::kOk;
   std::array<double, sim::kNumObs> last_obs_{};
   std::vector<double> weights_;  // per reward term
+  void apply_push();  // the push's force for the control step that starts now
+  std::optional<Push> push_;
+  double push_impulse_ = 0, push_applied_from_ = 0;
 };
 
 }  // namespace exo::env

@@ -55,6 +55,10 @@ class Walker {
   /// Whether the last step() ended the episode because the integrator-step budget was spent.
   bool budget_exhausted() const { return budget_exhausted_; }
 
+  /// A push: the external force [N] in ground at the torso COM (sim::set_external_force), held over the following
+  /// steps until set again; reset() clears it.
+  void set_external_force(const std::array<double, 3>& force) { sim::set_external_force(data_, force); }
+
   /// Status of the last reset()/step().
   sim::SimStatus status() const { return status_; }
   /// Outputs at the current time.

@@ -15,8 +15,6 @@
 
 namespace exo::study {
 
-namespace {
-
 /* writes one value list per metric under `group`, with units and mean/sd/n attributes */
 void write_named(io::H5Writer& w, const std::string& group, const std::vector<std::vector<metrics::NamedValue>>& rows,
                  const std::vector<metrics::NamedStat>& summary, Node& json) {
@@ -40,6 +38,8 @@ void write_named(io::H5Writer& w, const std::string& group, const std::vector<st
     json.set(summary[m].name, entry);
   }
 }
+
+namespace {
 
 /* Table 2 of every condition under /table2 and json `table2`, from the conditions' gait measures and their
  * time-aligned comparisons (the metabolic cost C) */
@@ -90,15 +90,22 @@ MetricsOptions make_metrics_options(const Node& section) {
   return o;
 }
 
+metrics::ComparisonOptions comparison_options(const model::ModelSpec& spec, const MetricsOptions& options,
+                                              double window) {
+  metrics::ComparisonOptions copt;
+  copt.body_mass = model::total_mass(spec);
+  copt.skip_initial = options.skip_initial;
+  copt.grf_normalisation = options.grf_normalisation;
+  copt.dtw.band_fraction = options.dtw_band;
+  copt.window = window;
+  return copt;
+}
+
 Node compare_rollouts(const model::ModelSpec& spec, const std::string& rollouts_path, const MetricsOptions& options,
                       const std::string& h5_path, const io::Provenance& provenance,
                       const std::function<bool()>& stop) {
   const double mass = model::total_mass(spec);
-  metrics::ComparisonOptions copt;
-  copt.body_mass = mass;
-  copt.skip_initial = options.skip_initial;
-  copt.grf_normalisation = options.grf_normalisation;
-  copt.dtw.band_fraction = options.dtw_band;
+  metrics::ComparisonOptions copt = comparison_options(spec, options, 0);
   const metrics::Alignment table_alignment = options.table_alignment;
   metrics::GaitOptions gopt;
   gopt.body_mass = mass;

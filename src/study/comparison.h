@@ -18,6 +18,7 @@
 
 #include "core/fields.h"
 #include "core/node.h"
+#include "io/hdf5.h"
 #include "io/provenance.h"
 #include "metrics/comparison.h"
 #include "model/model_spec.h"
@@ -63,6 +64,17 @@ struct MetricsOptions {
 const std::vector<std::string>& metrics_option_keys();
 /// Reads the `metrics` section (unknown keys and values are an InputError naming the key).
 MetricsOptions make_metrics_options(const Node& section);
+
+/// Writes one value list per metric of `rows` (one row per rollout, summarised in `summary`) under `group` of `w`
+/// (units and mean/sd/n attributes) and into `json` as metrics.json's entries {mean, sd, n, missing, units,
+/// rollouts}.
+void write_named(io::H5Writer& w, const std::string& group, const std::vector<std::vector<metrics::NamedValue>>& rows,
+                 const std::vector<metrics::NamedStat>& summary, Node& json);
+
+/// The comparison settings of the metrics stage for `spec`'s body mass: `options`' skip, GRF scaling and DTW band,
+/// the fixed window `window` [s] (0: none).
+metrics::ComparisonOptions comparison_options(const model::ModelSpec& spec, const MetricsOptions& options,
+                                              double window);
 
 /// Compares the rollouts of `rollouts_path` (header comment), writes metrics.h5 to `h5_path` with `provenance`
 /// and returns the metrics.json tree. Throws InputError without a /healthy group, std::runtime_error when every

@@ -15,6 +15,7 @@
 #include "study/evaluation.h"
 #include "study/expert.h"
 #include "study/figures.h"
+#include "study/pd_tuning.h"
 #include "study/sweep.h"
 #include "study/training.h"
 #include "study/tuning.h"
@@ -35,6 +36,8 @@ inline std::vector<std::pair<std::string, Rule>> config_section_rules() {
                                         fields_rule<ExpertOptions>("one recorded data set")));
   r.emplace_back("training", fields_rule<TrainingConfig>("GAIL + PPO on the exoskeleton environment (exo-train)"));
   r.emplace_back("evaluation", fields_rule<EvaluationOptions>("rollouts of every condition of core/conditions.h (exo-evaluate)"));
+  r.emplace_back("pd_tracking", fields_rule<PdTuningOptions>("the non-learning baseline's PD gains, tuned on validation "
+                                                             "seeds (exo-tune-pd)"));
   r.emplace_back("sweep", fields_rule<SweepOptions>("the reward-weight sweep (exo-sweep): train, validate and compare "
                                                     "every point × training seed"));
   r.emplace_back("metrics", fields_rule<MetricsOptions>(

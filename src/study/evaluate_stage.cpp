@@ -1,5 +1,6 @@
 // exo-evaluate's check and run (study/stages.h).
 #include <cstdio>
+#include <optional>
 
 #include "core/field_io.h"
 #include "io/checkpoint.h"
@@ -20,6 +21,7 @@ void check_evaluate(ConfigCheck& c, const stage::Declaration& s) {
   ConfigCheck::require_input(s, field_or_section(ev, o, o.healthy_gains), o.healthy_gains);
   ConfigCheck::require_input(s, field_or_section(ev, o, o.patient_gains), o.patient_gains);
   ConfigCheck::require_input(s, field_or_section(ev, o, o.policy), o.policy);
+  if (!o.pd_tracking.empty()) ConfigCheck::require_input(s, field_or_section(ev, o, o.pd_tracking), o.pd_tracking);
   ConfigCheck::require_output(s, "one .h5 output (rollouts.h5)", ConfigCheck::has_output_ending(s, ".h5"));
 }
 
@@ -37,8 +39,15 @@ void run_evaluate(stage::View& v) {
   const rl::SnapshotPolicy policy(rl::Snapshot{ck.arrays, ck.texts}, policy_file);
   std::string h5 = v.output_with_extension(".h5");
   if (h5.empty()) h5 = v.output("rollouts.h5");
+  std::optional<PdTracking> pd;
+  if (!o.pd_tracking.empty()) {
+    const std::string file = v.input(o.pd_tracking);
+    pd = load_pd_tracking(file);
+    check_unseen_by_tuning(*pd, o.episodes, v.seed(), file);
+  }
+  const Drives drives{&policy, pd ? &*pd : nullptr};
   const std::vector<ConditionSummary> summary =
-      run_evaluation(*healthy, *patient, policy, eo, o.episodes, v.seed(), h5, v.provenance(), v.stop_callback());
+      run_evaluation(*healthy, *patient, drives, eo, o.episodes, v.seed(), h5, v.provenance(), v.stop_callback());
   std::string line;
   for (const ConditionSummary& c : summary) {
     v.add_figure(c.name + "_falls", static_cast<double>(c.falls));

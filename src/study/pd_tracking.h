@@ -2,9 +2,14 @@
 // joints, which control::PdTracker (control/pd_tracking.h) tracks from each leg's own heel strikes.
 #pragma once
 
+#include <cstdint>
+#include <functional>
+#include <string>
 #include <vector>
 
 #include "control/pd_tracking.h"
+#include "io/hdf5.h"
+#include "io/provenance.h"
 #include "core/trajectory.h"
 #include "metrics/gait.h"
 
@@ -16,5 +21,23 @@ namespace exo::study {
 /// when a leg has no stride in any rollout.
 control::ReferenceCycle healthy_reference_cycle(const std::vector<Trajectory>& healthy,
                                                 const metrics::GaitOptions& options);
+
+/// The pd_tracking drive as the tune_pd stage publishes it (pd_tracking.h5) and the evaluation reads it: the
+/// reference cycle, the tuned gains and the episode seeds the tuning evaluated on (the evaluation refuses a
+/// reported seed among them).
+struct PdTracking {
+  control::ReferenceCycle reference;
+  control::PdGains gains;
+  std::vector<std::uint64_t> tuning_seeds;
+};
+
+/// Writes `pd` to `path` (atomically, with `provenance`): /reference/{right,left}_{q,qdot} (points × (hip, knee)
+/// [rad], [rad/s]) with attribute stride_time [s], /gains attributes kp_hip, kd_hip, kp_knee, kd_knee, /tuning_seeds
+/// (the seeds as decimal strings, one per line: 64-bit seeds do not fit a double). `extra` (may be null) writes
+/// more before the commit (the tuning's history).
+void save_pd_tracking(const std::string& path, const PdTracking& pd, const io::Provenance& provenance,
+                      const std::function<void(io::H5Writer&)>& extra = nullptr);
+/// Reads a file of save_pd_tracking; InputError naming the file and the object for a missing or malformed part.
+PdTracking load_pd_tracking(const std::string& path);
 
 }  // namespace exo::study

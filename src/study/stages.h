@@ -36,12 +36,26 @@ void run_expert(stage::View& v);
 void check_train(ConfigCheck& c, const stage::Declaration& s);
 void run_train(stage::View& v);
 
-/// exo-evaluate: the paper's comparison of three conditions, `episodes` rollouts each with the same seeds for
+/// exo-evaluate: the paper's comparison of its three conditions and the pd_tracking baseline when
+/// evaluation.pd_tracking names its input, `episodes` rollouts each with the same seeds for
 /// every condition, into rollouts.h5 (study/evaluation.h defines the conditions, the seeds and the layout). Key
 /// figures: per condition falls, mean speed and duration; the distances from the healthy gait are the metrics
 /// stage's job alone.
 void check_evaluate(ConfigCheck& c, const stage::Declaration& s);
 void run_evaluate(stage::View& v);
+
+/// exo-tune-pd: the non-learning baseline pd_tracking (study/pd_tuning.h): the four PD gains tuned with CMA-ES on
+/// validation seeds for the Table 1 dissimilarity, the tracked cycle from the healthy expert episodes (the .h5
+/// input), the subjects and gains of the `evaluation` section; pd_tracking.h5 (study::save_pd_tracking) for the
+/// evaluate stage.
+void check_tune_pd(ConfigCheck& c, const stage::Declaration& s);
+void run_tune_pd(stage::View& v);
+
+/// exo-robustness: walks the policy never trained on (study/robustness.h: a long walk, larger start offsets,
+/// pushes) for every condition of the evaluation, with the evaluate stage's inputs and the `evaluation.robustness`
+/// settings; robustness.h5 and robustness.json (falls, Table 1's figures per block, push recovery).
+void check_robustness(ConfigCheck& c, const stage::Declaration& s);
+void run_robustness(stage::View& v);
 
 /// exo-metrics: every condition of the evaluation (rollouts.h5) against the healthy reference — MSE, MAE and the
 /// dissimilarity under the time, gait-cycle and DTW alignments, plus gait measures — into metrics.h5 and

@@ -217,7 +217,7 @@ void Sweep::run_job(int job, const std::function<bool()>& stop) const {
   const rl::SnapshotPolicy policy(rl::Snapshot{ck.arrays, ck.texts}, policy_file);
   const std::string rollouts = dir + "/rollouts.h5";
   const std::vector<ConditionSummary> conditions =
-      run_evaluation(*l.healthy, *l.patient, policy, l.eval_env, l.evaluation.episodes, validation_seed(), rollouts,
+      run_evaluation(*l.healthy, *l.patient, Drives{&policy, nullptr}, l.eval_env, l.evaluation.episodes, validation_seed(), rollouts,
                      in_.provenance, stop);
   const Node metrics = compare_rollouts(l.spec, rollouts, l.metrics, dir + "/metrics.h5", in_.provenance, stop);
   io::write_file_atomic(dir + "/metrics.json", io::to_json(metrics, 2) + "\n");

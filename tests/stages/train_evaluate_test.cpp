@@ -158,12 +158,15 @@ TEST(TrainStage, ResumesAfterAnInterruptionAndEvaluates) {
     EXPECT_NE(figures.at("ep_len_mean").as_double(), 0.0);
   }
 
-  /* evaluate on the trained policy: 3 conditions × 2 rollouts with the same seeds */
+  /* the pd_tracking baseline's gains (on validation seeds), then evaluate on the trained policy: 4 conditions × 2
+     rollouts with the same seeds */
+  const auto pd = run_command(bin("exo-tune-pd") + common);
+  ASSERT_EQ(pd.exit_code, 0) << pd.output;
   const auto ev = run_command(bin("exo-evaluate") + common);
   ASSERT_EQ(ev.exit_code, 0) << ev.output;
   const io::H5Reader reader(runs + "/quick/evaluate/rollouts.h5");
   std::vector<std::int64_t> seeds;
-  for (const char* c : {"healthy", "pathological", "corrected"}) {
+  for (const char* c : {"healthy", "pathological", "corrected", "pd_tracking"}) {
     const std::vector<Trajectory> eps = io::read_trajectories(reader, "rollouts.h5", std::string("/") + c);
     ASSERT_EQ(eps.size(), 2u) << c;
     for (const Trajectory& t : eps) {
@@ -182,6 +185,8 @@ TEST(TrainStage, ResumesAfterAnInterruptionAndEvaluates) {
     const double max_tau = eps[0].exo_torque.values.cwiseAbs().maxCoeff();
     if (std::string(c) == "corrected")
       EXPECT_GT(max_tau, 0.0);
+    else if (std::string(c) == "pd_tracking")
+      EXPECT_GE(max_tau, 0.0);  // zero gains are a possible tuning result (no better than no torque)
     else
       EXPECT_EQ(max_tau, 0.0);
   }

@@ -2,6 +2,7 @@
 // rate from t = 0; the same seed gives the same rollout.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <limits>
 
 #include "io/yaml.h"
@@ -74,6 +75,45 @@ TEST(Evaluation, ANonFiniteActionIsAnErrorNamingItsCause) {
   } catch (const std::runtime_error& err) {
     EXPECT_EQ(std::string(err.what()), "action[1] (knee_angle_r) is NaN at policy step 1 (t = 0.000 s)");
   }
+}
+
+}  // namespace
+}  // namespace exo::study
+
+namespace exo::study {
+namespace {
+
+/* A push at its scheduled time with its scheduled impulse (10 % body weight for 0.2 s, from 1.5 s): the pushed
+   and the unpushed rollout of one seed agree until the push and part after it; the push's impulse is force ×
+   0.2 s, the COM velocity gains about that impulse over the body mass */
+TEST(Evaluation, APushActsAtItsScheduledTimeWithItsScheduledImpulse) {
+  const Node root = io::load_yaml_file(kSource + "/pipeline.yaml");
+  const auto s = load_subject(root, kSource, "healthy", kSource + "/data/params/healthy_tuned.par");
+  env::ExoEnvOptions o;
+  o.episode_duration = 2.5;
+  const double weight = s->model->body_weight(), mass = model::total_mass(s->spec);
+  RolloutPerturbation p;
+  p.push = env::Push{1.5, 0.2, 0.1 * weight};
+  const Rollout pushed = run_rollout(*s, o, 7, nullptr, "pushed", p);
+  const Rollout plain = run_rollout(*s, o, 7, nullptr, "plain");
+  EXPECT_NEAR(pushed.push_applied_from, 1.5, 1e-9);
+  EXPECT_NEAR(pushed.push_impulse, 0.1 * weight * 0.2, 1e-9 * weight);
+  EXPECT_EQ(plain.push_impulse, 0.0);
+  EXPECT_TRUE(std::isnan(plain.push_applied_from));
+  const Trajectory& a = pushed.trajectory;
+  const Trajectory& b = plain.trajectory;
+  const auto at = [&](double t) { return static_cast<Eigen::Index>(std::lround(t / o.policy_period)); };
+  ASSERT_GT(a.samples(), at(1.8));
+  EXPECT_EQ(a.q.values.topRows(at(1.5) + 1), b.q.values.topRows(at(1.5) + 1));  // nothing before the push
+  EXPECT_NE(a.q.values.row(at(1.6)), b.q.values.row(at(1.6)));
+  /* the COM's forward velocity gained over the push: the impulse / mass, less what the feet's changed ground
+     forces took back over 0.2 s */
+  const int vx = 0;
+  const double gain = (a.com_velocity.values(at(1.7), vx) - a.com_velocity.values(at(1.5), vx)) -
+                      (b.com_velocity.values(at(1.7), vx) - b.com_velocity.values(at(1.5), vx));
+  const double expected = 0.1 * weight * 0.2 / mass;
+  EXPECT_GT(gain, 0.5 * expected);
+  EXPECT_LT(gain, 1.5 * expected);
 }
 
 }  // namespace
