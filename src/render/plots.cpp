@@ -196,9 +196,11 @@ std::string make_joint_angle_script(const std::vector<JointCurve>& curves, const
           gnuplot_quote(curves[c].colour.empty() ? default_condition_colour(curves[c].condition)
                                                  : curves[c].colour);
       const std::string block = "$c" + std::to_string(c);
+      /* every band before any line, so that no band covers a mean; the line thin enough that a band of a few
+         pixels shows on both sides of it */
       bands += block + " using 1:2:3 with filledcurves fc rgb " + col +
-               " fs transparent solid 0.35 noborder notitle, ";
-      lines += block + " using 1:4 with lines lc rgb " + col + " lw 2 title " +
+               " fs transparent solid 0.45 noborder notitle, ";
+      lines += block + " using 1:4 with lines lc rgb " + col + " lw 1.5 title " +
                gnuplot_quote(curves[c].condition) + ", ";
     }
     std::string plot = bands + lines;

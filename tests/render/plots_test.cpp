@@ -50,10 +50,16 @@ TEST(JointAngleScript, DataBlocksColoursAndBands) {
   EXPECT_NE(s.find("set output '/tmp/a.png'"), std::string::npos);
   EXPECT_NE(s.find("set output '/tmp/it''s.svg'"), std::string::npos);  // quotes doubled
   EXPECT_NE(s.find("set multiplot layout 2,4"), std::string::npos);     // 7 joints in 4 columns
-  EXPECT_NE(s.find("lc rgb '#1f77b4' lw 2 title 'healthy'"), std::string::npos);
-  EXPECT_NE(s.find("lc rgb '#ff7f0e' lw 2 title 'pathological'"), std::string::npos);
-  EXPECT_NE(s.find("lc rgb '#2ca02c' lw 2 title 'corrected'"), std::string::npos);
+  EXPECT_NE(s.find("lc rgb '#1f77b4' lw 1.5 title 'healthy'"), std::string::npos);
+  EXPECT_NE(s.find("lc rgb '#ff7f0e' lw 1.5 title 'pathological'"), std::string::npos);
+  EXPECT_NE(s.find("lc rgb '#2ca02c' lw 1.5 title 'corrected'"), std::string::npos);
   EXPECT_NE(s.find("with filledcurves fc rgb '#1f77b4'"), std::string::npos);
+  /* the ± SD bands are translucent and drawn under the mean lines: every band comes before the first line */
+  EXPECT_NE(s.find("fs transparent solid"), std::string::npos);
+  for (std::size_t plot = s.find("\nplot "); plot != std::string::npos; plot = s.find("\nplot ", plot + 1)) {
+    const std::string line = s.substr(plot, s.find('\n', plot + 1) - plot);
+    EXPECT_LT(line.rfind("filledcurves"), line.find("with lines")) << line;
+  }
   /* the key below the first panel's plot, never inside one */
   EXPECT_NE(s.find("set key below"), std::string::npos);
   EXPECT_EQ(s.find("set key top"), std::string::npos);
@@ -269,6 +275,25 @@ TEST(TrainingCurves, AvailablePanelsDropMissingAndEmptyColumns) {
   log.rows.resize(1);
   EXPECT_THROW(make_training_curves_script(log, "time/total_timesteps", p, o, "a.png", ""),
                InputError);
+}
+
+/* a task-only reward trains without a discriminator: rl::Trainer's log then has no disc/ column (and no
+   rollout/r_disc), so the figure has the return, the episode length and the PPO gradient norm, and no empty panel */
+TEST(TrainingCurves, ATaskOnlyLogGivesNoDiscriminatorPanel) {
+  io::CsvTable log;
+  log.columns = {"time/iterations", "time/total_timesteps", "rollout/ep_rew_mean", "rollout/ep_len_mean",
+                 "rollout/reward_scale", "rollout/r_velocity", "train/loss", "train/grad_norm"};
+  for (int i = 1; i <= 5; ++i) log.rows.push_back({1.0 * i, 8192.0 * i, 10.0 * i, 100.0, 0.01, 0.9, 1.0, 2.0 / i});
+  const std::vector<CurvePanel> panels = find_available_panels(log, default_training_panels());
+  std::vector<std::string> shown;
+  for (const CurvePanel& p : panels) {
+    EXPECT_FALSE(p.columns.empty()) << p.title;
+    for (const std::string& c : p.columns) shown.push_back(c);
+  }
+  EXPECT_EQ(shown, (std::vector<std::string>{"rollout/ep_rew_mean", "rollout/ep_len_mean", "train/grad_norm"}));
+  const std::string s = make_training_curves_script(log, "time/total_timesteps", panels, FigureOptions{}, "a.png", "");
+  EXPECT_EQ(s.find("discriminator"), std::string::npos);
+  EXPECT_NE(s.find("set multiplot layout 1,3"), std::string::npos);
 }
 
 }  // namespace
