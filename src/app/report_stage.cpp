@@ -2,6 +2,7 @@
 #include <cmath>
 #include <filesystem>
 
+#include "app/report_facts.h"
 #include "app/runs.h"
 #include "io/atomic_file.h"
 #include "io/encoding.h"
@@ -58,6 +59,7 @@ report::ReportInputs read_report_inputs(const pipeline::StageContext& ctx, std::
   }
   if (metrics_json.empty())
     throw InputError(ctx.config().file, "stage " + ctx.spec().name + " must read a metrics.json");
+  in.facts = read_run_facts(ctx);
   /* a disabled sweep's figure only says that no sweep was run, which the section says itself: not shown */
   if (!in.sweep.is_null() && !in.sweep.at("enabled").as_bool()) {
     in.figures.erase(std::remove_if(in.figures.begin(), in.figures.end(),

@@ -16,10 +16,6 @@ namespace {
 
 
 
-std::string alignment_of(const Node& metrics) {
-  const Node* a = metrics.find("table_alignment");
-  return a && a->is_scalar() ? a->text() : "time";
-}
 
 /* (label, key) pairs of the gait table */
 const std::pair<const char*, const char*> kGaitRows[] = {
@@ -240,6 +236,7 @@ std::string render_html(const ReportInputs& in) {
          f.bytes /* already base64 */ + "\"><figcaption>" + html_escape(f.caption) + " <i>(" +
          html_escape(f.source) + ")</i></figcaption></figure>\n";
   }
+  h += limitations_html(limitation_items(in.metrics, in.facts), in.facts.docs_root);
   h += "<h2>Provenance</h2>\n<table><tr><th>item</th><th>value</th></tr>";
   h += "<tr><td>git revision</td><td>" + html_escape(in.git_revision) + "</td></tr>";
   h += "<tr><td>seed (report stage)</td><td>" + std::to_string(in.seed) + "</td></tr>";
@@ -275,6 +272,7 @@ std::string render_markdown(const ReportInputs& in) {
   m += "\n## Figures\n\n";
   for (const Figure& f : in.figures)
     m += "![" + e(f.name) + "](<" + html_escape(f.source) + ">)\n\n" + e(f.caption) + "\n\n";
+  m += limitations_markdown(limitation_items(in.metrics, in.facts), in.facts.docs_root) + "\n";
   m += "## Provenance\n\n| item | value |\n|---|---|\n| git revision | " + e(in.git_revision) + " |\n";
   for (const auto& [k, v] : in.input_hashes) m += "| " + e(k) + " | " + e(v) + " |\n";
   m += "\n" + markdown_code_block(in.config_yaml, "yaml");
@@ -328,13 +326,18 @@ std::string figure_caption(const std::string& name) {
     return "Figure 1: one stride of (a) the healthy, (b) the pathological and (c) the corrected gait (OSMesa).";
   }
   if (name.rfind("figure2", 0) == 0) {
-    return "Figure 2: hip, knee and ankle angles (both legs) and pelvis tilt over the gait cycle, mean ± SD over "
-           "rollouts; healthy blue, pathological orange, corrected green.";
+    return "Figure 2: hip, knee and ankle angles (both legs) and pelvis tilt over the gait cycle; each line is the mean "
+           "over rollouts, its shaded band ± 1 SD over rollouts (the title gives the largest SD; where the rollouts "
+           "agree the band is narrower than the line); healthy blue, pathological orange, corrected green.";
   }
   if (name.rfind("training", 0) == 0)
-    return "Training curves from the training log (log.csv). The discriminator's accuracy is the fraction of expert "
-           "and of policy samples it classifies correctly, D its mean output on each (1: expert); an accuracy "
-           "near 1 on both means it still tells the policy's samples from the expert's.";
+    return "Training curves from the training log (log.csv) over environment steps: the episode return of the reward "
+           "optimised and the episode length; where the reward has a discriminator term, the discriminator's "
+           "accuracy (the fraction of expert and of policy samples it classifies correctly), its loss, its mean "
+           "output D on expert and on policy samples (1: expert) and the gradient-penalty term of its loss; and the "
+           "PPO gradient norm before clipping. Where the accuracy is near 0.99 on both classes, the discriminator "
+           "separates expert and policy states almost perfectly; the reward it gives, −log(1 − D), is a function of "
+           "D's log-odds and still varies with them, so it stays informative.";
   if (name.rfind("sweep", 0) == 0) {
     return "Reward-weight sweep: each point's validation dissimilarity (corrected vs healthy), mean ± SD over "
            "training seeds, best first, labelled by its weights (v = w_v, g = w_grf, l = w_limit, d = w_disc); the "

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "core/node.h"
+#include "report/limitations.h"
 
 namespace exo::report {
 
@@ -67,6 +68,7 @@ struct ReportInputs {
   Node metrics;                    ///< metrics.json.
   Node sweep;                      ///< exo-sweep's sweep.json; null when the stage reads none (then no section).
   std::vector<Figure> figures;
+  RunFacts facts;                  ///< what the Limitations section reads beyond metrics.json.
 };
 
 /// Checks that `metrics` has exo-metrics' shape before anything is rendered from it: a map with a
@@ -121,7 +123,8 @@ Node sweep_h5_tree(const Node& sweep);
 /// changed after it was built).
 inline constexpr const char* kStaleMarker = "<!--exo:stale-->";
 
-/// The self-contained HTML page (UTF-8; figures as data: URIs; no external resource of any kind).
+/// The self-contained HTML page (UTF-8; figures as data: URIs; no external resource of any kind but the links of the
+/// Limitations section to the repository's documents, relative to the report's folder).
 std::string render_html(const ReportInputs& in);
 /// The Markdown report (figures referenced by file name, next to report.md).
 std::string render_markdown(const ReportInputs& in);

@@ -329,7 +329,7 @@ std::string render_study_markdown(const Node& summary, const std::string& title)
   const std::vector<Table> tables = study_tables(summary, titles);
   std::string m = "# " + title + "\n\n" + kStudyNote + " " + kFallTreatment + " " + kCadenceNote + "\n";
   for (std::size_t i = 0; i < tables.size(); ++i) m += "\n## " + titles[i] + "\n\n" + md_table(tables[i]);
-  return m;
+  return m + limitations_markdown(study_limitation_items(summary), "");
 }
 
 std::string render_study_html(const Node& summary, const std::string& title) {
@@ -343,7 +343,7 @@ std::string render_study_html(const Node& summary, const std::string& title) {
                   html_escape(title) + "</h1>\n<p>" + html_escape(kStudyNote) + " " + html_escape(kFallTreatment) +
                   " " + html_escape(kCadenceNote) + "</p>\n";
   for (std::size_t i = 0; i < tables.size(); ++i) h += "<h2>" + html_escape(titles[i]) + "</h2>\n" + html_table(tables[i]);
-  return h + "</body></html>\n";
+  return h + limitations_html(study_limitation_items(summary), "") + "</body></html>\n";
 }
 
 }  // namespace exo::report

@@ -19,6 +19,11 @@ Summary summary_at(const Node* condition, const std::string& metric) {
   return s;
 }
 
+std::string alignment_of(const Node& metrics) {
+  const Node* a = metrics.find("table_alignment");
+  return a && a->is_scalar() ? a->text() : "time";
+}
+
 std::string fmt(double v, const char* f) {
   if (!std::isfinite(v)) return "n/a";
   char buf[48];

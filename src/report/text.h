@@ -15,6 +15,8 @@ namespace exo::report {
 double number_at(const Node* n, const std::string& path);
 /// {mean, sd, n} of `metric` under a condition's map; NaN mean when absent.
 Summary summary_at(const Node* condition, const std::string& metric);
+/// Table 1's alignment: metrics.json's `table_alignment` ("time" when absent).
+std::string alignment_of(const Node& metrics);
 /// `v` with printf format `f`; "n/a" when not finite.
 std::string fmt(double v, const char* f = "%.4g");
 
