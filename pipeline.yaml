@@ -79,7 +79,7 @@ stages:
     desc: reports/<profile>/{index.html, report.md, report.h5, metrics.json} with Table 1 beside the paper
     config: [report, model, training]  # model and training: the Limitations section's degrees of freedom and departures
     inputs: [metrics/metrics.json, render/figure1.png, render/figure2.png, render/training_curves.png, render/sweep.png,
-             sweep/sweep.json, train/log.csv]
+             sweep/sweep.json, train/log.csv, robustness/robustness.json]
     outputs: [index.html, report.md, report.h5, metrics.json]
 
 model:

@@ -59,6 +59,18 @@ report::ReportInputs read_report_inputs(const pipeline::StageContext& ctx, std::
   }
   if (metrics_json.empty())
     throw InputError(ctx.config().file, "stage " + ctx.spec().name + " must read a metrics.json");
+  /* the robustness stage's tree joins metrics.json as its `robustness` (the report's tables and the republished
+     metrics.json hold it) */
+  for (const std::string& written : ctx.spec().inputs)
+    if (fs::path(written).filename() == "robustness.json") {
+      const std::string path = ctx.input(written);
+      const Node r = io::load_json_file(path);
+      if (!r.is_map() || !r.find("long_walk") || !r.find("offsets") || !r.find("push"))
+        throw InputError(path, "expected the robustness stage's tree (long_walk, offsets, push)");
+      if (in.metrics.find("robustness")) throw InputError(path, "metrics.json has a robustness section already");
+      in.metrics.set("robustness", r);
+      metrics_json = io::to_json(in.metrics, 2) + "\n";
+    }
   in.facts = read_run_facts(ctx);
   /* a disabled sweep's figure only says that no sweep was run, which the section says itself: not shown */
   if (!in.sweep.is_null() && !in.sweep.at("enabled").as_bool()) {

@@ -43,4 +43,21 @@ constexpr std::array<const char*, sizeof...(I)> names(std::index_sequence<I...>)
 inline constexpr std::array<const char*, kConditionTable.size()> kConditions =
     conditions_detail::names(std::make_index_sequence<kConditionTable.size()>{});
 
+/// The colours figures draw the conditions in, by position in kConditionTable (matplotlib's tab10, cycled), with
+/// their names for captions.
+struct ConditionColour {
+  const char* hex;
+  const char* name;
+};
+inline constexpr std::array<ConditionColour, 6> kConditionPalette = {{{"#1f77b4", "blue"},
+                                                                      {"#ff7f0e", "orange"},
+                                                                      {"#2ca02c", "green"},
+                                                                      {"#d62728", "red"},
+                                                                      {"#9467bd", "purple"},
+                                                                      {"#8c564b", "brown"}}};
+/// The colour of the condition at `index` of kConditionTable.
+constexpr const ConditionColour& condition_colour(std::size_t index) {
+  return kConditionPalette[index % kConditionPalette.size()];
+}
+
 }  // namespace exo

@@ -132,10 +132,9 @@ std::string gnuplot_quote(const std::string& s) {
 }
 
 std::string default_condition_colour(const std::string& condition) {
-  /* the conditions' colours in kConditions order (matplotlib's tab10), so a new condition needs no edit here */
-  static const char* const kPalette[] = {"#1f77b4", "#ff7f0e", "#2ca02c", "#d62728", "#9467bd", "#8c564b"};
+  /* the conditions' colours in kConditions order (core/conditions.h), so a new condition needs no edit here */
   for (std::size_t i = 0; i < kConditions.size(); ++i)
-    if (condition == kConditions[i]) return kPalette[i % std::size(kPalette)];
+    if (condition == kConditions[i]) return condition_colour(i).hex;
   return "#555555";
 }
 

@@ -40,10 +40,24 @@ std::string falls_of(const Node& metrics, const std::string& condition) {
   return std::to_string(static_cast<int>(k)) + "/" + std::to_string(static_cast<int>(n));
 }
 
+/* a Table 1 row of a condition the paper does not report (healthy: the noise floor; the baseline) */
+std::vector<std::string> unpublished_row(const Node& metrics, const std::string& condition, const std::string& label) {
+  const Node* cond = metrics.find_path("comparison." + alignment_of(metrics) + "." + condition);
+  std::vector<std::string> row{label, falls_of(metrics, condition)};
+  for (const char* m : kTable1Metrics) {
+    const Summary s = summary_at(cond, m);
+    row.push_back(format_summary(s) + (s.n ? " (n=" + std::to_string(s.n) + ")" : ""));
+    row.push_back("—");
+  }
+  return row;
+}
+
 Table table1(const ReportInputs& in) {
   Table t;
   t.header = {"condition", "falls",          "MSE (ours)",           "MSE (paper)", "MAE (ours)",
               "MAE (paper)", "dissimilarity (ours)", "dissimilarity (paper)"};
+  if (in.metrics.find_path("comparison." + alignment_of(in.metrics) + ".healthy"))
+    t.rows.push_back(unpublished_row(in.metrics, "healthy", "healthy (the noise floor: healthy against itself)"));
   for (const Table1Row& r : make_table1(in.metrics)) {
     std::vector<std::string> row{r.condition, falls_of(in.metrics, r.condition)};
     for (std::size_t m = 0; m < 3; ++m) {
@@ -61,6 +75,8 @@ Table table1(const ReportInputs& in) {
     }
     t.rows.push_back(row);
   }
+  if (in.metrics.find_path("comparison." + alignment_of(in.metrics) + ".pd_tracking"))
+    t.rows.push_back(unpublished_row(in.metrics, "pd_tracking", "pd_tracking (non-learning baseline; not in the paper)"));
   return t;
 }
 
@@ -122,6 +138,14 @@ const char* kDefinitions =
     "rollouts. Exact definitions: docs/metrics.md and src/metrics/comparison.h.";
 
 
+
+/* "healthy blue, pathological orange, ...": every condition's colour in the figures */
+std::string condition_colours() {
+  std::string s;
+  for (std::size_t i = 0; i < kConditions.size(); ++i)
+    s += std::string(i ? ", " : "") + kConditions[i] + " " + condition_colour(i).name;
+  return s;
+}
 
 /* the reference's warning (a healthy rollout fell), or empty */
 std::string reference_warning(const Node& metrics) {
@@ -225,7 +249,9 @@ std::string render_html(const ReportInputs& in) {
   h += "<h2>Table 1</h2>\n<p>Alignment: <b>" + html_escape(alignment_of(in.metrics)) + "</b>. " +
        html_escape(kDefinitions) + "</p>\n<p>" + html_escape(kFallTreatment) + " " + html_escape(kCadenceNote) +
        "</p>\n" + html_table(table1(in));
+  if (const std::string v = baseline_verdict(in.metrics); !v.empty()) h += "<p><b>" + html_escape(v) + "</b></p>\n";
   h += table2_html(in.metrics, alignment_of(in.metrics));
+  h += robustness_html(in.metrics);
   h += "<h2>All alignments and dissimilarity terms</h2>\n" + html_table(alignments_table(in));
   h += "<h2>Gait measures</h2>\n" + html_table(gait_table(in));
   if (!in.sweep.is_null()) h += sweep_html(in.sweep);
@@ -265,7 +291,9 @@ std::string render_markdown(const ReportInputs& in) {
   if (const std::string w = reference_warning(in.metrics); !w.empty()) m += "> **HEALTHY REFERENCE**: " + e(w) + "\n\n";
   m += "## Table 1\n\nAlignment: **" + alignment_of(in.metrics) + "**. " + kDefinitions + "\n\n" +
        kFallTreatment + " " + kCadenceNote + "\n\n" + md_table(table1(in));
+  if (const std::string v = baseline_verdict(in.metrics); !v.empty()) m += "\n**" + markdown_escape(v) + "**\n";
   m += table2_markdown(in.metrics, alignment_of(in.metrics));
+  m += robustness_markdown(in.metrics);
   m += "\n## All alignments and dissimilarity terms\n\n" + md_table(alignments_table(in));
   m += "\n## Gait measures\n\n" + md_table(gait_table(in));
   if (!in.sweep.is_null()) m += sweep_markdown(in.sweep);
@@ -328,7 +356,7 @@ std::string figure_caption(const std::string& name) {
   if (name.rfind("figure2", 0) == 0) {
     return "Figure 2: hip, knee and ankle angles (both legs) and pelvis tilt over the gait cycle; each line is the mean "
            "over rollouts, its shaded band ± 1 SD over rollouts (the title gives the largest SD; where the rollouts "
-           "agree the band is narrower than the line); healthy blue, pathological orange, corrected green.";
+           "agree the band is narrower than the line); " + condition_colours() + ".";
   }
   if (name.rfind("training", 0) == 0)
     return "Training curves from the training log (log.csv) over environment steps: the episode return of the reward "

@@ -39,6 +39,15 @@ extern const char* const kCadenceNote;
 std::string table2_html(const Node& metrics, const std::string& alignment);
 std::string table2_markdown(const Node& metrics, const std::string& alignment);
 
+/// The sentence under Table 1 on whether the corrected gait beats the pd_tracking baseline on Table 1's MSE and
+/// dissimilarity (baseline.cpp); empty when metrics.json has no pd_tracking at Table 1's alignment.
+std::string baseline_verdict(const Node& metrics);
+
+/// The Robustness section (robustness.cpp) from metrics.json's `robustness` (the robustness stage's tree, added by
+/// the report stage); empty without it.
+std::string robustness_html(const Node& metrics);
+std::string robustness_markdown(const Node& metrics);
+
 /// The sweep's section of the run report (sweep_section.cpp), for a sweep checked by check_sweep.
 std::string sweep_html(const Node& sweep);
 std::string sweep_markdown(const Node& sweep);

@@ -21,6 +21,9 @@ namespace exo::study {
 std::optional<std::string> PdTuningOptions::validate() const {
   if (kp_start > kp_max)
     return "kp_start: expected <= kp_max (" + std::to_string(kp_max) + "), got " + std::to_string(kp_start);
+  if (kp_start < 1e-3 * kp_max || kd_start < 1e-3 * kd_max)
+    return "kp_start: expected kp_start and kd_start >= 1e-3 of kp_max and kd_max (the search is over log10 of the "
+           "gains), got " + std::to_string(kp_start) + " and " + std::to_string(kd_start);
   if (kd_start > kd_max)
     return "kd_start: expected <= kd_max (" + std::to_string(kd_max) + "), got " + std::to_string(kd_start);
   return std::nullopt;
@@ -35,7 +38,11 @@ PdTuningOptions make_pd_tuning_options(const Node& section) {
 
 namespace {
 
-control::PdGains gains_of(std::span<const double> x) { return {x[0], x[1], x[2], x[3]}; }
+/* CMA-ES searches log10 of the gains: scale-free over three decades, and a joint whose tracking only harms can go
+   to the lower bound, 1e-3 of its maximum (the zero-gain candidate is evaluated apart) */
+control::PdGains gains_of(std::span<const double> x) {
+  return {std::pow(10.0, x[0]), std::pow(10.0, x[1]), std::pow(10.0, x[2]), std::pow(10.0, x[3])};
+}
 
 }  // namespace
 
@@ -88,7 +95,9 @@ PdTuningResult tune_pd_tracking(const PdTuningInputs& in, const PdTuningOptions&
     return pd_validation_cost(in, reference, pd, o.episodes, falls);
   };
   out.zero_cost = cost_at({}, nullptr);
-  const std::vector<double> x0 = {o.kp_start, o.kd_start, o.kp_start, o.kd_start};
+  const double lp = std::log10(o.kp_start), ld = std::log10(o.kd_start);
+  const double up = std::log10(o.kp_max), ud = std::log10(o.kd_max);
+  const std::vector<double> x0 = {lp, ld, lp, ld};
   out.start_cost = cost_at(gains_of(x0), nullptr);
 
   Progress progress("exo-tune pd_tracking", o.max_evaluations, "candidates");
@@ -110,13 +119,12 @@ PdTuningResult tune_pd_tracking(const PdTuningInputs& in, const PdTuningOptions&
     return f;
   };
   sim::CmaesOptions co;
-  co.sigma = {0.25 * o.kp_max, 0.25 * o.kd_max, 0.25 * o.kp_max, 0.25 * o.kd_max};
+  co.sigma = {0.5, 0.5, 0.5, 0.5};  // decades
   co.seed = derive_seed(in.seed, "cmaes");
   co.max_evaluations = o.max_evaluations;
   co.population = o.population;
   co.threads = o.threads;
-  const sim::CmaesResult r = sim::minimize_cmaes(objective, x0, {0, 0, 0, 0},
-                                                 {o.kp_max, o.kd_max, o.kp_max, o.kd_max}, co);
+  const sim::CmaesResult r = sim::minimize_cmaes(objective, x0, {up - 3, ud - 3, up - 3, ud - 3}, {up, ud, up, ud}, co);
   if (stopped) throw StopRequested();
   progress.finish();
   out.evaluations = r.evaluations;

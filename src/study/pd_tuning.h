@@ -1,5 +1,6 @@
 // The pd_tracking baseline's tuning (the tune_pd stage, issue 26 part 2): the four PD gains of control::PdTracker
-// (hip and knee, shared by both legs) chosen by CMA-ES (sim/cmaes.h) for the lowest mean dissimilarity of the
+// (hip and knee, shared by both legs) chosen by CMA-ES (sim/cmaes.h, over log10 of the gains within three decades
+// below each maximum, σ half a decade) for the lowest mean dissimilarity of the
 // patient's rollouts from the healthy ones under the metrics stage's Table 1 alignment (metrics.table_alignment,
 // time by default) over the evaluation's window: the number Table 1 reports, measured on *validation* seeds only.
 //
@@ -32,7 +33,7 @@ struct PdTuningOptions {
   int population = 8;                 ///< CMA-ES λ.
   int threads = 2;                    ///< candidates evaluated in parallel (the result does not depend on it).
   double kp_max = 400, kd_max = 40;   ///< upper bounds of the gains (lower: 0) [N·m/rad], [N·m·s/rad].
-  double kp_start = 100, kd_start = 5;  ///< start of every joint's gains [N·m/rad], [N·m·s/rad].
+  double kp_start = 20, kd_start = 2;  ///< start of every joint's gains [N·m/rad], [N·m·s/rad].
   std::string expert;                 ///< the stage input (as written) with the healthy expert episodes.
 
   template <class A>

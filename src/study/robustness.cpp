@@ -222,6 +222,7 @@ Node run_robustness(const RobustnessInputs& in, const RobustnessOptions& o, cons
   push.set("fraction", number(o.push_fraction));
   push.set("force", number(o.push_fraction * in.healthy->model->body_weight()));
   push.set("duration", number(o.push_duration));
+  push.set("tolerance", number(o.recovery_tolerance));
   Node by = Node::make_map({}, "");
   std::vector<Node> per_condition(runner.conditions().size(), Node::make_map({}, ""));
   for (const int direction : {+1, -1}) {

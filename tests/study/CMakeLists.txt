@@ -5,6 +5,7 @@ if(TARGET exo_study)
   exo_add_test(study/figures LIBS exo_study)
   exo_add_test(study/pd_tracking LIBS exo_study)
   exo_add_test(study/pd_tuning LIBS exo_study)
+  exo_add_test(study/robustness LIBS exo_study)
 endif()
 # Each options struct's key set equals its schema rule's: the two cannot drift.
 if(TARGET exo_study AND TARGET exo_pipeline)

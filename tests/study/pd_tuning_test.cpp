@@ -6,12 +6,14 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <set>
 
 #include "core/error.h"
 #include "core/rng.h"
 #include "gait/walker.h"
 #include "io/yaml.h"
+#include "metrics/gait.h"
 #include "study/evaluation.h"
 
 namespace exo::study {
@@ -61,6 +63,32 @@ TEST(PdTuning, ItsRolloutsPushOnlyAfterALegsFirstHeelStrikeAndWithinTheLimit) {
   /* the same drive on the same seed: the same rollout (the tracker's state is the rollout's own) */
   const Rollout again = run_rollout(*in.patient, in.env, 5, Drive(&pd), "pd");
   EXPECT_EQ(r.trajectory.q.values, again.trajectory.q.values);
+}
+
+/* the torques' sign: stiff knee tracking brings the patient's mean knee cycle closer to the tracked one than no
+   torque does (a sign error pushes it away). (Hip tracking makes this patient fall within seconds even at
+   kp = 10 N·m/rad: the tuning, in log space, can turn it off.) */
+TEST(PdTuning, KneeTrackingBringsTheKneeCloserToTheReferenceCycle) {
+  const PdTuningInputs in = inputs(6);
+  metrics::GaitOptions g;
+  g.body_mass = model::total_mass(in.healthy->spec);
+  g.skip_initial = 1;
+  PdTracking pd;
+  pd.reference = healthy_reference_cycle(in.expert, g);
+  const std::vector<metrics::Feature> f = {{"q", "knee_angle_r"}};
+  auto error = [&](const control::PdGains& gains) {
+    pd.gains = gains;
+    const Rollout r = run_rollout(*in.patient, in.env, 5, Drive(&pd), "pd");
+    EXPECT_FALSE(r.fell);
+    const metrics::CycleProfile p = metrics::compute_cycle_profile({r.trajectory}, f, "r", g);
+    EXPECT_EQ(p.rollouts, 1);
+    double sum = 0;
+    for (Eigen::Index i = 0; i + 1 < p.mean.rows(); ++i)
+      sum += std::pow(p.mean(i, 0) - pd.reference.right.at(static_cast<double>(i) / (p.mean.rows() - 1))[1], 2);
+    return sum / static_cast<double>(p.mean.rows() - 1);
+  };
+  const double none = error({}), stiff = error({0, 0, 100, 5});
+  EXPECT_LT(stiff, 0.8 * none) << "no torque " << none << ", knee tracking " << stiff;
 }
 
 TEST(PdTuning, IsNeverWorseOnValidationThanNoTorqueAndRecordsItsSeeds) {
