@@ -100,19 +100,18 @@ report::RunFacts read_run_facts(const pipeline::StageContext& ctx) {
   report::RunFacts f;
   if (stage::declaring_item(ctx.spec(), "training") != std::string::npos) f.training = training_facts(ctx);
   if (stage::declaring_item(ctx.spec(), "model") != std::string::npos) f.model = model_facts(ctx);
-  const fs::path base = fs::path(ctx.base_dir()).lexically_normal();
+  /* the repository's folder as seen from a report under a folder named reports (reports/<profile>/ → "../../",
+     reports/paper/seeds/gail/seed-1/ → five levels): from the report's own layout only, never from where the run
+     folders or the config lie, so the same run gives the same bytes in any clone or folder */
   const fs::path report = fs::path(ctx.config().reports_dir).lexically_normal();
-  /* inside the config's folder: the way up is ".." only */
-  std::string up;
-  bool inside = true;
-  int levels = 0;
-  for (const fs::path& p : base.lexically_relative(report)) {
-    if (p.empty()) continue;
-    inside = inside && p == "..";
-    up += "../";
-    ++levels;
+  std::vector<std::string> parts;
+  for (const fs::path& p : report)
+    if (!p.empty() && p != "/") parts.push_back(p.string());
+  const auto at = std::find(parts.rbegin(), parts.rend(), std::string("reports"));
+  if (at != parts.rend()) {
+    const auto below = static_cast<int>(at - parts.rbegin());
+    for (int i = 0; i <= below; ++i) f.docs_root += "../";
   }
-  if (inside && levels > 0) f.docs_root = up;
   return f;
 }
 

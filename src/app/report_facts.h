@@ -18,8 +18,9 @@ namespace exo::app {
 ///   (its weights, and so the discriminator, are the sweep's).
 /// - model: when the stage declares the `model` section, the model's coordinates and whether every joint is planar,
 ///   a pin about z or a weld.
-/// - docs_root: the config's folder relative to the report's (reports/<profile>/ → "../../") when the report lies
-///   inside it; else empty (documents named, not linked).
+/// - docs_root: the repository's folder relative to the report's, from the report folder's own path below its last
+///   component named `reports` (reports/<profile>/ → "../../"), so that the bytes do not depend on where a clone or
+///   a run lies; empty when the path has no such component (documents named, not linked).
 report::RunFacts read_run_facts(const pipeline::StageContext& ctx);
 
 }  // namespace exo::app
