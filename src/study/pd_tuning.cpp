@@ -124,6 +124,7 @@ PdTuningResult tune_pd_tracking(const PdTuningInputs& in, const PdTuningOptions&
   co.max_evaluations = o.max_evaluations;
   co.population = o.population;
   co.threads = o.threads;
+  co.working_dir = in.work_dir;
   const sim::CmaesResult r = sim::minimize_cmaes(objective, x0, {up - 3, ud - 3, up - 3, ud - 3}, {up, ud, up, ud}, co);
   if (stopped) throw StopRequested();
   progress.finish();

@@ -68,6 +68,9 @@ struct PdTuningInputs {
   MetricsOptions metrics;          ///< the comparison (alignment: table_alignment).
   std::vector<Trajectory> expert;  ///< the healthy expert episodes (the tracked cycle).
   std::uint64_t seed = 0;          ///< the stage seed.
+  /// CMA-ES's working directory (sim::CmaesOptions::working_dir: where c-cmaes writes its parameter and error
+  /// files), an existing folder; the stage gives its own folder, never the process's working directory.
+  std::string work_dir;
 };
 
 /// The tuning's result.

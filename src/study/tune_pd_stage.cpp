@@ -2,6 +2,7 @@
 #include <cstdio>
 
 #include "core/field_io.h"
+#include "io/atomic_file.h"
 #include "io/trajectory.h"
 #include "study/evaluation.h"
 #include "study/pd_tuning.h"
@@ -42,6 +43,8 @@ void run_tune_pd(stage::View& v) {
   in.metrics = make_metrics_options(v.section("metrics"));
   in.expert = io::load_trajectories(v.input(o.expert));
   in.seed = v.seed();
+  io::make_real_dir(v.dir());
+  in.work_dir = v.dir();
   const PdTuningResult r = tune_pd_tracking(in, o, v.stop_callback());
   save_pd_tracking(v.output("pd_tracking.h5"), r.pd, v.provenance(), [&](io::H5Writer& w) {
     w.set_attribute("/tuning", "validation_dissimilarity", r.cost);

@@ -44,6 +44,7 @@ PdTuningInputs inputs(double duration) {
   long_walk.episode_duration = 6;
   in.expert = {run_rollout(*in.healthy, long_walk, 11, nullptr).trajectory};
   in.seed = 1234;
+  in.work_dir = ::testing::TempDir();
   return in;
 }
 
