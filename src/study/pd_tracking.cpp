@@ -73,10 +73,14 @@ std::vector<std::array<double, 2>> read_pairs(const io::H5Reader& r, const std::
 
 }  // namespace
 
-void save_pd_tracking(const std::string& path, const PdTracking& pd, const io::Provenance& provenance,
-                      const std::function<void(io::H5Writer&)>& extra) {
+void save_pd_tracking(const std::string& path, const PdTracking& pd, const io::Provenance& provenance) {
   io::H5Writer w(path);
   w.set_provenance(provenance);
+  write_pd_tracking(w, pd);
+  w.commit();
+}
+
+void write_pd_tracking(io::H5Writer& w, const PdTracking& pd) {
   for (int leg = 0; leg < 2; ++leg) {
     const control::LegCycle& c = leg == 0 ? pd.reference.right : pd.reference.left;
     write_pairs(w, std::string("/reference/") + kLegs[leg] + "_q", c.q, "rad");
@@ -90,8 +94,6 @@ void save_pd_tracking(const std::string& path, const PdTracking& pd, const io::P
   std::string seeds;
   for (std::uint64_t s : pd.tuning_seeds) seeds += std::to_string(s) + "\n";
   w.set_attribute("/", "tuning_seeds", std::string_view(seeds));
-  if (extra) extra(w);
-  w.commit();
 }
 
 PdTracking load_pd_tracking(const std::string& path) {

@@ -31,12 +31,12 @@ struct PdTracking {
   std::vector<std::uint64_t> tuning_seeds;
 };
 
-/// Writes `pd` to `path` (atomically, with `provenance`): /reference/{right,left}_{q,qdot} (points × (hip, knee)
-/// [rad], [rad/s]) with attribute stride_time [s], /gains attributes kp_hip, kd_hip, kp_knee, kd_knee, /tuning_seeds
-/// (the seeds as decimal strings, one per line: 64-bit seeds do not fit a double). `extra` (may be null) writes
-/// more before the commit (the tuning's history).
-void save_pd_tracking(const std::string& path, const PdTracking& pd, const io::Provenance& provenance,
-                      const std::function<void(io::H5Writer&)>& extra = nullptr);
+/// Writes `pd` into `w` (the caller commits): /reference/{right,left}_{q,qdot} (points × (hip, knee) [rad], [rad/s])
+/// with attribute stride_time [s], /gains attributes kp_hip, kd_hip, kp_knee, kd_knee, and the root attribute
+/// tuning_seeds (the seeds as decimal strings, one per line: 64-bit seeds do not fit a double).
+void write_pd_tracking(io::H5Writer& w, const PdTracking& pd);
+/// The same as a whole file at `path`, atomically, with `provenance`.
+void save_pd_tracking(const std::string& path, const PdTracking& pd, const io::Provenance& provenance);
 /// Reads a file of save_pd_tracking; InputError naming the file and the object for a missing or malformed part.
 PdTracking load_pd_tracking(const std::string& path);
 

@@ -45,8 +45,13 @@ void run_tune_pd(stage::View& v) {
   in.seed = v.seed();
   io::make_real_dir(v.dir());
   in.work_dir = v.dir();
+  /* the output exists (as its temp file) before the work: a folder that cannot take it fails first, as a full
+     disk, not in the middle of CMA-ES's own files */
+  io::H5Writer w(v.output("pd_tracking.h5"));
+  w.set_provenance(v.provenance());
   const PdTuningResult r = tune_pd_tracking(in, o, v.stop_callback());
-  save_pd_tracking(v.output("pd_tracking.h5"), r.pd, v.provenance(), [&](io::H5Writer& w) {
+  write_pd_tracking(w, r.pd);
+  {
     w.set_attribute("/tuning", "validation_dissimilarity", r.cost);
     w.set_attribute("/tuning", "start_dissimilarity", r.start_cost);
     w.set_attribute("/tuning", "zero_gain_dissimilarity", r.zero_cost);
@@ -54,7 +59,8 @@ void run_tune_pd(stage::View& v) {
     w.set_attribute("/tuning", "validation_falls", static_cast<std::int64_t>(r.falls));
     w.set_attribute("/tuning", "validation_episodes", static_cast<std::int64_t>(o.episodes));
     w.set_attribute("/tuning", "alignment", std::string_view(metrics::to_string(in.metrics.table_alignment)));
-  });
+  }
+  w.commit();
   v.add_figure("validation_dissimilarity", r.cost);
   v.add_figure("zero_gain_dissimilarity", r.zero_cost);
   v.add_figure("validation_falls", static_cast<double>(r.falls));

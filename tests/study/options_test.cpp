@@ -321,6 +321,8 @@ TEST(Options, NoConfigKeyIsLookedUpByItsSpellingOutsideItsDeclaration) {
       {"src/pipeline/grid.cpp", "seeds"}, {"src/study/subject.cpp", "muscles"},
       /* sweep.json: whether the sweep ran (the report leaves out a disabled sweep's figure) */
       {"src/app/report_stage.cpp", "enabled"},
+      /* metrics.json's `robustness` (the robustness stage's robustness.json, which the report stage adds) */
+      {"src/app/report_stage.cpp", "robustness"}, {"src/report/robustness.cpp", "robustness"},
   };
 
   const std::map<std::string, int> declared = declared_keys();
