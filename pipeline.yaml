@@ -338,6 +338,9 @@ profiles:
       reward: gail
       checkpoint_every: 5
       trainer: {total_steps: 2000000}
+    # the study compares PPO settings (corrected against pathological): no pd_tracking baseline and no robustness
+    # walks, which its published runs predate (issue 26); the paper and medium profiles have both
+    evaluation: {pd_tracking: "", robustness: {enabled: false}}
     study:
       configurations:
         n1024_e5: {set: {training.trainer.ppo.n_steps: 1024, training.trainer.ppo.n_epochs: 5}, seeds: [1, 2, 3]}

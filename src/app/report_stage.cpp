@@ -65,6 +65,7 @@ report::ReportInputs read_report_inputs(const pipeline::StageContext& ctx, std::
     if (fs::path(written).filename() == "robustness.json") {
       const std::string path = ctx.input(written);
       const Node r = io::load_json_file(path);
+      if (r.is_map() && r.find("enabled") && !r.at("enabled").as_bool()) continue;  // no walks were run
       if (!r.is_map() || !r.find("long_walk") || !r.find("offsets") || !r.find("push"))
         throw InputError(path, "expected the robustness stage's tree (long_walk, offsets, push)");
       if (in.metrics.find("robustness")) throw InputError(path, "metrics.json has a robustness section already");

@@ -206,8 +206,14 @@ Node run_robustness(const RobustnessInputs& in, const RobustnessOptions& o, cons
                     const io::Provenance& provenance, const std::function<bool()>& stop) {
   io::H5Writer w(h5_path);
   w.set_provenance(provenance);
-  Runner runner(in, o, stop);
   Node tree = Node::make_map({}, "");
+  tree.set("enabled", bool_node(o.enabled));
+  if (!o.enabled) {
+    w.set_attribute("/", "enabled", std::int64_t{0});
+    w.commit();
+    return tree;
+  }
+  Runner runner(in, o, stop);
   tree.set("episodes", number(o.episodes));
 
   env::ExoEnvOptions long_env = in.env;

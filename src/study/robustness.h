@@ -13,7 +13,8 @@
 // Each test's references are the healthy rollouts of that test that did not fall (compared as the metrics stage
 // does: study::comparison_options, falls held to the window). Rollout k of a test uses
 // gait::episode_seed(derive_seed(stage seed, test), k): seeds of the stage's own, nothing is selected on them.
-// The rollouts are not kept (each is its seed): robustness.h5 and robustness.json hold every rollout's values and
+// With `enabled` false nothing runs and robustness.json is {enabled: false} (the report then has no Robustness
+// section and its Limitations say the walks were not measured). The rollouts are not kept (each is its seed): robustness.h5 and robustness.json hold every rollout's values and
 // their mean ± SD.
 #pragma once
 

@@ -11,6 +11,7 @@ namespace exo::study {
 
 /// The `evaluation.robustness` section, its fields declared once (core/fields.h).
 struct RobustnessOptions {
+  bool enabled = true;           ///< false: the stage runs nothing and says so (robustness.json {enabled: false}).
   int episodes = 10;             ///< rollouts per condition and test.
   double long_duration = 30;     ///< [s]
   double block = 10;             ///< [s] the long walk's blocks.
@@ -24,6 +25,7 @@ struct RobustnessOptions {
 
   template <class A>
   void describe(A& a) {
+    a.field("enabled", enabled, "run the walks (false: the robustness stage records that none were run)");
     a.field("episodes", episodes, "rollouts per condition and test", in_range(1, 10000));
     a.field("long_duration", long_duration, "the long walk", unit("s"), in_range(0, 3600, kOpenMin));
     a.field("block", block, "the long walk's blocks for per-block metrics", unit("s"), in_range(0, 3600, kOpenMin));

@@ -52,7 +52,8 @@ void run_robustness(stage::View& v) {
   in.seed = v.seed();
   const Node tree = run_robustness(in, o.robustness, v.output("robustness.h5"), v.provenance(), v.stop_callback());
   io::write_file_atomic(v.output("robustness.json"), io::to_json(tree, 2) + "\n");
-  std::string line;
+  std::string line = o.robustness.enabled ? "" : "disabled in this profile (evaluation.robustness.enabled: false)";
+  if (o.robustness.enabled)
   for (const Node::Entry& c : tree.at("long_walk").at("conditions").entries()) {
     const double falls = c.value.at("falls").as_double();
     const Node* push = tree.find_path("push.conditions." + c.key);

@@ -79,5 +79,15 @@ TEST(Robustness, EveryRolloutOfEveryConditionIsCountedPerBlockAndPush) {
   EXPECT_EQ(t.at("offsets").at("offset_std").as_double(), 4 * in.env.offset_std);
 }
 
+TEST(Robustness, DisabledRunsNothingAndSaysSo) {
+  RobustnessInputs in;  // no subjects: nothing may be run
+  RobustnessOptions o;
+  o.enabled = false;
+  const Node t = run_robustness(in, o, ::testing::TempDir() + "/robustness_off.h5", io::Provenance{}, nullptr);
+  ASSERT_TRUE(t.find("enabled"));
+  EXPECT_FALSE(t.at("enabled").as_bool());
+  EXPECT_EQ(t.entries().size(), 1u);
+}
+
 }  // namespace
 }  // namespace exo::study
