@@ -207,8 +207,8 @@ Node run_robustness(const RobustnessInputs& in, const RobustnessOptions& o, cons
   io::H5Writer w(h5_path);
   w.set_provenance(provenance);
   Node tree = Node::make_map({}, "");
-  tree.set("enabled", bool_node(o.enabled));
   if (!o.enabled) {
+    tree.set("enabled", bool_node(false));  // only when off: the walks' tree is as it was before the switch
     w.set_attribute("/", "enabled", std::int64_t{0});
     w.commit();
     return tree;
