@@ -11,7 +11,7 @@
 
 namespace exo::study {
 
-void check_evaluate(ConfigCheck& c, const stage::Declaration& s) {
+EvaluationOptions check_evaluation_rollouts(ConfigCheck& c, const stage::Declaration& s, bool drives) {
   const Node& ev = s.section(c.root(), "evaluation");
   const EvaluationOptions o = make_evaluation_options(ev);
   const Node& env_node = s.section(c.root(), "training.env");
@@ -20,8 +20,15 @@ void check_evaluate(ConfigCheck& c, const stage::Declaration& s) {
   (void)c.named_subject(ev, "patient_subject", o.patient_subject);
   ConfigCheck::require_input(s, field_or_section(ev, o, o.healthy_gains), o.healthy_gains);
   ConfigCheck::require_input(s, field_or_section(ev, o, o.patient_gains), o.patient_gains);
-  ConfigCheck::require_input(s, field_or_section(ev, o, o.policy), o.policy);
-  if (!o.pd_tracking.empty()) ConfigCheck::require_input(s, field_or_section(ev, o, o.pd_tracking), o.pd_tracking);
+  if (drives) {
+    ConfigCheck::require_input(s, field_or_section(ev, o, o.policy), o.policy);
+    if (!o.pd_tracking.empty()) ConfigCheck::require_input(s, field_or_section(ev, o, o.pd_tracking), o.pd_tracking);
+  }
+  return o;
+}
+
+void check_evaluate(ConfigCheck& c, const stage::Declaration& s) {
+  (void)check_evaluation_rollouts(c, s, true);
   ConfigCheck::require_output(s, "one .h5 output (rollouts.h5)", ConfigCheck::has_output_ending(s, ".h5"));
 }
 

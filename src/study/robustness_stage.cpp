@@ -12,19 +12,10 @@
 namespace exo::study {
 
 void check_robustness(ConfigCheck& c, const stage::Declaration& s) {
+  const EvaluationOptions o = check_evaluation_rollouts(c, s, true);
   const Node& ev = s.section(c.root(), "evaluation");
-  const EvaluationOptions o = make_evaluation_options(ev);
-  const Node& r = field_or_section(ev, o, o.robustness);
-  check_valid(r, o.robustness.validate(o.duration));
-  const Node& env_node = s.section(c.root(), "training.env");
-  c.check_policy_period(env_node, make_evaluation_env_options(env_node, o, ev));
-  c.check_initial_state(c.named_subject(ev, "healthy_subject", o.healthy_subject));
-  (void)c.named_subject(ev, "patient_subject", o.patient_subject);
+  check_valid(field_or_section(ev, o, o.robustness), o.robustness.validate(o.duration));
   (void)make_metrics_options(s.section(c.root(), "metrics"));
-  ConfigCheck::require_input(s, field_or_section(ev, o, o.healthy_gains), o.healthy_gains);
-  ConfigCheck::require_input(s, field_or_section(ev, o, o.patient_gains), o.patient_gains);
-  ConfigCheck::require_input(s, field_or_section(ev, o, o.policy), o.policy);
-  if (!o.pd_tracking.empty()) ConfigCheck::require_input(s, field_or_section(ev, o, o.pd_tracking), o.pd_tracking);
   ConfigCheck::require_output(s, "robustness.h5", ConfigCheck::has_output(s, "robustness.h5"));
   ConfigCheck::require_output(s, "robustness.json", ConfigCheck::has_output(s, "robustness.json"));
 }

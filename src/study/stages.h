@@ -10,6 +10,7 @@
 #include "stage/spec.h"
 #include "stage/view.h"
 #include "study/check.h"
+#include "study/evaluation.h"
 
 namespace exo::study {
 
@@ -42,6 +43,10 @@ void run_train(stage::View& v);
 /// figures: per condition falls, mean speed and duration; the distances from the healthy gait are the metrics
 /// stage's job alone.
 void check_evaluate(ConfigCheck& c, const stage::Declaration& s);
+/// What every stage that runs the evaluation's rollouts checks (evaluate, tune_pd, robustness): the `evaluation`
+/// section through its reader, the policy period of its env, both subjects, the gains inputs and, with `drives`,
+/// the policy and pd_tracking inputs. Returns the options read.
+EvaluationOptions check_evaluation_rollouts(ConfigCheck& c, const stage::Declaration& s, bool drives);
 void run_evaluate(stage::View& v);
 
 /// exo-tune-pd: the non-learning baseline pd_tracking (study/pd_tuning.h): the four PD gains tuned with CMA-ES on

@@ -14,15 +14,8 @@ namespace exo::study {
 void check_tune_pd(ConfigCheck& c, const stage::Declaration& s) {
   const Node& pd = s.section(c.root(), "pd_tracking");
   const PdTuningOptions o = make_pd_tuning_options(pd);
-  const Node& ev = s.section(c.root(), "evaluation");
-  const EvaluationOptions e = make_evaluation_options(ev);
-  const Node& env_node = s.section(c.root(), "training.env");
-  c.check_policy_period(env_node, make_evaluation_env_options(env_node, e, ev));
-  c.check_initial_state(c.named_subject(ev, "healthy_subject", e.healthy_subject));
-  (void)c.named_subject(ev, "patient_subject", e.patient_subject);
+  (void)check_evaluation_rollouts(c, s, false);
   (void)make_metrics_options(s.section(c.root(), "metrics"));
-  ConfigCheck::require_input(s, field_or_section(ev, e, e.healthy_gains), e.healthy_gains);
-  ConfigCheck::require_input(s, field_or_section(ev, e, e.patient_gains), e.patient_gains);
   ConfigCheck::require_input(s, field_or_section(pd, o, o.expert), o.expert);
   ConfigCheck::require_output(s, "pd_tracking.h5", ConfigCheck::has_output(s, "pd_tracking.h5"));
 }
